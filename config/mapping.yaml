@@ -1,0 +1,37 @@
+# Mapping parameters (thesis 5.5, 6.5). "(choice)" marks a value the thesis does not
+# give (it says "found in tests" or is silent): docs/parameters.md explains each choice.
+# Loaded by active_object_search.core.options.load_mapping(); the C++ mapping node reads
+# the same keys from its private namespace.
+mapping:
+  particles: 30                     # 4.3: RBPF particles (slam_gmapping default)
+  resolution_2d: 0.05               # 5.5 (choice): [m] 2D navigation / room-type map cells
+  resolution_3d: 0.1                # 5.5.2 (choice): [m] OctoMap and Object-Map voxels
+  occupancy_threshold: 0.5          # 5.5.1: OctoMap nodes above it are projected down
+  ground_margin: 0.05               # 6.5.2 (choice): [m] points below are ground (clear only)
+  object_prior: 0.01                # 5.5.2 (choice): P(O_c^o | occ_c), Eq. 5.3 prior
+  v_hit: 0.7                        # 5.5.2 (choice): Eq. 5.5 weight of a detection
+  v_miss: 0.005                     # 5.5.2 (choice): Eq. 5.5 false-negative term
+  v_eq: 0.3                         # 5.5.3 (choice): diagonal V_eq of P(R_c | R_I), Eq. 5.9
+  room_type_view_range: 3.5         # 5.5.3: [m] cells in the view cone up to this range
+  gaussian_sigma: 0.5               # 5.5.5 (choice): [m] kernel G of Eq. 5.11
+  n_v: 400.0                        # 5.5.5 (choice): cells seen in a dataset image, Eq. 5.12
+  min_probability_factor: 0.5       # 5.5.5: floor = half the room-type based probability
+  doorway_association_distance: 0.5 # 5.5.4 (choice): [m] farther detections are new doorways
+  doorway_average_window: 10        # 6.5.2 (choice): poses in the running average
+  doorway_block_half_width: 0.6     # 6.5.2 (choice): [m] virtual wall across a doorway
+  samples_per_image: 1000           # 5.4.1 (choice): depth samples per VisionResult
+
+map_switch:
+  beyond_threshold: 0.2             # 6.5.2: [m] robot x in the doorway frame must exceed it
+  max_distance: 1.0                 # 6.5.2: [m] and its distance to the doorway stay below
+
+room_attributes:
+  n_room: 2000                      # 5.5.7 (choice): cells of an unexplored room, Eq. 5.18
+  n_min: 200                        # 5.5.7 (choice): minimum unexplored cells, Eq. 5.18
+  n_adj_corridor: 6.0               # 5.5.7: adjacent rooms of a corridor, Eq. 5.20
+  n_adj_other: 1.2                  # 5.5.7: adjacent rooms of any other type, Eq. 5.20
+  t_c: 0.5                          # 5.5.7 (choice): [s] search time per occupied cell, Eq. 5.22
+  t_room: 120.0                     # 5.5.7 (choice): [s] search time of an unexplored room
+  t_min: 30.0                       # 5.5.7 (choice): [s] minimum for unexplored areas
+  time_step: 10.0                   # 5.5.7 (choice): [s] time discretisation of Eq. 5.27
+  average_velocity: 0.2             # 5.5.7 (choice): [m/s] for doorway/room movement times

@@ -1,0 +1,49 @@
+# Robot and planner parameters (thesis 5.2, 5.6, 5.7, 6.6, 6.7). "(choice)" marks values
+# the thesis does not give; docs/parameters.md explains each choice.
+# Loaded by active_object_search.core.options.load_planning().
+robot:
+  max_vel_x: 0.7                    # 5.2: [m/s] Kobuki maximum (not used at full speed)
+  max_vel_theta: 3.141592653589793  # 5.2: [rad/s] 180 deg/s
+  radius: 0.18                      # 5.2 (choice): [m] Turtlebot 2 footprint radius
+  height: 1.1                       # 5.2 (choice): [m] obstacles below are projected to 2D
+  laser_height: 0.15                # 5.2: [m] Hokuyo URG-04LX mount
+  laser_min_range: 0.02             # 5.2: [m]
+  laser_max_range: 4.0              # 5.2: [m]
+  laser_fov_deg: 240.0              # 5.2: [deg] -120..+120
+  laser_resolution_deg: 0.36        # 5.2: [deg]
+  laser_rate: 10.0                  # 5.2: [Hz]
+  camera_height: 1.0                # 5.2: [m] main RGB-D camera, pitched down
+  camera_hfov_deg: 58.0             # 5.2: [deg]
+  camera_vfov_deg: 45.0             # 5.2: [deg]
+  camera_min_tilt_deg: -30.0        # 5.2: [deg] visible band -30..+15 deg
+  camera_max_tilt_deg: 15.0         # 5.2: [deg]
+  camera_min_range: 0.55            # 5.2: [m] measured minimum depth
+  camera_max_range: 3.5             # 5.2: [m]
+  camera_rate: 5.0                  # 6.1: [Hz] cameras throttled to 5 fps
+
+high_level:
+  method: branch_and_bound          # 6.6.2: greedy, then depth-first branch and bound
+  exact_method_above: 10            # DESIGN 10: past this many rooms use the exact method
+
+low_level:
+  doorway_goal_distance: 0.5        # 6.7.1: [m] goals before / behind the doorway
+  peek_angle_deg: 90.0              # 6.7.2: [deg] turn -90, +90, back
+  peek_angular_velocity: 0.3        # 6.7.2 (choice, "low"): [rad/s]
+  high_confidence: 0.9              # 6.4.3: single-image object found
+  stuck_timeout: 20.0               # 6.7.3 (choice): [s] no motion -> new goal
+  border_penalty: 0.5               # 6.7.3 (choice): [m] added near the accessible border
+  frontier_goal_distance: 0.3       # 6.7.3 (choice): [m] goal cells kept off frontiers
+
+search:
+  sectors: 8                        # 6.7.4 (choice): orientation sectors of the view poses
+  seen_range: 2.2                   # 6.7.4: [m] seen-map update range
+  update_count_threshold: 20        # 6.7.4: listing 6.23, cells updated this often are done
+  service_every: 5                  # 6.7.4: ObjectProbabilityMap every fifth pose
+  border_seen_threshold: 2          # 5.7.4 (choice): border counter limit, Eq. 5.35
+  v_b: 0.002                        # 5.7.4 (choice): coverage weight V_B, Eq. 5.35
+  omega: 0.4                        # 5.7.4 (choice): [rad/s] average rotation, Eq. 5.32
+  v: 0.2                            # 5.7.4 (choice): [m/s] average translation, Eq. 5.32
+  t_const: 3.0                      # 5.7.4 (choice): [s] constant of Eq. 5.32
+  visibility_sigma_deg: 45.0        # 5.7.4 (choice): Eq. 5.34 (lost), see docs/parameters.md
+  found_threshold: 0.5              # 5.7.4 (choice): multi-image object-found probability
+  sample_spacing: 0.25              # 5.7.4 (choice): [m] x/y spacing of sample view poses

@@ -1,0 +1,184 @@
+"""Typed options of the mapping, map switch and planners, with the thesis' values.
+
+Every field names the thesis section its default comes from. Where the thesis says a
+value "was found in tests" without giving it, the default is this package's choice and
+the field's ``section`` reads ``"<sec> (choice)"``; ``docs/parameters.md`` explains each
+choice. Perception options (vision gating, doorway detection, scan filter) live beside
+their cores in ``active_object_search.perception`` and ``config/perception.yaml``.
+
+Files: ``config/mapping.yaml`` (sections ``mapping``, ``map_switch``, ``room_attributes``)
+and ``config/planning.yaml`` (``high_level``, ``low_level``, ``search``, ``robot``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Optional
+
+from active_object_search import config_path
+from active_object_search.core.params import ParameterError, load_options, param
+
+
+@dataclasses.dataclass(frozen=True)
+class RobotOptions:
+    """Turtlebot 2 (Kobuki) and its sensors, thesis 5.2."""
+    max_vel_x: float = param(0.7, "m/s", lo=0.0, lo_open=True, section="5.2")
+    max_vel_theta: float = param(math.pi, "rad/s", lo=0.0, lo_open=True, section="5.2")
+    radius: float = param(0.18, "m", lo=0.05, hi=1.0, section="5.2 (choice)")
+    height: float = param(1.1, "m", lo=0.1, hi=3.0, section="5.2 (choice)")
+    laser_height: float = param(0.15, "m", lo=0.0, section="5.2")
+    laser_min_range: float = param(0.02, "m", lo=0.0, section="5.2")
+    laser_max_range: float = param(4.0, "m", lo=0.1, section="5.2")
+    laser_fov_deg: float = param(240.0, "deg", lo=1.0, hi=360.0, section="5.2")
+    laser_resolution_deg: float = param(0.36, "deg", lo=0.01, hi=10.0, section="5.2")
+    laser_rate: float = param(10.0, "Hz", lo=0.1, section="5.2")
+    camera_height: float = param(1.0, "m", lo=0.1, hi=3.0, section="5.2")
+    camera_hfov_deg: float = param(58.0, "deg", lo=1.0, hi=180.0, section="5.2")
+    camera_vfov_deg: float = param(45.0, "deg", lo=1.0, hi=180.0, section="5.2")
+    camera_min_tilt_deg: float = param(-30.0, "deg", lo=-90.0, hi=90.0, section="5.2")
+    camera_max_tilt_deg: float = param(15.0, "deg", lo=-90.0, hi=90.0, section="5.2")
+    camera_min_range: float = param(0.55, "m", lo=0.0, section="5.2")
+    camera_max_range: float = param(3.5, "m", lo=0.1, section="5.2")
+    camera_rate: float = param(5.0, "Hz", lo=0.1, section="6.1")
+
+    def __post_init__(self):
+        if self.camera_min_tilt_deg >= self.camera_max_tilt_deg:
+            raise ParameterError("RobotOptions: camera_min_tilt_deg must be below "
+                             "camera_max_tilt_deg")
+        if self.camera_max_tilt_deg - self.camera_min_tilt_deg > self.camera_vfov_deg + 1e-9:
+            raise ParameterError("RobotOptions: the visible tilt band (%g deg) exceeds the "
+                             "vertical field of view (%g deg)" % (
+                                 self.camera_max_tilt_deg - self.camera_min_tilt_deg,
+                                 self.camera_vfov_deg))
+        if self.camera_min_range >= self.camera_max_range:
+            raise ParameterError("RobotOptions: camera_min_range must be below camera_max_range")
+
+
+@dataclasses.dataclass(frozen=True)
+class MappingOptions:
+    """Semantic room maps, thesis 5.5.1-5.5.5."""
+    particles: int = param(30, "", lo=1, hi=1000, section="4.3 (slam_gmapping default)")
+    resolution_2d: float = param(0.05, "m", lo=0.005, hi=1.0, section="5.5 (choice)")
+    resolution_3d: float = param(0.1, "m", lo=0.01, hi=1.0, section="5.5.2 (choice)")
+    occupancy_threshold: float = param(0.5, "", lo=0.0, hi=1.0, section="5.5.1")
+    ground_margin: float = param(0.05, "m", lo=0.0, hi=0.5, section="6.5.2 (choice)")
+    object_prior: float = param(0.01, "", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                                section="5.5.2 (choice)", doc="P(O_c^o | occ_c), Eq. 5.3")
+    v_hit: float = param(0.7, "", lo=0.0, hi=1.0, section="5.5.2 (choice)", doc="Eq. 5.5")
+    v_miss: float = param(0.005, "", lo=0.0, hi=1.0, section="5.5.2 (choice)",
+                          doc="Eq. 5.5")
+    v_eq: float = param(0.3, "", lo=0.0, hi=1.0, lo_open=True,
+                        section="5.5.3 (choice)", doc="diagonal of P(R_c|R_I), Eq. 5.9")
+    room_type_view_range: float = param(3.5, "m", lo=0.1, section="5.5.3")
+    gaussian_sigma: float = param(0.5, "m", lo=0.01, section="5.5.5 (choice)",
+                                  doc="kernel G of Eq. 5.11")
+    n_v: float = param(400.0, "cells", lo=1.0, section="5.5.5 (choice)",
+                       doc="cells visible in a typical dataset image, Eq. 5.12")
+    min_probability_factor: float = param(0.5, "", lo=0.0, hi=1.0, section="5.5.5",
+                                          doc="floor = factor * room-type probability")
+    doorway_association_distance: float = param(0.5, "m", lo=0.0, section="5.5.4 (choice)")
+    doorway_average_window: int = param(10, "", lo=1, section="6.5.2 (choice)")
+    doorway_block_half_width: float = param(0.6, "m", lo=0.0, section="6.5.2 (choice)")
+    samples_per_image: int = param(1000, "", lo=1, section="5.4.1 (choice)")
+
+
+@dataclasses.dataclass(frozen=True)
+class MapSwitchOptions:
+    """Doorway passing and room transfer, thesis 5.5.6 and 6.5.2."""
+    beyond_threshold: float = param(0.2, "m", lo=0.0, section="6.5.2",
+                                    doc="x of the robot in the doorway frame must exceed it")
+    max_distance: float = param(1.0, "m", lo=0.0, lo_open=True, section="6.5.2",
+                                doc="and its distance to the doorway stay below it")
+
+    def __post_init__(self):
+        if self.beyond_threshold >= self.max_distance:
+            raise ParameterError("MapSwitchOptions: beyond_threshold (%g) must be below "
+                             "max_distance (%g) or no doorway can ever be passed"
+                             % (self.beyond_threshold, self.max_distance))
+
+
+@dataclasses.dataclass(frozen=True)
+class RoomAttributeOptions:
+    """High-level room information, thesis 5.5.7 (Eq. 5.17-5.28)."""
+    n_room: int = param(2000, "cells", lo=0, section="5.5.7 (choice)", doc="Eq. 5.18")
+    n_min: int = param(200, "cells", lo=0, section="5.5.7 (choice)", doc="Eq. 5.18")
+    n_adj_corridor: float = param(6.0, "rooms", lo=0.0, section="5.5.7", doc="Eq. 5.20")
+    n_adj_other: float = param(1.2, "rooms", lo=0.0, section="5.5.7", doc="Eq. 5.20")
+    t_c: float = param(0.5, "s/cell", lo=0.0, section="5.5.7 (choice)", doc="Eq. 5.22")
+    t_room: float = param(120.0, "s", lo=0.0, section="5.5.7 (choice)", doc="Eq. 5.22")
+    t_min: float = param(30.0, "s", lo=0.0, section="5.5.7 (choice)", doc="Eq. 5.22")
+    time_step: float = param(10.0, "s", lo=0.0, lo_open=True, section="5.5.7 (choice)",
+                             doc="discretisation of Eq. 5.27")
+    average_velocity: float = param(0.2, "m/s", lo=0.0, lo_open=True,
+                                    section="5.5.7 (choice)", doc="movement times")
+
+
+@dataclasses.dataclass(frozen=True)
+class HighLevelPlannerOptions:
+    """Room ordering, thesis 5.6 and 6.6."""
+    method: str = param("branch_and_bound", section="6.6.2",
+                        doc="greedy | branch_and_bound | exact")
+    exact_method_above: int = param(10, "rooms", lo=1, section="DESIGN 10",
+                                    doc="rooms past which the exact DP replaces DFS")
+
+    def __post_init__(self):
+        if self.method not in ("greedy", "branch_and_bound", "exact"):
+            raise ParameterError("HighLevelPlannerOptions.method: expected greedy, "
+                             "branch_and_bound or exact, got %r" % self.method)
+
+
+@dataclasses.dataclass(frozen=True)
+class LowLevelPlannerOptions:
+    """Tasks of the low-level planner, thesis 5.7 and 6.7."""
+    doorway_goal_distance: float = param(0.5, "m", lo=0.0, section="6.7.1")
+    peek_angle_deg: float = param(90.0, "deg", lo=0.0, hi=180.0, section="6.7.2")
+    peek_angular_velocity: float = param(0.3, "rad/s", lo=0.0, lo_open=True,
+                                         section="6.7.2 (choice: 'low')")
+    high_confidence: float = param(0.9, "", lo=0.0, hi=1.0, section="6.4.3")
+    stuck_timeout: float = param(20.0, "s", lo=0.0, section="6.7.3 (choice)")
+    border_penalty: float = param(0.5, "m", lo=0.0, section="6.7.3 (choice)")
+    frontier_goal_distance: float = param(0.3, "m", lo=0.0, section="6.7.3 (choice)")
+
+
+@dataclasses.dataclass(frozen=True)
+class SearchOptions:
+    """Search-room next best view, thesis 5.7.4 and 6.7.4 (Eq. 5.31-5.35)."""
+    sectors: int = param(8, "", lo=1, hi=360, section="6.7.4 (choice)")
+    seen_range: float = param(2.2, "m", lo=0.0, lo_open=True, section="6.7.4")
+    update_count_threshold: int = param(20, "", lo=1, section="6.7.4",
+                                        doc="listing 6.23: cells seen this often are done")
+    service_every: int = param(5, "poses", lo=1, section="6.7.4",
+                               doc="ObjectProbabilityMap requested every 5th pose")
+    border_seen_threshold: int = param(2, "", lo=1, section="5.7.4 (choice)",
+                                       doc="border counter limit of Eq. 5.35")
+    v_b: float = param(0.002, "", lo=0.0, lo_open=True, section="5.7.4 (choice)",
+                       doc="coverage weight V_B, Eq. 5.35")
+    omega: float = param(0.4, "rad/s", lo=0.0, lo_open=True, section="5.7.4 (choice)",
+                         doc="average rotational velocity of Eq. 5.32")
+    v: float = param(0.2, "m/s", lo=0.0, lo_open=True, section="5.7.4 (choice)",
+                     doc="average translational velocity of Eq. 5.32")
+    t_const: float = param(3.0, "s", lo=0.0, section="5.7.4 (choice)", doc="Eq. 5.32")
+    visibility_sigma_deg: float = param(45.0, "deg", lo=1.0, section="5.7.4 (choice)",
+                                        doc="Eq. 5.34, lost from the thesis")
+    found_threshold: float = param(0.5, "", lo=0.0, hi=1.0, lo_open=True,
+                                   section="5.7.4 (choice)",
+                                   doc="multi-image object-found probability")
+    sample_spacing: float = param(0.25, "m", lo=0.01, section="5.7.4 (choice)")
+
+
+def load_mapping(path: Optional[str] = None):
+    """(MappingOptions, MapSwitchOptions, RoomAttributeOptions) from config/mapping.yaml."""
+    path = path or config_path("mapping.yaml")
+    return (load_options(MappingOptions, path, "mapping"),
+            load_options(MapSwitchOptions, path, "map_switch"),
+            load_options(RoomAttributeOptions, path, "room_attributes"))
+
+
+def load_planning(path: Optional[str] = None):
+    """(RobotOptions, HighLevelPlannerOptions, LowLevelPlannerOptions, SearchOptions)
+    from config/planning.yaml."""
+    path = path or config_path("planning.yaml")
+    return (load_options(RobotOptions, path, "robot"),
+            load_options(HighLevelPlannerOptions, path, "high_level"),
+            load_options(LowLevelPlannerOptions, path, "low_level"),
+            load_options(SearchOptions, path, "search"))
