@@ -48,8 +48,10 @@ def suite_of(name):
         return "pytest"
     if name.startswith("gtest-"):
         return "gtest"
+    if name.startswith("rosunit-"):
+        return "rostest"          # the test cases inside a rostest's test nodes
     if name.startswith("rostest-"):
-        return "rostest"
+        return "rostest-nodes"    # one case per test node: counted for its failures
     return "other"
 
 
@@ -63,6 +65,10 @@ def main():
     for path in sorted(glob.glob(os.path.join(args.results, "*.xml"))):
         suite = suite_of(os.path.basename(path))
         p, f, s, names = count(path)
+        if suite == "rostest-nodes":
+            # a node that crashed or timed out shows only here; its passes are already
+            # counted case by case from its rosunit file
+            suite, p, s = "rostest", 0, 0
         t = totals.setdefault(suite, [0, 0, 0])
         t[0] += p
         t[1] += f
