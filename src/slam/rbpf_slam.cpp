@@ -1,0 +1,162 @@
+#include "active_object_search/slam/rbpf_slam.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace aos {
+namespace slam {
+
+namespace {
+void validate(const SlamOptions& o) {
+  if (o.particles < 1) throw std::invalid_argument("RbpfSlam: particles must be >= 1");
+  if (!(o.delta > 0.0)) throw std::invalid_argument("RbpfSlam: delta must be > 0");
+  if (!(o.ogain > 0.0)) throw std::invalid_argument("RbpfSlam: ogain must be > 0");
+  if (!(o.resample_threshold >= 0.0))
+    throw std::invalid_argument("RbpfSlam: resampleThreshold must be >= 0");
+  if (!(o.linear_update >= 0.0) || !(o.angular_update >= 0.0))
+    throw std::invalid_argument("RbpfSlam: linearUpdate and angularUpdate must be >= 0");
+  const MotionModelOptions& m = o.motion;
+  if (m.srr < 0 || m.srt < 0 || m.str < 0 || m.stt < 0)
+    throw std::invalid_argument("RbpfSlam: srr, srt, str, stt must be >= 0");
+}
+}  // namespace
+
+RbpfSlam::RbpfSlam(const SlamOptions& options, const Pose2& initial_pose)
+    : options_(options), matcher_(options.matcher), rng_(options.seed) {
+  validate(options_);
+  particles_.resize(static_cast<std::size_t>(options_.particles));
+  for (Particle& p : particles_) {
+    p.pose = initial_pose;
+    p.grid = TiledGrid(options_.delta);
+  }
+  resample_indices_.resize(particles_.size());
+  std::iota(resample_indices_.begin(), resample_indices_.end(), 0);
+}
+
+RbpfSlam::~RbpfSlam() = default;
+
+bool RbpfSlam::addScan(const RangeScan& scan, const Pose2& odometry, double stamp,
+                       std::int64_t scan_index) {
+  if (!initialized_) {
+    initialized_ = true;
+    odometry_ = odometry;
+    last_update_stamp_ = stamp;
+    processScan(scan, stamp, scan_index);
+    return true;
+  }
+  for (Particle& p : particles_)
+    p.pose = sampleMotion(options_.motion, p.pose, odometry_, odometry, rng_);
+  const Pose2 move = relative(odometry_, odometry);
+  linear_distance_ += std::hypot(move.x, move.y);
+  angular_distance_ += std::fabs(move.theta);
+  odometry_ = odometry;
+  const bool due = linear_distance_ >= options_.linear_update ||
+                   angular_distance_ >= options_.angular_update ||
+                   (options_.temporal_update >= 0.0 &&
+                    stamp - last_update_stamp_ > options_.temporal_update);
+  if (!due) return false;
+  linear_distance_ = 0.0;
+  angular_distance_ = 0.0;
+  last_update_stamp_ = stamp;
+  processScan(scan, stamp, scan_index);
+  return true;
+}
+
+void RbpfSlam::processScan(const RangeScan& scan, double stamp, std::int64_t scan_index) {
+  auto prepared = std::make_shared<const PreparedScan>(matcher_.prepare(scan, options_.delta));
+  const bool first = processed_ == 0;
+  resampled_ = false;
+  std::iota(resample_indices_.begin(), resample_indices_.end(), 0);
+  if (!first) {
+    // Improved proposal: move each odometry sample to the mode of the scan likelihood
+    // (hill climbing on its own map), weight it by the likelihood there.
+    for (Particle& p : particles_) {
+      const MatchResult m = matcher_.optimize(p.grid, p.pose, *prepared);
+      if (m.score > options_.minimum_score) p.pose = m.pose;
+      const MatchScore s = matcher_.evaluate(p.grid, p.pose, *prepared);
+      p.weight += s.log_likelihood;
+      p.weight_sum += s.log_likelihood;
+    }
+    const std::vector<double> w = weights();
+    if (effectiveSampleSize(w) < options_.resample_threshold * static_cast<double>(w.size())) {
+      resample_indices_ = systematicResample(w, rng_);
+      std::vector<Particle> next;
+      next.reserve(particles_.size());
+      for (std::size_t idx : resample_indices_) next.push_back(particles_[idx]);
+      // Drop the old generation before mapping so a particle drawn once owns its tiles.
+      particles_.swap(next);
+      next.clear();
+      for (Particle& p : particles_) p.weight = 0.0;
+      resampled_ = true;
+      ++resamplings_;
+    }
+  }
+  for (Particle& p : particles_) {
+    auto node = std::make_shared<TrajectoryNode>();
+    node->pose = p.pose;
+    node->stamp = stamp;
+    node->scan_index = scan_index;
+    node->scan = prepared;
+    node->parent = p.node;
+    p.node = std::move(node);
+  }
+  if (first) {
+    // All particles start at the same pose: map once, share every tile.
+    matcher_.registerScan(&particles_[0].grid, particles_[0].pose, *prepared);
+    for (std::size_t i = 1; i < particles_.size(); ++i) particles_[i].grid = particles_[0].grid;
+  } else {
+    for (Particle& p : particles_) matcher_.registerScan(&p.grid, p.pose, *prepared);
+  }
+  ++processed_;
+}
+
+std::size_t RbpfSlam::bestParticleIndex() const {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < particles_.size(); ++i)
+    if (particles_[i].weight_sum > particles_[best].weight_sum) best = i;
+  return best;
+}
+
+std::vector<double> RbpfSlam::weights() const {
+  std::vector<double> lw(particles_.size());
+  for (std::size_t i = 0; i < lw.size(); ++i) lw[i] = particles_[i].weight;
+  return normalizeLogWeights(lw, options_.ogain);
+}
+
+void RbpfSlam::duplicateParticle(std::size_t i) {
+  const Particle source = particles_.at(i);
+  for (Particle& p : particles_) {
+    p = source;
+    p.weight = 0.0;
+  }
+  resample_indices_.assign(particles_.size(), i);
+  resampled_ = true;
+}
+
+void RbpfSlam::setAllPoses(const Pose2& pose) {
+  for (Particle& p : particles_) p.pose = pose;
+}
+
+Pose2 RbpfSlam::mapToOdom(std::size_t i) const {
+  return compose(particles_.at(i).pose, inverse(odometry_));
+}
+
+std::vector<const TrajectoryNode*> RbpfSlam::trajectory(std::size_t i) const {
+  std::vector<const TrajectoryNode*> out;
+  for (const TrajectoryNode* n = particles_.at(i).node.get(); n != nullptr; n = n->parent.get())
+    out.push_back(n);
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+TiledGrid RbpfSlam::renderTrajectoryMap(std::size_t i) const {
+  TiledGrid grid(options_.delta);
+  for (const TrajectoryNode* n : trajectory(i))
+    if (n->scan) matcher_.registerScan(&grid, n->pose, *n->scan);
+  return grid;
+}
+
+}  // namespace slam
+}  // namespace aos

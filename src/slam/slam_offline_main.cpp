@@ -1,0 +1,121 @@
+// slam_offline: runs the RBPF SLAM over a CARMEN log as fast as it can, and writes the
+// best particle's trajectory (its processed scans, final "smoothed" poses), every scan's
+// online pose estimate, and the final map. Used by scripts/slam_benchmark.
+//
+//   slam_offline --log LOG[.gz] [--seed S] [--trajectory FILE] [--online FILE]
+//                [--map FILE.pgm] [--occ-thresh 0.25] [--NAME VALUE ...]
+// where NAME is a slam_gmapping parameter (particles, delta, maxUrange, srr, ...).
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "active_object_search/slam/carmen_log.h"
+#include "active_object_search/slam/occupancy_map.h"
+#include "active_object_search/slam/rbpf_slam.h"
+#include "active_object_search/slam/slam_options.h"
+
+namespace {
+
+using aos::slam::Pose2;
+
+void writePgm(const aos::slam::TernaryMap& m, const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f << "P5\n# resolution " << m.resolution << " origin " << m.origin_x << " " << m.origin_y
+    << "\n" << m.width << " " << m.height << "\n255\n";
+  for (int y = m.height - 1; y >= 0; --y)  // PGM rows go top (north) down
+    for (int x = 0; x < m.width; ++x) {
+      const int v = m.data[static_cast<std::size_t>(y) * m.width + x];
+      const unsigned char c = v < 0 ? 205 : (v == 100 ? 0 : 254);
+      f.put(static_cast<char>(c));
+    }
+}
+
+int run(int argc, char** argv) {
+  std::string log, trajectory_path, online_path, map_path;
+  double occ_thresh = 0.25;
+  aos::slam::SlamOptions options;
+  // The Intel log's SICK reports 81.83 m for "no return": readings above maxRange are
+  // ignored; maxUrange (slam_gmapping default 80) bounds what a beam may clear.
+  options.matcher.max_range = 81.0;
+  options.matcher.max_urange = 80.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--", 0) != 0 || i + 1 >= argc)
+      throw std::invalid_argument("expected --name value pairs, got '" + a + "'");
+    const std::string v = argv[++i];
+    const std::string name = a.substr(2);
+    if (name == "log") log = v;
+    else if (name == "trajectory") trajectory_path = v;
+    else if (name == "online") online_path = v;
+    else if (name == "map") map_path = v;
+    else if (name == "occ-thresh") occ_thresh = std::stod(v);
+    else if (name == "seed") options.seed = std::stoull(v);
+    else aos::slam::setSlamOption(&options, name, std::stod(v));
+  }
+  if (log.empty()) throw std::invalid_argument("--log is required");
+
+  const auto t_read = std::chrono::steady_clock::now();
+  const std::vector<aos::slam::CarmenScan> scans = aos::slam::readCarmenLog(log);
+  const double read_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
+  if (scans.empty()) throw std::runtime_error("no FLASER lines in " + log);
+
+  std::vector<Pose2> online(scans.size());
+  std::vector<char> processed(scans.size(), 0);
+  aos::slam::RbpfSlam slam(options);
+  const std::clock_t c0 = std::clock();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    processed[i] = slam.addScan(scans[i].scan, scans[i].odometry, scans[i].stamp,
+                                static_cast<std::int64_t>(i));
+    online[i] = slam.particle(slam.bestParticleIndex()).pose;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+
+  const std::size_t best = slam.bestParticleIndex();
+  if (!trajectory_path.empty()) {
+    std::ofstream f(trajectory_path);
+    f.precision(10);
+    for (const aos::slam::TrajectoryNode* n : slam.trajectory(best))
+      f << n->scan_index << " " << n->stamp << " " << n->pose.x << " " << n->pose.y << " "
+        << n->pose.theta << "\n";
+  }
+  if (!online_path.empty()) {
+    std::ofstream f(online_path);
+    f.precision(10);
+    for (std::size_t i = 0; i < scans.size(); ++i)
+      f << i << " " << scans[i].stamp << " " << online[i].x << " " << online[i].y << " "
+        << online[i].theta << " " << static_cast<int>(processed[i]) << "\n";
+  }
+  if (!map_path.empty()) writePgm(aos::slam::toTernaryMap(slam.renderTrajectoryMap(best), occ_thresh), map_path);
+
+  std::size_t tiles = 0, unique_tiles = 0;
+  for (const auto& p : slam.particles()) {
+    tiles += p.grid.tileCount();
+    unique_tiles += p.grid.tileCount() - p.grid.sharedTileCount();
+  }
+  std::cout << "scans=" << scans.size() << " processed=" << slam.processedScans()
+            << " resamplings=" << slam.resamplings() << " particles=" << options.particles
+            << " read_s=" << read_s << " processing_wall_s=" << wall_s
+            << " processing_cpu_s=" << cpu_s << " tile_refs=" << tiles
+            << " unshared_tile_refs=" << unique_tiles << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "slam_offline: " << e.what() << std::endl;
+    return 2;
+  }
+}
