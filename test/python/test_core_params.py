@@ -100,3 +100,12 @@ def test_cross_field_checks():
 
 def test_config_path_points_into_package():
     assert config_path("mapping.yaml").endswith("config/mapping.yaml")
+
+
+def test_parameters_doc_is_current():
+    from active_object_search import PACKAGE_ROOT
+    import os
+    text = open(os.path.join(PACKAGE_ROOT, "docs", "parameters.md")).read()
+    generated = text.split("<!-- BEGIN GENERATED -->\n", 1)[1].split("<!-- END GENERATED -->", 1)[0]
+    assert generated == options.parameter_tables(), \
+        "docs/parameters.md is stale: regenerate it with python -m active_object_search.core.options"

@@ -182,3 +182,29 @@ def load_planning(path: Optional[str] = None):
             load_options(HighLevelPlannerOptions, path, "high_level"),
             load_options(LowLevelPlannerOptions, path, "low_level"),
             load_options(SearchOptions, path, "search"))
+
+
+ALL_OPTIONS = (
+    (RobotOptions, "planning.yaml", "robot"),
+    (MappingOptions, "mapping.yaml", "mapping"),
+    (MapSwitchOptions, "mapping.yaml", "map_switch"),
+    (RoomAttributeOptions, "mapping.yaml", "room_attributes"),
+    (HighLevelPlannerOptions, "planning.yaml", "high_level"),
+    (LowLevelPlannerOptions, "planning.yaml", "low_level"),
+    (SearchOptions, "planning.yaml", "search"),
+)
+
+
+def parameter_tables() -> str:
+    """The generated part of docs/parameters.md (``python -m
+    active_object_search.core.options`` prints it)."""
+    from active_object_search.core.params import markdown_table
+    parts = []
+    for cls, filename, section in ALL_OPTIONS:
+        parts.append("### `%s` (`config/%s`, section `%s`)\n\n%s\n"
+                     % (cls.__name__, filename, section, markdown_table(cls)))
+    return "\n".join(parts)
+
+
+if __name__ == "__main__":
+    print(parameter_tables(), end="")

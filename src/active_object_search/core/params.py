@@ -149,3 +149,23 @@ def load_options(cls: Type[T], path: str, section: Optional[str] = None) -> T:
 def to_dict(options: Any) -> Dict[str, Any]:
     """Plain dict of an options instance (for logging and rosparam)."""
     return dataclasses.asdict(options)
+
+
+def markdown_table(cls: Type[Any]) -> str:
+    """A Markdown table of an options class: name, default, unit, range, section, note
+    (used to generate docs/parameters.md)."""
+    lines = ["| parameter | default | unit | range | thesis | note |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for f in dataclasses.fields(cls):
+        m = f.metadata
+        lo, hi = m.get("lo"), m.get("hi")
+        rng = ""
+        if lo is not None or hi is not None:
+            rng = "%s%s, %s%s" % ("(" if m.get("lo_open") else "[",
+                                  "-inf" if lo is None else lo,
+                                  "inf" if hi is None else hi,
+                                  ")" if m.get("hi_open") else "]")
+        default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+        lines.append("| `%s` | %s | %s | %s | %s | %s |" % (
+            f.name, default, m.get("unit", ""), rng, m.get("section", ""), m.get("doc", "")))
+    return "\n".join(lines)
