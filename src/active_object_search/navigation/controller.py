@@ -1,0 +1,206 @@
+"""Local controller: pure pursuit of the global path by a unicycle within limits.
+
+Every control period the robot is projected onto the path, a carrot ``lookahead_distance``
+further along it is pursued on the arc through it (curvature 2 sin(alpha) / L), speeds are
+capped by ``max_vel_x``, by ``max_vel_theta`` / curvature (so a turn never needs more than
+the rotation limit, thesis 6.4) and by the stopping profile sqrt(2 a s) to the goal; the
+command then changes from the previous one by at most ``acc_lim * dt``. A heading error
+above ``rotate_in_place_angle`` turns the robot on the spot first. At the goal position
+(``xy_goal_tolerance``, latched) it turns to the goal yaw (``yaw_goal_tolerance``).
+
+Before moving it checks the path ahead (``obstacle_check_distance``) against the latest
+scan points: a point closer than the robot radius to the path means BLOCKED: it brakes
+and the navigator re-plans around the obstacle.
+"""
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from typing import Optional
+
+import numpy as np
+
+from active_object_search.core.geometry import Pose2D, wrap_angle
+from active_object_search.core.params import param
+
+
+@dataclasses.dataclass(frozen=True)
+class ControllerOptions:
+    max_vel_x: float = param(0.4, "m/s", lo=0.0, lo_open=True,
+                             doc="Kobuki max is 0.7 m/s, not used at full speed (5.2)")
+    max_vel_theta: float = param(0.5, "rad/s", lo=0.0, lo_open=True, section="6.4",
+                                 doc="sharp images need <= 0.5 rad/s")
+    min_in_place_vel_theta: float = param(0.1, "rad/s", lo=0.0)
+    acc_lim_x: float = param(0.5, "m/s^2", lo=0.0, lo_open=True)
+    acc_lim_theta: float = param(1.0, "rad/s^2", lo=0.0, lo_open=True)
+    xy_goal_tolerance: float = param(0.1, "m", lo=0.0, lo_open=True)
+    yaw_goal_tolerance: float = param(0.1, "rad", lo=0.0, lo_open=True)
+    latch_xy_goal_tolerance: bool = param(True)
+    lookahead_distance: float = param(0.4, "m", lo=0.0, lo_open=True)
+    rotate_in_place_angle: float = param(0.8, "rad", lo=0.0, hi=math.pi)
+    heading_gain: float = param(2.0, "1/s", lo=0.0, lo_open=True)
+    obstacle_check_distance: float = param(0.8, "m", lo=0.0)
+    obstacle_clearance: float = param(0.0, "m", lo=0.0,
+                                      doc="margin added to the robot radius in the check")
+
+
+class ControlState(enum.Enum):
+    FOLLOWING = "following"
+    ROTATING = "rotating in place"
+    ROTATING_TO_GOAL = "rotating to the goal orientation"
+    BLOCKED = "blocked"
+    REACHED = "reached"
+
+
+@dataclasses.dataclass(frozen=True)
+class Command:
+    v: float
+    w: float
+    state: ControlState
+
+
+def limit_acceleration(target: float, previous: float, acc: float, dt: float) -> float:
+    """``target`` clipped to ``previous +- acc * dt``."""
+    step = acc * max(dt, 0.0)
+    return float(min(max(target, previous - step), previous + step))
+
+
+def stopping_speed(distance: float, acc: float) -> float:
+    """Highest speed from which braking at ``acc`` stops within ``distance``: sqrt(2 a d)."""
+    return math.sqrt(2.0 * acc * max(distance, 0.0))
+
+
+def distance_to_polyline(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Distance of each of (N, 2) ``points`` to the polyline ``poly`` (M, 2)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    poly = np.asarray(poly, dtype=float).reshape(-1, 2)
+    if poly.shape[0] == 1:
+        return np.hypot(pts[:, 0] - poly[0, 0], pts[:, 1] - poly[0, 1])
+    a, b = poly[:-1], poly[1:]
+    ab = b - a
+    l2 = np.maximum(np.sum(ab * ab, axis=1), 1e-18)
+    t = np.clip(np.einsum("nmk,mk->nm", pts[:, None, :] - a[None], ab) / l2, 0.0, 1.0)
+    closest = a[None] + t[..., None] * ab[None]
+    return np.min(np.hypot(*(pts[:, None, :] - closest).transpose(2, 0, 1)), axis=1)
+
+
+class PathFollower:
+    """Follows one path (a polyline in the map frame) to a goal yaw."""
+
+    def __init__(self, options: ControllerOptions, robot_radius: float) -> None:
+        self.options = options
+        self.robot_radius = robot_radius
+        self.path = np.zeros((0, 2))
+        self.goal_yaw = 0.0
+        self.v = 0.0
+        self.w = 0.0
+        self.progress = 0.0
+        self.latched = False
+        self._s = np.zeros(1)
+
+    def set_path(self, path: np.ndarray, goal_yaw: float, reset_progress: bool = True) -> None:
+        pts = np.asarray(path, dtype=float).reshape(-1, 2)
+        if pts.shape[0] == 0:
+            raise ValueError("PathFollower.set_path: empty path")
+        self.path = pts
+        self.goal_yaw = float(goal_yaw)
+        self._s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+        self.progress = 0.0
+        if reset_progress:
+            self.latched = False
+
+    def reset_velocity(self, v: float = 0.0, w: float = 0.0) -> None:
+        self.v, self.w = float(v), float(w)
+
+    @property
+    def length(self) -> float:
+        return float(self._s[-1])
+
+    def _point_at(self, s: float) -> np.ndarray:
+        s = min(max(s, 0.0), self.length)
+        return np.array([np.interp(s, self._s, self.path[:, 0]),
+                         np.interp(s, self._s, self.path[:, 1])])
+
+    def _project(self, xy: np.ndarray) -> float:
+        """Arc length of the closest path point, searched from 0.5 m behind the last
+        projection to 2 m ahead of it (so a path crossing itself is not skipped)."""
+        if self.path.shape[0] == 1:
+            return 0.0
+        a, b = self.path[:-1], self.path[1:]
+        ab = b - a
+        l2 = np.maximum(np.sum(ab * ab, axis=1), 1e-18)
+        t = np.clip(np.sum((xy - a) * ab, axis=1) / l2, 0.0, 1.0)
+        d = np.hypot(*(a + t[:, None] * ab - xy).T)
+        s = self._s[:-1] + t * np.sqrt(l2)
+        window = (self._s[1:] >= self.progress - 0.5) & (self._s[:-1] <= self.progress + 2.0)
+        d = np.where(window, d, np.inf)
+        k = int(np.argmin(d))
+        return float(s[k])
+
+    def path_ahead(self, s_from: float, distance: float, step: float = 0.05) -> np.ndarray:
+        s = np.append(np.arange(s_from, min(s_from + distance, self.length), step),
+                      min(s_from + distance, self.length))
+        return np.stack([np.interp(s, self._s, self.path[:, 0]),
+                         np.interp(s, self._s, self.path[:, 1])], axis=1)
+
+    def blocked(self, pose: Pose2D, obstacles: Optional[np.ndarray]) -> bool:
+        """Whether a scan point lies within the robot radius of the path ahead."""
+        if obstacles is None or len(obstacles) == 0:
+            return False
+        ahead = self.path_ahead(self.progress, self.options.obstacle_check_distance)
+        # from the robot to its projection, then along the path
+        poly = np.vstack([[pose.x, pose.y], ahead])
+        near = distance_to_polyline(obstacles, poly)
+        return bool(np.any(near < self.robot_radius + self.options.obstacle_clearance))
+
+    def _limit(self, v_t: float, w_t: float, dt: float, state: ControlState) -> Command:
+        o = self.options
+        self.v = limit_acceleration(v_t, self.v, o.acc_lim_x, dt)
+        self.w = limit_acceleration(w_t, self.w, o.acc_lim_theta, dt)
+        return Command(self.v, self.w, state)
+
+    def brake(self, dt: float, state: ControlState = ControlState.BLOCKED) -> Command:
+        return self._limit(0.0, 0.0, dt, state)
+
+    def compute(self, pose: Pose2D, dt: float,
+                obstacles: Optional[np.ndarray] = None) -> Command:
+        """The next velocity command; ``obstacles`` (N, 2) scan points in the map frame."""
+        o = self.options
+        xy = np.array([pose.x, pose.y])
+        goal = self.path[-1]
+        dist_goal = float(np.hypot(*(goal - xy)))
+        if self.latched or dist_goal <= o.xy_goal_tolerance:
+            self.latched = o.latch_xy_goal_tolerance
+            return self._rotate_to_goal(pose, dt)
+        self.progress = self._project(xy)
+        if self.blocked(pose, obstacles):
+            return self.brake(dt)
+        remaining = self.length - self.progress
+        carrot = self._point_at(self.progress + o.lookahead_distance)
+        if remaining < o.lookahead_distance or float(np.hypot(*(carrot - xy))) < 1e-6:
+            carrot = goal
+        to = carrot - xy
+        ld = max(float(np.hypot(*to)), 1e-6)
+        alpha = wrap_angle(math.atan2(to[1], to[0]) - pose.theta)
+        if abs(alpha) > o.rotate_in_place_angle:
+            w_t = math.copysign(min(o.max_vel_theta, max(o.min_in_place_vel_theta,
+                                                         o.heading_gain * abs(alpha))), alpha)
+            return self._limit(0.0, w_t, dt, ControlState.ROTATING)
+        kappa = 2.0 * math.sin(alpha) / ld
+        v_t = min(o.max_vel_x, stopping_speed(max(remaining, dist_goal), 0.8 * o.acc_lim_x))
+        if abs(kappa) > 1e-9:
+            v_t = min(v_t, o.max_vel_theta / abs(kappa))
+        return self._limit(v_t, v_t * kappa, dt, ControlState.FOLLOWING)
+
+    def _rotate_to_goal(self, pose: Pose2D, dt: float) -> Command:
+        o = self.options
+        err = wrap_angle(self.goal_yaw - pose.theta)
+        if abs(err) <= o.yaw_goal_tolerance:
+            cmd = self._limit(0.0, 0.0, dt, ControlState.ROTATING_TO_GOAL)
+            if abs(self.v) < 1e-3 and abs(self.w) < 1e-3:
+                return Command(0.0, 0.0, ControlState.REACHED)
+            return cmd
+        speed = stopping_speed(abs(err) - 0.5 * o.yaw_goal_tolerance, 0.8 * o.acc_lim_theta)
+        speed = min(o.max_vel_theta, max(o.min_in_place_vel_theta, speed))
+        return self._limit(0.0, math.copysign(speed, err), dt, ControlState.ROTATING_TO_GOAL)

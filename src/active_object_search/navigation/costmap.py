@@ -1,0 +1,183 @@
+"""costmap_2d-style cost grid: static layer + scan obstacle layer + inflation.
+
+Cost values follow costmap_2d: 0 free, 1..252 inflated gradient, 253 inscribed (the
+robot centre there means a collision), 254 lethal (an obstacle cell), 255 unknown.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Optional
+
+import numpy as np
+from scipy import ndimage
+
+from active_object_search.core.params import param
+from active_object_search.navigation.grid import GridMap
+
+FREE = 0
+INSCRIBED = 253
+LETHAL = 254
+NO_INFORMATION = 255
+
+
+@dataclasses.dataclass(frozen=True)
+class CostmapOptions:
+    robot_radius: float = param(0.18, "m", lo=0.0, lo_open=True, section="5.2",
+                                doc="circular footprint radius (Turtlebot 2)")
+    footprint_padding: float = param(0.05, "m", lo=0.0, doc="added to robot_radius as "
+                                     "the inscribed radius of the inflation")
+    inflation_radius: float = param(0.55, "m", lo=0.0, doc="costs fall to 0 beyond this")
+    cost_scaling_factor: float = param(10.0, "1/m", lo=0.0,
+                                       doc="exponential decay rate of the cost gradient")
+    lethal_cost_threshold: int = param(65, "", lo=1, hi=100,
+                                       doc="occupancy >= this is an obstacle")
+    track_unknown_space: bool = param(True, doc="keep -1 cells unknown (else free)")
+    obstacle_range: float = param(3.5, "m", lo=0.0, doc="scan hits marked up to this range")
+    raytrace_range: float = param(4.0, "m", lo=0.0, doc="scan rays clear up to this range")
+
+    @property
+    def inscribed_radius(self) -> float:
+        return self.robot_radius + self.footprint_padding
+
+
+def inflation_cost(distance: np.ndarray, inscribed_radius: float, inflation_radius: float,
+                   cost_scaling_factor: float) -> np.ndarray:
+    """costmap_2d's InflationLayer::computeCost for distances (m) to the nearest obstacle:
+    254 at 0, 253 within the inscribed radius, (253 - 1) * exp(-k (d - r_ins)) truncated
+    to an integer up to the inflation radius, 0 beyond."""
+    d = np.asarray(distance, dtype=float)
+    factor = np.exp(-cost_scaling_factor * (d - inscribed_radius))
+    cost = np.floor((INSCRIBED - 1) * factor)
+    cost = np.where(d > inflation_radius, FREE, cost)
+    cost = np.where(d <= inscribed_radius, INSCRIBED, cost)
+    cost = np.where(d <= 0.0, LETHAL, cost)
+    return cost.astype(np.uint8)
+
+
+def static_costs(grid: GridMap, options: CostmapOptions) -> np.ndarray:
+    """costmap_2d StaticLayer (trinary): occupancy -> 0 / 254 / 255."""
+    data = grid.data
+    out = np.zeros(data.shape, dtype=np.uint8)
+    out[data >= options.lethal_cost_threshold] = LETHAL
+    if options.track_unknown_space:
+        out[data < 0] = NO_INFORMATION
+    return out
+
+
+def inflate(costs: np.ndarray, resolution: float, options: CostmapOptions) -> np.ndarray:
+    """Inflate the lethal cells of a 0/254/255 cost grid (costmap_2d InflationLayer).
+
+    Distances are Euclidean between cell centres (scipy's exact EDT). Unknown cells stay
+    255 unless they fall within the inscribed radius (costmap_2d with inflate_unknown off).
+    """
+    lethal = costs == LETHAL
+    if not lethal.any():
+        return costs.copy()
+    dist = ndimage.distance_transform_edt(~lethal, sampling=resolution)
+    inflated = inflation_cost(dist, options.inscribed_radius, options.inflation_radius,
+                              options.cost_scaling_factor)
+    unknown = costs == NO_INFORMATION
+    out = np.where(unknown & (inflated < INSCRIBED), NO_INFORMATION, inflated)
+    return out.astype(np.uint8)
+
+
+class ObstacleLayer:
+    """Obstacles seen by the latest scans, on the grid of the current map.
+
+    Each scan first clears the cells its rays cross (up to ``raytrace_range``), then marks
+    its hits (up to ``obstacle_range``), like costmap_2d's ObstacleLayer.
+    """
+
+    def __init__(self, grid: GridMap, options: CostmapOptions) -> None:
+        self.grid = grid
+        self.options = options
+        self.marked = np.zeros(grid.shape, dtype=bool)
+
+    def clear(self, keep_within: Optional[float] = None, centre=None) -> None:
+        """Forget obstacles (all, or those farther than ``keep_within`` from ``centre``)."""
+        if keep_within is None or centre is None:
+            self.marked[:] = False
+            return
+        rows, cols = np.nonzero(self.marked)
+        if rows.size == 0:
+            return
+        xy = self.grid.cell_to_world(np.stack([rows, cols], axis=1))
+        far = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1]) > keep_within
+        self.marked[rows[far], cols[far]] = False
+
+    def update(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray) -> None:
+        """One scan in the grid's frame: ``endpoints`` (N, 2) of every beam (a beam
+        without a return ends at its max range with ``hit`` False)."""
+        endpoints = np.asarray(endpoints, dtype=float).reshape(-1, 2)
+        hit = np.asarray(hit, dtype=bool).reshape(-1)
+        if endpoints.shape[0] == 0:
+            return
+        origin = np.asarray(sensor_xy, dtype=float).reshape(1, 2)
+        delta = endpoints - origin
+        length = np.hypot(delta[:, 0], delta[:, 1])
+        ok = np.isfinite(length)
+        delta, length, hit, endpoints = delta[ok], length[ok], hit[ok], endpoints[ok]
+        if length.size == 0:
+            return
+        # Clear: sample every ray at half-cell steps, stopping one cell short of a hit.
+        clear_len = np.minimum(length, self.options.raytrace_range)
+        clear_len = np.where(hit, clear_len - self.grid.resolution, clear_len)
+        step = 0.5 * self.grid.resolution
+        n = int(math.ceil(max(float(clear_len.max()), 0.0) / step)) + 1
+        t = np.arange(n) * step
+        unit = delta / np.maximum(length, 1e-9)[:, None]
+        valid = t[None, :] <= clear_len[:, None]
+        pts = origin[:, None, :] + unit[:, None, :] * t[None, :, None]
+        cells = self.grid.world_to_cell(pts[valid])
+        cells = cells[self.grid.inside(cells)]
+        self.marked[cells[:, 0], cells[:, 1]] = False
+        # Mark.
+        mark = hit & (length <= self.options.obstacle_range)
+        cells = self.grid.world_to_cell(endpoints[mark])
+        cells = cells[self.grid.inside(cells)]
+        self.marked[cells[:, 0], cells[:, 1]] = True
+
+
+class Costmap:
+    """Static layer of one map + obstacle layer + inflation, recomputed on demand."""
+
+    def __init__(self, grid: GridMap, options: CostmapOptions) -> None:
+        self.grid = grid
+        self.options = options
+        self.static = static_costs(grid, options)
+        self.static_inflated = inflate(self.static, grid.resolution, options)
+        self.obstacles = ObstacleLayer(grid, options)
+        self._combined: Optional[np.ndarray] = None
+        self.version = 0
+
+    def invalidate(self) -> None:
+        self._combined = None
+        self.version += 1
+
+    def costs(self, with_obstacles: bool = True) -> np.ndarray:
+        """The inflated master grid (uint8), with or without the scan obstacles."""
+        if not with_obstacles or not self.obstacles.marked.any():
+            return self.static_inflated
+        if self._combined is None:
+            master = self.static.copy()
+            master[self.obstacles.marked & (master != LETHAL)] = LETHAL
+            self._combined = inflate(master, self.grid.resolution, self.options)
+        return self._combined
+
+    def add_scan(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray) -> None:
+        self.obstacles.update(sensor_xy, endpoints, hit)
+        self.invalidate()
+
+    def clear_obstacles(self, keep_within: Optional[float] = None, centre=None) -> None:
+        self.obstacles.clear(keep_within, centre)
+        self.invalidate()
+
+    def cost_at(self, xy: np.ndarray, with_obstacles: bool = True) -> np.ndarray:
+        """Costs at (N, 2) world points; points outside the grid read NO_INFORMATION."""
+        cells = self.grid.world_to_cell(np.asarray(xy, dtype=float).reshape(-1, 2))
+        inside = self.grid.inside(cells)
+        out = np.full(cells.shape[0], NO_INFORMATION, dtype=np.uint8)
+        grid = self.costs(with_obstacles)
+        out[inside] = grid[cells[inside, 0], cells[inside, 1]]
+        return out

@@ -1,0 +1,109 @@
+"""Controller convergence on a simulated unicycle (exact arc integration), within the
+velocity and acceleration limits, and its stop for an obstacle on the path."""
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.core.geometry import Pose2D, wrap_angle
+from active_object_search.navigation.controller import (ControllerOptions, ControlState,
+                                                        PathFollower, distance_to_polyline,
+                                                        limit_acceleration, stopping_speed)
+
+DT = 0.1
+OPT = ControllerOptions()
+
+
+def unicycle(p: Pose2D, v: float, w: float, dt: float) -> Pose2D:
+    """Exact motion on a circular arc for constant (v, w)."""
+    if abs(w) < 1e-9:
+        return Pose2D(p.x + v * dt * math.cos(p.theta), p.y + v * dt * math.sin(p.theta),
+                      p.theta)
+    r = v / w
+    th = p.theta + w * dt
+    return Pose2D(p.x + r * (math.sin(th) - math.sin(p.theta)),
+                  p.y - r * (math.cos(th) - math.cos(p.theta)), wrap_angle(th))
+
+
+def drive(path, goal_yaw, pose, obstacles=None, t_max=60.0, options=OPT):
+    f = PathFollower(options, robot_radius=0.18)
+    f.set_path(np.asarray(path, dtype=float), goal_yaw)
+    log = []
+    t = 0.0
+    while t < t_max:
+        cmd = f.compute(pose, DT, obstacles)
+        log.append((t, pose, cmd))
+        if cmd.state == ControlState.REACHED:
+            break
+        pose = unicycle(pose, cmd.v, cmd.w, DT)
+        t += DT
+    return pose, log
+
+
+def check_limits(log, options=OPT):
+    v = np.array([c.v for _, _, c in log])
+    w = np.array([c.w for _, _, c in log])
+    assert np.all(np.abs(v) <= options.max_vel_x + 1e-9)
+    assert np.all(np.abs(w) <= options.max_vel_theta + 1e-9)
+    assert np.all(np.abs(np.diff(np.append(0.0, v))) <= options.acc_lim_x * DT + 1e-9)
+    assert np.all(np.abs(np.diff(np.append(0.0, w))) <= options.acc_lim_theta * DT + 1e-9)
+
+
+def test_helpers():
+    assert limit_acceleration(1.0, 0.2, 0.5, 0.1) == pytest.approx(0.25)
+    assert limit_acceleration(-1.0, 0.2, 0.5, 0.1) == pytest.approx(0.15)
+    assert stopping_speed(0.25, 0.5) == pytest.approx(0.5)   # sqrt(2 * 0.5 * 0.25)
+    d = distance_to_polyline(np.array([[0.5, 1.0], [3.0, 0.0], [-1.0, 0.0]]),
+                             np.array([[0.0, 0.0], [2.0, 0.0]]))
+    assert d.tolist() == pytest.approx([1.0, 1.0, 1.0])
+
+
+def test_straight_path_converges_within_limits():
+    pose, log = drive([[0, 0], [3, 0]], 0.0, Pose2D(0, 0, 0))
+    assert log[-1][2].state == ControlState.REACHED
+    assert math.hypot(pose.x - 3.0, pose.y) <= OPT.xy_goal_tolerance
+    assert abs(wrap_angle(pose.theta)) <= OPT.yaw_goal_tolerance
+    check_limits(log)
+    # 3 m at 0.4 m/s is 7.5 s; speeding up and braking at 0.5 m/s^2 add < 2 s
+    assert log[-1][0] < 10.0
+    assert max(abs(p.y) for _, p, _ in log) < 1e-6
+    assert max(c.v for _, _, c in log) == pytest.approx(OPT.max_vel_x)
+
+
+def test_turning_path_with_initial_rotation_and_final_yaw():
+    path = [[0, 0], [2, 0], [2, 2]]
+    pose, log = drive(path, math.pi / 2, Pose2D(0, 0, math.pi))   # starts facing away
+    assert log[-1][2].state == ControlState.REACHED
+    assert math.hypot(pose.x - 2.0, pose.y - 2.0) <= OPT.xy_goal_tolerance
+    assert abs(wrap_angle(pose.theta - math.pi / 2)) <= OPT.yaw_goal_tolerance
+    check_limits(log)
+    # turned on the spot first (no forward motion while facing away)
+    first_moving = next(i for i, (_, _, c) in enumerate(log) if c.v > 1e-6)
+    assert abs(wrap_angle(log[first_moving][1].theta)) <= OPT.rotate_in_place_angle + 0.1
+    # stays near the path (pure pursuit cuts the corner by less than 0.2 m)
+    xy = np.array([[p.x, p.y] for _, p, _ in log])
+    assert distance_to_polyline(xy, np.array(path, dtype=float)).max() < 0.2
+
+
+def test_final_rotation_only():
+    pose, log = drive([[1, 1]], -2.0, Pose2D(1.02, 1.0, 1.0))
+    assert log[-1][2].state == ControlState.REACHED
+    assert abs(wrap_angle(pose.theta + 2.0)) <= OPT.yaw_goal_tolerance
+    assert all(c.v == 0.0 for _, _, c in log)
+    check_limits(log)
+
+
+def test_obstacle_on_path_stops_robot_before_it():
+    obstacle = np.array([[2.0, 0.0]])
+    pose, log = drive([[0, 0], [4, 0]], 0.0, Pose2D(0, 0, 0), obstacles=obstacle, t_max=20.0)
+    assert log[-1][2].state == ControlState.BLOCKED
+    assert log[-1][2].v == 0.0
+    # stopped before touching the obstacle with the 0.18 m radius
+    assert pose.x < 2.0 - 0.18
+    check_limits(log)
+
+
+def test_obstacle_beside_path_does_not_block():
+    obstacle = np.array([[2.0, 0.5]])
+    pose, log = drive([[0, 0], [4, 0]], 0.0, Pose2D(0, 0, 0), obstacles=obstacle)
+    assert log[-1][2].state == ControlState.REACHED

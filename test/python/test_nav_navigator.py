@@ -1,0 +1,157 @@
+"""The navigation state machine end to end on a simulated unicycle in a two-room grid."""
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.core.geometry import Pose2D
+from active_object_search.navigation.grid import GridMap
+from active_object_search.navigation.navigator import (NavigationOptions, Navigator, Outcome,
+                                                       ServerOptions)
+from active_object_search.core.params import from_dict
+
+from test_nav_controller import unicycle
+
+RES = 0.05
+
+
+def two_rooms(origin=Pose2D()) -> GridMap:
+    """6 m x 4 m, outer walls, a wall at x = 3.0..3.1 with a 0.8 m doorway y 1.6..2.4."""
+    data = np.zeros((80, 120), dtype=np.int16)
+    data[[0, -1], :] = 100
+    data[:, [0, -1]] = 100
+    data[:, 60:62] = 100
+    data[32:48, 60:62] = 0
+    return GridMap(data, RES, origin)
+
+
+def wall_points():
+    rows, cols = np.nonzero(two_rooms().data >= 65)
+    return two_rooms().cell_to_world(np.stack([rows, cols], axis=1))
+
+
+WALLS = wall_points()
+
+
+def run(nav, pose, goal, t_max=120.0, obstacles=None, on_step=None):
+    t = 0.0
+    step = nav.set_goal(goal, pose, t)
+    trace = [pose]
+    while step.outcome == Outcome.ACTIVE and t < t_max:
+        if obstacles is not None:
+            nav.add_scan((pose.x, pose.y), obstacles, np.ones(len(obstacles), bool), t)
+        step = nav.step(pose, t)
+        pose = unicycle(pose, step.v, step.w, 0.1)
+        trace.append(pose)
+        t += 0.1
+        if on_step is not None:
+            on_step(nav, t)
+    return step, pose, trace, t
+
+
+def clearance(trace):
+    xy = np.array([[p.x, p.y] for p in trace])
+    d = np.hypot(xy[:, None, 0] - WALLS[None, :, 0], xy[:, None, 1] - WALLS[None, :, 1])
+    # wall cells are 0.05 m squares: the wall surface is up to half a diagonal nearer
+    return d.min() - RES / math.sqrt(2.0)
+
+
+def make_nav(**server):
+    opts = from_dict(NavigationOptions, {"server": dict({"planner_patience": 1.0,
+                                                         "controller_patience": 1.0},
+                                                        **server)})
+    nav = Navigator(opts)
+    nav.set_map(two_rooms())
+    return nav
+
+
+def test_goal_through_doorway_succeeds_without_touching_walls():
+    nav = make_nav()
+    step, pose, trace, t = run(nav, Pose2D(1.0, 1.0, 0.0), Pose2D(5.0, 3.0, math.pi / 2))
+    assert step.outcome == Outcome.SUCCEEDED and step.text == "Goal reached."
+    assert math.hypot(pose.x - 5.0, pose.y - 3.0) <= 0.1
+    assert clearance(trace) > 0.18
+    # straight-line distance 4.47 m; the doorway detour is short, 0.4 m/s
+    assert t < 25.0
+
+
+def test_goal_in_wall_is_aborted_at_once():
+    nav = make_nav()
+    step = nav.set_goal(Pose2D(3.05, 1.0, 0.0), Pose2D(1.0, 1.0, 0.0), 0.0)
+    assert step.outcome == Outcome.ABORTED and "inside an obstacle" in step.text
+    step = nav.set_goal(Pose2D(2.9, 1.0, 0.0), Pose2D(1.0, 1.0, 0.0), 0.0)
+    assert step.outcome == Outcome.ABORTED and "robot radius" in step.text
+    step = nav.set_goal(Pose2D(9.0, 1.0, 0.0), Pose2D(1.0, 1.0, 0.0), 0.0)
+    assert step.outcome == Outcome.ABORTED and "outside the map" in step.text
+
+
+def test_unreachable_and_unknown_goals_are_aborted():
+    data = two_rooms().data.copy()
+    data[32:48, 60:62] = 100            # close the doorway
+    data[10:20, 10:20] = -1
+    nav = make_nav()
+    nav.set_map(GridMap(data, RES))
+    step = nav.set_goal(Pose2D(5.0, 2.0, 0.0), Pose2D(1.0, 1.0, 0.0), 0.0)
+    assert step.outcome == Outcome.ABORTED and "no path" in step.text
+    step = nav.set_goal(Pose2D(0.75, 0.75, 0.0), Pose2D(2.0, 2.0, 0.0), 0.0)
+    assert step.outcome == Outcome.ABORTED and "unknown space" in step.text
+
+
+def test_blocked_doorway_runs_recoveries_then_aborts_and_next_goal_works():
+    nav = make_nav()
+    # a scan obstacle filling the doorway (points every 2 cm across it)
+    y = np.arange(1.55, 2.46, 0.02)
+    block = np.stack([np.full_like(y, 3.05), y], axis=1)
+    step, pose, trace, t = run(nav, Pose2D(1.0, 2.0, 0.0), Pose2D(5.0, 2.0, 0.0),
+                               obstacles=block)
+    assert step.outcome == Outcome.ABORTED
+    assert "even after executing recovery behaviors" in step.text
+    assert nav.recoveries_run == ["clear", "rotate", "backup"]
+    assert clearance(trace) > 0.18 and pose.x < 3.05 - 0.18
+    # the doorway opens again: a scan without the block clears it, the next goal works
+    ends = np.array([[4.0, 2.0]])
+    nav.add_scan((pose.x, pose.y), ends, np.array([False]), t)
+    step, pose, trace, t = run(nav, pose, Pose2D(5.0, 2.0, 0.0))
+    assert step.outcome == Outcome.SUCCEEDED
+
+
+def test_map_with_new_origin_replans_and_succeeds():
+    nav = make_nav()
+    shifted = {"done": False}
+
+    def shift(nav, t):
+        if t > 2.0 and not shifted["done"]:
+            # same room, map now starts 1 m further left: world coordinates unchanged
+            data = np.zeros((80, 140), dtype=np.int16)
+            data[:, 20:] = two_rooms().data
+            nav.set_map(GridMap(data, RES, Pose2D(-1.0, 0.0, 0.0)))
+            shifted["done"] = True
+
+    count = []
+    step, pose, _, _ = run(nav, Pose2D(1.0, 1.0, 0.0), Pose2D(5.0, 1.0, 0.0), on_step=shift)
+    assert shifted["done"] and step.outcome == Outcome.SUCCEEDED
+    assert nav.costmap.grid.shape == (80, 140)
+
+
+def test_cancel_stops_and_make_plan_works():
+    nav = make_nav()
+    pose = Pose2D(1.0, 1.0, 0.0)
+    nav.set_goal(Pose2D(5.0, 1.0, 0.0), pose, 0.0)
+    for i in range(20):
+        s = nav.step(pose, 0.1 * i)
+        pose = unicycle(pose, s.v, s.w, 0.1)
+    assert s.v > 0.0
+    nav.cancel()
+    s = nav.step(pose, 2.1)
+    assert (s.v, s.w) == (0.0, 0.0) and s.outcome == Outcome.IDLE
+    poses, why = nav.make_plan(Pose2D(1.0, 1.0, 0.0), Pose2D(5.0, 1.0, 1.0))
+    assert why == ""
+    assert poses[0, :2].tolist() == pytest.approx([1.0, 1.0])
+    assert poses[-1].tolist() == pytest.approx([5.0, 1.0, 1.0])
+    steps = np.hypot(*np.diff(poses[:, :2], axis=0).T)
+    assert steps.max() <= 0.05 + 1e-9
+    # through the doorway (y 1.6 .. 2.4 at x = 3.05)
+    at_wall = poses[np.argmin(np.abs(poses[:, 0] - 3.05))]
+    assert 1.6 + 0.18 < at_wall[1] < 2.4 - 0.18
+    none, why = nav.make_plan(Pose2D(1.0, 1.0, 0.0), Pose2D(3.05, 1.0, 0.0))
+    assert none is None and "inside an obstacle" in why
