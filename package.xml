@@ -36,8 +36,9 @@
 
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- numpy, scipy, opencv, torch, octomap-python, embreex: pinned in requirements.txt
+       and installed into the venv by `make setup` (Debian has no torch or embreex). -->
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
