@@ -1,0 +1,206 @@
+"""Doorway detection from the upward camera and the laser (thesis 5.4.3, 6.3, listing 6.1,
+figures 5.7, 6.3, 6.4).
+
+1. The upward camera's cloud, in the robot frame, gives two floor-projected binary images
+   (listing 6.1): points with ``band_low <= z <= band_high`` (the underside of a lintel,
+   but also the walls beside it) and points with ``z < band_low`` (the walls).
+2. band - below, then a closing (fill holes) and an opening (remove stray pixels).
+3. Contours and minimum-area rectangles (OpenCV); a rectangle is ruled out when its depth
+   d (short side) is < 0.05 m or > 0.5 m or its width w (long side) is < 0.6 m.
+4. Laser check (figure 6.4) with the scan nearest in time, in the robot frame at the
+   cloud's stamp: fewer than 5 points in the red area (inside the doorway and in front of
+   and behind it: the passage must be free), more than 30 in the green areas (beside it:
+   there must be a wall).
+5. Pose at the rectangle centre, oriented along the short axis, pointing away from the
+   robot (out of the room).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import List, Tuple
+
+import cv2
+import numpy as np
+
+from active_object_search.core.params import param
+
+
+@dataclasses.dataclass(frozen=True)
+class DoorDetectionOptions:
+    band_low: float = param(1.95, "m", section="6.3", doc="lower edge of the 2 m band")
+    band_high: float = param(2.05, "m", section="6.3", doc="upper edge of the 2 m band")
+    resolution: float = param(0.02, "m/px", lo=0.001, hi=0.5, section="",
+                              doc="size of one image pixel on the floor (listing 6.1)")
+    half_extent: float = param(3.0, "m", lo=0.1, hi=20.0, section="",
+                               doc="the images cover [-e, e] x [-e, e] around the robot")
+    closing_px: int = param(5, "px", lo=1, hi=51, section="6.3",
+                            doc="square kernel of the closing")
+    opening_px: int = param(3, "px", lo=1, hi=51, section="6.3",
+                            doc="square kernel of the opening")
+    min_depth: float = param(0.05, "m", lo=0.0, section="6.3")
+    max_depth: float = param(0.5, "m", lo=0.0, section="6.3")
+    min_width: float = param(0.6, "m", lo=0.0, section="6.3")
+    max_width: float = param(2.0, "m", lo=0.0, section="",
+                             doc="not in the thesis: longer rectangles are not doorways")
+    max_red_points: int = param(5, "points", lo=0, section="6.3",
+                                doc="a doorway needs FEWER than this in the red area")
+    min_green_points: int = param(30, "points", lo=0, section="6.3",
+                                  doc="a doorway needs MORE than this in the green areas")
+    red_side_margin: float = param(0.05, "m", lo=0.0, section="",
+                                   doc="the red area is this much narrower than the gap")
+    red_length: float = param(0.5, "m", lo=0.0, section="",
+                              doc="red area reaches this far in front of and behind the "
+                                  "rectangle")
+    green_gap: float = param(0.05, "m", lo=0.0, section="",
+                             doc="green areas start this far beside the gap")
+    green_length: float = param(0.6, "m", lo=0.01, section="",
+                                doc="length of each green area along the wall")
+    green_tolerance: float = param(0.15, "m", lo=0.0, section="",
+                                   doc="green areas reach this far beyond the rectangle's "
+                                       "depth on both faces")
+
+    def __post_init__(self) -> None:
+        if self.band_low >= self.band_high:
+            raise ValueError("DoorDetectionOptions: band_low (%g) must be below band_high "
+                             "(%g)" % (self.band_low, self.band_high))
+
+
+@dataclasses.dataclass
+class Rectangle:
+    center: np.ndarray     # (2,) robot frame, m
+    width: float           # long side, m (along the wall)
+    depth: float           # short side, m (through the wall)
+    axis: np.ndarray       # (2,) unit vector along the long side
+    normal: np.ndarray     # (2,) unit vector along the short side, away from the robot
+
+
+@dataclasses.dataclass
+class Doorway:
+    x: float
+    y: float
+    yaw: float             # direction of the normal: out of the room
+    width: float
+    depth: float
+    red_points: int
+    green_points: int
+
+
+@dataclasses.dataclass
+class DoorDetectionResult:
+    doorways: List[Doorway]
+    candidates: int                      # rectangles found in the filtered image
+    rejected_size: int
+    rejected_laser: int
+    band_image: np.ndarray = dataclasses.field(repr=False)
+    filtered_image: np.ndarray = dataclasses.field(repr=False)
+
+
+def projection_images(points: np.ndarray, options: DoorDetectionOptions
+                      ) -> Tuple[np.ndarray, np.ndarray]:
+    """Listing 6.1: (band image, below-band image), uint8 0/255, rows = y, cols = x.
+
+    Pixel (row, col) covers x in [-e + col r, -e + (col + 1) r) and likewise y by row.
+    Non-finite points and points outside the images are dropped."""
+    e, res = options.half_extent, options.resolution
+    size = int(math.ceil(2.0 * e / res))
+    band = np.zeros((size, size), np.uint8)
+    below = np.zeros((size, size), np.uint8)
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    p = p[np.isfinite(p).all(axis=1)]
+    col = np.floor((p[:, 0] + e) / res).astype(np.int64)
+    row = np.floor((p[:, 1] + e) / res).astype(np.int64)
+    inside = (col >= 0) & (col < size) & (row >= 0) & (row < size)
+    z = p[:, 2]
+    in_band = inside & (z >= options.band_low) & (z <= options.band_high)
+    under = inside & (z < options.band_low)
+    band[row[in_band], col[in_band]] = 255
+    below[row[under], col[under]] = 255
+    return band, below
+
+
+def filtered_image(band: np.ndarray, below: np.ndarray,
+                   options: DoorDetectionOptions) -> np.ndarray:
+    """Figure 6.3 (c): band minus below-band, closing, then opening."""
+    diff = cv2.subtract(band, below)
+    close_k = np.ones((options.closing_px, options.closing_px), np.uint8)
+    open_k = np.ones((options.opening_px, options.opening_px), np.uint8)
+    closed = cv2.morphologyEx(diff, cv2.MORPH_CLOSE, close_k)
+    return cv2.morphologyEx(closed, cv2.MORPH_OPEN, open_k)
+
+
+def rectangles(image: np.ndarray, options: DoorDetectionOptions) -> List[Rectangle]:
+    """Minimum-area rectangle around every outer contour (figure 6.4), in metres.
+
+    A run of n pixels spans n - 1 pixel centres, so sizes are (pixels + 1) * resolution;
+    the normal is oriented away from the robot (origin), or along +x when the centre
+    lies on the robot's side line."""
+    e, res = options.half_extent, options.resolution
+    contours, _ = cv2.findContours(image, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    out: List[Rectangle] = []
+    for contour in contours:
+        (cx, cy), _, _ = cv2.minAreaRect(contour)
+        corners = cv2.boxPoints(cv2.minAreaRect(contour)).astype(np.float64)
+        edge_a = corners[1] - corners[0]
+        edge_b = corners[2] - corners[1]
+        len_a, len_b = np.hypot(*edge_a), np.hypot(*edge_b)
+        if len_a >= len_b:
+            long_edge, w_px, d_px = edge_a, len_a, len_b
+        else:
+            long_edge, w_px, d_px = edge_b, len_b, len_a
+        norm = np.hypot(*long_edge)
+        axis = long_edge / norm if norm > 0 else np.array([0.0, 1.0])
+        normal = np.array([axis[1], -axis[0]])
+        center = np.array([-e + (cx + 0.5) * res, -e + (cy + 0.5) * res])
+        toward = float(normal @ center)
+        if toward < 0.0 or (abs(toward) < 1e-6 and normal[0] < 0.0):
+            normal = -normal
+        out.append(Rectangle(center, (w_px + 1.0) * res, (d_px + 1.0) * res, axis, normal))
+    return out
+
+
+def size_ok(rect: Rectangle, options: DoorDetectionOptions) -> bool:
+    """Section 6.3 size rule: ruled out if d < 0.05 m or d > 0.5 m or w < 0.6 m."""
+    return not (rect.depth < options.min_depth or rect.depth > options.max_depth
+                or rect.width < options.min_width or rect.width > options.max_width)
+
+
+def laser_counts(rect: Rectangle, laser_xy: np.ndarray,
+                 options: DoorDetectionOptions) -> Tuple[int, int]:
+    """Figure 6.4: laser points in the red area (the passage) and the green areas (the
+    wall beside the gap), counted in the rectangle's frame (u along the wall, v through
+    it)."""
+    p = np.asarray(laser_xy, dtype=np.float64).reshape(-1, 2)
+    p = p[np.isfinite(p).all(axis=1)]
+    d = p - rect.center
+    u = np.abs(d @ rect.axis)
+    v = np.abs(d @ rect.normal)
+    half_w, half_d = rect.width / 2.0, rect.depth / 2.0
+    red = (u <= half_w - options.red_side_margin) & (v <= half_d + options.red_length)
+    green = ((u >= half_w + options.green_gap)
+             & (u <= half_w + options.green_gap + options.green_length)
+             & (v <= half_d + options.green_tolerance))
+    return int(red.sum()), int(green.sum())
+
+
+def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
+                    options: DoorDetectionOptions) -> DoorDetectionResult:
+    """Thesis 6.3 on one upward cloud (N, 3) and one laser scan (M, 2), both in the robot
+    frame at the cloud's time."""
+    band, below = projection_images(cloud_robot, options)
+    image = filtered_image(band, below, options)
+    rects = rectangles(image, options)
+    doorways: List[Doorway] = []
+    bad_size = bad_laser = 0
+    for rect in rects:
+        if not size_ok(rect, options):
+            bad_size += 1
+            continue
+        red, green = laser_counts(rect, laser_xy_robot, options)
+        if red >= options.max_red_points or green <= options.min_green_points:
+            bad_laser += 1
+            continue
+        doorways.append(Doorway(float(rect.center[0]), float(rect.center[1]),
+                                math.atan2(rect.normal[1], rect.normal[0]),
+                                rect.width, rect.depth, red, green))
+    return DoorDetectionResult(doorways, len(rects), bad_size, bad_laser, band, image)

@@ -1,0 +1,162 @@
+"""Doorway detection (thesis 5.4.3, 6.3) on clouds and scans built for a doorway, a
+wall without an opening and a blocked doorway."""
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.perception.door_detection import (DoorDetectionOptions,
+                                                            Rectangle, detect_doorways,
+                                                            laser_counts, projection_images,
+                                                            size_ok)
+
+OPTS = DoorDetectionOptions()
+T = 0.15          # wall thickness
+GAP = 0.9         # doorway width
+STEP = 0.01       # surface sampling
+
+
+def grid(a, b, step=STEP):
+    return np.arange(a, b + 1e-9, step)
+
+
+def surfaces(doorway=True):
+    """Points of a wall along local y (face at x = 0, back at x = T) in local coords,
+    as the upward camera at (-d, 0, 0.4) sees them from below."""
+    pts = []
+    half = GAP / 2 if doorway else 0.0
+    ys_wall = np.concatenate([grid(-2.0, -half), grid(half, 2.0)]) if doorway else grid(-2, 2)
+    zs = grid(0.5, 2.5)
+    Y, Z = np.meshgrid(ys_wall, zs)
+    pts.append(np.stack([np.zeros(Y.size), Y.ravel(), Z.ravel()], 1))      # wall face
+    if doorway:
+        X, Z = np.meshgrid(grid(0, T), grid(0.5, 2.0))
+        for y in (-half, half):                                              # jambs
+            pts.append(np.stack([X.ravel(), np.full(X.size, y), Z.ravel()], 1))
+        X, Y = np.meshgrid(grid(0, T), grid(-half, half))
+        pts.append(np.stack([X.ravel(), Y.ravel(), np.full(X.size, 2.0)], 1))  # lintel
+        Y, Z = np.meshgrid(grid(-half, half), grid(2.0, 2.5))
+        pts.append(np.stack([np.zeros(Y.size), Y.ravel(), Z.ravel()], 1))    # lintel face
+    X, Y = np.meshgrid(grid(-2.0, 0.0), grid(-2.0, 2.0))
+    pts.append(np.stack([X.ravel(), Y.ravel(), np.full(X.size, 2.5)], 1))    # ceiling
+    return np.concatenate(pts)
+
+
+def to_robot(local, d, s, theta):
+    c, sn = math.cos(theta), math.sin(theta)
+    xy = local[:, :2] + np.array([d, s])
+    out = local.copy()
+    out[:, 0] = c * xy[:, 0] - sn * xy[:, 1]
+    out[:, 1] = sn * xy[:, 0] + c * xy[:, 1]
+    return out
+
+
+def camera_view(points, fov_deg=40.0, cam_z=0.4):
+    """Keep points inside an upward cone of half angle fov_deg above the camera."""
+    h = points[:, 2] - cam_z
+    r = np.hypot(points[:, 0], points[:, 1])
+    return points[(h > 0) & (r <= h * math.tan(math.radians(fov_deg)))]
+
+
+def ray_cast(segments, angles, max_range=4.0):
+    """Analytic 2D ray cast from the origin against segments (M, 2, 2)."""
+    d = np.stack([np.cos(angles), np.sin(angles)], 1)            # (B, 2)
+    p, q = segments[:, 0], segments[:, 1]
+    e = q - p                                                    # (M, 2)
+    den = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (p[None, :, 0] * e[None, :, 1] - p[None, :, 1] * e[None, :, 0]) / den
+        u = (p[None, :, 0] * d[:, None, 1] - p[None, :, 1] * d[:, None, 0]) / den
+    ok = (np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1)
+    r = np.where(ok, t, np.inf).min(axis=1)
+    r[r >= max_range] = np.inf
+    return r
+
+
+def laser_points(segments_local, d, s, theta):
+    segs = np.stack([to_robot(np.c_[segments_local[:, i], np.zeros(len(segments_local))],
+                              d, s, theta)[:, :2] for i in (0, 1)], 1)
+    angles = np.arange(-math.radians(120), math.radians(120), math.radians(0.36))
+    r = ray_cast(segs, angles)
+    ok = np.isfinite(r)
+    return np.stack([r[ok] * np.cos(angles[ok]), r[ok] * np.sin(angles[ok])], 1)
+
+
+def wall_segments(doorway=True, blocked=False):
+    half = GAP / 2
+    segs = [[[0, -3], [0, -half]], [[0, half], [0, 3]]] if doorway else [[[0, -3], [0, 3]]]
+    if doorway:
+        segs += [[[0, -half], [T, -half]], [[0, half], [T, half]]]      # jambs
+    if blocked:
+        segs += [[[-0.1, -0.25], [-0.1, 0.25]]]                          # a box in the gap
+    return np.array(segs, dtype=float)
+
+
+@pytest.mark.parametrize("d,s,theta", [(0.6, 0.0, 0.0), (0.5, 0.2, math.radians(35)),
+                                       (0.6, -0.1, math.radians(-100))])
+def test_doorway_found_with_pose_within_5cm_and_5deg(d, s, theta):
+    cloud = camera_view(to_robot(surfaces(True), d, s, theta))
+    laser = laser_points(wall_segments(True), d, s, theta)
+    result = detect_doorways(cloud, laser, OPTS)
+    assert len(result.doorways) == 1, result
+    door = result.doorways[0]
+    c, sn = math.cos(theta), math.sin(theta)
+    cx, cy = c * (d + T / 2) - sn * s, sn * (d + T / 2) + c * s
+    assert math.hypot(door.x - cx, door.y - cy) < 0.05
+    err = math.atan2(math.sin(door.yaw - theta), math.cos(door.yaw - theta))
+    assert abs(err) < math.radians(5)
+    # facing out of the room: away from the robot
+    assert math.cos(door.yaw) * door.x + math.sin(door.yaw) * door.y > 0
+    assert door.width == pytest.approx(GAP, abs=0.1)
+    assert door.depth == pytest.approx(T, abs=0.06)
+
+
+def test_wall_without_opening_gives_no_doorway():
+    cloud = camera_view(to_robot(surfaces(False), 0.6, 0.0, 0.0))
+    laser = laser_points(wall_segments(False), 0.6, 0.0, 0.0)
+    result = detect_doorways(cloud, laser, OPTS)
+    assert result.doorways == []
+
+
+def test_blocked_doorway_is_rejected_by_the_red_area():
+    cloud = camera_view(to_robot(surfaces(True), 0.6, 0.0, 0.0))
+    laser = laser_points(wall_segments(True, blocked=True), 0.6, 0.0, 0.0)
+    result = detect_doorways(cloud, laser, OPTS)
+    assert result.doorways == []
+    assert result.rejected_laser == 1
+
+
+def test_doorway_without_walls_in_laser_is_rejected_by_the_green_area():
+    cloud = camera_view(to_robot(surfaces(True), 0.6, 0.0, 0.0))
+    result = detect_doorways(cloud, np.zeros((0, 2)), OPTS)
+    assert result.doorways == [] and result.rejected_laser == 1
+
+
+def test_projection_follows_listing_6_1():
+    opts = DoorDetectionOptions(resolution=0.1, half_extent=1.0)
+    pts = np.array([[0.05, 0.05, 2.0],     # band -> pixel (row 10, col 10)
+                    [-0.95, 0.35, 1.0],    # below -> (13, 0)
+                    [0.5, 0.5, 2.06],      # above the band: nowhere
+                    [5.0, 0.0, 2.0],       # outside the image
+                    [np.nan, 0.0, 2.0]])
+    band, below = projection_images(pts, opts)
+    assert band.shape == (20, 20)
+    assert np.argwhere(band).tolist() == [[10, 10]]
+    assert np.argwhere(below).tolist() == [[13, 0]]
+
+
+def test_size_rule_of_section_6_3():
+    def rect(w, d):
+        return Rectangle(np.zeros(2), w, d, np.array([0.0, 1.0]), np.array([1.0, 0.0]))
+    assert size_ok(rect(0.8, 0.1), OPTS)
+    assert not size_ok(rect(0.8, 0.04), OPTS)   # d < 0.05
+    assert not size_ok(rect(0.8, 0.51), OPTS)   # d > 0.5
+    assert not size_ok(rect(0.59, 0.1), OPTS)   # w < 0.6
+
+
+def test_laser_counts_areas_of_figure_6_4():
+    r = Rectangle(np.array([1.0, 0.0]), 0.8, 0.1, np.array([0.0, 1.0]), np.array([1.0, 0.0]))
+    pts = np.array([[1.0, 0.0], [0.6, 0.1], [1.5, -0.3],      # red: in the passage
+                    [1.0, 0.5], [1.0, -0.9], [0.95, 1.04],    # green: beside the gap
+                    [1.0, 1.2], [2.0, 0.0]])                  # neither
+    assert laser_counts(r, pts, OPTS) == (3, 3)
