@@ -1,8 +1,11 @@
 #include "active_object_search/slam/carmen_log.h"
 
+#ifdef AOS_SLAM_HAVE_ZLIB
 #include <zlib.h>
+#endif
 
 #include <cmath>
+#include <fstream>
 #include <cstdlib>
 #include <memory>
 #include <sstream>
@@ -39,27 +42,41 @@ bool parseFlaserLine(const std::string& line, CarmenScan* out) {
   return true;
 }
 
+namespace {
+void parseInto(std::vector<CarmenScan>* out, const std::string& line, const std::string& path,
+               std::size_t line_no) {
+  CarmenScan s;
+  try {
+    if (parseFlaserLine(line, &s)) out->push_back(std::move(s));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " + e.what());
+  }
+}
+}  // namespace
+
 std::vector<CarmenScan> readCarmenLog(const std::string& path) {
+  std::vector<CarmenScan> out;
+  std::size_t line_no = 0;
+#ifdef AOS_SLAM_HAVE_ZLIB
+  // gzopen reads plain files too.
   std::unique_ptr<gzFile_s, int (*)(gzFile)> f(gzopen(path.c_str(), "rb"), gzclose);
   if (!f) throw std::runtime_error("cannot open CARMEN log " + path);
-  std::vector<CarmenScan> out;
   std::string line;
   char buf[65536];
-  std::size_t line_no = 0;
   while (gzgets(f.get(), buf, sizeof(buf)) != nullptr) {
     line += buf;
-    if (line.empty() || line.back() != '\n') {
-      if (!gzeof(f.get())) continue;  // a line longer than the buffer: keep reading
-    }
-    ++line_no;
-    CarmenScan s;
-    try {
-      if (parseFlaserLine(line, &s)) out.push_back(std::move(s));
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " + e.what());
-    }
+    if (line.back() != '\n' && !gzeof(f.get())) continue;  // longer than the buffer
+    parseInto(&out, line, path, ++line_no);
     line.clear();
   }
+#else
+  if (path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0)
+    throw std::runtime_error("built without zlib: decompress " + path + " first");
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot open CARMEN log " + path);
+  std::string line;
+  while (std::getline(f, line)) parseInto(&out, line, path, ++line_no);
+#endif
   return out;
 }
 

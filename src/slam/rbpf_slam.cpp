@@ -93,7 +93,17 @@ void RbpfSlam::processScan(const RangeScan& scan, double stamp, std::int64_t sca
       ++resamplings_;
     }
   }
+  if (first) {
+    // Every particle starts from one shared node.
+    auto node = std::make_shared<TrajectoryNode>();
+    node->pose = particles_[0].pose;
+    node->stamp = stamp;
+    node->scan_index = scan_index;
+    node->scan = prepared;
+    for (Particle& p : particles_) p.node = node;
+  }
   for (Particle& p : particles_) {
+    if (first) break;
     auto node = std::make_shared<TrajectoryNode>();
     node->pose = p.pose;
     node->stamp = stamp;

@@ -1,0 +1,123 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "active_object_search/slam/scan_matcher.h"
+#include "synthetic_room.h"
+
+using namespace aos::slam;
+using aos::slam::testing::Room;
+using aos::slam::testing::castScan;
+
+namespace {
+RangeScan oneBeam(double r) {
+  RangeScan s;
+  s.ranges = {r};
+  s.angle_min = 0.0;
+  s.angle_increment = 0.0;
+  return s;
+}
+}  // namespace
+
+TEST(ScanMatcher, RegisterScanMarksCrossedCellsFreeAndTheEndCellHit) {
+  ScanMatcher m(ScanMatcherOptions{});
+  TiledGrid g(0.05);
+  const Pose2 pose{0.025, 0.025, 0.0};
+  m.registerScan(&g, pose, m.prepare(oneBeam(1.0), 0.05));  // ends at x = 1.025: cell 20
+  for (int x = 0; x < 20; ++x) {
+    ASSERT_NE(g.cell(x, 0), nullptr) << x;
+    EXPECT_EQ(g.cell(x, 0)->visits, 1) << x;
+    EXPECT_EQ(g.cell(x, 0)->hits, 0) << x;
+  }
+  EXPECT_EQ(g.cell(20, 0)->hits, 1);
+  EXPECT_EQ(g.cell(20, 0)->visits, 1);
+  EXPECT_NEAR(g.cell(20, 0)->sum_dx, 0.0, 1e-6);  // endpoint at the cell centre
+  EXPECT_EQ(g.occupancy(21, 0), -1.0);
+  EXPECT_EQ(g.occupancy(10, 1), -1.0);
+}
+
+TEST(ScanMatcher, LongNaNAndInfiniteReadings) {
+  ScanMatcherOptions o;
+  o.max_range = 2.0;
+  o.max_urange = 0.5;
+  ScanMatcher m(o);
+  TiledGrid g(0.05);
+  const Pose2 pose{0.025, 0.025, 0.0};
+  RangeScan s;
+  s.angle_min = 0.0;
+  s.angle_increment = M_PI / 2;  // beam 0 along +x, 1 along +y, 2 along -x, 3 along -y
+  s.ranges = {1.0, std::numeric_limits<double>::quiet_NaN(),
+              std::numeric_limits<double>::infinity(), 3.0};
+  const PreparedScan p = m.prepare(s, 0.05);
+  ASSERT_EQ(p.beams.size(), 1u);  // NaN, inf and > maxRange dropped
+  EXPECT_FALSE(p.beams[0].hit);   // 1.0 > maxUrange: clears space only
+  EXPECT_EQ(p.matchable, 0u);
+  m.registerScan(&g, pose, p);
+  // Shortened to 0.5 m (end cell 10): cells 0..9 free, no hit anywhere.
+  for (int x = 0; x < 10; ++x) EXPECT_EQ(g.cell(x, 0)->visits, 1) << x;
+  EXPECT_TRUE(g.cell(10, 0) == nullptr || g.cell(10, 0)->visits == 0);
+  EXPECT_EQ(g.occupancy(0, 5), -1.0);
+  EXPECT_EQ(g.occupancy(-5, 0), -1.0);
+}
+
+TEST(ScanMatcher, ScoreAndLikelihoodOfAKnownEndpointDistance) {
+  ScanMatcherOptions o;  // sigma 0.05, lsigma 0.075
+  ScanMatcher m(o);
+  TiledGrid g(0.05);
+  m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  // Same beam from 1 cm further +y: the endpoint lies 0.01 m from the cell mean.
+  const MatchScore s = m.evaluate(g, {0.025, 0.035, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(s.matched, 1);
+  EXPECT_NEAR(s.score, std::exp(-0.0001 / 0.05), 1e-9);
+  EXPECT_NEAR(s.log_likelihood, -0.0001 / 0.075, 1e-9);
+  // Into unknown space: no match, the null likelihood -0.5 / lsigma.
+  const MatchScore none = m.evaluate(g, {0.025, 3.0, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(none.matched, 0);
+  EXPECT_EQ(none.score, 0.0);
+  EXPECT_NEAR(none.log_likelihood, -0.5 / 0.075, 1e-9);
+}
+
+TEST(ScanMatcher, EndpointBehindAWallDoesNotMatchItsFrontSide) {
+  ScanMatcher m(ScanMatcherOptions{});
+  TiledGrid g(0.05);
+  m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  // A beam arriving from the far side (+x, looking -x) at the same wall cell: the cell before
+  // its endpoint is unknown, so it may match; a beam from the near side whose free cell is
+  // the occupied wall itself (endpoint one cell behind) may not match the wall.
+  const MatchScore behind = m.evaluate(g, {0.025 + 0.1, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  // endpoint at cell 22; its kernel holds no occupied cell (wall at 20 is two cells away)
+  EXPECT_EQ(behind.matched, 0);
+}
+
+TEST(ScanMatcher, HillClimbingRecoversAKnownOffset) {
+  Room room{-4.0, -3.0, 4.0, 3.0};
+  room.pillar = true;
+  room.px0 = 1.0; room.py0 = 0.5; room.px1 = 1.6; room.py1 = 1.4;
+  ScanMatcher m(ScanMatcherOptions{});
+  TiledGrid g(0.05);
+  for (const Pose2 p : {Pose2{-2.0, -1.0, 0.3}, Pose2{0.0, 0.0, 0.0}, Pose2{-1.0, 1.5, -0.8}})
+    m.registerScan(&g, p, m.prepare(castScan(room, p), 0.05));
+  const Pose2 truth{-0.7, -0.4, 0.2};
+  const PreparedScan scan = m.prepare(castScan(room, truth), 0.05);
+  const Pose2 start{truth.x + 0.12, truth.y - 0.09, truth.theta + 0.06};
+  const MatchResult r = m.optimize(g, start, scan);
+  EXPECT_NEAR(r.pose.x, truth.x, 0.02);
+  EXPECT_NEAR(r.pose.y, truth.y, 0.02);
+  EXPECT_NEAR(r.pose.theta, truth.theta, 0.01);
+  EXPECT_GT(r.score, m.evaluate(g, start, scan).score);
+  EXPECT_GT(r.score, 0.8 * static_cast<double>(scan.matchable));
+}
+
+TEST(ScanMatcher, LskipUsesEveryOtherBeam) {
+  ScanMatcherOptions o;
+  o.lskip = 1;
+  ScanMatcher m(o);
+  RangeScan s;
+  s.angle_min = 0;
+  s.angle_increment = 0.01;
+  s.ranges.assign(10, 1.0);
+  const PreparedScan p = m.prepare(s, 0.05);
+  EXPECT_EQ(p.beams.size(), 10u);  // all still map
+  EXPECT_EQ(p.matchable, 5u);
+}
