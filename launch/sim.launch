@@ -1,0 +1,34 @@
+<launch>
+  <!-- The simulated Turtlebot 2 (docs/simulator.md). Examples:
+         roslaunch active_object_search sim.launch world:=home start:=1
+         roslaunch active_object_search sim.launch world:=/path/to/house.yaml rate_factor:=4
+         roslaunch active_object_search sim.launch gt_map:=true nav:=true
+       world: a built-in name (home, lab, institute) or a world file path;
+       start: a named start pose of the world; rate_factor: simulated seconds per wall
+       second (0 = as fast as possible); gt_map: publish the ground-truth /map and
+       map -> odom; nav: also start the navigation (launch/navigation.launch);
+       noise: false turns range, depth and odometry noise off. -->
+  <arg name="world" default="home"/>
+  <arg name="start" default="1"/>
+  <arg name="rate_factor" default="1.0"/>
+  <arg name="gt_map" default="false"/>
+  <arg name="nav" default="false"/>
+  <arg name="noise" default="true"/>
+  <arg name="seed" default="0"/>
+  <arg name="config" default="$(find active_object_search)/config/simulator.yaml"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <node pkg="active_object_search" type="simulator" name="simulator" output="screen"
+        required="true">
+    <param name="world" value="$(arg world)"/>
+    <param name="start" value="$(arg start)" type="str"/>
+    <param name="rate_factor" value="$(arg rate_factor)"/>
+    <param name="gt_map" value="$(arg gt_map)"/>
+    <param name="noise" value="$(arg noise)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="config" value="$(arg config)"/>
+  </node>
+
+  <include if="$(arg nav)" file="$(find active_object_search)/launch/navigation.launch"/>
+</launch>
