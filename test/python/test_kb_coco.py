@@ -89,7 +89,8 @@ def test_annotations_give_presence(dataset):
     ann = read_coco_annotations(str(path))
     assert ann.file_names == ("a.png", "b.png", "c.png", "d.png")
     o = objects().object_id
-    assert ann.presence[1, o("cup")] == 1.0 and ann.presence.sum() == 6.0  # 2 + 2 (cup twice) + 1 + 1 (car unused)
+    assert ann.presence[1, o("cup")] == 1.0
+    assert ann.presence.sum() == 6.0  # 2 + 2 (cup twice counts once) + 1 + 1 (car unused)
 
 
 def test_classifier_pipeline_is_eq_5_1(dataset):

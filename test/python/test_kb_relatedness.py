@@ -1,6 +1,8 @@
 """Room-type similarity and the Eq. 5.9 matrix P(R_c | R_I) (thesis 5.5.3)."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -98,8 +100,8 @@ def test_shipped_similarity_symmetric_in_unit_range():
 
 
 def test_other_v_eq_recomputed():
-    m = kb.load_relatedness(v_eq=0.3)
-    np.testing.assert_allclose(np.diag(m), 0.3)
+    m = kb.load_relatedness(v_eq=0.6)
+    np.testing.assert_allclose(np.diag(m), 0.6)
     np.testing.assert_allclose(m.sum(axis=1), 1.0, atol=1e-9)
     np.testing.assert_allclose(m, m.T, atol=1e-15)
 
@@ -115,3 +117,11 @@ def _opts(v_eq: float) -> RelatednessOptions:
     o = RelatednessOptions()
     object.__setattr__(o, "v_eq", v_eq)
     return o
+
+
+def test_other_v_eq_rescaled_equals_recomputed():
+    recomputed = sensor_model_eq_5_9(kb.load_room_similarity(),
+                                     dataclasses.replace(OPTS, v_eq=0.55))
+    np.testing.assert_allclose(kb.load_relatedness(v_eq=0.55), recomputed, atol=1e-7)
+    np.testing.assert_allclose(kb.load_relatedness(temperature=OPTS.temperature),
+                               kb.load_relatedness(), atol=1e-7)

@@ -14,7 +14,8 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from active_object_search.core.vocab import room_types
-from active_object_search.kb.equations import kb_sums, object_presence, smoothed_kb
+from active_object_search.kb.equations import (kb_ratio, kb_sums, object_presence,
+                                               smoothed_kb)
 from active_object_search.kb.options import KbBuildOptions
 from active_object_search.kb.sources import Detections, KbSourceError, SceneMapping
 
@@ -57,11 +58,8 @@ def kb_from_sums(numerator: np.ndarray, denominator: np.ndarray,
         kin_rate = base[list(related)].mean(axis=0)
         prior[room] = options.kin_weight * kin_rate + (1.0 - options.kin_weight) * p_all
     kb = smoothed_kb(numerator, denominator, prior, options.prior_images)
-    raw = np.full(numerator.shape, np.nan)
-    ok = denominator > 0
-    raw[ok] = numerator[ok] / denominator[ok, None]
     assert kb.shape == (n_rooms, numerator.shape[1])
-    return KbBuild(kb, raw, denominator.copy(), estimated, p_all, dict(kin))
+    return KbBuild(kb, kb_ratio(numerator, denominator), denominator.copy(), estimated, p_all, dict(kin))
 
 
 def build_from_detections(detections: Detections, mapping: SceneMapping,

@@ -13,12 +13,11 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib
 import json
 import os
 import sys
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, Optional, Sequence
 
 import numpy as np
 
@@ -29,7 +28,6 @@ from active_object_search.kb.build import kb_from_sums
 from active_object_search.kb.coco import (kb_sums_from_coco, read_coco_annotations,
                                           read_place_probabilities)
 from active_object_search.kb.embeddings import embed_phrases, read_embeddings, read_phrases
-from active_object_search.kb.equations import kb_eq_5_1
 from active_object_search.kb.matrix_io import KbFileError, write_matrix
 from active_object_search.kb.options import KbBuildOptions, KbStarOptions, RelatednessOptions
 from active_object_search.kb.sources import KbSourceError, read_kin
@@ -108,18 +106,16 @@ def cmd_build_coco(args: argparse.Namespace) -> int:
                                  place_probabilities=read_place_probabilities(args.place_probs))
     for name in sums.dropped:
         print("dropped unreadable image %s" % name, file=sys.stderr)
-    rooms, objs = room_types(), objects()
     out = os.path.join(args.out, store.KB_FILE)
-    if args.exact:
-        kb = np.where(sums.denominator[:, None] > 0,
-                      sums.numerator / np.maximum(sums.denominator, 1e-300)[:, None], np.nan)
-        write_matrix(out, "room_type", rooms.names, objs.names, kb, store.KB_FORMAT)
-        print("wrote %s: Eq. 5.1 exactly over %d images (%d dropped); NaN rows: no images"
-              % (out, len(annotations.file_names), len(sums.dropped)))
-        return 0
     kin = read_kin(args.kin) if args.kin else {}
     build = kb_from_sums(sums.numerator, sums.denominator, kin,
                          _options(KbBuildOptions, args, BUILD_NAMES))
+    if args.exact:
+        write_matrix(out, "room_type", room_types().names, objects().names, build.raw,
+                     store.KB_FORMAT)
+        print("wrote %s: Eq. 5.1 exactly over %d images (%d dropped); NaN rows: no images"
+              % (out, len(annotations.file_names), len(sums.dropped)))
+        return 0
     store.write_kb(build, args.out)
     print("wrote %s: Eq. 5.1 over %d images (%d dropped), smoothed; %d room types estimated"
           % (out, len(annotations.file_names), len(sums.dropped), int(build.estimated.sum())))

@@ -44,7 +44,14 @@ def kb_eq_5_1(place_probabilities: np.ndarray, presence: np.ndarray) -> np.ndarr
     A room type whose place probabilities sum to 0 over all images has no defined value:
     its row is NaN (use :func:`smoothed_kb` to fill it).
     """
-    numerator, denominator = kb_sums(place_probabilities, presence)
+    return kb_ratio(*kb_sums(place_probabilities, presence))
+
+
+def kb_ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
+    """The ratio of Eq. 5.1 from its sums (:func:`kb_sums`); NaN rows where the
+    denominator is 0."""
+    numerator = np.asarray(numerator, dtype=float)
+    denominator = np.asarray(denominator, dtype=float)
     out = np.full(numerator.shape, np.nan)
     ok = denominator > 0
     out[ok] = numerator[ok] / denominator[ok, None]

@@ -34,10 +34,10 @@ class KbStarOptions:
     """KB* (Eq. 5.12): per-cell object probability from the per-image KB."""
 
     n_v: float = param(
-        1000.0, "cells", lo=1.0, section="5.5.5",
-        doc="N_v, cells visible in a typical image of the source: about 10 m^2 of surfaces "
-            "where objects can lie in a room photo, in 0.1 m cells (package's choice; "
-            "scale with (0.1 m / resolution)^2 for another object-map resolution)")
+        400.0, "cells", lo=1.0, section="5.5.5",
+        doc="N_v, cells visible in a typical photo of the source: a 4 m x 1 m footprint of "
+            "visible surface in 0.1 m cells, 2D-projected (the value of config/mapping.yaml "
+            "n_v; package's choice, the thesis gives none)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,9 +45,9 @@ class RelatednessOptions:
     """Room-type relatedness and the Eq. 5.9 matrix P(R_c | R_I)."""
 
     v_eq: float = param(
-        0.5, "", lo=0.0, hi=1.0, lo_open=True, hi_open=True, section="5.5.3",
-        doc="V_eq, the diagonal P(R_c = R_I | R_I); the thesis gives no value (package's "
-            "choice)")
+        0.3, "", lo=0.0, hi=1.0, lo_open=True, hi_open=True, section="5.5.3",
+        doc="V_eq, the diagonal P(R_c = R_I | R_I) (the value of config/mapping.yaml v_eq; "
+            "package's choice, the thesis gives none)")
     embedding_weight: float = param(
         0.5, "", lo=0.0, hi=1.0,
         doc="share of the name-embedding similarity in the room-type similarity; the rest "

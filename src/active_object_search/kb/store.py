@@ -181,16 +181,33 @@ def load_room_similarity(path: Optional[str] = None) -> np.ndarray:
 def load_relatedness(v_eq: Optional[float] = None, path: Optional[str] = None,
                      temperature: Optional[float] = None) -> np.ndarray:
     """The Eq. 5.9 matrix P(R_c | R_I), rows R_I (image type), columns R_c (cell type):
-    V_eq on the diagonal, symmetric, every row and column sums to 1. With ``v_eq`` and
-    ``temperature`` None the shipped file is read; otherwise it is recomputed from the
-    shipped similarity."""
-    if v_eq is None and temperature is None:
-        return _load_room_room(path or kb_dir(SENSOR_MODEL_FILE), "image_room_type")
-    defaults = RelatednessOptions()
-    options = dataclasses.replace(
-        defaults, v_eq=defaults.v_eq if v_eq is None else float(v_eq),
-        temperature=defaults.temperature if temperature is None else float(temperature))
-    return _readonly(sensor_model_eq_5_9(load_room_similarity(), options))
+    V_eq on the diagonal, symmetric, every row and column sums to 1, read-only.
+
+    With ``v_eq`` None the shipped file (V_eq = RelatednessOptions().v_eq) is read. Another
+    V_eq needs no recomputation: the matrix is V_eq I + (1 - V_eq) D with D independent of
+    V_eq, so it is rescaled from the shipped one. Another ``temperature`` recomputes it
+    from the shipped similarity."""
+    shipped = _load_room_room(path or kb_dir(SENSOR_MODEL_FILE), "image_room_type")
+    if temperature is not None:
+        defaults = RelatednessOptions()
+        options = dataclasses.replace(
+            defaults, v_eq=defaults.v_eq if v_eq is None else float(v_eq),
+            temperature=float(temperature))
+        return _readonly(sensor_model_eq_5_9(load_room_similarity(), options))
+    if v_eq is None:
+        return shipped
+    return _readonly(with_v_eq(shipped, float(v_eq)))
+
+
+def with_v_eq(model: np.ndarray, v_eq: float) -> np.ndarray:
+    """An Eq. 5.9 matrix with its diagonal changed to ``v_eq``, the off-diagonal part
+    scaled to keep every row summing to 1: v I + (1 - v) (M - v0 I) / (1 - v0)."""
+    if not 0.0 < v_eq < 1.0:
+        raise ValueError("Eq. 5.9: V_eq must be in (0, 1), got %r" % v_eq)
+    v0 = float(np.mean(np.diag(model)))
+    out = (1.0 - v_eq) / (1.0 - v0) * (model - v0 * np.eye(model.shape[0]))
+    np.fill_diagonal(out, v_eq)
+    return out
 
 
 @dataclasses.dataclass(frozen=True)
