@@ -195,13 +195,14 @@ def test_bad_cfg_errors_name_the_line():
 
 
 def test_full_yolov3_structure():
-    model = Darknet(parse_cfg_text(yolov3_cfg_text(416, 416)), 64, 96)
+    with torch.device("meta"):               # shapes only: no 250 MB of parameters
+        model = Darknet(parse_cfg_text(yolov3_cfg_text(416, 416)), 64, 96)
     assert len(model.layers) == 107
     assert [h.layer for h in model.heads] == [82, 94, 106]
     # the published yolov3.weights file is 248007048 bytes = 20 header + 4 x 62001757
     assert weight_count(model) == 62001757
     with torch.no_grad():
-        heads = model(torch.zeros(1, 3, 96, 64))
+        heads = model(torch.zeros(1, 3, 96, 64, device="meta"))
     assert [tuple(h.shape[1:]) for h in heads] == [(255, 3, 2), (255, 6, 4), (255, 12, 8)]
 
 

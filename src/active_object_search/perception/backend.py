@@ -18,9 +18,9 @@ class Frame:
     cloud: np.ndarray            # (h, w, 3) float32 organized cloud, optical frame, NaN
     stamp: float                 # seconds (sim time)
     turn_rate: float = 0.0       # rad/s from odometry when the image was taken
-    # camera pose in the simulator's world (x, y, z, roll, pitch, yaw); only the
-    # simulated backend uses it, the node fills it from ground truth in that mode
-    world_camera_pose: Optional[Tuple[float, float, float, float, float, float]] = None
+    # true robot pose (x, y, yaw) in the simulator's world at the image's time; only
+    # the simulated backend uses it (the node fills it from ground truth in that mode)
+    true_robot_pose: Optional[Tuple[float, float, float]] = None
 
 
 class VisionBackend(abc.ABC):

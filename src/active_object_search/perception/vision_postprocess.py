@@ -179,8 +179,9 @@ def high_confidence_objects(boxes: np.ndarray, probabilities: np.ndarray,
     valid = np.isfinite(cloud).all(axis=2) & (z > 0)
     for i in np.nonzero(conf > options.high_confidence)[0]:   # few boxes pass
         x1, y1, x2, y2 = boxes[i]
-        c0, c1 = int(max(np.floor(x1), 0)), int(min(np.ceil(x2), w))
-        r0, r1 = int(max(np.floor(y1), 0)), int(min(np.ceil(y2), h))
+        # the pixels whose centres (c + 0.5, r + 0.5) lie in the box
+        c0, c1 = int(max(np.ceil(x1 - 0.5), 0)), int(min(np.floor(x2 - 0.5) + 1, w))
+        r0, r1 = int(max(np.ceil(y1 - 0.5), 0)), int(min(np.floor(y2 - 0.5) + 1, h))
         if c1 <= c0 or r1 <= r0:
             continue
         window = valid[r0:r1, c0:c1]
