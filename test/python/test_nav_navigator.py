@@ -155,3 +155,25 @@ def test_cancel_stops_and_make_plan_works():
     assert 1.6 + 0.18 < at_wall[1] < 2.4 - 0.18
     none, why = nav.make_plan(Pose2D(1.0, 1.0, 0.0), Pose2D(3.05, 1.0, 0.0))
     assert none is None and "inside an obstacle" in why
+
+
+def test_flat_overrides_go_to_their_section():
+    from active_object_search.core.params import ParameterError
+    from active_object_search.navigation.navigator import merge_overrides
+    merged = merge_overrides({"controller": {"max_vel_x": 0.4}},
+                             {"max_vel_x": 0.3, "robot_radius": 0.2})
+    opts = from_dict(NavigationOptions, merged)
+    assert opts.controller.max_vel_x == 0.3 and opts.costmap.robot_radius == 0.2
+    with pytest.raises(ParameterError, match="max_vel_xx"):
+        merge_overrides({}, {"max_vel_xx": 1.0})
+
+
+def test_scan_endpoints_hits_no_returns_and_nan():
+    from active_object_search.navigation.scan import scan_endpoints
+    sensor = Pose2D(1.0, 2.0, math.pi / 2)
+    ends, hit, nan = scan_endpoints([1.0, 0.0, float("nan"), float("inf")], -math.pi / 2,
+                                    math.pi / 2, 0.02, 4.0, sensor, 3.0)
+    assert nan == 1 and hit.tolist() == [True, False, False]
+    # beam 0 at -90 deg in the sensor frame = world +x; beam 1 (no return) at 0 deg =
+    # world +y, 3 m long; beam 2 (NaN) dropped; beam 3 (inf) at 180 deg = world -y, 3 m
+    np.testing.assert_allclose(ends, [[2.0, 2.0], [1.0, 5.0], [1.0, -1.0]], atol=1e-12)

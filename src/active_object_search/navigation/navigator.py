@@ -16,12 +16,12 @@ from __future__ import annotations
 import dataclasses
 import enum
 import math
-from typing import List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from active_object_search.core.geometry import Pose2D
-from active_object_search.core.params import param
+from active_object_search.core.params import ParameterError, param
 from active_object_search.navigation import path as pathlib
 from active_object_search.navigation.controller import (Command, ControllerOptions,
                                                          ControlState, PathFollower)
@@ -57,6 +57,27 @@ class NavigationOptions:
     planner: PlannerOptions = PlannerOptions()
     controller: ControllerOptions = ControllerOptions()
     recovery: RecoveryOptions = RecoveryOptions()
+
+
+def merge_overrides(sections: Dict[str, Any], flat: Dict[str, Any]) -> Dict[str, Any]:
+    """YAML sections of NavigationOptions with flat ``name: value`` overrides (private
+    ROS parameters such as ``max_vel_x``) put into the section that declares the name.
+    Unknown names raise ParameterError naming them."""
+    out = {k: dict(v or {}) for k, v in sections.items()}
+    owners = {f.name: section for section, cls in _SECTION_TYPES.items()
+              for f in dataclasses.fields(cls)}
+    unknown = sorted(set(flat) - set(owners))
+    if unknown:
+        raise ParameterError("navigation: unknown parameter(s) %s; known: %s"
+                             % (", ".join(unknown), ", ".join(sorted(owners))))
+    for name, value in flat.items():
+        out.setdefault(owners[name], {})[name] = value
+    return out
+
+
+_SECTION_TYPES = {"server": ServerOptions, "costmap": CostmapOptions,
+                  "planner": PlannerOptions, "controller": ControllerOptions,
+                  "recovery": RecoveryOptions}
 
 
 class Outcome(enum.Enum):

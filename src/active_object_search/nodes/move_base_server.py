@@ -1,0 +1,348 @@
+"""move_base-compatible navigation server (thin ROS adapter of navigation.navigator).
+
+Offers ``move_base_msgs/MoveBaseAction`` on ``move_base`` with move_base's contract (empty
+result; the outcome is the goal status and its text; feedback carries the current pose;
+preemption and cancel stop the robot), ``move_base_simple/goal``, ``~make_plan``
+(nav_msgs/GetPlan) and the global plan on ``~plan``. Inputs: ``/map`` (latched; may grow
+or move its origin or frame: the active goal is re-planned), ``/scan_costmap`` (falling
+back to ``/scan`` when it is silent) for the obstacle layer and the path check, tf
+``<map frame> -> base_footprint`` for the pose. Output: ``/cmd_vel``. Runs on sim time.
+"""
+from __future__ import annotations
+
+import math
+import threading
+from typing import Optional
+
+import actionlib
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped, Quaternion, Twist
+from move_base_msgs.msg import (MoveBaseAction, MoveBaseActionGoal, MoveBaseFeedback,
+                                MoveBaseResult)
+from nav_msgs.msg import OccupancyGrid, Path
+from nav_msgs.srv import GetPlan, GetPlanResponse
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import String
+
+from active_object_search import config_path
+from active_object_search.core.geometry import (Pose2D, compose, quaternion_from_yaw,
+                                                yaw_from_quaternion)
+from active_object_search.core.params import ParameterError, from_dict, load_yaml
+from active_object_search.navigation.grid import GridMap
+from active_object_search.navigation.navigator import (NavigationOptions, Navigator,
+                                                       Outcome, merge_overrides)
+from active_object_search.navigation.scan import scan_endpoints
+
+_FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance"}
+
+
+def pose_msg_to_2d(pose) -> Pose2D:
+    q = pose.orientation
+    if not all(math.isfinite(v) for v in (pose.position.x, pose.position.y, q.x, q.y, q.z,
+                                          q.w)):
+        raise ValueError("pose has NaN/inf values")
+    if abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) > 1e-2:
+        raise ValueError("orientation is not a unit quaternion (%.3f %.3f %.3f %.3f)"
+                         % (q.x, q.y, q.z, q.w))
+    return Pose2D(pose.position.x, pose.position.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
+
+
+def transform_to_2d(tf) -> Pose2D:
+    t, q = tf.transform.translation, tf.transform.rotation
+    return Pose2D(t.x, t.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
+
+
+def pose_stamped(p: Pose2D, frame: str, stamp) -> PoseStamped:
+    msg = PoseStamped()
+    msg.header.frame_id = frame
+    msg.header.stamp = stamp
+    msg.pose.position.x, msg.pose.position.y = p.x, p.y
+    msg.pose.orientation = Quaternion(*quaternion_from_yaw(p.theta))
+    return msg
+
+
+class MoveBaseServer:
+    def __init__(self) -> None:
+        path = rospy.get_param("~config", config_path("navigation.yaml"))
+        private = {}
+        for key in rospy.get_param_names():
+            prefix = rospy.get_name() + "/"
+            if key.startswith(prefix) and "/" not in key[len(prefix):]:
+                name = key[len(prefix):]
+                if name not in _FLAT_SKIP:
+                    private[name] = rospy.get_param(key)
+        self.options: NavigationOptions = from_dict(
+            NavigationOptions, merge_overrides(load_yaml(path), private))
+        self.global_frame = rospy.get_param("~global_frame", "map")
+        self.base_frame = rospy.get_param("~robot_base_frame", "base_footprint")
+        self.transform_tolerance = float(rospy.get_param("~transform_tolerance", 0.5))
+        self.nav = Navigator(self.options)
+        self.lock = threading.RLock()
+        self.map_frame = self.global_frame
+        self.goal_msg: Optional[PoseStamped] = None
+        self.drops = {"scan_tf": 0, "scan_nan_beams": 0, "pose_tf": 0, "bad_goal": 0,
+                      "bad_map": 0}
+        self.last_costmap_scan = rospy.Time(0)
+        self.idle_zero_ticks = 0
+        self.no_pose_since: Optional[rospy.Time] = None
+        self.last_plan_count = -1
+
+        self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
+        self.status_pub = rospy.Publisher("~nav_status", String, queue_size=1, latch=True)
+        self.goal_pub = rospy.Publisher("move_base/goal", MoveBaseActionGoal, queue_size=1)
+
+        self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction,
+                                                   auto_start=False)
+        self.server.register_goal_callback(self.on_goal)
+        self.server.register_preempt_callback(self.on_preempt)
+        rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
+        rospy.Subscriber("scan_costmap", LaserScan, self.on_scan, callback_args=True,
+                         queue_size=1)
+        rospy.Subscriber("scan", LaserScan, self.on_scan, callback_args=False, queue_size=1)
+        rospy.Subscriber("move_base_simple/goal", PoseStamped, self.on_simple_goal,
+                         queue_size=1)
+        rospy.Service("~make_plan", GetPlan, self.on_make_plan)
+        self.server.start()
+        period = 1.0 / self.options.server.controller_frequency
+        self.timer = rospy.Timer(rospy.Duration(period), self.on_timer)
+        rospy.loginfo("move_base_server: ready (%s, max_vel_x %.2f m/s, max_vel_theta "
+                      "%.2f rad/s)", path, self.options.controller.max_vel_x,
+                      self.options.controller.max_vel_theta)
+
+    # --------------------------------------------------------------- helpers
+    def _lookup(self, target: str, source: str, stamp, timeout: float = 0.1) -> Pose2D:
+        tf = self.tf_buffer.lookup_transform(target, source, stamp, rospy.Duration(timeout))
+        return transform_to_2d(tf)
+
+    def robot_pose(self) -> Optional[Pose2D]:
+        try:
+            tf = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame,
+                                                 rospy.Time(0), rospy.Duration(0.05))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                tf2_ros.ExtrapolationException) as err:
+            self.drops["pose_tf"] += 1
+            rospy.logwarn_throttle(5.0, "move_base_server: no robot pose %s -> %s (%s); "
+                                   "dropped %d times" % (self.map_frame, self.base_frame,
+                                                         err, self.drops["pose_tf"]))
+            return None
+        age = (rospy.Time.now() - tf.header.stamp).to_sec()
+        if age > self.transform_tolerance and tf.header.stamp != rospy.Time(0):
+            self.drops["pose_tf"] += 1
+            rospy.logwarn_throttle(5.0, "move_base_server: robot pose is %.2f s old "
+                                   "(transform_tolerance %.2f)" % (age,
+                                                                  self.transform_tolerance))
+            return None
+        return transform_to_2d(tf)
+
+    def goal_in_map(self, msg: PoseStamped) -> Pose2D:
+        """The goal in the map frame; ValueError/tf errors when it cannot be."""
+        goal = pose_msg_to_2d(msg.pose)
+        frame = msg.header.frame_id or self.map_frame
+        if frame.lstrip("/") == self.map_frame.lstrip("/"):
+            return goal
+        stamp = msg.header.stamp
+        try:
+            tf = self._lookup(self.map_frame, frame, stamp, 0.2)
+        except tf2_ros.ExtrapolationException:
+            tf = self._lookup(self.map_frame, frame, rospy.Time(0), 0.2)
+        return compose(tf, goal)
+
+    def publish_cmd(self, v: float, w: float) -> None:
+        t = Twist()
+        t.linear.x, t.angular.z = v, w
+        self.cmd_pub.publish(t)
+
+    def publish_plan(self) -> None:
+        if self.nav.plan is None:
+            poses = np.zeros((0, 3))
+        else:
+            yaw = self.nav.follower.goal_yaw
+            poses = self.nav.dense_plan(self.nav.plan, yaw)
+        self.plan_pub.publish(self.path_msg(poses))
+
+    def path_msg(self, poses: np.ndarray) -> Path:
+        msg = Path()
+        msg.header.frame_id = self.map_frame
+        msg.header.stamp = rospy.Time.now()
+        msg.poses = [pose_stamped(Pose2D(*p), self.map_frame, msg.header.stamp)
+                     for p in poses]
+        return msg
+
+    def _status(self, text: str) -> None:
+        self.status_pub.publish(String(data="%s; drops %s" % (text, self.drops)))
+
+    # ------------------------------------------------------------- callbacks
+    def on_map(self, msg: OccupancyGrid) -> None:
+        info = msg.info
+        try:
+            grid = GridMap.from_flat(msg.data, info.width, info.height, info.resolution,
+                                     pose_msg_to_2d(info.origin),
+                                     msg.header.frame_id or self.global_frame)
+        except ValueError as err:
+            self.drops["bad_map"] += 1
+            rospy.logwarn("move_base_server: map dropped: %s" % err)
+            return
+        with self.lock:
+            self.map_frame = grid.frame_id.lstrip("/")
+            self.nav.set_map(grid)
+            if self.goal_msg is not None and self.nav.outcome == Outcome.ACTIVE:
+                try:
+                    self.nav.update_goal(self.goal_in_map(self.goal_msg))
+                except (ValueError, tf2_ros.TransformException) as err:
+                    rospy.logwarn("move_base_server: goal not re-expressed in the new "
+                                  "map frame (%s); keeping it" % err)
+        rospy.loginfo("move_base_server: map %dx%d at %.3f m in %s" % (
+            info.width, info.height, info.resolution, self.map_frame))
+
+    def on_scan(self, msg: LaserScan, from_costmap: bool) -> None:
+        now = rospy.Time.now()
+        if from_costmap:
+            self.last_costmap_scan = now
+        elif (now - self.last_costmap_scan).to_sec() < 2.0 * self.options.server.scan_timeout \
+                and self.last_costmap_scan != rospy.Time(0):
+            return   # /scan_costmap is alive: it already holds the LIDAR's obstacles
+        if len(msg.ranges) == 0:
+            return
+        try:
+            sensor = self._lookup(self.map_frame, msg.header.frame_id, msg.header.stamp, 0.1)
+        except tf2_ros.TransformException as err:
+            self.drops["scan_tf"] += 1
+            rospy.logwarn_throttle(5.0, "move_base_server: scan dropped, no tf %s -> %s at "
+                                   "its stamp (%s); %d dropped" % (
+                                       self.map_frame, msg.header.frame_id, err,
+                                       self.drops["scan_tf"]))
+            return
+        ends, hit, nan = scan_endpoints(msg.ranges, msg.angle_min, msg.angle_increment,
+                                        msg.range_min, msg.range_max, sensor,
+                                        self.options.costmap.raytrace_range)
+        if nan:
+            self.drops["scan_nan_beams"] += nan
+            rospy.logwarn_throttle(10.0, "move_base_server: %d NaN beams dropped so far"
+                                   % self.drops["scan_nan_beams"])
+        with self.lock:
+            self.nav.add_scan((sensor.x, sensor.y), ends, hit, msg.header.stamp.to_sec())
+
+    def on_simple_goal(self, msg: PoseStamped) -> None:
+        action_goal = MoveBaseActionGoal()
+        action_goal.header.stamp = rospy.Time.now()
+        action_goal.goal.target_pose = msg
+        self.goal_pub.publish(action_goal)
+
+    def on_goal(self) -> None:
+        with self.lock:
+            goal = self.server.accept_new_goal()
+            msg = goal.target_pose
+            pose = self.robot_pose()
+            try:
+                target = self.goal_in_map(msg)
+            except (ValueError, tf2_ros.TransformException) as err:
+                self.drops["bad_goal"] += 1
+                self.nav.cancel()
+                self.server.set_aborted(MoveBaseResult(), "Goal rejected: %s" % err)
+                return
+            if pose is None:
+                self.nav.cancel()
+                self.server.set_aborted(MoveBaseResult(), "Goal rejected: no robot pose "
+                                        "(tf %s -> %s)" % (self.map_frame, self.base_frame))
+                return
+            self.goal_msg = msg
+            step = self.nav.set_goal(target, pose, rospy.Time.now().to_sec())
+            if step.outcome == Outcome.ABORTED:
+                rospy.logwarn("move_base_server: goal (%.2f, %.2f) aborted: %s"
+                              % (target.x, target.y, step.text))
+                self.server.set_aborted(MoveBaseResult(), step.text)
+                self.goal_msg = None
+                self.publish_cmd(0.0, 0.0)
+            else:
+                rospy.loginfo("move_base_server: new goal (%.2f, %.2f, %.2f) in %s"
+                              % (target.x, target.y, target.theta, self.map_frame))
+            self.publish_plan()
+
+    def on_preempt(self) -> None:
+        with self.lock:
+            if self.server.is_new_goal_available():
+                return          # on_goal takes over
+            self.nav.cancel()
+            self.goal_msg = None
+            self.publish_cmd(0.0, 0.0)
+            self.idle_zero_ticks = 5
+            if self.server.is_active():
+                self.server.set_preempted(MoveBaseResult(), "Goal cancelled.")
+            self.publish_plan()
+
+    def on_make_plan(self, req) -> GetPlanResponse:
+        with self.lock:
+            try:
+                if req.start.header.frame_id:
+                    start = self.goal_in_map(req.start)
+                else:
+                    start = self.robot_pose()
+                    if start is None:
+                        raise ValueError("no robot pose")
+                goal = self.goal_in_map(req.goal)
+            except (ValueError, tf2_ros.TransformException) as err:
+                rospy.logwarn("move_base_server: make_plan refused: %s" % err)
+                return GetPlanResponse(plan=self.path_msg(np.zeros((0, 3))))
+            poses, why = self.nav.make_plan(start, goal)
+        if poses is None:
+            rospy.loginfo("move_base_server: make_plan found no plan: %s" % why)
+            poses = np.zeros((0, 3))
+        return GetPlanResponse(plan=self.path_msg(poses))
+
+    def on_timer(self, _event) -> None:
+        with self.lock:
+            if not self.server.is_active() or self.nav.outcome != Outcome.ACTIVE:
+                if self.idle_zero_ticks > 0:
+                    self.idle_zero_ticks -= 1
+                    self.publish_cmd(0.0, 0.0)
+                return
+            now = rospy.Time.now()
+            pose = self.robot_pose()
+            if pose is None:
+                self.publish_cmd(0.0, 0.0)
+                if self.no_pose_since is None:
+                    self.no_pose_since = now
+                elif (now - self.no_pose_since).to_sec() > 5.0:
+                    self.nav.cancel()
+                    self.server.set_aborted(MoveBaseResult(), "No robot pose (tf %s -> %s) "
+                                            "for 5 s." % (self.map_frame, self.base_frame))
+                    self.no_pose_since = None
+                return
+            self.no_pose_since = None
+            step = self.nav.step(pose, now.to_sec())
+            self.publish_cmd(step.v, step.w)
+            if self.nav.plan_count != self.last_plan_count:
+                self.last_plan_count = self.nav.plan_count
+                self.publish_plan()
+            if step.outcome == Outcome.SUCCEEDED:
+                self.idle_zero_ticks = 5
+                self.goal_msg = None
+                self.server.set_succeeded(MoveBaseResult(), step.text)
+                self._status("succeeded")
+            elif step.outcome == Outcome.ABORTED:
+                self.idle_zero_ticks = 5
+                self.goal_msg = None
+                rospy.logwarn("move_base_server: aborted: %s" % step.text)
+                self.server.set_aborted(MoveBaseResult(), step.text)
+                self._status("aborted: " + step.text)
+            else:
+                fb = MoveBaseFeedback()
+                fb.base_position = pose_stamped(pose, self.map_frame, now)
+                self.server.publish_feedback(fb)
+                if step.state.startswith("recovery"):
+                    rospy.loginfo_throttle(2.0, "move_base_server: " + step.state)
+
+
+def main() -> None:
+    rospy.init_node("move_base")
+    try:
+        MoveBaseServer()
+    except ParameterError as err:
+        rospy.logfatal("move_base_server: bad parameters: %s" % err)
+        raise SystemExit(1)
+    rospy.spin()
