@@ -168,3 +168,24 @@ def test_missing_place_probabilities_is_an_error(dataset):
     with pytest.raises(KbSourceError, match="no place probabilities"):
         kb_sums_from_coco(read_coco_annotations(str(path)), str(images_dir),
                           place_probabilities={"a.png": np.ones(60)})
+
+
+def test_vision_backend_places_cnn_plugs_in(dataset, tmp_path):
+    # the vision backend's Places CNN with random weights written here in its checkpoint
+    # format: the pipeline runs it and gets 60 room-type probabilities per image
+    import torch  # imported here: only this test needs it
+
+    from active_object_search.kb.coco import places_cnn_classifier
+    from active_object_search.perception.cnn.places import ResNet18
+    torch.manual_seed(0)
+    checkpoint = tmp_path / "places365_resnet18.pth"
+    torch.save({"state_dict": ResNet18(365).state_dict()}, str(checkpoint))
+    classify = places_cnn_classifier(str(checkpoint))
+    path, images_dir = dataset
+    sums = kb_sums_from_coco(read_coco_annotations(str(path)), str(images_dir),
+                             classifier=classify)
+    # every image adds a full distribution over the 60 types: weights sum to 4 images
+    np.testing.assert_allclose(sums.denominator.sum(), 4.0, rtol=1e-9)
+    # cup is in images a and b: its column sums to their total weight, 2
+    np.testing.assert_allclose(sums.numerator[:, objects().object_id("cup")].sum(), 2.0,
+                               rtol=1e-9)

@@ -156,3 +156,33 @@ def read_place_probabilities(path: str) -> Dict[str, np.ndarray]:
         except ValueError as err:
             raise KbSourceError("%s: line %d: %s" % (path, line_no, err)) from err
     return out
+
+
+def places_cnn_classifier(checkpoint: str, config: Optional[str] = None) -> PlaceClassifier:
+    """The vision backend's Places CNN (``perception.cnn.places``) as a place classifier
+    for this pipeline: architecture, category list and preprocessing from the ``cnn``
+    section of ``config`` (default ``config/perception.yaml``), weights from
+    ``checkpoint``; outputs cut to the 60 room types and renormalised as the vision node
+    does (6.4.3). For ``scripts/kb build-coco --classifier
+    active_object_search.kb.coco:places_cnn_classifier --classifier-arg CHECKPOINT``."""
+    from active_object_search import config_path
+    from active_object_search.core.params import load_options
+    from active_object_search.perception.cnn.places import (PlacesClassifier,
+                                                            PlacesPreprocess,
+                                                            room_type_indices)
+    from active_object_search.perception.cnn_backend import CnnOptions, default_categories
+    from active_object_search.perception.vision_postprocess import (
+        room_type_probabilities as indoor_probabilities)
+
+    options = load_options(CnnOptions, config or config_path("perception.yaml"), "cnn")
+    places = PlacesClassifier(
+        options.places_architecture, checkpoint,
+        options.places_categories or default_categories(options.places_architecture),
+        PlacesPreprocess(options.places_input, options.places_scale, options.places_mean,
+                         options.places_std, options.places_bgr))
+    indices = room_type_indices(places.categories, room_types().names)
+
+    def classify(rgb: np.ndarray) -> np.ndarray:
+        return indoor_probabilities(places.classify(rgb), indices).astype(float)
+
+    return classify
