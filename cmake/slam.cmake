@@ -23,13 +23,11 @@ endif()
 add_executable(slam_offline src/slam/slam_offline_main.cpp)
 target_link_libraries(slam_offline aos_slam)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/slam/slam_node_main.cpp)
-  add_executable(slam_node
-    src/slam/slam_node_main.cpp
-    src/slam/slam_node.cpp
-    src/slam/ros_conversion.cpp)
-  target_link_libraries(slam_node aos_slam ${catkin_LIBRARIES})
-endif()
+add_executable(slam_node
+  src/slam/slam_node_main.cpp
+  src/slam/slam_node.cpp
+  src/slam/ros_conversion.cpp)
+target_link_libraries(slam_node aos_slam ${catkin_LIBRARIES})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_slam_core
@@ -41,13 +39,12 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_slam_core)
     target_link_libraries(test_slam_core aos_slam)
   endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/cpp/slam/test_ros_conversion.cpp)
-    catkin_add_gtest(test_slam_ros_conversion
-      test/cpp/slam/test_ros_conversion.cpp
-      src/slam/ros_conversion.cpp
-      test/cpp/slam/test_main.cpp)
-    if(TARGET test_slam_ros_conversion)
-      target_link_libraries(test_slam_ros_conversion aos_slam ${catkin_LIBRARIES})
-    endif()
+  catkin_add_gtest(test_slam_ros_conversion
+    test/cpp/slam/test_ros_conversion.cpp
+    src/slam/ros_conversion.cpp
+    test/cpp/slam/test_main.cpp)
+  if(TARGET test_slam_ros_conversion)
+    target_include_directories(test_slam_ros_conversion PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/slam)
+    target_link_libraries(test_slam_ros_conversion aos_slam ${catkin_LIBRARIES})
   endif()
 endif()

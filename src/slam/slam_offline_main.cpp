@@ -6,6 +6,7 @@
 //                [--map FILE.pgm] [--occ-thresh 0.25] [--NAME VALUE ...]
 // where NAME is a slam_gmapping parameter (particles, delta, maxUrange, srr, ...).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -38,6 +39,7 @@ void writePgm(const aos::slam::TernaryMap& m, const std::string& path) {
 int run(int argc, char** argv) {
   std::string log, trajectory_path, online_path, map_path;
   double occ_thresh = 0.25;
+  double angle_increment_deg = -1.0;  // < 0: the reader's FLASER convention (1 deg)
   aos::slam::SlamOptions options;
   // The Intel log's SICK reports 81.83 m for "no return": readings above maxRange are
   // ignored; maxUrange (slam_gmapping default 80) bounds what a beam may clear.
@@ -54,13 +56,16 @@ int run(int argc, char** argv) {
     else if (name == "online") online_path = v;
     else if (name == "map") map_path = v;
     else if (name == "occ-thresh") occ_thresh = std::stod(v);
+    else if (name == "angle-increment-deg") angle_increment_deg = std::stod(v);
     else if (name == "seed") options.seed = std::stoull(v);
     else aos::slam::setSlamOption(&options, name, std::stod(v));
   }
   if (log.empty()) throw std::invalid_argument("--log is required");
 
   const auto t_read = std::chrono::steady_clock::now();
-  const std::vector<aos::slam::CarmenScan> scans = aos::slam::readCarmenLog(log);
+  std::vector<aos::slam::CarmenScan> scans = aos::slam::readCarmenLog(log);
+  if (angle_increment_deg > 0.0)
+    for (auto& s : scans) s.scan.angle_increment = angle_increment_deg * M_PI / 180.0;
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
   if (scans.empty()) throw std::runtime_error("no FLASER lines in " + log);

@@ -1,0 +1,137 @@
+"""slam_benchmark: the RBPF SLAM over a whole CARMEN log, scored with the Kümmerle et al.
+2009 relation metric.
+
+Runs the C++ offline runner (``slam_offline``, the same core the node uses) once, fills in
+the poses of the scans the filter did not process (forward and blended, see fill_in), and
+prints the errors, the particle count and the real-time factor (log duration / the runner's
+processing wall time). Writes the corrected trajectory (every scan, blended fill-in) and a
+PNG of the final map (the best particle's scans re-registered along its path).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import carmen, fill_in, plot, relations
+
+
+def find_runner(explicit: str | None) -> str:
+    """The slam_offline executable: --runner, $AOS_SLAM_OFFLINE, the catkin workspace, PATH."""
+    if explicit:
+        return explicit
+    env = os.environ.get("AOS_SLAM_OFFLINE")
+    if env:
+        return env
+    try:
+        from catkin.find_in_workspaces import find_in_workspaces
+        found = find_in_workspaces(search_dirs=["libexec"], project="active_object_search",
+                                   path="slam_offline", first_match_only=True)
+        if found:
+            return found[0]
+    except ImportError:
+        pass
+    which = shutil.which("slam_offline")
+    if which:
+        return which
+    raise SystemExit("slam_benchmark: cannot find the slam_offline executable; build the "
+                     "workspace (make build) or pass --runner")
+
+
+def parse_runner_output(text: str) -> dict[str, str]:
+    """The key=value pairs of the runner's summary line."""
+    for line in reversed(text.strip().splitlines()):
+        if "processing_wall_s=" in line:
+            return dict(kv.split("=", 1) for kv in line.split() if "=" in kv)
+    raise ValueError(f"slam_offline printed no summary line:\n{text}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="slam_benchmark", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--log", required=True, help="CARMEN log (.clf or .clf.gz)")
+    ap.add_argument("--relations", required=True, help="Kümmerle relations file")
+    ap.add_argument("--particles", type=int, default=30)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out-dir", default="slam_benchmark_out",
+                    help="where the trajectory and map PNG go (created)")
+    ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                    help="slam_gmapping-named filter parameter, e.g. linearUpdate=0.5")
+    ap.add_argument("--runner", help="path of the slam_offline executable")
+    ap.add_argument("--max-dt", type=float, default=0.1,
+                    help="largest relation-to-scan time gap [s]")
+    args = ap.parse_args(argv)
+
+    params: dict[str, str] = {}
+    for p in args.param:
+        if "=" not in p:
+            ap.error(f"--param expects NAME=VALUE, got {p!r}")
+        k, v = p.split("=", 1)
+        params[k] = v
+    params["particles"] = str(args.particles)
+    lin = float(params.get("linearUpdate", 1.0))
+    ang = float(params.get("angularUpdate", 0.5))
+
+    log = carmen.read_carmen(args.log)
+    rel = relations.read_relations(args.relations)
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    runner = find_runner(args.runner)
+    with tempfile.TemporaryDirectory() as tmp:
+        traj_f, online_f, map_f = (Path(tmp) / n for n in ("traj.txt", "online.txt", "map.pgm"))
+        cmd = [runner, "--log", args.log, "--seed", str(args.seed), "--trajectory", str(traj_f),
+               "--online", str(online_f), "--map", str(map_f)]
+        for k, v in params.items():
+            cmd += [f"--{k}", v]
+        t0 = time.monotonic()
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        runner_wall = time.monotonic() - t0
+        if proc.returncode != 0:
+            sys.stderr.write(proc.stderr)
+            raise SystemExit(f"slam_benchmark: slam_offline failed (exit {proc.returncode})")
+        summary = parse_runner_output(proc.stdout)
+        traj = np.loadtxt(traj_f, ndmin=2)
+        online = np.loadtxt(online_f, ndmin=2)
+        idx = traj[:, 0].astype(int)
+        processed_poses = traj[:, 2:5]
+        if len(online) != len(log.stamps):
+            raise SystemExit(f"runner saw {len(online)} scans, the Python reader {len(log.stamps)}")
+        forward = fill_in.fill_forward(log.odometry, idx, processed_poses)
+        blended = fill_in.fill_blended(log.odometry, idx, processed_poses, lin, ang)
+        e_blend = relations.relation_errors(log.stamps, blended, rel, args.max_dt)
+        e_fwd = relations.relation_errors(log.stamps, forward, rel, args.max_dt)
+        e_online = relations.relation_errors(log.stamps, online[:, 2:5], rel, args.max_dt)
+        e_odom = relations.relation_errors(log.stamps, log.odometry, rel, args.max_dt)
+        traj_out = out / "slam_trajectory.txt"
+        np.savetxt(traj_out, np.column_stack([np.arange(len(blended)), log.stamps, blended,
+                                              np.isin(np.arange(len(blended)), idx)]),
+                   fmt=["%d", "%.6f", "%.5f", "%.5f", "%.6f", "%d"],
+                   header="scan_index stamp x y theta processed (blended fill-in)")
+        png_out = out / "slam_map.png"
+        plot.map_png_with_trajectory(map_f, blended, png_out)
+
+    wall = float(summary["processing_wall_s"])
+    rtf = log.duration / wall if wall > 0 else float("inf")
+    print(f"log: {args.log}: {len(log.stamps)} scans over {log.duration:.1f} s; "
+          f"{len(rel.t1)} relations")
+    print(f"filter: {summary['processed']} scans processed, {summary['resamplings']} resamplings, "
+          f"{args.particles} particles, seed {args.seed}, params {params}")
+    print(f"time: processing {wall:.2f} s wall ({float(summary['processing_cpu_s']):.2f} s CPU, "
+          f"one thread), runner total {runner_wall:.2f} s incl. reading")
+    for name, e in (("blended", e_blend), ("forward", e_fwd), ("online", e_online),
+                    ("odometry", e_odom)):
+        print(f"{name:>9}: trans {e.trans_mean:.4f} +- {e.trans_std:.4f} m, "
+              f"rot {e.rot_mean_deg:.3f} +- {e.rot_std_deg:.3f} deg")
+    print(f"wrote {traj_out} and {png_out}")
+    print(f"trans_err_mean={e_blend.trans_mean:.4f} trans_err_std={e_blend.trans_std:.4f} "
+          f"rot_err_mean_deg={e_blend.rot_mean_deg:.3f} rot_err_std_deg={e_blend.rot_std_deg:.3f} "
+          f"trans_err_mean_forward={e_fwd.trans_mean:.4f} real_time_factor={rtf:.1f} "
+          f"particles={args.particles}")
+    return 0
