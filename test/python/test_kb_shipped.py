@@ -102,3 +102,37 @@ def test_unknown_names_are_clear_errors(capsys):
     assert cli.main(["show", "--object", "spoon", "--matrix", "relatedness"]) == 2
     assert cli.main(["kb-star", "--n-v", "0.5", "--out", "/nonexistent/x.csv"]) == 2
     assert "n_v" in capsys.readouterr().err
+
+
+def test_build_options_reach_the_build(tmp_path):
+    out = tmp_path / "t09"
+    assert cli.main(["build", "--threshold", "0.9", "--out", str(out)]) == 0
+    strict = store.load_kb(str(out / store.KB_FILE))
+    shipped = kb.load_kb()
+    # no knife is detected with confidence >= 0.9 in the source, while 25 are at >= 0.5:
+    # with the same prior, the knife column falls in every room type that had one, and
+    # cannot rise anywhere (the overall rate it is smoothed towards falls too)
+    knife = objects().object_id("knife")
+    assert np.all(strict[:, knife] <= shipped[:, knife])
+    assert strict[room_types().room_id("kitchen"), knife] < \
+        shipped[room_types().room_id("kitchen"), knife]
+    # the effective image counts do not depend on the threshold
+    with open(out / store.ROOM_INFO_FILE, encoding="utf-8") as a, \
+            open(store.kb_dir(store.ROOM_INFO_FILE), encoding="utf-8") as b:
+        assert a.read() == b.read()
+
+
+def test_bad_option_names_the_field(tmp_path, capsys):
+    assert cli.main(["build", "--prior-images", "0", "--out", str(tmp_path)]) == 2
+    assert "prior_images" in capsys.readouterr().err
+
+
+def test_table_rows_are_the_top_five(capsys):
+    assert cli.main(["table", "--objects", "toilet", "wine glass"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 4
+    column = kb.load_kb()[:, objects().object_id("wine glass")]
+    top = np.argsort(-column)[:5]
+    cells = [c.strip() for c in lines[3].strip("|").split("|")]
+    assert cells[0] == "wine glass"
+    assert [c.split()[0].rstrip("*") for c in cells[1:]] == [room_types().name(i) for i in top]

@@ -164,13 +164,14 @@ def load_kb(path: Optional[str] = None) -> np.ndarray:
     return kb
 
 
-def load_kb_star(n_v: Optional[float] = None, path: Optional[str] = None) -> np.ndarray:
+def load_kb_star(n_v: Optional[float] = None, path: Optional[str] = None,
+                 kb_path: Optional[str] = None) -> np.ndarray:
     """KB*[r, o] = P(object o in one cell of room type r) (Eq. 5.12), (60 x 61). With
-    ``n_v`` None the shipped file (N_v = KbStarOptions().n_v) is read, else KB* is
-    computed from the shipped KB with that N_v."""
+    ``n_v`` None the shipped file ``path`` (N_v = KbStarOptions().n_v) is read, else KB*
+    is computed with that N_v from the KB at ``kb_path`` (default: the shipped KB)."""
     if n_v is None:
         return _load_room_object(path or kb_dir(KB_STAR_FILE))
-    return _readonly(kb_star_eq_5_12(load_kb(path), float(n_v)))
+    return _readonly(kb_star_eq_5_12(load_kb(kb_path), float(n_v)))
 
 
 def load_room_similarity(path: Optional[str] = None) -> np.ndarray:
