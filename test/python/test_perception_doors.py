@@ -93,7 +93,8 @@ def wall_segments(doorway=True, blocked=False):
 
 
 @pytest.mark.parametrize("d,s,theta", [(0.6, 0.0, 0.0), (0.5, 0.2, math.radians(35)),
-                                       (0.6, -0.1, math.radians(-100))])
+                                       (0.6, -0.1, math.radians(-100)),
+                                       (0.6, 0.0, math.radians(115))])  # behind-left
 def test_doorway_found_with_pose_within_5cm_and_5deg(d, s, theta):
     cloud = camera_view(to_robot(surfaces(True), d, s, theta))
     laser = laser_points(wall_segments(True), d, s, theta)
@@ -103,10 +104,11 @@ def test_doorway_found_with_pose_within_5cm_and_5deg(d, s, theta):
     c, sn = math.cos(theta), math.sin(theta)
     cx, cy = c * (d + T / 2) - sn * s, sn * (d + T / 2) + c * s
     assert math.hypot(door.x - cx, door.y - cy) < 0.05
-    err = math.atan2(math.sin(door.yaw - theta), math.cos(door.yaw - theta))
+    # 5.4.3: the doorway faces the robot's positive x direction
+    expect = theta if math.cos(theta) > 0 else theta + math.pi
+    err = math.atan2(math.sin(door.yaw - expect), math.cos(door.yaw - expect))
     assert abs(err) < math.radians(5)
-    # facing out of the room: away from the robot
-    assert math.cos(door.yaw) * door.x + math.sin(door.yaw) * door.y > 0
+    assert math.cos(door.yaw) > 0
     assert door.width == pytest.approx(GAP, abs=0.1)
     assert door.depth == pytest.approx(T, abs=0.06)
 
@@ -121,6 +123,8 @@ def test_wall_without_opening_gives_no_doorway():
 def test_blocked_doorway_is_rejected_by_the_red_area():
     cloud = camera_view(to_robot(surfaces(True), 0.6, 0.0, 0.0))
     laser = laser_points(wall_segments(True, blocked=True), 0.6, 0.0, 0.0)
+    assert len(detect_doorways(cloud, laser_points(wall_segments(True), 0.6, 0.0, 0.0),
+                               OPTS).doorways) == 1      # the same doorway, not blocked
     result = detect_doorways(cloud, laser, OPTS)
     assert result.doorways == []
     assert result.rejected_laser == 1

@@ -11,8 +11,8 @@ figures 5.7, 6.3, 6.4).
    cloud's stamp: fewer than 5 points in the red area (inside the doorway and in front of
    and behind it: the passage must be free), more than 30 in the green areas (beside it:
    there must be a wall).
-5. Pose at the rectangle centre, oriented along the short axis, pointing away from the
-   robot (out of the room).
+5. Pose at the rectangle centre, oriented along the short axis, pointing in the robot's
+   positive x direction (out of the room the robot is driving out of).
 """
 from __future__ import annotations
 
@@ -72,7 +72,7 @@ class Rectangle:
     width: float           # long side, m (along the wall)
     depth: float           # short side, m (through the wall)
     axis: np.ndarray       # (2,) unit vector along the long side
-    normal: np.ndarray     # (2,) unit vector along the short side, away from the robot
+    normal: np.ndarray     # (2,) unit vector along the short side, positive x
 
 
 @dataclasses.dataclass
@@ -132,9 +132,10 @@ def filtered_image(band: np.ndarray, below: np.ndarray,
 def rectangles(image: np.ndarray, options: DoorDetectionOptions) -> List[Rectangle]:
     """Minimum-area rectangle around every outer contour (figure 6.4), in metres.
 
-    A run of n pixels spans n - 1 pixel centres, so sizes are (pixels + 1) * resolution;
-    the normal is oriented away from the robot (origin), or along +x when the centre
-    lies on the robot's side line."""
+    A run of n pixels spans n - 1 pixel centres, so sizes are (pixels + 1) * resolution.
+    The normal points in the robot's positive x direction (5.4.3: "the doorway has to
+    face in positive x-direction", so a robot driving through sees the same direction
+    before and after the lintel); a doorway exactly beside the robot faces away from it."""
     e, res = options.half_extent, options.resolution
     contours, _ = cv2.findContours(image, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     out: List[Rectangle] = []
@@ -152,8 +153,10 @@ def rectangles(image: np.ndarray, options: DoorDetectionOptions) -> List[Rectang
         axis = long_edge / norm if norm > 0 else np.array([0.0, 1.0])
         normal = np.array([axis[1], -axis[0]])
         center = np.array([-e + (cx + 0.5) * res, -e + (cy + 0.5) * res])
-        toward = float(normal @ center)
-        if toward < 0.0 or (abs(toward) < 1e-6 and normal[0] < 0.0):
+        if abs(normal[0]) > 1e-3:
+            if normal[0] < 0.0:              # 5.4.3: the doorway faces positive x
+                normal = -normal
+        elif float(normal @ center) < 0.0:   # exactly beside the robot: face away
             normal = -normal
         out.append(Rectangle(center, (w_px + 1.0) * res, (d_px + 1.0) * res, axis, normal))
     return out

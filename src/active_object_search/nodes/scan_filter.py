@@ -1,0 +1,59 @@
+"""scan_filter node (thesis 6.2): /scan -> /scan_filtered for the mapping.
+
+Parameters: ``~config`` (default config/perception.yaml, section ``scan_filter``) and
+private overrides of its fields (``~trim_deg_each_side``, ``~max_range_every_nth``).
+A scan the core rejects (bad increment, too short for the trim) is dropped, counted and
+logged; NaN/inf beams are handled by the core (ignored, or range_max every fifth scan).
+"""
+from __future__ import annotations
+
+import rospy
+from sensor_msgs.msg import LaserScan
+
+from active_object_search import config_path
+from active_object_search.perception.msg_conversion import options_from
+from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
+
+
+class ScanFilterNode:
+    def __init__(self) -> None:
+        cfg = rospy.get_param("~config", config_path("perception.yaml"))
+        self.options = options_from(ScanFilterOptions, cfg, "scan_filter",
+                                    rospy.get_param("~", {}))
+        self.count = 0
+        self.dropped = 0
+        self.pub = rospy.Publisher("scan_filtered", LaserScan, queue_size=5)
+        rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=5)
+        rospy.loginfo("scan_filter: %s", self.options)
+
+    def on_scan(self, msg: LaserScan) -> None:
+        index = self.count
+        self.count += 1
+        try:
+            out = filter_scan(msg.ranges, msg.angle_min, msg.angle_increment,
+                              msg.range_min, msg.range_max, index, self.options)
+        except ValueError as err:
+            self.dropped += 1
+            rospy.logwarn_throttle(5.0, "scan_filter: dropped scan (%d so far): %s"
+                                   % (self.dropped, err))
+            return
+        res = LaserScan()
+        res.header = msg.header
+        res.angle_min = out.angle_min
+        res.angle_max = out.angle_max
+        res.angle_increment = msg.angle_increment
+        res.time_increment = msg.time_increment
+        res.scan_time = msg.scan_time
+        res.range_min = msg.range_min
+        res.range_max = msg.range_max
+        res.ranges = out.ranges.tolist()
+        if len(msg.intensities) == len(msg.ranges):
+            res.intensities = list(msg.intensities[out.first_beam:
+                                                   out.first_beam + out.ranges.size])
+        self.pub.publish(res)
+
+
+def main() -> None:
+    rospy.init_node("scan_filter")
+    ScanFilterNode()
+    rospy.spin()
