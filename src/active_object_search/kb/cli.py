@@ -139,7 +139,7 @@ def cmd_relatedness(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_embed_names(args: argparse.Namespace) -> int:  # pragma: no cover - needs the model
+def cmd_embed_names(args: argparse.Namespace) -> int:
     vectors = embed_phrases(read_phrases(args.phrases))
     np.save(args.out, vectors, allow_pickle=False)
     print("wrote %s (%d x %d)" % (args.out, *vectors.shape))

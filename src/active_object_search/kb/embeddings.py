@@ -39,7 +39,7 @@ def read_phrases(path: str) -> List[str]:
     return [p for p in phrases if p is not None]
 
 
-def embed_phrases(phrases: List[str]) -> np.ndarray:  # pragma: no cover - needs the model
+def embed_phrases(phrases: List[str]) -> np.ndarray:
     """Unit-norm embeddings of ``phrases`` with the packaged all-MiniLM-L6-v2 on the CPU."""
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
     os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
