@@ -126,3 +126,12 @@ def test_kin_must_be_well_sampled():
     den = np.array([1.0, 1.0, 10.0])
     with pytest.raises(KbSourceError, match="well sampled"):
         kb_from_sums(num, den, {0: (1,)}, KbBuildOptions(min_images=5.0))
+
+
+def test_kin_ignored_for_well_sampled_room():
+    num = np.array([[8.0, 2.0], [1.0, 9.0]])
+    den = np.array([10.0, 10.0])
+    opts = KbBuildOptions(prior_images=2.0, min_images=5.0)
+    with_kin = kb_from_sums(num, den, {1: (0,)}, opts)
+    without = kb_from_sums(num, den, {}, opts)
+    np.testing.assert_array_equal(with_kin.kb, without.kb)

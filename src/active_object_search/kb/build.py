@@ -46,8 +46,8 @@ def kb_from_sums(numerator: np.ndarray, denominator: np.ndarray,
     estimated = denominator < options.min_images
     prior = np.broadcast_to(p_all, numerator.shape).copy()
     for room, related in sorted(kin.items()):
-        if not related:
-            continue
+        if not related or not estimated[room]:
+            continue  # kin only stand in for types with few images
         sparse = [r for r in related if estimated[r]]
         if sparse:
             names = room_types()
@@ -59,7 +59,8 @@ def kb_from_sums(numerator: np.ndarray, denominator: np.ndarray,
         prior[room] = options.kin_weight * kin_rate + (1.0 - options.kin_weight) * p_all
     kb = smoothed_kb(numerator, denominator, prior, options.prior_images)
     assert kb.shape == (n_rooms, numerator.shape[1])
-    return KbBuild(kb, kb_ratio(numerator, denominator), denominator.copy(), estimated, p_all, dict(kin))
+    return KbBuild(kb, kb_ratio(numerator, denominator), denominator.copy(), estimated,
+                   p_all, dict(kin))
 
 
 def build_from_detections(detections: Detections, mapping: SceneMapping,
