@@ -1,0 +1,452 @@
+"""Rooms and doorways of an R2V plan, rebuilt on a metric raster.
+
+1. Walls and doors are drawn as lines (``raster_wall`` thick) on a raster of
+   ``RASTER_CELL`` metres; doors are drawn too, so every doorway is closed and each room
+   is one 4-connected free region (scipy.ndimage.label). Regions touching the raster
+   border are outside.
+2. A label box names the region containing its centre (R2V marks rooms that way); a
+   region with two labels becomes one room with two areas (split between the label
+   centres). Regions without a label are not rooms.
+3. Every wall cell goes to its nearest region (scipy.ndimage.distance_transform_edt), so
+   neighbouring rooms meet on the wall centre line and share their outline there; the
+   outline is the OpenCV contour of the region, simplified with cv2.approxPolyDP.
+4. A door segment joins the two rooms found on either side of its middle; the doorway's
+   centre is snapped between the two outlines, so the loader cuts the gap in both walls.
+5. Rooms that no door path reaches from the largest group make the plan skipped, and so
+   does a labelled room whose region leaks to the outside (its walls do not close).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Dict, List, Optional, Tuple
+
+import cv2
+import numpy as np
+from matplotlib.path import Path as MplPath
+from scipy import ndimage
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from active_object_search.sim.importer.labels import LabelMap
+from active_object_search.sim.importer.options import ImportOptions
+from active_object_search.sim.importer.r2v import Plan
+
+#: raster cell of the room reconstruction (m); 2.5 cm is about one R2V pixel
+RASTER_CELL = 0.025
+#: R2V door types whose median length calibrates the scale (hinged doors: the short
+#: types; types 3, 6 and 10 are about twice as long: sliding doors and windows)
+HINGED_DOOR_TYPES = (1, 2)
+#: room types that may lack a door in the plan: R2V draws many built-in cupboards as a
+#: labelled closet without a door segment; such a closet is dropped, not the plan
+DOORLESS_OK = ("closet",)
+_PAD = 8  # raster cells of outside around the plan
+
+
+class PlanSkipped(Exception):
+    """A plan that cannot become a world; ``reason`` is a short code for the summary."""
+
+    def __init__(self, reason: str, detail: str):
+        super().__init__("%s: %s" % (reason, detail))
+        self.reason = reason
+        self.detail = detail
+
+
+@dataclasses.dataclass
+class RoomShape:
+    name: str
+    room_type: str
+    polygon: np.ndarray                      # (N, 2) m, counter-clockwise
+    areas: List[Tuple[str, np.ndarray]]      # (room type, polygon) when two labels
+    labels: List[str]                        # R2V labels inside
+    area_m2: float
+
+
+@dataclasses.dataclass
+class DoorwayShape:
+    name: str
+    rooms: Tuple[str, str]
+    center: np.ndarray   # (2,) m
+    width: float
+    yaw: float           # direction of the wall
+
+
+@dataclasses.dataclass
+class FixtureShape:
+    category: str
+    room: str
+    center: np.ndarray   # (2,) m
+    size: np.ndarray     # (2,) m along x, along y (axis-aligned in the plan)
+
+
+@dataclasses.dataclass
+class Layout:
+    name: str
+    scale: float                       # m per plan pixel
+    rooms: List[RoomShape]
+    doorways: List[DoorwayShape]
+    fixtures: List[FixtureShape]
+    notes: List[str]                   # what was dropped and why
+    door_widths: List[float]           # scaled hinged interior door widths (m)
+
+
+# ------------------------------------------------------------------ scale
+def plan_scale(plan: Plan, opts: ImportOptions) -> float:
+    """Metres per pixel: fixed, or the one making the median hinged door door_width."""
+    if opts.scale_mode == "fixed":
+        return opts.scale_m_per_px
+    lengths = _segment_lengths(plan.doors)[np.isin(plan.door_types, HINGED_DOOR_TYPES)]
+    lengths = lengths[lengths > 0]
+    if len(lengths) == 0:
+        return opts.scale_m_per_px
+    return opts.door_width / float(np.median(lengths))
+
+
+def _segment_lengths(seg: np.ndarray) -> np.ndarray:
+    return np.hypot(seg[:, 2] - seg[:, 0], seg[:, 3] - seg[:, 1])
+
+
+# ------------------------------------------------------------------ raster frame
+@dataclasses.dataclass(frozen=True)
+class _Frame:
+    """Plan pixel -> world metre -> raster cell. World y points up (image y down)."""
+    x0: float
+    y1: float          # the largest plan y (maps to world y = 0)
+    scale: float
+    width: int
+    height: int
+
+    def to_world(self, px: np.ndarray) -> np.ndarray:
+        px = np.atleast_2d(px)
+        return np.column_stack([(px[:, 0] - self.x0) * self.scale,
+                                (self.y1 - px[:, 1]) * self.scale])
+
+    def world_to_cell(self, xy: np.ndarray) -> np.ndarray:
+        """(col, row) float raster coordinates of world points (cell centres integer)."""
+        xy = np.atleast_2d(xy)
+        return np.column_stack([xy[:, 0] / RASTER_CELL + _PAD,
+                                (self.height - 1 - _PAD) - xy[:, 1] / RASTER_CELL])
+
+    def cell_to_world(self, cr: np.ndarray) -> np.ndarray:
+        cr = np.atleast_2d(cr).astype(float)
+        return np.column_stack([(cr[:, 0] - _PAD) * RASTER_CELL,
+                                ((self.height - 1 - _PAD) - cr[:, 1]) * RASTER_CELL])
+
+
+def _make_frame(plan: Plan, scale: float) -> _Frame:
+    pts = [plan.walls[:, :2], plan.walls[:, 2:], plan.doors[:, :2], plan.doors[:, 2:]]
+    pts += [np.array([b.box[:2], b.box[2:]]) for b in plan.labels + plan.fixtures]
+    allp = np.vstack([p for p in pts if len(p)])
+    x0, y0 = allp.min(axis=0)
+    x1, y1 = allp.max(axis=0)
+    width = int(math.ceil((x1 - x0) * scale / RASTER_CELL)) + 2 * _PAD + 1
+    height = int(math.ceil((y1 - y0) * scale / RASTER_CELL)) + 2 * _PAD + 1
+    return _Frame(float(x0), float(y1), scale, width, height)
+
+
+def _draw_segments(img: np.ndarray, frame: _Frame, seg: np.ndarray, thickness: int,
+                   extend: float) -> None:
+    """Draw plan segments (px) as lines, each grown by ``extend`` metres at both ends."""
+    if len(seg) == 0:
+        return
+    a = frame.to_world(seg[:, :2])
+    b = frame.to_world(seg[:, 2:])
+    d = b - a
+    length = np.linalg.norm(d, axis=1, keepdims=True)
+    unit = np.divide(d, length, out=np.zeros_like(d), where=length > 0)
+    a = frame.world_to_cell(a - unit * extend)
+    b = frame.world_to_cell(b + unit * extend)
+    shift = 4
+    for p, q in zip(np.round(a * (1 << shift)).astype(int), np.round(b * (1 << shift)).astype(int)):
+        cv2.line(img, (int(p[0]), int(p[1])), (int(q[0]), int(q[1])), 1, thickness,
+                 lineType=cv2.LINE_8, shift=shift)
+
+
+# ------------------------------------------------------------------ main entry
+def build_layout(plan: Plan, labels: LabelMap, opts: ImportOptions) -> Layout:
+    """Rooms, doorways and fixtures of ``plan``; raise :class:`PlanSkipped` with a
+    reason when it cannot be a world."""
+    if len(plan.walls) < 3:
+        raise PlanSkipped("no_walls", "%d wall segments" % len(plan.walls))
+    if not plan.labels:
+        raise PlanSkipped("no_labels", "no room label boxes")
+    scale = plan_scale(plan, opts)
+    frame = _make_frame(plan, scale)
+    notes: List[str] = []
+
+    wall_img = np.zeros((frame.height, frame.width), np.uint8)
+    thick = max(1, int(round(opts.raster_wall / RASTER_CELL)))
+    _draw_segments(wall_img, frame, plan.walls, thick, opts.close_gaps)
+    _draw_segments(wall_img, frame, plan.doors, thick, 0.0)
+    wall = wall_img.astype(bool)
+    regions, n_regions = ndimage.label(~wall)  # 4-connected
+    border = np.unique(np.concatenate([regions[0], regions[-1], regions[:, 0],
+                                       regions[:, -1]]))
+    outside = set(int(v) for v in border if v > 0)
+
+    # --- which region each label names
+    region_labels: Dict[int, List[Tuple[str, str, np.ndarray]]] = {}
+    for box in plan.labels:
+        rtype = labels.room_type(box.category)
+        corner = frame.world_to_cell(frame.to_world(np.array([box.box[:2], box.box[2:]])))
+        region = _region_of_box(regions, corner)
+        centre_w = frame.to_world(box.center)[0]
+        if rtype is None:
+            notes.append("dropped %s: %s" % (box.category, labels.drop[box.category]))
+            continue
+        if region == 0:
+            notes.append("label %s lies on walls only; ignored" % box.category)
+            continue
+        if region in outside:
+            raise PlanSkipped("open_room", "the walls around the %s label do not close "
+                              "(its region reaches the outside)" % box.category)
+        region_labels.setdefault(region, []).append((box.category, rtype, centre_w))
+    if not region_labels:
+        raise PlanSkipped("no_rooms", "no label inside a closed region")
+
+    # --- wall cells go to the nearest region: neighbours meet on the wall centre line
+    _, (ri, ci) = ndimage.distance_transform_edt(regions == 0, return_indices=True)
+    owner = regions[ri, ci]
+
+    rooms: List[RoomShape] = []
+    room_of_region: Dict[int, str] = {}
+    room_masks: Dict[str, np.ndarray] = {}
+    counts: Dict[str, int] = {}
+    for region in sorted(region_labels):
+        mask = ndimage.binary_fill_holes(owner == region)
+        area = float(mask.sum()) * RASTER_CELL ** 2
+        entries = region_labels[region]
+        if area < opts.min_room_area:
+            notes.append("dropped %s: %.2f m2 < min_room_area" % (entries[0][0], area))
+            continue
+        poly = _mask_polygon(mask, frame, opts.simplify)
+        if poly is None:
+            raise PlanSkipped("bad_polygon", "the outline of the %s region is not a "
+                              "simple polygon" % entries[0][0])
+        types = [e[1] for e in entries]
+        main = max(set(types), key=lambda t: (types.count(t), -types.index(t)))
+        base = entries[types.index(main)][0]
+        counts[base] = counts.get(base, 0) + 1
+        name = "%s_%d" % (base, counts[base])
+        areas = _split_areas(mask, frame, entries, poly, opts.simplify) \
+            if len(set(types)) > 1 else []
+        rooms.append(RoomShape(name, main, poly, areas, [e[0] for e in entries], area))
+        room_of_region[region] = name
+        room_masks[name] = mask
+
+    doorways, door_widths = _doorways(plan, frame, regions, room_of_region, rooms, thick,
+                                      opts, notes)
+    rooms, doorways = _reachable(rooms, doorways, notes)
+    fixtures = _fixtures(plan, frame, room_masks, {r.name for r in rooms}, opts, notes)
+    return Layout(plan.name, scale, rooms, doorways, fixtures, notes, door_widths)
+
+
+def _region_of_box(regions: np.ndarray, corners: np.ndarray) -> int:
+    """The free region at the box centre, else the most common one inside the box."""
+    c0 = np.floor(corners.min(axis=0)).astype(int)
+    c1 = np.ceil(corners.max(axis=0)).astype(int)
+    h, w = regions.shape
+    cx, cy = np.clip(np.round((c0 + c1) / 2.0).astype(int), 0, [w - 1, h - 1])
+    if regions[cy, cx] > 0:
+        return int(regions[cy, cx])
+    sub = regions[max(0, c0[1]):min(h, c1[1] + 1), max(0, c0[0]):min(w, c1[0] + 1)]
+    vals = sub[sub > 0]
+    if len(vals) == 0:
+        return 0
+    return int(np.bincount(vals).argmax())
+
+
+def _mask_polygon(mask: np.ndarray, frame: _Frame, simplify: float) -> Optional[np.ndarray]:
+    contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL,
+                                   cv2.CHAIN_APPROX_NONE)
+    if not contours:
+        return None
+    contour = max(contours, key=cv2.contourArea)
+    approx = cv2.approxPolyDP(contour, simplify, True)[:, 0, :]
+    if len(approx) < 3:
+        return None
+    poly = frame.cell_to_world(approx)
+    if _signed_area(poly) < 0:
+        poly = poly[::-1].copy()
+    if not is_simple_polygon(poly):
+        return None
+    return poly
+
+
+def _signed_area(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def is_simple_polygon(poly: np.ndarray) -> bool:
+    """True when no two non-adjacent edges of the closed polygon cross or touch
+    (vectorised orientation test over all edge pairs)."""
+    n = len(poly)
+    if n < 3 or abs(_signed_area(poly)) < 1e-9:
+        return False
+    a = poly
+    b = np.roll(poly, -1, axis=0)
+    i, j = np.triu_indices(n, k=2)
+    keep = ~((i == 0) & (j == n - 1))
+    i, j = i[keep], j[keep]
+    p, r = a[i], b[i] - a[i]
+    q, s = a[j], b[j] - a[j]
+
+    def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+
+    d1 = cross(r, q - p)
+    d2 = cross(r, q + s - p)
+    d3 = cross(s, p - q)
+    d4 = cross(s, p + r - q)
+    proper = (d1 * d2 < 0) & (d3 * d4 < 0)
+    return not bool(proper.any())
+
+
+def _split_areas(mask: np.ndarray, frame: _Frame, entries, poly: np.ndarray,
+                 simplify: float) -> List[Tuple[str, np.ndarray]]:
+    """Split a room with several labels between its label centres (nearest label)."""
+    rows, cols = np.nonzero(mask)
+    pts = frame.cell_to_world(np.column_stack([cols, rows]))
+    centres = np.array([e[2] for e in entries])
+    nearest = np.argmin(((pts[:, None, :] - centres[None]) ** 2).sum(axis=2), axis=1)
+    types = [e[1] for e in entries]
+    out: List[Tuple[str, np.ndarray]] = []
+    room_path = MplPath(poly)
+    for t in dict.fromkeys(types):
+        sel = np.isin(nearest, [k for k, tt in enumerate(types) if tt == t])
+        sub = np.zeros_like(mask)
+        sub[rows[sel], cols[sel]] = True
+        apoly = _mask_polygon(sub, frame, simplify)
+        if apoly is None or not room_path.contains_point(apoly.mean(axis=0)):
+            return []
+        out.append((t, apoly))
+    return out
+
+
+def _closest_on_polygon(poly: np.ndarray, p: np.ndarray) -> Tuple[np.ndarray, float, float]:
+    """Closest point of the outline to ``p``, its distance and the edge direction."""
+    a = poly
+    ab = np.roll(poly, -1, axis=0) - a
+    l2 = np.maximum((ab ** 2).sum(axis=1), 1e-12)
+    t = np.clip(((p - a) * ab).sum(axis=1) / l2, 0.0, 1.0)
+    c = a + t[:, None] * ab
+    d = np.linalg.norm(c - p, axis=1)
+    k = int(np.argmin(d))
+    return c[k], float(d[k]), math.atan2(ab[k, 1], ab[k, 0])
+
+
+def _doorways(plan: Plan, frame: _Frame, regions: np.ndarray, room_of_region: Dict[int, str],
+              rooms: List[RoomShape], thick: int, opts: ImportOptions, notes: List[str]
+              ) -> Tuple[List[DoorwayShape], List[float]]:
+    by_name = {r.name: r for r in rooms}
+    out: List[DoorwayShape] = []
+    widths: List[float] = []
+    h, w = regions.shape
+    steps = np.arange(thick, int(0.4 / RASTER_CELL) + 1)
+    for k, seg in enumerate(plan.doors):
+        a, b = frame.to_world(seg[:2])[0], frame.to_world(seg[2:])[0]
+        length = float(np.linalg.norm(b - a))
+        if length < 1e-6:
+            continue
+        along = (b - a) / length
+        normal = np.array([-along[1], along[0]])
+        mid = (a + b) / 2.0
+        sides = []
+        for sign in (1.0, -1.0):
+            probe = mid[None] + sign * normal[None] * (steps[:, None] * RASTER_CELL)
+            cr = np.round(frame.world_to_cell(probe)).astype(int)
+            cr = np.clip(cr, 0, [w - 1, h - 1])
+            vals = regions[cr[:, 1], cr[:, 0]]
+            vals = vals[vals > 0]
+            sides.append(int(vals[0]) if len(vals) else 0)
+        ra, rb = (room_of_region.get(s) for s in sides)
+        if ra is None or rb is None or ra == rb:
+            continue  # front door, window, or a door into unlabelled space
+        width = min(length, opts.max_door_width)
+        if width < 0.3:
+            notes.append("door %d between %s and %s is %.2f m wide; ignored" % (k, ra, rb, width))
+            continue
+        pa, da, yaw_a = _closest_on_polygon(by_name[ra].polygon, mid)
+        pb, db, yaw_b = _closest_on_polygon(by_name[rb].polygon, mid)
+        center = (pa + pb) / 2.0
+        half = opts.wall_thickness / 2.0
+        if (np.linalg.norm(center - pa) > half or
+                abs(math.sin(yaw_a - math.atan2(along[1], along[0]))) > 0.1 or
+                abs(math.sin(yaw_b - math.atan2(along[1], along[0]))) > 0.1):
+            notes.append("door %d between %s and %s does not lie on their shared wall; "
+                         "ignored" % (k, ra, rb))
+            continue
+        if seg_is_hinged(plan, k):
+            widths.append(length)
+        out.append(DoorwayShape("door_%d_%s_%s" % (len(out) + 1, ra, rb), (ra, rb), center,
+                                width, yaw_a))
+    return out, widths
+
+
+def seg_is_hinged(plan: Plan, k: int) -> bool:
+    return int(plan.door_types[k]) in HINGED_DOOR_TYPES
+
+
+def _reachable(rooms: List[RoomShape], doorways: List[DoorwayShape], notes: List[str]
+               ) -> Tuple[List[RoomShape], List[DoorwayShape]]:
+    """Keep the group of rooms joined by doorways that holds the most rooms; any other
+    labelled room makes the plan skipped."""
+    index = {r.name: i for i, r in enumerate(rooms)}
+    n = len(rooms)
+    if doorways:
+        i = [index[d.rooms[0]] for d in doorways]
+        j = [index[d.rooms[1]] for d in doorways]
+        graph = coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n))
+    else:
+        graph = coo_matrix((n, n))
+    _, comp = connected_components(graph, directed=False)
+    sizes = np.bincount(comp)
+    areas = np.bincount(comp, weights=[r.area_m2 for r in rooms])
+    best = max(range(len(sizes)), key=lambda c: (sizes[c], areas[c]))
+    if sizes[best] < 2:
+        raise PlanSkipped("few_rooms", "fewer than two rooms joined by doors (%d rooms, "
+                          "%d doorways)" % (n, len(doorways)))
+    lost = [r for r, c in zip(rooms, comp) if c != best]
+    blocking = [r for r in lost if r.room_type not in DOORLESS_OK]
+    if blocking:
+        raise PlanSkipped("unreachable_room", "no door leads to %s"
+                          % ", ".join(r.name for r in blocking))
+    for r in lost:
+        notes.append("dropped %s: no door in the plan (a built-in cupboard)" % r.name)
+    gone = {r.name for r in lost}
+    return ([r for r in rooms if r.name not in gone],
+            [d for d in doorways if not (set(d.rooms) & gone)])
+
+
+def _fixtures(plan: Plan, frame: _Frame, room_masks: Dict[str, np.ndarray], kept: set,
+              opts: ImportOptions, notes: List[str]) -> List[FixtureShape]:
+    """R2V fixture boxes clipped to their room's inside (half a wall off the outline)."""
+    out: List[FixtureShape] = []
+    margin = int(math.ceil((opts.wall_thickness / 2.0 + 0.02) / RASTER_CELL))
+    inner = {name: ndimage.binary_erosion(m, iterations=margin)
+             for name, m in room_masks.items() if name in kept}
+    for box in plan.fixtures:
+        if box.category == "special":
+            continue  # R2V's catch-all icon (appliance spaces); its kind is unknown
+        corners = frame.world_to_cell(frame.to_world(np.array([box.box[:2], box.box[2:]])))
+        c0 = np.floor(corners.min(axis=0)).astype(int)
+        c1 = np.ceil(corners.max(axis=0)).astype(int)
+        best, best_n = None, 0
+        for name, m in inner.items():
+            sub = m[c0[1]:c1[1] + 1, c0[0]:c1[0] + 1]
+            if sub.sum() > best_n:
+                best, best_n = name, int(sub.sum())
+        if best is None:
+            notes.append("%s fixture outside every room; dropped" % box.category)
+            continue
+        sub = inner[best][c0[1]:c1[1] + 1, c0[0]:c1[0] + 1]
+        rows, cols = np.nonzero(sub)
+        lo = frame.cell_to_world(np.array([[cols.min() + c0[0], rows.max() + c0[1]]]))[0]
+        hi = frame.cell_to_world(np.array([[cols.max() + c0[0], rows.min() + c0[1]]]))[0]
+        size = hi - lo + RASTER_CELL
+        if size.min() < 0.2:
+            notes.append("%s fixture thinner than 0.2 m inside %s; dropped" % (box.category, best))
+            continue
+        out.append(FixtureShape(box.category, best, (lo + hi) / 2.0, size))
+    return out
