@@ -17,7 +17,7 @@ import importlib
 import json
 import os
 import sys
-from typing import Dict, Optional, Sequence
+from typing import Dict, Optional, Sequence, Type, TypeVar
 
 import numpy as np
 
@@ -25,15 +25,18 @@ from active_object_search.core.params import ParameterError, from_dict
 from active_object_search.core.vocab import UnknownNameError, objects, room_types
 from active_object_search.kb import store
 from active_object_search.kb.build import kb_from_sums
-from active_object_search.kb.coco import (kb_sums_from_coco, read_coco_annotations,
-                                          read_place_probabilities)
+from active_object_search.kb.coco import (PlaceClassifier, kb_sums_from_coco,
+                                          read_coco_annotations, read_place_probabilities)
 from active_object_search.kb.embeddings import embed_phrases, read_embeddings, read_phrases
 from active_object_search.kb.matrix_io import KbFileError, write_matrix
 from active_object_search.kb.options import KbBuildOptions, KbStarOptions, RelatednessOptions
 from active_object_search.kb.sources import KbSourceError, read_kin
 
+T = TypeVar("T")
 
-def _options(cls, args: argparse.Namespace, names: Dict[str, str]):
+
+def _options(cls: Type[T], args: argparse.Namespace, names: Dict[str, str]) -> T:
+    """Options ``cls`` from the CLI flags that were given (range-checked)."""
     values = {field: getattr(args, attr) for field, attr in names.items()
               if getattr(args, attr, None) is not None}
     return from_dict(cls, values)
@@ -87,7 +90,7 @@ def cmd_build(args: argparse.Namespace) -> int:
     return 0
 
 
-def _load_classifier(spec: str, arg: Optional[str]):
+def _load_classifier(spec: str, arg: Optional[str]) -> PlaceClassifier:
     module_name, sep, attr = spec.partition(":")
     if not sep:
         raise ValueError("--classifier must be MODULE:CALLABLE, got %r" % spec)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-from typing import Dict, List, Sequence, Tuple
+from typing import Dict, Iterator, List, Sequence, Tuple
 
 import numpy as np
 
@@ -120,7 +120,7 @@ def read_scene_mapping(path: str) -> SceneMapping:
     targets: Dict[Tuple[str, str], Tuple[Tuple[int, float], ...]] = {}
     claimed: Dict[Tuple[str, str], int] = {}
     reasons: Dict[Tuple[str, str], str] = {}
-    for line_no, fields in _tsv_rows(path):
+    for line_no, fields in tsv_rows(path):
         if len(fields) != 5:
             raise KbSourceError("%s: line %d: expected 5 tab-separated fields (dataset, "
                                 "scene, room types, images, reason), got %d"
@@ -166,7 +166,7 @@ def read_kin(path: str) -> Dict[int, Tuple[int, ...]]:
     """Parse ``estimation_kin.tsv``: room-type id -> ids of its related types."""
     rooms = room_types()
     kin: Dict[int, Tuple[int, ...]] = {}
-    for line_no, fields in _tsv_rows(path):
+    for line_no, fields in tsv_rows(path):
         if len(fields) != 3:
             raise KbSourceError("%s: line %d: expected 3 tab-separated fields (room type, "
                                 "kin, reason), got %d" % (path, line_no, len(fields)))
@@ -184,7 +184,8 @@ def read_kin(path: str) -> Dict[int, Tuple[int, ...]]:
     return kin
 
 
-def _tsv_rows(path: str):
+def tsv_rows(path: str) -> Iterator[Tuple[int, List[str]]]:
+    """(line number, tab-separated fields) of each non-blank, non-comment line."""
     try:
         handle = open(path, encoding="utf-8")
     except OSError as err:
