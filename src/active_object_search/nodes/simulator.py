@@ -379,3 +379,95 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+
+
+# ------------------------------------------------------------------ offline / benchmark
+def offline_run(sim: Simulator, seconds: float, v: float = 0.15, w: float = 0.5
+                ) -> Dict[str, float]:
+    """Drive ``sim`` for ``seconds`` of simulated time with every sensor on and build and
+    serialise every message the node would publish (no master needed): the node's own
+    cost without the transport. Returns counts and wall times."""
+    import io
+
+    sim.enabled.update(scan=True, main=True, door=True)
+    counts = {"steps": 0, "scan": 0, "cloud": 0, "image": 0, "door": 0, "odom": 0,
+              "bytes": 0}
+    t_sense = 0.0
+    wall0 = time.perf_counter()
+    n = int(math.ceil(seconds / sim.dt - 1e-9))
+
+    def out(msg: Any) -> None:
+        buf = io.BytesIO()
+        msg.serialize(buf)
+        counts["bytes"] += buf.tell()
+
+    for _ in range(n):
+        sim.command(v, w)
+        t0 = time.perf_counter()
+        ev = sim.step()
+        t_sense += time.perf_counter() - t0
+        stamp = rospy.Time.from_sec(TIME_OFFSET + sim.time)
+        out(Clock(stamp))
+        counts["steps"] += 1
+        if ev.odom:
+            out(odometry_msg(sim.odometry.pose, sim.drive.v, sim.drive.w, stamp))
+            out(planar_transform("odom", "base_footprint", sim.odometry.pose, stamp))
+            counts["odom"] += 1
+        if ev.scan is not None:
+            out(scan_msg(ev.scan, sim.lidar, stamp))
+            counts["scan"] += 1
+        if ev.main_frame is not None:
+            out(cloud_msg(ev.main_frame.points, ev.main_frame.rgb, stamp,
+                          "main_camera_optical_frame"))
+            out(image_msg(ev.main_frame.rgb, stamp, "main_camera_optical_frame"))
+            counts["cloud"] += 1
+            counts["image"] += 1
+        if ev.door_frame is not None:
+            out(cloud_msg(ev.door_frame.points, None, stamp, "door_camera_optical_frame"))
+            counts["door"] += 1
+    wall = time.perf_counter() - wall0
+    result = {k: float(v_) for k, v_ in counts.items()}
+    result.update(sim_seconds=sim.time, wall_seconds=wall, step_seconds=t_sense,
+                  real_time_factor=sim.time / wall if wall > 0 else float("inf"))
+    return result
+
+
+def benchmark_main(argv: Optional[Sequence[str]] = None) -> int:
+    """``sim_benchmark``: the simulator's own real-time factor with all sensors on, on
+    one core; the last line is ``key=value`` pairs ending in ``real_time_factor=X``."""
+    import argparse
+    import os
+
+    parser = argparse.ArgumentParser(description=benchmark_main.__doc__)
+    parser.add_argument("--world", default="home")
+    parser.add_argument("--start", default="1")
+    parser.add_argument("--seconds", type=float, default=30.0, help="simulated seconds")
+    parser.add_argument("--config", default=config_path("simulator.yaml"))
+    parser.add_argument("--all-cores", action="store_true",
+                        help="do not pin the process to one CPU core")
+    args = parser.parse_args(argv)
+    if not args.all_cores and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    opts = options_from_params(load_yaml(args.config).get("simulator", {}), {}, True)
+    world = load_world(args.world)
+    t0 = time.perf_counter()
+    sim = Simulator(world, opts, world.start(args.start))
+    setup = time.perf_counter() - t0
+    res = offline_run(sim, args.seconds)
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else -1
+    print("world %s: %d boxes, %d triangles, setup %.3f s"
+          % (world.name, len(sim.scene.boxes), sim.scene.triangle_count, setup))
+    print("simulated %.1f s in %.2f s wall (%.2f s stepping + ray casting, the rest "
+          "building and serialising messages)" % (res["sim_seconds"], res["wall_seconds"],
+                                                  res["step_seconds"]))
+    print("messages: %d scans, %d clouds %dx%d, %d images, %d door clouds %dx%d, %d odom; "
+          "%.1f MB serialised" % (res["scan"], res["cloud"], opts.main_camera.width,
+                                  opts.main_camera.height, res["image"], res["door"],
+                                  opts.door_camera.width, opts.door_camera.height,
+                                  res["odom"], res["bytes"] / 1e6))
+    print("world=%s cores=%d sim_seconds=%.1f wall_seconds=%.3f scans_per_s=%.2f "
+          "clouds_per_s=%.2f real_time_factor=%.2f"
+          % (world.name, cores, res["sim_seconds"], res["wall_seconds"],
+             res["scan"] / res["sim_seconds"], res["cloud"] / res["sim_seconds"],
+             res["real_time_factor"]))
+    return 0
