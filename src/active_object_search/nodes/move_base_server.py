@@ -234,7 +234,7 @@ class MoveBaseServer:
         self.goal_pub.publish(action_goal)
 
     def on_goal(self) -> None:
-        with self.lock:
+        with self.server.action_server.lock, self.server.lock, self.lock:
             goal = self.server.accept_new_goal()
             msg = goal.target_pose
             pose = self.robot_pose()
@@ -264,7 +264,7 @@ class MoveBaseServer:
             self.publish_plan()
 
     def on_preempt(self) -> None:
-        with self.lock:
+        with self.server.action_server.lock, self.server.lock, self.lock:
             if self.server.is_new_goal_available():
                 return          # on_goal takes over
             self.nav.cancel()
@@ -295,7 +295,9 @@ class MoveBaseServer:
         return GetPlanResponse(plan=self.path_msg(poses))
 
     def on_timer(self, _event) -> None:
-        with self.lock:
+        # actionlib calls on_goal/on_preempt holding its two locks; take them in the same
+        # order here before ours, or a goal arriving during a step deadlocks the node
+        with self.server.action_server.lock, self.server.lock, self.lock:
             if not self.server.is_active() or self.nav.outcome != Outcome.ACTIVE:
                 if self.idle_zero_ticks > 0:
                     self.idle_zero_ticks -= 1
