@@ -1,0 +1,101 @@
+"""Navigability checks of a loaded world (issue item 3), on an occupancy raster built
+from the simulator's own primitives (sim.scene.build_primitives: walls with the doorway
+gaps cut, furniture, objects): every start pose reaches every room, and every search
+target has a free robot position within ``viewpoint_distance``."""
+from __future__ import annotations
+
+import dataclasses
+from typing import Dict, List, Tuple
+
+import numpy as np
+from scipy import ndimage
+
+from active_object_search.sim import scene as sim_scene
+from active_object_search.sim.world import World
+
+#: obstacles are everything between the floor and this height (a robot base and mast);
+#: lintels start at 2.0 m and do not block
+OBSTACLE_BAND = (0.02, 1.9)
+
+
+@dataclasses.dataclass
+class NavGrid:
+    origin: np.ndarray
+    resolution: float
+    navigable: np.ndarray    # bool (h, w): robot centre may be here
+    components: np.ndarray   # int labels of navigable
+    room_index: np.ndarray   # int (h, w): room of each cell, -1 outside
+
+    def cell(self, xy: np.ndarray) -> Tuple[int, int]:
+        i = int((xy[0] - self.origin[0]) // self.resolution)
+        j = int((xy[1] - self.origin[1]) // self.resolution)
+        return j, i
+
+    def centres(self) -> Tuple[np.ndarray, np.ndarray]:
+        h, w = self.navigable.shape
+        xs = self.origin[0] + (np.arange(w) + 0.5) * self.resolution
+        ys = self.origin[1] + (np.arange(h) + 0.5) * self.resolution
+        return np.meshgrid(xs, ys)
+
+
+def nav_grid(world: World, robot_radius: float, resolution: float = 0.05) -> NavGrid:
+    _, boxes = sim_scene.build_primitives(world)
+    origin, w, h = sim_scene.grid_spec(world, resolution)
+    occ = sim_scene.footprint_grid(boxes, OBSTACLE_BAND[0], OBSTACLE_BAND[1], origin, w, h,
+                                   resolution)
+    inside = sim_scene.inside_rooms_grid(world, origin, w, h, resolution)
+    free = inside & ~occ
+    nav = ndimage.distance_transform_edt(free) * resolution > robot_radius
+    comps, _ = ndimage.label(nav)
+    xs = origin[0] + (np.arange(w) + 0.5) * resolution
+    ys = origin[1] + (np.arange(h) + 0.5) * resolution
+    gx, gy = np.meshgrid(xs, ys)
+    rooms = world.room_index_at(np.column_stack([gx.ravel(), gy.ravel()])).reshape(h, w)
+    return NavGrid(origin, resolution, nav, comps, rooms)
+
+
+def check_world(world: World, robot_radius: float, viewpoint_distance: float,
+                resolution: float = 0.05) -> List[str]:
+    """Problems found (empty when the world passes)."""
+    grid = nav_grid(world, robot_radius, resolution)
+    problems: List[str] = []
+    gx, gy = grid.centres()
+    for name, start in world.start_poses.items():
+        j, i = grid.cell(np.array([start.x, start.y]))
+        comp = int(grid.components[j, i])
+        if comp == 0:
+            problems.append("start %s is not a free robot position" % name)
+            continue
+        reach = grid.components == comp
+        for k, room in enumerate(world.rooms):
+            if not (reach & (grid.room_index == k)).any():
+                problems.append("start %s cannot reach room %s" % (name, room.name))
+    for name, setting in world.settings.items():
+        start = world.start(setting.start)
+        j, i = grid.cell(np.array([start.x, start.y]))
+        reach = grid.components == grid.components[j, i]
+        target = world.object_named(setting.target)
+        near = np.hypot(gx - target.position[0], gy - target.position[1]) <= viewpoint_distance
+        if not (reach & near).any():
+            problems.append("setting %s: no reachable free position within %.1f m of %s"
+                            % (name, viewpoint_distance, setting.target))
+    return problems
+
+
+def start_poses_for(world: World, robot_radius: float, resolution: float = 0.05
+                    ) -> Dict[str, Tuple[float, float]]:
+    """Per room, the navigable cell of the largest component farthest from obstacles."""
+    grid = nav_grid(world, robot_radius, resolution)
+    if grid.components.max() == 0:
+        return {}
+    main = int(np.bincount(grid.components[grid.components > 0]).argmax())
+    clearance = ndimage.distance_transform_edt(grid.components == main)
+    gx, gy = grid.centres()
+    out: Dict[str, Tuple[float, float]] = {}
+    for k, room in enumerate(world.rooms):
+        score = np.where(grid.room_index == k, clearance, 0.0)
+        if score.max() <= 0:
+            continue
+        j, i = np.unravel_index(int(np.argmax(score)), score.shape)
+        out[room.name] = (float(gx[j, i]), float(gy[j, i]))
+    return out

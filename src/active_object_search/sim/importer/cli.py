@@ -1,0 +1,124 @@
+"""``scripts/import_r2v``: R2V plans (a file, a folder or a .tar.gz) -> world files.
+
+Writes ``<out>/<plan>.yaml`` per imported home and ``<out>/summary.yaml`` (imported and
+skipped plans with reasons); prints the skip reasons and ends with one line
+``imported=N skipped=N rooms_per_home=X objects_per_home=X``.
+"""
+from __future__ import annotations
+
+import argparse
+import collections
+import os
+import re
+import sys
+import tarfile
+import zlib
+from typing import Iterator, List, Optional, Tuple
+
+import yaml
+
+from active_object_search.core.params import from_dict
+from active_object_search.sim.importer.build import import_plan
+from active_object_search.sim.importer.layout import PlanSkipped
+from active_object_search.sim.importer.options import ImportOptions
+from active_object_search.sim.importer.r2v import R2VParseError
+
+
+def plan_name(path: str) -> str:
+    """A world name from a plan path: its last folders and file stem, e.g.
+    ``.../00/02/09a30b61b563f93faf6a6466ffab/0001.txt`` -> ``r2v_00_02_09a30b61_0001``."""
+    parts = path.replace("\\", "/").split("/")
+    stem = os.path.splitext(parts[-1])[0]
+    folders = [p[:8] for p in parts[-4:-1] if p and p not in (".", "..")]
+    return re.sub(r"[^A-Za-z0-9_]", "_", "_".join(["r2v"] + folders + [stem]))
+
+
+def iter_plans(source: str) -> Iterator[Tuple[str, str]]:
+    """(path, text) of every ``.txt`` plan in a file, folder or tar archive, sorted."""
+    if os.path.isdir(source):
+        paths = sorted(os.path.join(d, f) for d, _, fs in os.walk(source) for f in fs
+                       if f.endswith(".txt"))
+        for p in paths:
+            with open(p, encoding="utf-8") as handle:
+                yield os.path.relpath(p, source), handle.read()
+    elif tarfile.is_tarfile(source):
+        with tarfile.open(source) as tar:
+            members = sorted((m for m in tar.getmembers()
+                              if m.isfile() and m.name.endswith(".txt")), key=lambda m: m.name)
+            for m in members:
+                handle = tar.extractfile(m)
+                if handle is not None:
+                    yield m.name, handle.read().decode("utf-8")
+    else:
+        with open(source, encoding="utf-8") as handle:
+            yield source, handle.read()
+
+
+def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[int] = None,
+        stream=None) -> dict:
+    stream = stream or sys.stdout
+    os.makedirs(out, exist_ok=True)
+    imported: List[dict] = []
+    skipped: List[dict] = []
+    for k, (path, text) in enumerate(iter_plans(source)):
+        if limit is not None and k >= limit:
+            break
+        name = plan_name(path)
+        plan_seed = (seed * 1000003 + zlib.crc32(name.encode())) % (2 ** 32)
+        try:
+            result = import_plan(text, name, opts, seed=plan_seed, source=path)
+        except (PlanSkipped, R2VParseError) as err:
+            reason = getattr(err, "reason", "parse_error")
+            skipped.append({"plan": path, "reason": reason, "detail": str(err)})
+            print("skipped %s: %s" % (path, err), file=stream)
+            continue
+        with open(os.path.join(out, name + ".yaml"), "w", encoding="utf-8") as handle:
+            handle.write("# imported from R2V plan %s by scripts/import_r2v --seed %d\n"
+                         "# schema: docs/world_format.md; notes:\n" % (path, seed))
+            for note in result.notes:
+                handle.write("#   %s\n" % note)
+            yaml.safe_dump(result.world, handle, sort_keys=False, default_flow_style=None,
+                           width=100)
+        imported.append({"plan": path, "world": name + ".yaml",
+                         "rooms": len(result.loaded.rooms),
+                         "objects": len(result.loaded.objects) + len(result.loaded.furniture),
+                         "scale": round(result.layout.scale, 5)})
+    reasons = collections.Counter(s["reason"] for s in skipped)
+    summary = {"imported": len(imported), "skipped": len(skipped),
+               "skip_reasons": dict(sorted(reasons.items())),
+               "imported_plans": imported, "skipped_plans": skipped}
+    with open(os.path.join(out, "summary.yaml"), "w", encoding="utf-8") as handle:
+        yaml.safe_dump(summary, handle, sort_keys=False)
+    for reason, n in sorted(reasons.items(), key=lambda kv: -kv[1]):
+        print("skip reason %-18s %d" % (reason, n), file=stream)
+    rooms = sum(i["rooms"] for i in imported) / max(1, len(imported))
+    objs = sum(i["objects"] for i in imported) / max(1, len(imported))
+    print("imported=%d skipped=%d rooms_per_home=%.2f objects_per_home=%.2f"
+          % (len(imported), len(skipped), rooms, objs), file=stream)
+    return summary
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--r2v", required=True, help="plan .txt, folder of plans or .tar.gz")
+    parser.add_argument("--out", required=True, help="output folder for the world files")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--limit", type=int, default=None, help="import only the first N")
+    parser.add_argument("--config", default=None,
+                        help="YAML mapping of ImportOptions fields (docs/real_homes.md)")
+    parser.add_argument("--scale-mode", choices=("door", "fixed"), default=None)
+    parser.add_argument("--scale", type=float, default=None, help="m per pixel (fixed mode)")
+    args = parser.parse_args(argv)
+    values = {}
+    if args.config:
+        with open(args.config, encoding="utf-8") as handle:
+            values = yaml.safe_load(handle) or {}
+    if args.scale_mode:
+        values["scale_mode"] = args.scale_mode
+    if args.scale is not None:
+        values["scale_m_per_px"] = args.scale
+    opts = from_dict(ImportOptions, values)
+    if not os.path.exists(args.r2v):
+        parser.error("no such file or folder: %s" % args.r2v)
+    run(args.r2v, args.out, args.seed, opts, args.limit)
+    return 0

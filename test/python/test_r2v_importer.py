@@ -1,0 +1,205 @@
+"""R2V importer on small hand-made plans with known rooms and doors (issue 8 item 4).
+
+Plans are drawn at 0.025 m per pixel (scale_mode fixed), so a 200 px wall is 5 m; the
+expected rooms are worked out from the drawn wall centre lines."""
+import io
+import math
+import os
+
+import numpy as np
+import pytest
+import yaml
+
+from active_object_search.sim.importer import cli
+from active_object_search.sim.importer.build import import_plan
+from active_object_search.sim.importer.labels import (LabelMapError, label_map,
+                                                      parse_label_map)
+from active_object_search.sim.importer.layout import (PlanSkipped, build_layout,
+                                                      is_simple_polygon, plan_scale)
+from active_object_search.sim.importer.options import ImportOptions
+from active_object_search.sim.importer.r2v import R2VParseError, parse_plan
+from active_object_search.sim.world import load_world
+
+FIXED = ImportOptions(scale_mode="fixed", scale_m_per_px=0.025)
+
+
+def wall(x0, y0, x1, y1):
+    return "%d\t%d\t%d\t%d\twall\t1\t1" % (x0, y0, x1, y1)
+
+
+def door(x0, y0, x1, y1, kind=1):
+    return "%d\t%d\t%d\t%d\tdoor\t%d\t1" % (x0, y0, x1, y1, kind)
+
+
+def label(cat, x, y):
+    return "%d\t%d\t%d\t%d\t%s\t1\t1" % (x - 10, y - 5, x + 10, y + 5, cat)
+
+
+def two_room_plan():
+    """5 m x 4 m box split at x = 120 px (3 m): bedroom left (3 x 4 m), kitchen right
+    (2 x 4 m); a 32 px (0.8 m) door in the partition, image y 60-92."""
+    return "\n".join([
+        wall(0, 0, 200, 0), wall(200, 0, 200, 160), wall(200, 160, 0, 160), wall(0, 160, 0, 0),
+        wall(120, 0, 120, 60), wall(120, 92, 120, 160), door(120, 60, 120, 92),
+        label("bedroom", 60, 80), label("kitchen", 160, 80)]) + "\n"
+
+
+def three_room_plan(bath_door=True, toilet=True):
+    """two_room_plan plus a bathroom 2 m x 2 m above the kitchen (image y -80..0)
+    entered from the kitchen through a 0.8 m door at image x 144-176 on y = 0."""
+    lines = [two_room_plan().strip(),
+             wall(120, -80, 200, -80), wall(120, -80, 120, 0), wall(200, -80, 200, 0)]
+    lines.append(door(144, 0, 176, 0) if bath_door else wall(144, 0, 176, 0))
+    lines.append(label("bathroom", 160, -40))
+    if toilet:
+        lines.append("125\t-78\t145\t-50\ttoilet\t1\t1")  # 0.5 x 0.7 m in the corner
+    return "\n".join(lines) + "\n"
+
+
+def rooms_by_type(layout):
+    return {r.room_type: r for r in layout.rooms}
+
+
+# ------------------------------------------------------------------ parser
+def test_parser_reads_segments_boxes_and_short_lines():
+    plan = parse_plan("1 2 3 2 wall 1 1\n5 6 5 9 door 3\n0 0 9 9 kitchen 1 1\n"
+                      "4 4 1 1 toilet 1 2\n1 1 1 1 point 2 1\n", "p")
+    assert plan.walls.tolist() == [[1, 2, 3, 2]]
+    assert plan.doors.tolist() == [[5, 6, 5, 9]] and plan.door_types.tolist() == [3]
+    assert [b.category for b in plan.labels] == ["kitchen"]
+    assert plan.fixtures[0].box.tolist() == [1, 1, 4, 4]   # corners ordered
+
+
+def test_parser_names_the_bad_line():
+    with pytest.raises(R2VParseError, match="p:2"):
+        parse_plan("1 2 3 2 wall 1 1\n1 2 x 4 wall\n", "p")
+
+
+def test_simple_polygon_check():
+    assert is_simple_polygon(np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float))
+    assert not is_simple_polygon(np.array([[0, 0], [1, 1], [1, 0], [0, 1]], float))
+
+
+# ------------------------------------------------------------------ labels
+def test_label_mapping_follows_the_issue():
+    lm = label_map()
+    expected = {"kitchen": "kitchen", "living_room": "living_room", "bedroom": "bedroom",
+                "bathroom": "shower", "washing_room": "shower", "restroom": "shower",
+                "corridor": "corridor", "entrance": "corridor", "closet": "closet"}
+    for r2v, rtype in expected.items():
+        assert lm.room_type(r2v) == rtype
+    assert lm.room_type("balcony") is None and lm.room_type("PS") is None
+    with pytest.raises(LabelMapError, match="garage"):
+        lm.room_type("garage")
+    with pytest.raises(LabelMapError, match="bathroomz"):
+        parse_label_map({"rooms": {"bathroom": "bathroomz"}})
+
+
+def test_thor_types_map_onto_coco():
+    from active_object_search.sim.importer.labels import thor_map
+    t = thor_map()
+    assert t["RemoteControl"].coco == "remote" and t["ButterKnife"].coco == "knife"
+    assert t["Television"].coco == "tv" and t["Sofa"].coco == "couch"
+    assert t["HousePlant"].coco == "potted plant" and t["CoffeeTable"].coco is None
+
+
+# ------------------------------------------------------------------ geometry
+def test_scale_from_median_hinged_door():
+    plan = parse_plan("\n".join([door(0, 0, 30, 0), door(0, 0, 40, 0), door(0, 0, 0, 50),
+                                 door(0, 0, 200, 0, kind=3)]) + "\n")
+    # hinged (types 1, 2) lengths 30, 40, 50 px -> median 40 px is 0.8 m
+    assert plan_scale(plan, ImportOptions(door_width=0.8)) == pytest.approx(0.02)
+    assert plan_scale(plan, FIXED) == 0.025
+
+
+def test_two_rooms_and_their_door():
+    layout = build_layout(parse_plan(two_room_plan(), "two"), label_map(), FIXED)
+    rooms = rooms_by_type(layout)
+    assert set(rooms) == {"bedroom", "kitchen"}
+    # outlines run on the wall centre lines: 3 x 4 m and 2 x 4 m (+- one raster cell)
+    def area(p):
+        return 0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
+    assert area(rooms["bedroom"].polygon) == pytest.approx(12.0, abs=0.4)
+    assert area(rooms["kitchen"].polygon) == pytest.approx(8.0, abs=0.3)
+    assert rooms["bedroom"].polygon[:, 0].min() == pytest.approx(0.0, abs=0.05)
+    assert rooms["bedroom"].polygon[:, 0].max() == pytest.approx(3.0, abs=0.05)
+    assert len(layout.doorways) == 1
+    d = layout.doorways[0]
+    assert set(d.rooms) == {rooms["bedroom"].name, rooms["kitchen"].name}
+    # door at x = 120 px = 3 m; image y 76 px is world y (160 - 76) * 0.025 = 2.1 m
+    assert d.center == pytest.approx([3.0, 2.1], abs=0.04)
+    assert d.width == pytest.approx(0.8)
+    assert abs(math.sin(d.yaw)) == pytest.approx(1.0)   # the wall runs along y
+
+
+def test_room_with_two_labels_becomes_two_areas():
+    text = two_room_plan().replace("kitchen", "living_room") + label("kitchen", 30, 20) + "\n"
+    layout = build_layout(parse_plan(text), label_map(), FIXED)
+    left = [r for r in layout.rooms if len(r.labels) == 2][0]
+    assert sorted(t for t, _ in left.areas) == ["bedroom", "kitchen"]
+
+
+def test_unreachable_room_skips_the_plan():
+    with pytest.raises(PlanSkipped) as err:
+        build_layout(parse_plan(three_room_plan(bath_door=False)), label_map(), FIXED)
+    assert err.value.reason == "unreachable_room" and "bathroom_1" in err.value.detail
+
+
+def test_open_walls_skip_the_plan():
+    text = two_room_plan().replace(wall(200, 0, 200, 160), wall(200, 0, 200, 100))
+    with pytest.raises(PlanSkipped) as err:
+        build_layout(parse_plan(text), label_map(), FIXED)
+    assert err.value.reason == "open_room" and "kitchen" in err.value.detail
+
+
+def test_balcony_without_door_is_dropped_not_skipped():
+    text = two_room_plan() + "\n".join([wall(200, 0, 260, 0), wall(260, 0, 260, 160),
+                                        wall(260, 160, 200, 160), label("balcony", 230, 80)])
+    layout = build_layout(parse_plan(text), label_map(), FIXED)
+    assert len(layout.rooms) == 2
+    assert any("balcony" in n for n in layout.notes)
+
+
+def test_single_room_home_is_skipped():
+    text = "\n".join([wall(0, 0, 100, 0), wall(100, 0, 100, 100), wall(100, 100, 0, 100),
+                      wall(0, 100, 0, 0), label("bedroom", 50, 50)])
+    with pytest.raises(PlanSkipped) as err:
+        build_layout(parse_plan(text), label_map(), FIXED)
+    assert err.value.reason == "few_rooms"
+
+
+# ------------------------------------------------------------------ whole import + CLI
+def test_imported_world_loads_in_the_simulator(tmp_path):
+    result = import_plan(three_room_plan(), "hand", FIXED, seed=3)
+    path = tmp_path / "hand.yaml"
+    path.write_text(yaml.safe_dump(result.world, sort_keys=False))
+    world = load_world(str(path))
+    assert len(world.rooms) == 3 and len(world.doorways) == 2
+    assert len(world.start_poses) == 3
+    for s in world.settings.values():
+        target = world.object_named(s.target)
+        start = world.start(s.start)
+        assert world.room_at(start.x, start.y).name != target.room
+        assert sum(1 for _, c, *_ in world.labelled() if c == s.object_class) == 1
+
+
+def test_cli_summary_counts_and_last_line(tmp_path):
+    src = tmp_path / "plans" / "aa" / "bb"
+    src.mkdir(parents=True)
+    (src / "0001.txt").write_text(three_room_plan())
+    (src / "0002.txt").write_text(three_room_plan(bath_door=False))
+    cfg = tmp_path / "fixed.yaml"
+    cfg.write_text("scale_mode: fixed\nscale_m_per_px: 0.025\n")
+    out = io.StringIO()
+    argv = ["--r2v", str(tmp_path / "plans"), "--out", str(tmp_path / "out"), "--seed", "0",
+            "--config", str(cfg)]
+    import contextlib
+    with contextlib.redirect_stdout(out):
+        assert cli.main(argv) == 0
+    last = out.getvalue().strip().splitlines()[-1]
+    fields = dict(kv.split("=") for kv in last.split())
+    assert fields["imported"] == "1" and fields["skipped"] == "1"
+    assert float(fields["rooms_per_home"]) == 3.0
+    summary = yaml.safe_load((tmp_path / "out" / "summary.yaml").read_text())
+    assert summary["skipped_plans"][0]["reason"] == "unreachable_room"
+    assert os.path.isfile(tmp_path / "out" / summary["imported_plans"][0]["world"])
