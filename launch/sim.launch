@@ -6,12 +6,14 @@
        world: a built-in name (home, lab, institute) or a world file path;
        start: a named start pose of the world; rate_factor: simulated seconds per wall
        second (0 = as fast as possible); gt_map: publish the ground-truth /map and
-       map -> odom; nav: also start the navigation (launch/navigation.launch);
+       map -> odom; gt_map_mode: slice (obstacles at the LIDAR's 0.15 m, default) or
+       footprint (everything the robot's body would hit, table tops included); nav: also start the navigation (launch/navigation.launch);
        noise: false turns range, depth and odometry noise off. -->
   <arg name="world" default="home"/>
   <arg name="start" default="1"/>
   <arg name="rate_factor" default="1.0"/>
   <arg name="gt_map" default="false"/>
+  <arg name="gt_map_mode" default="slice"/>
   <arg name="nav" default="false"/>
   <arg name="noise" default="true"/>
   <arg name="seed" default="0"/>
@@ -25,6 +27,7 @@
     <param name="start" value="$(arg start)" type="str"/>
     <param name="rate_factor" value="$(arg rate_factor)"/>
     <param name="gt_map" value="$(arg gt_map)"/>
+    <param name="gt_map_mode" value="$(arg gt_map_mode)"/>
     <param name="noise" value="$(arg noise)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="config" value="$(arg config)"/>

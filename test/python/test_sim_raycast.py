@@ -180,3 +180,15 @@ def test_camera_owner_image_names_what_is_seen():
     expected = 0.3 / 1.3 * cam.fx
     assert expected - 3 <= len(cols) <= expected + 3
     assert cols.mean() == pytest.approx(cam.cx, abs=1.0)
+
+
+def test_footprint_map_adds_table_tops_to_the_slice():
+    table = {"name": "t", "kind": "table", "center": [3, 2], "size": [1.0, 0.6, 0.75]}
+    world = room_world(furniture=[table])
+    boxes = Scene(world).boxes
+    sl, origin = ground_truth_map(world, boxes, 0.05, 0.15)
+    fp, _ = ground_truth_map(world, boxes, 0.05, 0.15, band=(0.02, 1.1))
+    j, i = int((2.0 - origin[1]) / 0.05), int((3.0 - origin[0]) / 0.05)
+    assert sl[j, i] == 0 and fp[j, i] == 100
+    # the top covers 1.0 x 0.6 m: 20 x 12 cells of 5 cm more than the legs' cells
+    assert (fp == 100).sum() - (sl == 100).sum() == pytest.approx(20 * 12 - 4, abs=30)

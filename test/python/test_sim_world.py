@@ -138,3 +138,36 @@ def test_home_matches_thesis_table_7_3():
     bottles = [o for o in w.objects if o.coco_class == "bottle"]
     assert any(b.position[0] > knife.position[0]
                and abs(b.position[1] - knife.position[1]) < 0.1 for b in bottles)
+
+
+@pytest.mark.parametrize("name", BUILTIN_WORLDS)
+def test_builtin_worlds_are_drivable(name):
+    """All start poses lie in one connected free space of the robot's disc, every room
+    has some of it, and every setting's target is within 1 m of it."""
+    from scipy import ndimage
+
+    from active_object_search.sim.options import DriveOptions
+    from active_object_search.sim.robot import CollisionMap
+    from active_object_search.sim.scene import Scene, inside_rooms_grid
+
+    w = load_world(name)
+    opts = DriveOptions()
+    cmap = CollisionMap(w, Scene(w).boxes, opts)
+    labels, _ = ndimage.label(cmap.distance >= opts.robot_radius, structure=np.ones((3, 3)))
+
+    def cell(x, y):
+        return (int((y - cmap.origin[1]) / cmap.resolution),
+                int((x - cmap.origin[0]) / cmap.resolution))
+
+    comps = {labels[cell(p.x, p.y)] for p in w.start_poses.values()}
+    assert len(comps) == 1 and 0 not in comps
+    reach = labels == comps.pop()
+    for room in w.rooms:
+        single = type(w)(**{**w.__dict__, "rooms": (room,), "doorways": ()})
+        inside = inside_rooms_grid(single, cmap.origin, cmap.width, cmap.height,
+                                   cmap.resolution)
+        assert (inside & reach).sum() * cmap.resolution ** 2 > 0.25 * room.area_m2, room.name
+    far = ndimage.distance_transform_edt(~reach) * cmap.resolution
+    for setting in w.settings.values():
+        obj = w.object_named(setting.target)
+        assert far[cell(*obj.position[:2])] <= 1.0, setting.name

@@ -199,7 +199,7 @@ def _deep_merge(base: Dict[str, Any], over: Dict[str, Any]) -> Dict[str, Any]:
     return out
 
 
-NODE_PARAMS = ("world", "start", "rate_factor", "gt_map", "config", "noise")
+NODE_PARAMS = ("world", "start", "rate_factor", "gt_map", "gt_map_mode", "config", "noise")
 
 
 def options_from_params(config: Dict[str, Any], private: Dict[str, Any],
@@ -223,6 +223,10 @@ class SimulatorNode:
         start_name = str(rospy.get_param("~start", "1"))
         self.rate_factor = float(rospy.get_param("~rate_factor", 1.0))
         self.gt_map = bool(rospy.get_param("~gt_map", False))
+        self.gt_map_mode = str(rospy.get_param("~gt_map_mode", "slice"))
+        if self.gt_map_mode not in ("slice", "footprint"):
+            raise ValueError("~gt_map_mode: expected 'slice' or 'footprint', got %r"
+                             % self.gt_map_mode)
         noise = bool(rospy.get_param("~noise", True))
         cfg_file = str(rospy.get_param("~config", config_path("simulator.yaml")))
         config = load_yaml(cfg_file).get("simulator", {})
@@ -286,7 +290,7 @@ class SimulatorNode:
         self.pub_gt_objects.publish(String(objects_json(self.world)))
         self.pub_collisions.publish(UInt32(0))
         if self.pub_map is not None:
-            grid, origin = self.sim.ground_truth_map()
+            grid, origin = self.sim.ground_truth_map(self.gt_map_mode)
             self.pub_map.publish(occupancy_grid_msg(grid, origin,
                                                     self.options.map_resolution, stamp))
 

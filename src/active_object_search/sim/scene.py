@@ -364,13 +364,17 @@ def inside_rooms_grid(world: World, origin: np.ndarray, width: int, height: int,
 
 
 def ground_truth_map(world: World, boxes: Sequence[BoxPrim], resolution: float = 0.05,
-                     slice_height: float = 0.15) -> Tuple[np.ndarray, np.ndarray]:
-    """Ternary navigation map of the LIDAR-height slice: 100 occupied, 0 free (inside
-    rooms and doorways), -1 unknown (outside); row 0 is the lowest y (OccupancyGrid
-    order). Returns (int8 grid, origin xy)."""
+                     slice_height: float = 0.15,
+                     band: Optional[Tuple[float, float]] = None
+                     ) -> Tuple[np.ndarray, np.ndarray]:
+    """Ternary navigation map: 100 where an obstacle cuts the plane z = slice_height
+    (the LIDAR's view; with ``band`` = (z_lo, z_hi): every obstacle overlapping that
+    height band, i.e. the robot's footprint view with table tops), 0 free inside rooms
+    and doorway gaps, -1 unknown outside; row 0 is the lowest y (OccupancyGrid order).
+    Returns (int8 grid, origin xy)."""
     origin, width, height = grid_spec(world, resolution)
-    occupied = footprint_grid(boxes, slice_height, slice_height, origin, width, height,
-                              resolution)
+    z_lo, z_hi = band if band is not None else (slice_height, slice_height)
+    occupied = footprint_grid(boxes, z_lo, z_hi, origin, width, height, resolution)
     inside = inside_rooms_grid(world, origin, width, height, resolution)
     grid = np.full((height, width), -1, dtype=np.int8)
     grid[inside] = 0

@@ -79,9 +79,16 @@ class Simulator:
     def command(self, v: float, w: float) -> bool:
         return self.drive.command(v, w, self.time)
 
-    def ground_truth_map(self):
+    def ground_truth_map(self, mode: str = "slice"):
+        """The ternary ground-truth map: ``slice`` = obstacles at the LIDAR's height,
+        ``footprint`` = every obstacle the robot's body (0.02 m .. robot height) would
+        hit, table tops included (what thesis 5.5.1's 3D down-projection gives)."""
+        if mode not in ("slice", "footprint"):
+            raise ValueError("gt_map_mode: expected 'slice' or 'footprint', got %r" % mode)
+        band = (0.02, self.options.drive.robot_height) if mode == "footprint" else None
         return ground_truth_map(self.world, self.scene.boxes, self.options.map_resolution,
-                                slice_height=float(self.options.lidar.mount_xyz[2]))
+                                slice_height=float(self.options.lidar.mount_xyz[2]),
+                                band=band)
 
     def room_index(self) -> int:
         return int(self.world.room_index_at(np.array([[self.pose.x, self.pose.y]]))[0])
