@@ -144,3 +144,14 @@ def test_objects_json_lists_labelled_things_with_rooms():
     by_name = {o["name"]: o for o in data["objects"]}
     assert by_name["remote_1"]["class"] == "remote" and by_name["remote_1"]["room"] == "home1"
     assert by_name["bed"]["class"] == "bed" and by_name["bed"]["room"] == "home2"
+
+
+def test_map_to_odom_composes_to_the_true_pose():
+    true, odom = Pose(3.0, -1.0, 2.0), Pose(2.5, 0.4, 1.6)
+    corr = node.map_to_odom(true, odom)
+    buf = tf2_py.BufferCore()
+    buf.set_transform(node.planar_transform("map", "odom", corr, STAMP), "t")
+    buf.set_transform(node.planar_transform("odom", "base_footprint", odom, STAMP), "t")
+    got = _matrix(buf.lookup_transform_core("map", "base_footprint", STAMP))
+    assert got[:2, 3] == pytest.approx([3.0, -1.0], abs=1e-9)
+    assert math.atan2(got[1, 0], got[0, 0]) == pytest.approx(2.0, abs=1e-9)

@@ -85,6 +85,15 @@ def mount_transforms(lidar: Lidar, main: DepthCamera, door: DepthCamera,
     ]
 
 
+def map_to_odom(true_pose: Pose, odom_pose: Pose) -> Pose:
+    """Perfect localisation: the map -> odom transform T = true * odom^-1, so that
+    T * (odom -> base_footprint) is the true pose (gt_map with odometry drift)."""
+    dyaw = true_pose.yaw - odom_pose.yaw
+    c, s = math.cos(dyaw), math.sin(dyaw)
+    return Pose(true_pose.x - (c * odom_pose.x - s * odom_pose.y),
+                true_pose.y - (s * odom_pose.x + c * odom_pose.y), dyaw)
+
+
 def scan_msg(ranges: np.ndarray, lidar: Lidar, stamp: rospy.Time,
              frame: str = "laser") -> LaserScan:
     opt = lidar.options
@@ -299,13 +308,8 @@ class SimulatorNode:
         self.pub_odom.publish(odometry_msg(odom, self.sim.drive.v, self.sim.drive.w, stamp))
         tfs = [planar_transform("odom", "base_footprint", odom, stamp)]
         if self.gt_map and self.odom_noise:
-            # perfect localisation: map -> odom = true pose * odom pose^-1
-            true = self.sim.pose
-            dyaw = true.yaw - odom.yaw
-            c, s = math.cos(dyaw), math.sin(dyaw)
-            tx = true.x - (c * odom.x - s * odom.y)
-            ty = true.y - (s * odom.x + c * odom.y)
-            tfs.append(planar_transform("map", "odom", Pose(tx, ty, dyaw), stamp))
+            tfs.append(planar_transform("map", "odom", map_to_odom(self.sim.pose, odom),
+                                        stamp))
         self.tf.sendTransform(tfs)
 
     def _publish_ground_truth(self, stamp: rospy.Time) -> None:
@@ -378,7 +382,10 @@ def main() -> None:
     except (ValueError, KeyError) as err:
         rospy.logfatal("simulator: %s" % err)
         raise SystemExit(1)
-    node.spin()
+    try:
+        node.spin()
+    except rospy.ROSInterruptException:
+        pass
 
 
 if __name__ == "__main__":
