@@ -110,3 +110,22 @@ def summary_line(results: Sequence[GoalResult], collisions: int) -> str:
             "path_ratio=%.3f" % (len(ok), len(results), collisions, spm,
                                  seconds / len(ok) if ok else math.nan,
                                  float(np.mean(ratios)) if ratios else math.nan))
+
+
+def time_planner(grid: GridMap, goals: Sequence[GoalResult], start_xy,
+                 clock: Callable[[], float]) -> float:
+    """Mean milliseconds of one cold plan as the server makes it for a new goal (costmap
+    inflation, graph, Dijkstra from the goal, pruning) over the goals, measured with
+    ``clock`` (seconds)."""
+    from active_object_search.core.geometry import Pose2D
+    from active_object_search.navigation.navigator import Navigator
+    total = 0.0
+    prev = Pose2D(float(start_xy[0]), float(start_xy[1]), 0.0)
+    for g in goals:
+        nav = Navigator()
+        t0 = clock()
+        nav.set_map(grid)
+        nav.make_plan(prev, Pose2D(g.x, g.y, g.yaw))
+        total += clock() - t0
+        prev = Pose2D(g.x, g.y, g.yaw)
+    return 1000.0 * total / max(len(goals), 1)
