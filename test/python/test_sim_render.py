@@ -35,3 +35,14 @@ def test_label_point_lies_inside_an_l_shaped_room():
     p = label_point(poly)
     assert Path(poly).contains_point(p)
     assert not Path(poly).contains_point(poly.mean(axis=0))   # why the mean is not used
+
+
+def test_render_views_one_row_per_start_pose_plus_a_doorway():
+    from active_object_search.sim.render import render_views
+    world = load_world("home")
+    fig = render_views(world)
+    assert len(fig.axes) == 3 * (len(world.start_poses) + 1)
+    # the door camera under the doorway shows the lintel: its image has two depths
+    img = fig.axes[-1].images[0].get_array()
+    values = np.unique(np.round(np.asarray(img[np.isfinite(img)]), 2))
+    assert 0.95 in values and 1.45 in values

@@ -4,7 +4,7 @@ segment (the evaluation draws thesis-style trajectories with it, figures 7.25-7.
 from __future__ import annotations
 
 import math
-from typing import Dict, Mapping, Optional, Sequence
+from typing import Dict, Mapping, Optional, Sequence, Tuple
 
 import matplotlib
 
@@ -184,6 +184,58 @@ def render_world(world: World, out_path: Optional[str] = None,
     return fig
 
 
+def render_views(world: World, out_path: Optional[str] = None,
+                 poses: Optional[Sequence[Tuple[str, float, float, float]]] = None,
+                 dpi: int = 110) -> "plt.Figure":
+    """What the simulated main camera sees (RGB and depth, NaN black) and what the door
+    camera sees, from each start pose (or the given (label, x, y, yaw) poses) and from
+    under the first doorway."""
+    from active_object_search.sim.options import CameraOptions, DoorCameraOptions
+    from active_object_search.sim.scene import Scene
+    from active_object_search.sim.sensors import DepthCamera
+
+    scene = Scene(world)
+    main_cam = DepthCamera(CameraOptions(depth_noise=0.0))
+    door_cam = DepthCamera(DoorCameraOptions(depth_noise=0.0))
+    views = list(poses) if poses is not None else [
+        ("start %s" % k, p.x, p.y, p.yaw) for k, p in world.start_poses.items()]
+    door = world.doorways[0] if world.doorways else None
+    rows = len(views) + (1 if door is not None else 0)
+    fig, axes = plt.subplots(rows, 3, figsize=(10, 2.6 * rows), squeeze=False)
+    for r, (label, x, y, yaw) in enumerate(views):
+        frame = main_cam.render(scene, x, y, yaw)
+        door_frame = door_cam.render(scene, x, y, yaw)
+        axes[r, 0].imshow(frame.rgb)
+        axes[r, 0].set_title("%s: RGB" % label, fontsize=8)
+        axes[r, 1].imshow(frame.points[..., 2], cmap="viridis", vmin=0.0, vmax=3.5)
+        axes[r, 1].set_title("depth z [0.55, 3.5] m (NaN white)", fontsize=8)
+        axes[r, 2].imshow(door_frame.points[..., 2], cmap="magma", vmin=0.5, vmax=1.6)
+        axes[r, 2].set_title("door camera depth", fontsize=8)
+    if door is not None:
+        r = rows - 1
+        yaw = door.yaw + math.pi / 2
+        x, y = door.center
+        frame = main_cam.render(scene, x - 1.5 * math.cos(yaw), y - 1.5 * math.sin(yaw), yaw)
+        axes[r, 0].imshow(frame.rgb)
+        axes[r, 0].set_title("1.5 m before %s" % door.name, fontsize=8)
+        axes[r, 1].imshow(frame.points[..., 2], cmap="viridis", vmin=0.0, vmax=3.5)
+        axes[r, 1].set_title("depth", fontsize=8)
+        door_frame = door_cam.render(scene, x + 0.05 * math.cos(yaw),
+                                     y + 0.05 * math.sin(yaw), yaw)
+        axes[r, 2].imshow(door_frame.points[..., 2], cmap="magma", vmin=0.5, vmax=1.6)
+        axes[r, 2].set_title("door camera under it: lintel 0.95 m, ceiling 1.45 m",
+                             fontsize=8)
+    for ax in axes.ravel():
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle("world %s: simulated camera views" % world.name, fontsize=10)
+    fig.tight_layout()
+    if out_path:
+        fig.savefig(out_path, dpi=dpi)
+        plt.close(fig)
+    return fig
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     import argparse
 
@@ -195,6 +247,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--trajectory", help="CSV of x,y[,segment] rows to overlay")
     parser.add_argument("--no-labels", action="store_true", help="omit name labels")
     parser.add_argument("--dpi", type=int, default=150)
+    parser.add_argument("--views", help="also write the camera views from the start "
+                        "poses and a doorway to this PNG")
     args = parser.parse_args(argv)
     try:
         world = load_world(args.world)
@@ -209,4 +263,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             segs = [r[2].strip() for r in rows[:-1]]
     render_world(world, args.out, traj, segs, labels=not args.no_labels, dpi=args.dpi)
     print("wrote %s" % args.out)
+    if args.views:
+        render_views(world, args.views)
+        print("wrote %s" % args.views)
     return 0
