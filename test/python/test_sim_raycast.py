@@ -190,5 +190,6 @@ def test_footprint_map_adds_table_tops_to_the_slice():
     fp, _ = ground_truth_map(world, boxes, 0.05, 0.15, band=(0.02, 1.1))
     j, i = int((2.0 - origin[1]) / 0.05), int((3.0 - origin[0]) / 0.05)
     assert sl[j, i] == 0 and fp[j, i] == 100
-    # the top covers 1.0 x 0.6 m: 20 x 12 cells of 5 cm more than the legs' cells
-    assert (fp == 100).sum() - (sl == 100).sum() == pytest.approx(20 * 12 - 4, abs=30)
+    # cell centres lie at -0.525 + 0.05 k (grid origin -0.55): the top (x 2.5..3.5,
+    # y 1.7..2.3) reaches into 20 x 12 cells, each 5 cm leg into exactly one of them
+    assert (sl == 100).sum() - (fp == 100).sum() == -(20 * 12 - 4)

@@ -315,17 +315,18 @@ def grid_spec(world: World, resolution: float, margin: float = 0.5
 
 
 def footprint_grid(boxes: Sequence[BoxPrim], z_lo: float, z_hi: float,
-                   origin: np.ndarray, width: int, height: int, resolution: float
-                   ) -> np.ndarray:
-    """Bool (height, width) grid: cells whose centre lies in the footprint of a box
-    that overlaps the height band [z_lo, z_hi] (a slice when z_lo == z_hi)."""
+                   origin: np.ndarray, width: int, height: int, resolution: float,
+                   grow: float = 0.0) -> np.ndarray:
+    """Bool (height, width) grid: cells whose centre lies in the footprint, grown by
+    ``grow`` on each side, of a box that overlaps the height band [z_lo, z_hi] (a slice
+    when z_lo == z_hi). ``grow`` = half a cell marks every cell a box reaches into."""
     grid = np.zeros((height, width), dtype=bool)
     for box in boxes:
         b0, b1 = box.z_range
         if b1 < z_lo or b0 > z_hi:
             continue
         c, s = math.cos(box.yaw), math.sin(box.yaw)
-        hx, hy = box.size[0] / 2.0, box.size[1] / 2.0
+        hx, hy = box.size[0] / 2.0 + grow, box.size[1] / 2.0 + grow
         ext_x = abs(c) * hx + abs(s) * hy
         ext_y = abs(s) * hx + abs(c) * hy
         i0 = max(0, int(math.floor((box.center[0] - ext_x - origin[0]) / resolution)))
@@ -374,7 +375,10 @@ def ground_truth_map(world: World, boxes: Sequence[BoxPrim], resolution: float =
     Returns (int8 grid, origin xy)."""
     origin, width, height = grid_spec(world, resolution)
     z_lo, z_hi = band if band is not None else (slice_height, slice_height)
-    occupied = footprint_grid(boxes, z_lo, z_hi, origin, width, height, resolution)
+    # a cell is occupied when an obstacle reaches into it (so a 5 mm gap between a
+    # cabinet and the wall does not show as a free cell)
+    occupied = footprint_grid(boxes, z_lo, z_hi, origin, width, height, resolution,
+                              grow=resolution / 2.0 - 1e-9)
     inside = inside_rooms_grid(world, origin, width, height, resolution)
     grid = np.full((height, width), -1, dtype=np.int8)
     grid[inside] = 0
