@@ -155,3 +155,19 @@ def test_map_to_odom_composes_to_the_true_pose():
     got = _matrix(buf.lookup_transform_core("map", "base_footprint", STAMP))
     assert got[:2, 3] == pytest.approx([3.0, -1.0], abs=1e-9)
     assert math.atan2(got[1, 0], got[0, 0]) == pytest.approx(2.0, abs=1e-9)
+
+
+def test_camera_info_projects_the_cloud_back_onto_its_pixels():
+    world = load_world("home")
+    scene = Scene(world)
+    cam = DepthCamera(CameraOptions(depth_noise=0.0))
+    frame = cam.render(scene, 3.6, 3.05, 0.0, None)
+    info = node.camera_info_msg(cam, STAMP, "main_camera_optical_frame")
+    k = np.array(info.K).reshape(3, 3)
+    pts = frame.points.reshape(-1, 3)
+    ok = np.isfinite(pts).all(axis=1)
+    uvw = pts[ok] @ k.T
+    u, v = uvw[:, 0] / uvw[:, 2], uvw[:, 1] / uvw[:, 2]
+    vv, uu = np.divmod(np.nonzero(ok)[0], cam.options.width)
+    assert np.abs(u - uu).max() < 1e-3 and np.abs(v - vv).max() < 1e-3
+    assert (info.width, info.height) == (160, 120)

@@ -25,7 +25,7 @@ import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Odometry
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Image, LaserScan, PointCloud2, PointField
+from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2, PointField
 from std_msgs.msg import Int32, String, UInt32
 
 from active_object_search import config_path
@@ -154,6 +154,20 @@ def image_msg(rgb: np.ndarray, stamp: rospy.Time, frame: str) -> Image:
     return msg
 
 
+def camera_info_msg(cam: DepthCamera, stamp: rospy.Time, frame: str) -> CameraInfo:
+    """Pinhole intrinsics of a simulated camera (no distortion), as openni2 publishes."""
+    msg = CameraInfo()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame
+    msg.width, msg.height = cam.options.width, cam.options.height
+    msg.distortion_model = "plumb_bob"
+    msg.D = [0.0] * 5
+    msg.K = [cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0.0, 0.0, 1.0]
+    msg.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    msg.P = [cam.fx, 0.0, cam.cx, 0.0, 0.0, cam.fy, cam.cy, 0.0, 0.0, 0.0, 1.0, 0.0]
+    return msg
+
+
 def odometry_msg(pose: Pose, v: float, w: float, stamp: rospy.Time) -> Odometry:
     msg = Odometry()
     msg.header.stamp = stamp
@@ -262,6 +276,10 @@ class SimulatorNode:
                                          queue_size=2)
         self.pub_door = rospy.Publisher("door_camera/depth/points", PointCloud2,
                                         queue_size=2)
+        self.pub_info = rospy.Publisher("main_camera/rgb/camera_info", CameraInfo,
+                                        queue_size=2)
+        self.pub_door_info = rospy.Publisher("door_camera/depth/camera_info", CameraInfo,
+                                             queue_size=2)
         self.pub_odom = rospy.Publisher("odom", Odometry, queue_size=10)
         self.pub_gt_pose = rospy.Publisher("sim/robot_pose", PoseStamped, queue_size=5)
         self.pub_gt_room = rospy.Publisher("sim/room", String, **latched)
@@ -331,8 +349,10 @@ class SimulatorNode:
         en = self.sim.enabled
         en["scan"] = self.pub_scan.get_num_connections() > 0
         en["main"] = (self.pub_cloud.get_num_connections()
-                      + self.pub_image.get_num_connections()) > 0
-        en["door"] = self.pub_door.get_num_connections() > 0
+                      + self.pub_image.get_num_connections()
+                      + self.pub_info.get_num_connections()) > 0
+        en["door"] = (self.pub_door.get_num_connections()
+                      + self.pub_door_info.get_num_connections()) > 0
 
     def spin(self) -> None:
         # publish the first clock before anything else so that listeners have a time
@@ -360,9 +380,12 @@ class SimulatorNode:
                                                      stamp, frame))
                 if self.pub_image.get_num_connections():
                     self.pub_image.publish(image_msg(ev.main_frame.rgb, stamp, frame))
+                self.pub_info.publish(camera_info_msg(self.sim.main_camera, stamp, frame))
             if ev.door_frame is not None:
                 self.pub_door.publish(cloud_msg(ev.door_frame.points, None, stamp,
                                                 "door_camera_optical_frame"))
+                self.pub_door_info.publish(camera_info_msg(self.sim.door_camera, stamp,
+                                                           "door_camera_optical_frame"))
             if ev.ground_truth:
                 self._publish_ground_truth(stamp)
             if ev.new_collision:
