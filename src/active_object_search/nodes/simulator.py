@@ -32,7 +32,7 @@ from active_object_search import config_path
 from active_object_search.core.params import from_dict, load_yaml
 from active_object_search.sim.options import SimulatorOptions
 from active_object_search.sim.robot import Pose
-from active_object_search.sim.sensors import R_LINK_OPTICAL, DepthCamera, Lidar, rot_y, rot_z
+from active_object_search.sim.sensors import R_LINK_OPTICAL, DepthCamera, Lidar, rot_z
 from active_object_search.sim.simulator import Simulator
 from active_object_search.sim.world import World, load_world
 
