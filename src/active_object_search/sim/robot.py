@@ -10,13 +10,10 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 from scipy import ndimage
 
+from active_object_search.core.geometry import wrap_angle
 from active_object_search.sim.options import DriveOptions, OdometryNoiseOptions
 from active_object_search.sim.scene import BoxPrim, footprint_grid, grid_spec
 from active_object_search.sim.world import World
-
-
-def wrap_angle(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclasses.dataclass
