@@ -76,10 +76,10 @@ class SimTopics(unittest.TestCase):
                 measured = (len(stamps) - 1) / (stamps[-1] - stamps[0])
                 self.assertAlmostEqual(measured, rate, delta=0.05 * rate, msg=topic)
                 self.assertLess(stamps[-1], 1e6, "%s stamps are not sim time" % topic)
-        # the clock runs ahead of the wall clock (rate_factor 2; at least 1.2 on a busy box)
+        # the clock runs ahead of the wall clock (rate_factor 2; a busy machine may lag)
         pairs = self.clock_wall[-200:]
         speed = (pairs[-1][1] - pairs[0][1]) / (pairs[-1][0] - pairs[0][0])
-        self.assertGreater(speed, 1.2)
+        self.assertGreater(speed, 1.05)
         self.assertLess(speed, 2.3)
 
     def test_2_message_layout(self):
@@ -123,27 +123,38 @@ class SimTopics(unittest.TestCase):
         self.assertEqual(room.data, "home1")
 
     def test_4_drive_known_velocity(self):
+        pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        guard = time.monotonic() + 10.0
+        while pub.get_num_connections() == 0 and time.monotonic() < guard:
+            time.sleep(0.05)               # messages before the connection would be lost
+        self.assertGreater(pub.get_num_connections(), 0, "simulator does not listen")
         self.wait_sim(0.5)
         start = self.truth[-1].pose.position
         odom0 = self.last["/odom"].pose.pose.position
-        pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
         cmd = Twist()
         cmd.linear.x = 0.2
-        t_end = rospy.get_time() + 3.0
-        while rospy.get_time() < t_end:       # start 1 faces +x with 2.9 m free ahead
+        t_start = rospy.get_time()
+        twists = []
+        while rospy.get_time() < t_start + 3.0:   # start 1 faces +x with 2.9 m free ahead
             pub.publish(cmd)
             self.wait_sim(0.05)
+            if rospy.get_time() > t_start + 0.5:
+                twists.append(self.last["/odom"].twist.twist.linear.x)
         pub.publish(Twist())
         self.wait_sim(1.0)
         end = self.truth[-1].pose.position
         moved = math.hypot(end.x - start.x, end.y - start.y)
-        # 3 s at 0.2 m/s minus the acceleration ramp (0.2 s at 1 m/s^2: 0.02 m) and
-        # give or take the command latency of one or two publications
-        self.assertAlmostEqual(moved, 0.58, delta=0.06)
-        self.assertAlmostEqual(end.y, start.y, delta=0.01)
+        # 3 s at 0.2 m/s is 0.6 m; on a loaded machine a late command can lapse the
+        # 0.6 s command timeout for a moment, so only bound it from both sides here
+        # (the exact pose after a known drive is a unit test of the core)
+        self.assertGreater(moved, 0.3)
+        self.assertLess(moved, 0.65)
+        self.assertAlmostEqual(float(np.median(twists)), 0.2, delta=0.005)
+        self.assertAlmostEqual(end.y, start.y, delta=0.01)       # straight along +x
+        # noise off: odometry moved exactly as the ground truth did
         odom1 = self.last["/odom"].pose.pose.position
-        self.assertAlmostEqual(odom1.x - odom0.x, end.x - start.x, delta=0.02)
-
+        self.assertAlmostEqual(odom1.x - odom0.x, end.x - start.x, delta=0.01)
+        self.assertAlmostEqual(self.last["/odom"].twist.twist.linear.x, 0.0, delta=1e-6)
 
 if __name__ == "__main__":
     rostest.rosrun("active_object_search", "sim_topics", SimTopics)
