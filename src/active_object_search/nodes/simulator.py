@@ -245,6 +245,9 @@ class SimulatorNode:
         world_name = str(rospy.get_param("~world", "home"))
         start_name = str(rospy.get_param("~start", "1"))
         self.rate_factor = float(rospy.get_param("~rate_factor", 1.0))
+        if not math.isfinite(self.rate_factor) or self.rate_factor < 0.0:
+            raise ValueError("~rate_factor: expected a number >= 0 (0 = as fast as "
+                             "possible), got %r" % self.rate_factor)
         self.gt_map = bool(rospy.get_param("~gt_map", False))
         self.gt_map_mode = str(rospy.get_param("~gt_map_mode", "slice"))
         if self.gt_map_mode not in ("slice", "footprint"):
