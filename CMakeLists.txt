@@ -19,9 +19,10 @@ find_package(octomap REQUIRED)
 catkin_python_setup()
 
 # ---- interfaces (DESIGN.md section 4) -----------------------------------------------
-file(GLOB AOS_MSG_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg msg/*.msg)
-file(GLOB AOS_SRV_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv srv/*.srv)
-file(GLOB AOS_ACTION_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/action action/*.action)
+# (CONFIGURE_DEPENDS: a new file re-runs CMake at the next build, no --force-cmake)
+file(GLOB AOS_MSG_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg msg/*.msg)
+file(GLOB AOS_SRV_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv srv/*.srv)
+file(GLOB AOS_ACTION_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/action action/*.action)
 add_message_files(FILES ${AOS_MSG_FILES})
 add_service_files(FILES ${AOS_SRV_FILES})
 add_action_files(FILES ${AOS_ACTION_FILES})
@@ -48,7 +49,7 @@ include(cmake/mapping.cmake OPTIONAL)
 # lacks the pip packages), and rosrun/roslaunch would prefer them. Without a relay they
 # find scripts/<node> in the package, whose `#!/usr/bin/env python3` resolves to the venv
 # that scripts/ros_env puts first on PATH.
-file(GLOB AOS_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
+file(GLOB AOS_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
 install(PROGRAMS ${AOS_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY launch config data msg srv action
@@ -63,7 +64,7 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(test_interfaces ${PROJECT_NAME}_generate_messages_cpp)
     target_link_libraries(test_interfaces ${catkin_LIBRARIES})
   endif()
-  file(GLOB AOS_ROSTESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/rostest/*.test)
+  file(GLOB AOS_ROSTESTS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/rostest/*.test)
   foreach(t ${AOS_ROSTESTS})
     add_rostest(${t})
   endforeach()
