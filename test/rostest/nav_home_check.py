@@ -13,7 +13,9 @@ from geometry_msgs.msg import PoseStamped, Quaternion
 from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry
 from nav_msgs.srv import GetPlan
+from sensor_msgs.msg import LaserScan
 from std_msgs.msg import UInt32
+import tf2_ros
 
 
 def quat(yaw):
@@ -161,6 +163,72 @@ class NavHome(unittest.TestCase):
         self.assertEqual(self.results[-1].status.status, GoalStatus.SUCCEEDED)
         p = self.truth.pose.position
         self.assertLess(math.hypot(p.x - 4.6, p.y - 3.0), 0.12)
+
+    def test_6_scan_costmap_obstacle_blocks_then_clears(self):
+        """A virtual wall across the home1-home2 doorway, added to the real scan and
+        published on /scan_costmap (as the scan_costmap node adds camera obstacles):
+        the robot stops short of it, runs its recoveries and ABORTS (home2 has no other
+        doorway); once /scan_costmap goes silent the real /scan clears it and the same
+        goal succeeds."""
+        tf_buffer = tf2_ros.Buffer()
+        tf2_ros.TransformListener(tf_buffer)
+        a, b = np.array([2.9, 4.75]), np.array([3.9, 4.75])
+        pub = rospy.Publisher("/scan_costmap", LaserScan, queue_size=1)
+        active = {"on": True, "min_dist": math.inf}
+
+        def on_scan(msg):
+            if not active["on"]:
+                return
+            try:
+                tf = tf_buffer.lookup_transform("map", msg.header.frame_id, msg.header.stamp,
+                                                rospy.Duration(0.1))
+            except tf2_ros.TransformException:
+                return
+            o = np.array([tf.transform.translation.x, tf.transform.translation.y])
+            yaw = yaw_of(tf.transform.rotation)
+            ang = yaw + msg.angle_min + msg.angle_increment * np.arange(len(msg.ranges))
+            d = np.stack([np.cos(ang), np.sin(ang)], axis=1)
+            # ray o + t d against segment a + u (b - a): solve 2x2 per beam
+            e = b - a
+            den = d[:, 0] * (-e[1]) - d[:, 1] * (-e[0])
+            rel = a - o
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (rel[0] * (-e[1]) - rel[1] * (-e[0])) / den
+                u = (d[:, 0] * rel[1] - d[:, 1] * rel[0]) / den
+            hit = (np.abs(den) > 1e-9) & (t > msg.range_min) & (t < msg.range_max) & \
+                (u >= 0) & (u <= 1)
+            ranges = np.asarray(msg.ranges, dtype=float)
+            real = (ranges >= msg.range_min) & (ranges <= msg.range_max)
+            out = np.where(hit & (~real | (t < ranges)), t, ranges)
+            msg.ranges = out.tolist()
+            pub.publish(msg)
+
+        sub = rospy.Subscriber("/scan", LaserScan, on_scan, queue_size=1)
+
+        def wall_distance():
+            p = self.truth.pose.position
+            q = np.array([p.x, p.y])
+            u = np.clip(np.dot(q - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+            return float(np.hypot(*(q - (a + u * (b - a)))))
+
+        c0 = self.collisions
+        self.client.send_goal(goal_msg(5.0, 6.5, 0.0))
+        deadline = rospy.Time.now() + rospy.Duration(120.0)
+        while rospy.Time.now() < deadline and \
+                self.client.get_state() in (GoalStatus.PENDING, GoalStatus.ACTIVE):
+            active["min_dist"] = min(active["min_dist"], wall_distance())
+            rospy.sleep(0.05)
+        self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+        self.assertIn("even after executing recovery behaviors",
+                      self.client.get_goal_status_text())
+        self.assertGreater(active["min_dist"], 0.18)      # never touched the virtual wall
+        self.assertEqual(self.collisions, c0)
+        active["on"] = False
+        sub.unregister()
+        rospy.sleep(1.0)
+        state, text = self.drive(5.0, 6.5, 0.0, timeout=120.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, text)
+        self.assertEqual(self.collisions, c0)
 
 
 if __name__ == "__main__":
