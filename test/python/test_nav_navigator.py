@@ -6,8 +6,7 @@ import pytest
 
 from active_object_search.core.geometry import Pose2D
 from active_object_search.navigation.grid import GridMap
-from active_object_search.navigation.navigator import (NavigationOptions, Navigator, Outcome,
-                                                       ServerOptions)
+from active_object_search.navigation.navigator import NavigationOptions, Navigator, Outcome
 from active_object_search.core.params import from_dict
 
 from test_nav_controller import unicycle
@@ -127,7 +126,6 @@ def test_map_with_new_origin_replans_and_succeeds():
             nav.set_map(GridMap(data, RES, Pose2D(-1.0, 0.0, 0.0)))
             shifted["done"] = True
 
-    count = []
     step, pose, _, _ = run(nav, Pose2D(1.0, 1.0, 0.0), Pose2D(5.0, 1.0, 0.0), on_step=shift)
     assert shifted["done"] and step.outcome == Outcome.SUCCEEDED
     assert nav.costmap.grid.shape == (80, 140)

@@ -164,7 +164,7 @@ class Navigator:
             return self._abort("no map received yet")
         try:
             self._plan_to_goal(pose, now)
-        except PlanError as err:
+        except PlanError:
             static = self._static_failure(pose)
             if static is not None:
                 return self._abort(static)
@@ -305,7 +305,7 @@ class Navigator:
             assert self.costmap is not None
             return ClearRecovery(self.costmap.clear_obstacles)
         if name == "rotate":
-            return RotateRecovery(co.max_vel_theta, co.acc_lim_theta)
+            return RotateRecovery(co.max_vel_theta, co.acc_lim_theta, co.acc_lim_x)
         if name == "backup":
             return BackupRecovery(self.options.recovery.backup_distance,
                                   min(self.options.recovery.backup_speed, co.max_vel_x),

@@ -54,8 +54,9 @@ class RotateRecovery(RecoveryBehavior):
     """One full turn on the spot (rotate_recovery), braking in time to stop at 2 pi."""
     name = "rotate"
 
-    def __init__(self, max_vel_theta: float, acc_lim_theta: float) -> None:
-        self.max_w, self.acc = max_vel_theta, acc_lim_theta
+    def __init__(self, max_vel_theta: float, acc_lim_theta: float,
+                 acc_lim_x: float = 0.5) -> None:
+        self.max_w, self.acc, self.acc_x = max_vel_theta, acc_lim_theta, acc_lim_x
         self.turned = 0.0
         self._last: Optional[float] = None
 
@@ -67,11 +68,12 @@ class RotateRecovery(RecoveryBehavior):
             self.turned += abs(wrap_angle(pose.theta - self._last))
         self._last = pose.theta
         left = 2.0 * math.pi - self.turned
+        v_new = limit_acceleration(0.0, v, self.acc_x, dt)
         if left <= 0.05:
-            return 0.0, limit_acceleration(0.0, w, self.acc, dt), abs(w) < 1e-3
+            w_new = limit_acceleration(0.0, w, self.acc, dt)
+            return v_new, w_new, abs(w_new) < 1e-3 and abs(v_new) < 1e-3
         target = min(self.max_w, max(0.1, stopping_speed(left, 0.8 * self.acc)))
-        return (limit_acceleration(0.0, v, 10.0, dt),
-                limit_acceleration(target, w, self.acc, dt), False)
+        return v_new, limit_acceleration(target, w, self.acc, dt), False
 
 
 class BackupRecovery(RecoveryBehavior):
