@@ -164,3 +164,27 @@ def test_laser_counts_areas_of_figure_6_4():
                     [1.0, 0.5], [1.0, -0.9], [0.95, 1.04],    # green: beside the gap
                     [1.0, 1.2], [2.0, 0.0]])                  # neither
     assert laser_counts(r, pts, OPTS) == (3, 3)
+
+
+def test_benchmark_evaluation_hand_case():
+    from types import SimpleNamespace
+    from active_object_search.perception.door_benchmark import evaluate
+    doors = [SimpleNamespace(center=np.array([0.0, 0.0]), yaw=0.0),        # normal +y
+             SimpleNamespace(center=np.array([5.0, 0.0]), yaw=math.pi / 2)]  # normal -x/+x
+    dets = [(0.03, 0.04, math.pi / 2),        # 0.05 m from door 0, yaw exact
+            (0.0, 0.3, -math.pi / 2 + 0.1),    # 0.3 m: not found, sets max error
+            (9.0, 9.0, 0.0)]                   # far from both: false
+    found, false, max_err, max_yaw = evaluate(dets, doors, tolerance=0.10)
+    assert found.tolist() == [True, False]
+    assert false == 1
+    assert max_err == pytest.approx(0.3)
+    assert max_yaw == pytest.approx(0.1)
+
+
+def test_every_doorway_of_home_found_along_the_scripted_route(capsys):
+    """The simulator's own door camera and laser (ray cast, with noise) through both
+    doorways of `home` and back: each found within 10 cm, no false doorway."""
+    from active_object_search.perception.door_benchmark import run
+    assert run("home", None, 0.10, seed=0, noise=True, verbose=False) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    assert last.startswith("doorways_found=2/2 false_doorways=0")

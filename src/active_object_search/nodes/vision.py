@@ -91,6 +91,7 @@ class VisionNode:
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.slot: LatestSlot = LatestSlot()
         self.lock = threading.Lock()
+        self.gate_lock = threading.Lock()
         self.images: Deque[Image] = collections.deque(maxlen=5)
         self.clouds: Deque[PointCloud2] = collections.deque(maxlen=5)
         self.dropped = collections.Counter()
@@ -203,7 +204,9 @@ class VisionNode:
                 turn = angular_velocity(before[2], pose[2], window)
             except tf2_ros.TransformException:
                 turn = 0.0          # no odometry that far back yet (start-up)
-        if self.gate.check(pose, turn):
+        with self.gate_lock:              # image and cloud callbacks run in two threads
+            passed = self.gate.check(pose, turn)
+        if passed:
             self.slot.put((image, cloud, turn))
 
     # ------------------------------------------------------------ processing thread

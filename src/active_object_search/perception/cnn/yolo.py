@@ -76,21 +76,22 @@ def iou_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def nms_per_class(boxes: np.ndarray, probabilities: np.ndarray,
                   threshold: float) -> np.ndarray:
     """Darknet's do_nms_sort: a copy of ``probabilities`` where, per class, every box
-    overlapping a more probable kept box by IoU > threshold has that class zeroed."""
+    overlapping a more probable kept box by IoU > threshold has that class zeroed.
+
+    Greedy per class; each kept box is compared with the remaining candidates only, so
+    memory stays linear in the number of boxes."""
     p = np.array(probabilities, dtype=np.float64, copy=True)
-    if len(boxes) == 0:
+    b = np.asarray(boxes, dtype=np.float64).reshape(-1, 4)
+    if len(b) == 0:
         return p
-    iou = iou_matrix(boxes, boxes)
     for c in np.nonzero((p > 0).any(axis=0))[0]:     # loop over classes present
         order = np.argsort(-p[:, c], kind="stable")
         order = order[p[order, c] > 0]
-        alive = np.ones(order.size, bool)
-        for k in range(order.size):                  # greedy, vectorised over the rest
-            if not alive[k]:
-                continue
-            later = np.arange(k + 1, order.size)
-            alive[later[iou[order[k], order[later]] > threshold]] = False
-        p[order[~alive], c] = 0.0
+        while order.size > 1:                        # loop over kept boxes
+            rest = order[1:]
+            overlap = iou_matrix(b[order[0]], b[rest])[0] > threshold
+            p[rest[overlap], c] = 0.0
+            order = rest[~overlap]
     return p
 
 
