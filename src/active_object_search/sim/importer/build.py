@@ -93,19 +93,43 @@ def add_search(data: Dict[str, Any], loaded: sim_world.World, opts: ImportOption
     starts = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution)
     if len(starts) < 2:
         raise PlanSkipped("no_start", "fewer than two rooms have a free robot position")
-    data["start_poses"] = {room: [_r(x), _r(y), 0.0] for room, (x, y) in starts.items()}
+    # numbered like the built-in worlds ("1" is the default of sim.launch start:=);
+    # start "k" lies in the k-th room that has a free robot position
+    # ("1" in the largest room, usually the living room)
+    area = {r.name: r.area_m2 for r in loaded.rooms}
+    order = sorted(starts, key=lambda room: (-area[room], room))
+    starts = {room: starts[room] for room in order}
+    start_of_room = {room: str(k + 1) for k, room in enumerate(order)}
+    data["start_poses"] = {start_of_room[room]: [_r(x), _r(y), 0.0]
+                           for room, (x, y) in starts.items()}
     counts: Dict[str, int] = {}
     for _, cls, _, _, _ in loaded.labelled():
         counts[cls] = counts.get(cls, 0) + 1
-    unique = [o for o in loaded.objects if counts[o.coco_class] == 1 and o.room in starts]
-    unique.sort(key=lambda o: (TARGET_PREFERENCE.index(o.coco_class)
-                               if o.coco_class in TARGET_PREFERENCE else 99, o.name))
+    grid = checks.nav_grid(loaded, opts.robot_radius, opts.grid_resolution)
+    viewable = [o for o in loaded.objects
+                if o.room in starts and checks.has_viewpoint(grid, o.position[:2],
+                                                             opts.viewpoint_distance)]
+
+    def rank(o: sim_world.WorldObject):
+        return (TARGET_PREFERENCE.index(o.coco_class)
+                if o.coco_class in TARGET_PREFERENCE else 99, o.name)
+
+    unique = sorted((o for o in viewable if counts[o.coco_class] == 1), key=rank)
     if not unique:
-        raise PlanSkipped("no_target", "no object class occurs exactly once")
+        # no class occurs once: keep one object of the preferred small-object class
+        # (no furniture of that class) and take the other instances out of the world
+        pool = sorted((o for o in viewable if not any(
+            f.coco_class == o.coco_class for f in loaded.furniture)), key=rank)
+        if not pool:
+            raise PlanSkipped("no_target", "no viewable small object to search for")
+        keep = pool[0]
+        data["objects"] = [e for e in data["objects"]
+                           if e["class"] != keep.coco_class or e["name"] == keep.name]
+        unique = [keep]
     settings: Dict[str, Any] = {}
     for obj in unique[:opts.settings_per_world]:
         others = sorted(r for r in starts if r != obj.room)
-        start = others[int(rng.integers(len(others)))]
+        start = start_of_room[others[int(rng.integers(len(others)))]]
         s: Dict[str, Any] = {"object": obj.coco_class, "start": start, "target": obj.name}
         likely = _likely(obj.coco_class)
         if likely:

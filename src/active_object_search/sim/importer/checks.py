@@ -82,6 +82,16 @@ def check_world(world: World, robot_radius: float, viewpoint_distance: float,
     return problems
 
 
+def has_viewpoint(grid: NavGrid, xy: np.ndarray, distance: float) -> bool:
+    """A cell of the largest navigable component within ``distance`` of ``xy``."""
+    if grid.components.max() == 0:
+        return False
+    main = int(np.bincount(grid.components[grid.components > 0]).argmax())
+    gx, gy = grid.centres()
+    near = np.hypot(gx - xy[0], gy - xy[1]) <= distance
+    return bool((near & (grid.components == main)).any())
+
+
 def start_poses_for(world: World, robot_radius: float, resolution: float = 0.05
                     ) -> Dict[str, Tuple[float, float]]:
     """Per room, the navigable cell of the largest component farthest from obstacles."""

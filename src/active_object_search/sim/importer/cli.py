@@ -40,7 +40,7 @@ def iter_plans(source: str) -> Iterator[Tuple[str, str]]:
                        if f.endswith(".txt"))
         for p in paths:
             with open(p, encoding="utf-8") as handle:
-                yield os.path.relpath(p, source), handle.read()
+                yield os.path.abspath(p), handle.read()
     elif tarfile.is_tarfile(source):
         with tarfile.open(source) as tar:
             members = sorted((m for m in tar.getmembers()
@@ -77,6 +77,9 @@ def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[i
                          "# schema: docs/world_format.md; notes:\n" % (path, seed))
             for note in result.notes:
                 handle.write("#   %s\n" % note)
+            handle.write("# start poses: %s\n" % ", ".join(
+                "%s in %s" % (k, result.loaded.room_at(p.x, p.y).name)
+                for k, p in result.loaded.start_poses.items()))
             yaml.safe_dump(result.world, handle, sort_keys=False, default_flow_style=None,
                            width=100)
         imported.append({"plan": path, "world": name + ".yaml",

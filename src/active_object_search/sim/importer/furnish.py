@@ -31,6 +31,7 @@ from active_object_search.sim.importer.layout import Layout, RoomShape
 from active_object_search.sim.importer.options import ImportOptions
 
 SANITARY = ("Toilet", "Sink", "Bathtub")
+WALL_MARGIN = 0.04  # m kept between a wall's face and a placed piece (before rounding)
 _TRIES = 40
 
 
@@ -83,7 +84,9 @@ class _RoomGrid:
         pts = np.column_stack([self.gx.ravel(), self.gy.ravel()])
         self.inside = MplPath(room.polygon).contains_points(pts).reshape(self.h, self.w)
         wall_dist = ndimage.distance_transform_edt(self.inside) * self.res
-        self.interior = wall_dist > opts.wall_thickness / 2.0 + 0.02
+        #: cells a piece may cover: its edges then stay half a wall plus a margin off
+        #: the outline even where the raster rounds (see try_place)
+        self.interior = wall_dist > opts.wall_thickness / 2.0 + WALL_MARGIN
         self.free = self.interior.copy()           # not occupied by furniture
         self.keep_clear = np.zeros_like(self.free)  # doorway clearance squares
         self.robot_radius = opts.robot_radius
@@ -125,7 +128,9 @@ class _RoomGrid:
 
     def try_place(self, center: np.ndarray, size: np.ndarray, yaw: float,
                   fixture: bool = False) -> bool:
-        fp = self.footprint(center, size, yaw)
+        # grown by 3/4 of a cell: every cell the rectangle touches is covered, so two
+        # pieces that overlap anywhere share a covered cell and the second is refused
+        fp = self.footprint(center, size, yaw, grow=0.75 * self.res)
         if not fp.any():
             return False
         if not fixture and (not self.free[fp].all() or self.keep_clear[fp].any()):
@@ -164,7 +169,7 @@ def _wall_pose(room: RoomShape, grid: _RoomGrid, t: ThorType, rng: np.random.Gen
     along = edges[k] / lengths[k]
     inward = np.array([-along[1], along[0]])  # counter-clockwise outline: left is inside
     s = rng.uniform(t.size[0] / 2.0 + 0.05, lengths[k] - t.size[0] / 2.0 - 0.05)
-    offset = opts.wall_thickness / 2.0 + 0.03 + t.size[1] / 2.0
+    offset = opts.wall_thickness / 2.0 + WALL_MARGIN + opts.grid_resolution + t.size[1] / 2.0
     center = poly[k] + along * s + inward * offset
     if t.kind in ("shelf", "chair"):   # these face +yaw: open side / seat toward the room
         return center, np.array([t.size[1], t.size[0], t.size[2]]), math.atan2(inward[1], inward[0])

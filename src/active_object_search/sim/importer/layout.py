@@ -180,6 +180,10 @@ def build_layout(plan: Plan, labels: LabelMap, opts: ImportOptions) -> Layout:
     _draw_segments(wall_img, frame, plan.doors, thick, 0.0)
     wall = wall_img.astype(bool)
     regions, n_regions = ndimage.label(~wall)  # 4-connected
+    # slivers (between a door drawn beside its wall, between doubled wall lines) are
+    # wall, not space: they go to the neighbouring rooms like the wall cells
+    sizes = np.bincount(regions.ravel(), minlength=n_regions + 1) * RASTER_CELL ** 2
+    regions[sizes[regions] < opts.sliver_area] = 0
     border = np.unique(np.concatenate([regions[0], regions[-1], regions[:, 0],
                                        regions[:, -1]]))
     outside = set(int(v) for v in border if v > 0)
@@ -224,12 +228,15 @@ def build_layout(plan: Plan, labels: LabelMap, opts: ImportOptions) -> Layout:
             raise PlanSkipped("bad_polygon", "the outline of the %s region is not a "
                               "simple polygon" % entries[0][0])
         types = [e[1] for e in entries]
-        main = max(set(types), key=lambda t: (types.count(t), -types.index(t)))
+        areas = _split_areas(mask, frame, entries, poly, opts.simplify) \
+            if len(set(types)) > 1 else []
+        if areas:   # the room's own type: that of its largest area
+            main = max(areas, key=lambda a: abs(_signed_area(a[1])))[0]
+        else:
+            main = max(set(types), key=lambda t: (types.count(t), -types.index(t)))
         base = entries[types.index(main)][0]
         counts[base] = counts.get(base, 0) + 1
         name = "%s_%d" % (base, counts[base])
-        areas = _split_areas(mask, frame, entries, poly, opts.simplify) \
-            if len(set(types)) > 1 else []
         rooms.append(RoomShape(name, main, poly, areas, [e[0] for e in entries], area))
         room_of_region[region] = name
         room_masks[name] = mask
@@ -339,11 +346,14 @@ def _closest_on_polygon(poly: np.ndarray, p: np.ndarray) -> Tuple[np.ndarray, fl
 def _doorways(plan: Plan, frame: _Frame, regions: np.ndarray, room_of_region: Dict[int, str],
               rooms: List[RoomShape], thick: int, opts: ImportOptions, notes: List[str]
               ) -> Tuple[List[DoorwayShape], List[float]]:
+    """Doorways of the door segments. Every raster cell along a door is probed on both
+    sides (the first region within 0.4 m); each run of cells with the same two distinct
+    rooms becomes one doorway (a door drawn across a wall junction opens into two)."""
     by_name = {r.name: r for r in rooms}
     out: List[DoorwayShape] = []
     widths: List[float] = []
     h, w = regions.shape
-    steps = np.arange(thick, int(0.4 / RASTER_CELL) + 1)
+    steps = np.arange(thick, int(0.4 / RASTER_CELL) + 1) * RASTER_CELL
     for k, seg in enumerate(plan.doors):
         a, b = frame.to_world(seg[:2])[0], frame.to_world(seg[2:])[0]
         length = float(np.linalg.norm(b - a))
@@ -351,36 +361,49 @@ def _doorways(plan: Plan, frame: _Frame, regions: np.ndarray, room_of_region: Di
             continue
         along = (b - a) / length
         normal = np.array([-along[1], along[0]])
-        mid = (a + b) / 2.0
+        n_along = max(1, int(round(length / RASTER_CELL)))
+        ts = (np.arange(n_along) + 0.5) / n_along * length          # (A,)
+        base = a[None] + ts[:, None] * along[None]                  # (A, 2)
         sides = []
         for sign in (1.0, -1.0):
-            probe = mid[None] + sign * normal[None] * (steps[:, None] * RASTER_CELL)
-            cr = np.round(frame.world_to_cell(probe)).astype(int)
+            probe = base[:, None, :] + sign * steps[None, :, None] * normal[None, None, :]
+            cr = np.round(frame.world_to_cell(probe.reshape(-1, 2))).astype(int)
             cr = np.clip(cr, 0, [w - 1, h - 1])
-            vals = regions[cr[:, 1], cr[:, 0]]
-            vals = vals[vals > 0]
-            sides.append(int(vals[0]) if len(vals) else 0)
-        ra, rb = (room_of_region.get(s) for s in sides)
-        if ra is None or rb is None or ra == rb:
-            continue  # front door, window, or a door into unlabelled space
-        width = min(length, opts.max_door_width)
-        if width < 0.3:
-            notes.append("door %d between %s and %s is %.2f m wide; ignored" % (k, ra, rb, width))
-            continue
-        pa, da, yaw_a = _closest_on_polygon(by_name[ra].polygon, mid)
-        pb, db, yaw_b = _closest_on_polygon(by_name[rb].polygon, mid)
-        center = (pa + pb) / 2.0
-        half = opts.wall_thickness / 2.0
-        if (np.linalg.norm(center - pa) > half or
-                abs(math.sin(yaw_a - math.atan2(along[1], along[0]))) > 0.1 or
-                abs(math.sin(yaw_b - math.atan2(along[1], along[0]))) > 0.1):
-            notes.append("door %d between %s and %s does not lie on their shared wall; "
-                         "ignored" % (k, ra, rb))
-            continue
-        if seg_is_hinged(plan, k):
-            widths.append(length)
-        out.append(DoorwayShape("door_%d_%s_%s" % (len(out) + 1, ra, rb), (ra, rb), center,
-                                width, yaw_a))
+            vals = regions[cr[:, 1], cr[:, 0]].reshape(len(ts), len(steps))
+            first = np.argmax(vals > 0, axis=1)
+            sides.append(np.where(vals.any(axis=1), vals[np.arange(len(ts)), first], 0))
+        pair = [(room_of_region.get(int(x)), room_of_region.get(int(y)))
+                for x, y in zip(*sides)]
+        runs: List[Tuple[int, int]] = []   # [start, end) index runs of one valid pair
+        for i, (ra, rb) in enumerate(pair):
+            valid = ra is not None and rb is not None and ra != rb
+            if valid and runs and runs[-1][1] == i and pair[runs[-1][0]] == (ra, rb):
+                runs[-1] = (runs[-1][0], i + 1)
+            elif valid:
+                runs.append((i, i + 1))
+        for i0, i1 in runs:
+            ra, rb = pair[i0]
+            width = min((i1 - i0) / n_along * length, opts.max_door_width)
+            if width < 0.3:
+                if i1 - i0 == n_along:
+                    notes.append("door %d between %s and %s is %.2f m wide; ignored"
+                                 % (k, ra, rb, width))
+                continue
+            mid = a + along * (ts[i0] + ts[i1 - 1]) / 2.0
+            pa, _, yaw_a = _closest_on_polygon(by_name[ra].polygon, mid)
+            pb, _, yaw_b = _closest_on_polygon(by_name[rb].polygon, mid)
+            center = (pa + pb) / 2.0
+            half = opts.wall_thickness / 2.0
+            yaw_door = math.atan2(along[1], along[0])
+            if (np.linalg.norm(center - pa) > half or abs(math.sin(yaw_a - yaw_door)) > 0.1
+                    or abs(math.sin(yaw_b - yaw_door)) > 0.1):
+                notes.append("door %d between %s and %s does not lie on their shared "
+                             "wall; ignored" % (k, ra, rb))
+                continue
+            if seg_is_hinged(plan, k) and i1 - i0 == n_along:
+                widths.append(length)
+            out.append(DoorwayShape("door_%d_%s_%s" % (len(out) + 1, ra, rb), (ra, rb),
+                                    center, width, yaw_a))
     return out, widths
 
 
@@ -426,6 +449,7 @@ def _fixtures(plan: Plan, frame: _Frame, room_masks: Dict[str, np.ndarray], kept
     margin = int(math.ceil((opts.wall_thickness / 2.0 + 0.02) / RASTER_CELL))
     inner = {name: ndimage.binary_erosion(m, iterations=margin)
              for name, m in room_masks.items() if name in kept}
+    dist = {name: ndimage.distance_transform_edt(m) for name, m in inner.items()}
     for box in plan.fixtures:
         if box.category == "special":
             continue  # R2V's catch-all icon (appliance spaces); its kind is unknown
@@ -444,9 +468,44 @@ def _fixtures(plan: Plan, frame: _Frame, room_masks: Dict[str, np.ndarray], kept
         rows, cols = np.nonzero(sub)
         lo = frame.cell_to_world(np.array([[cols.min() + c0[0], rows.max() + c0[1]]]))[0]
         hi = frame.cell_to_world(np.array([[cols.max() + c0[0], rows.min() + c0[1]]]))[0]
-        size = hi - lo + RASTER_CELL
+        lo, hi = lo - RASTER_CELL / 2.0, hi + RASTER_CELL / 2.0
+        lo, hi = _clamp_fixture(box.category, lo, hi, dist[best], frame)
+        size = hi - lo
         if size.min() < 0.2:
             notes.append("%s fixture thinner than 0.2 m inside %s; dropped" % (box.category, best))
             continue
         out.append(FixtureShape(box.category, best, (lo + hi) / 2.0, size))
     return out
+
+
+#: largest real size (long side, short side, m) of each fixture: R2V icon boxes often
+#: take in the space around the fixture (a wash room's whole wall for its basin); a
+#: larger box shrinks to this size, keeping its side nearest a wall
+FIXTURE_MAX_SIZE = {"toilet": (0.8, 0.5), "washing_basin": (1.0, 0.6),
+                    "cooking_counter": (10.0, 0.7), "bathtub": (1.8, 1.0)}
+
+
+def _clamp_fixture(category: str, lo: np.ndarray, hi: np.ndarray, dist: np.ndarray,
+                   frame: _Frame) -> Tuple[np.ndarray, np.ndarray]:
+    long_max, short_max = FIXTURE_MAX_SIZE.get(category, (10.0, 10.0))
+    size = hi - lo
+    limit = np.where(size >= size.max(), long_max, short_max) \
+        if size[0] != size[1] else np.array([long_max, short_max])
+    lo, hi = lo.copy(), hi.copy()
+    for axis in (0, 1):
+        if size[axis] <= limit[axis]:
+            continue
+        # which end of this axis is nearer a wall: sample the distance-to-outline at
+        # the middle of both box sides
+        mid = (lo + hi) / 2.0
+        a, b = mid.copy(), mid.copy()
+        a[axis], b[axis] = lo[axis], hi[axis]
+        cr = np.round(frame.world_to_cell(np.array([a, b]))).astype(int)
+        cr[:, 0] = np.clip(cr[:, 0], 0, dist.shape[1] - 1)
+        cr[:, 1] = np.clip(cr[:, 1], 0, dist.shape[0] - 1)
+        da, db = dist[cr[:, 1], cr[:, 0]]
+        if da <= db:
+            hi[axis] = lo[axis] + limit[axis]
+        else:
+            lo[axis] = hi[axis] - limit[axis]
+    return lo, hi

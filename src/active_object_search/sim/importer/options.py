@@ -32,6 +32,9 @@ class ImportOptions:
                                    "to separate the rooms")
     close_gaps: float = param(0.1, "m", lo=0.0, hi=0.5, section="",
                               doc="wall end points closer than this to a wall are joined")
+    sliver_area: float = param(0.15, "m^2", lo=0.0, hi=2.0, section="",
+                               doc="free regions smaller than this (between a door line "
+                                   "and its wall, between doubled walls) count as wall")
     simplify: float = param(1.5, "px", lo=0.0, hi=10.0, section="",
                             doc="cv2.approxPolyDP tolerance of the room outlines")
     min_room_area: float = param(0.5, "m^2", lo=0.0, hi=10.0, section="",

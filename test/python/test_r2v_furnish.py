@@ -1,0 +1,168 @@
+"""Furnishing of an imported home respects the priors, never overlaps, keeps every room
+reachable, and is reproducible for a seed (issue 8 item 4)."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search import data_path
+from active_object_search.sim.importer.build import import_plan
+from active_object_search.sim.importer.checks import check_world
+from active_object_search.sim.importer.labels import thor_map
+from active_object_search.sim.importer.options import ImportOptions
+from active_object_search.sim.world import world_from_dict
+
+FIXED = ImportOptions(scale_mode="fixed", scale_m_per_px=0.025)
+S = 0.025          # m per px
+Y1 = 300           # largest image y: world y = (Y1 - y) * S
+
+
+def rect(x0, y0, x1, y1):
+    return ["%d %d %d %d wall 1 1" % s for s in
+            [(x0, y0, x1, y0), (x1, y0, x1, y1), (x1, y1, x0, y1), (x0, y1, x0, y0)]]
+
+
+def home_plan():
+    """living 5 x 4 m | kitchen 4 x 4 m on top; bedroom 4 x 3.5 m and bathroom 2 x 2 m
+    below, each with a 0.8 m door; a 3.5 m counter in the kitchen, a toilet in the bath."""
+    lines = rect(0, 0, 200, 160) + rect(200, 0, 360, 160) + rect(0, 160, 160, 300) + \
+        rect(280, 160, 360, 240)
+    # doors are drawn on top of the walls they open (R2V draws the wall through them too
+    # in some plans; the importer must cut the gap either way)
+    lines += ["200 60 200 92 door 1 1", "60 160 92 160 door 1 1", "300 160 332 160 door 1 1"]
+    lines += ["90 70 110 80 living_room 1 1", "270 70 290 80 kitchen 1 1",
+              "70 220 90 230 bedroom 1 1", "310 190 330 200 bathroom 1 1"]
+    lines += ["210 4 350 28 cooking_counter 1 1", "336 200 356 236 toilet 1 1"]
+    return "\n".join(lines) + "\n"
+
+
+def _priors():
+    with open(data_path("r2v", "priors", "procthor_placement_annotations.json")) as f:
+        placement = json.load(f)
+    with open(data_path("r2v", "priors", "procthor_receptacles.json")) as f:
+        receptacles = json.load(f)
+    return placement, receptacles
+
+
+ROOM_KEY = {"kitchen": "inKitchens", "living_room": "inLivingRooms",
+            "bedroom": "inBedrooms", "shower": "inBathrooms"}
+
+
+def _corners(center, size, yaw):
+    c, s = math.cos(yaw), math.sin(yaw)
+    hx, hy = size[0] / 2, size[1] / 2
+    local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+    return local @ np.array([[c, s], [-s, c]]) + center
+
+
+def _overlap(a, b, eps=0.01):
+    """Separating-axis test of two convex quads, shrunk by eps."""
+    for poly in (a, b):
+        for k in range(4):
+            edge = poly[(k + 1) % 4] - poly[k]
+            axis = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
+            pa, pb = a @ axis, b @ axis
+            if pa.max() - eps <= pb.min() or pb.max() - eps <= pa.min():
+                return False
+    return True
+
+
+@pytest.fixture(scope="module")
+def worlds():
+    return [import_plan(home_plan(), "home_%d" % seed, FIXED, seed=seed)
+            for seed in range(4)]
+
+
+def test_home_imports_with_its_four_rooms(worlds):
+    for r in worlds:
+        assert sorted(x.room_type for x in r.loaded.rooms) == \
+            ["bedroom", "kitchen", "living_room", "shower"]
+        assert len(r.loaded.doorways) == 3
+
+
+def test_fixtures_stand_where_the_plan_draws_them(worlds):
+    # toilet box 336-356 x 200-236 px -> x 8.4-8.9 m, y (300-236)*S = 1.6 .. 2.5 m:
+    # 0.9 m deep is more than a toilet's 0.8 m (FIXTURE_MAX_SIZE), so it shrinks to
+    # y 1.6 .. 2.4, keeping the side next to the bathroom's bottom wall (y = 1.5 m)
+    for r in worlds:
+        toilets = [f for f in r.loaded.furniture if f.coco_class == "toilet"]
+        assert len(toilets) == 1
+        assert toilets[0].center == pytest.approx([8.65, 2.0], abs=0.04)
+        assert toilets[0].size[:2] == pytest.approx([0.5, 0.8], abs=0.04)
+        assert r.loaded.room_at(*toilets[0].center).room_type == "shower"
+        counters = [f for f in r.loaded.furniture if f.name.startswith("countertop")]
+        assert len(counters) == 1   # the plan's counter; no second one from the priors
+        # counter 210-350 x 4-28 px -> centre (7.0, (300-16)*S = 7.1)
+        assert counters[0].center == pytest.approx([7.0, 7.1], abs=0.08)
+
+
+def test_furniture_and_objects_follow_the_priors(worlds):
+    placement, receptacles = _priors()
+    types = thor_map()
+    for r in worlds:
+        by_name = {f.name: f for f in r.loaded.furniture}
+        for f in r.world["furniture"]:
+            room = r.loaded.room_at(*f["center"])
+            thor = next(t for t in types if f["name"].startswith(t.lower() + "_"))
+            if thor in ("Toilet", "Sink", "Bathtub", "CounterTop") and \
+                    any(ff.name == f["name"] for ff in r.loaded.furniture
+                        if ff.name.startswith(("toilet", "countertop"))):
+                continue   # plan fixtures
+            assert placement[ROOM_KEY[room.room_type]][thor] > 0, (thor, room.room_type)
+        for o in r.world["objects"]:
+            support = by_name[o["on_top_of"]]
+            room = r.loaded.room_at(*support.center)
+            sup_type = next(t for t in types if support.name.startswith(t.lower() + "_"))
+            allowed = {t for t in receptacles.get(sup_type, {})
+                       if t in types and types[t].coco == o["class"]}
+            if sup_type == "TVStand" and o["class"] == "tv":
+                continue   # the companion rule of thor_types.yaml
+            assert allowed, (o["class"], sup_type)
+            assert any(placement[ROOM_KEY[room.room_type]].get(t, 0) > 0 for t in allowed)
+        for item in r.loaded.labelled():
+            if item[1] == "toilet":
+                assert r.loaded.room_at(*item[2][:2]).room_type == "shower"
+            if item[1] in ("spoon", "fork", "knife", "refrigerator"):
+                assert r.loaded.room_at(*item[2][:2]).room_type == "kitchen"
+            if item[1] == "bed":
+                assert r.loaded.room_at(*item[2][:2]).room_type == "bedroom"
+
+
+def test_no_overlaps_and_nothing_in_walls(worlds):
+    for r in worlds:
+        quads = [(f.name, _corners(f.center, f.size, f.yaw)) for f in r.loaded.furniture]
+        for i in range(len(quads)):
+            for j in range(i + 1, len(quads)):
+                assert not _overlap(quads[i][1], quads[j][1]), (quads[i][0], quads[j][0])
+        for f, (_, q) in zip(r.loaded.furniture, quads):
+            room = r.loaded.room_at(*f.center)
+            poly = room.polygon
+            for p in q:  # every corner inside, at least half a wall off the outline
+                a, b = poly, np.roll(poly, -1, axis=0)
+                t = np.clip(((p - a) * (b - a)).sum(1) / ((b - a) ** 2).sum(1), 0, 1)
+                dist = np.linalg.norm(a + t[:, None] * (b - a) - p, axis=1).min()
+                assert dist >= FIXED.wall_thickness / 2 - 1e-6, f.name
+
+
+def test_furnished_rooms_stay_reachable(worlds):
+    for r in worlds:
+        assert len(r.loaded.furniture) >= 6   # the home is furnished, not empty
+        assert check_world(r.loaded, 0.18, 1.5) == []
+
+
+def test_reachability_check_sees_a_blocked_doorway(worlds):
+    data = dict(worlds[0].world)
+    door = next(d for d in data["doorways"] if "bedroom" in " ".join(d["rooms"]))
+    blocker = {"name": "blocker", "kind": "box", "center": door["center"],
+               "size": [1.2, 0.6, 1.0]}
+    data["furniture"] = list(data["furniture"]) + [blocker]
+    problems = check_world(world_from_dict(data, "blocked"), 0.18, 1.5)
+    assert any("bedroom" in p for p in problems)
+
+
+def test_same_seed_same_home_other_seed_other_home(worlds):
+    again = import_plan(home_plan(), "home_0", FIXED, seed=0)
+    assert again.world == worlds[0].world
+    layouts = {tuple(f["name"] for f in r.world["furniture"]) for r in worlds}
+    assert len(layouts) > 1
