@@ -22,7 +22,6 @@ SlamNodeOptions readSlamNodeOptions(const ros::NodeHandle& pnh) {
   pnh.param("tf_delay", o.tf_delay, o.tf_delay);
   pnh.param("occ_thresh", o.occ_thresh, o.occ_thresh);
   pnh.param("throttle_scans", o.throttle_scans, o.throttle_scans);
-  pnh.param("tf_timeout", o.tf_timeout, o.tf_timeout);
   int seed = 0;
   pnh.param("seed", seed, seed);
   o.slam.seed = static_cast<std::uint64_t>(seed);
@@ -47,7 +46,19 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   map_srv_ = nh_.advertiseService("dynamic_map", &SlamNode::mapService, this);
-  scan_sub_ = nh_.subscribe("scan", 5, &SlamNode::scanCallback, this);
+  scan_sub_ = std::make_unique<message_filters::Subscriber<sensor_msgs::LaserScan>>(nh_, "scan", 5);
+  scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(
+      *scan_sub_, tf_buffer_, options_.odom_frame, 5, nh_);
+  scan_filter_->registerCallback(
+      [this](const sensor_msgs::LaserScan::ConstPtr& scan) { scanCallback(scan); });
+  scan_filter_->registerFailureCallback(
+      [this](const sensor_msgs::LaserScan::ConstPtr& scan,
+             tf2_ros::filter_failure_reasons::FilterFailureReason) {
+        ++dropped_tf_;
+        ROS_WARN_THROTTLE(5.0, "slam_node: no tf %s -> %s at a scan's stamp %.3f, scan dropped "
+                          "(%zu so far)", options_.odom_frame.c_str(),
+                          scan->header.frame_id.c_str(), scan->header.stamp.toSec(), dropped_tf_);
+      });
   if (options_.transform_publish_period > 0.0) {
     // The map -> odom transform goes out from its own timer and thread, so a long scan
     // update never leaves tf without it (slam_gmapping #86).
@@ -65,9 +76,9 @@ bool SlamNode::initialize(const sensor_msgs::LaserScan& scan) {
   geometry_msgs::TransformStamped laser, odom;
   try {
     laser = tf_buffer_.lookupTransform(options_.base_frame, scan.header.frame_id,
-                                       scan.header.stamp, ros::Duration(options_.tf_timeout));
+                                       scan.header.stamp, ros::Duration(0));
     odom = tf_buffer_.lookupTransform(options_.odom_frame, options_.base_frame,
-                                      scan.header.stamp, ros::Duration(options_.tf_timeout));
+                                      scan.header.stamp, ros::Duration(0));
   } catch (const tf2::TransformException& e) {
     ++dropped_tf_;
     ROS_WARN_THROTTLE(5.0, "slam_node: waiting for tf to start (%zu scans dropped): %s",
@@ -117,7 +128,7 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
   geometry_msgs::TransformStamped odom;
   try {
     odom = tf_buffer_.lookupTransform(options_.odom_frame, options_.base_frame,
-                                      scan->header.stamp, ros::Duration(options_.tf_timeout));
+                                      scan->header.stamp, ros::Duration(0));
   } catch (const tf2::TransformException& e) {
     ++dropped_tf_;
     ROS_WARN_THROTTLE(5.0, "slam_node: no %s -> %s at the scan's stamp, scan dropped (%zu so "
@@ -160,7 +171,10 @@ void SlamNode::publishTransform(const ros::TimerEvent&) {
   t.header.frame_id = options_.map_frame;
   t.child_frame_id = options_.odom_frame;
   t.header.stamp = ros::Time::now() + ros::Duration(options_.tf_delay);
-  if (t.header.stamp.isZero()) return;  // sim time before the first /clock
+  if (ros::Time::now().isZero()) return;  // sim time before the first /clock
+  // Under sim time the timer can fire twice on one clock value; tf2 rejects repeats.
+  if (t.header.stamp <= last_tf_stamp_) return;
+  last_tf_stamp_ = t.header.stamp;
   tf_broadcaster_.sendTransform(t);
 }
 

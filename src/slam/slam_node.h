@@ -11,7 +11,9 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
+#include <message_filters/subscriber.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -30,7 +32,6 @@ struct SlamNodeOptions {
   double tf_delay = 0.05;                 ///< map -> odom stamped this far ahead [s]
   double occ_thresh = 0.25;               ///< occupancy above this -> 100
   int throttle_scans = 1;                 ///< process every n-th scan
-  double tf_timeout = 0.2;                ///< [s] waiting for odom tf at a scan's stamp
   bool max_range_set = false;             ///< maxRange given; else range_max - 0.01
   SlamOptions slam;
 };
@@ -55,7 +56,10 @@ class SlamNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  ros::Subscriber scan_sub_;
+  // Scans wait in the filter until odom -> laser at their stamp is known (no blocking
+  // tf waits, which would hang once a bag's /clock stops).
+  std::unique_ptr<message_filters::Subscriber<sensor_msgs::LaserScan>> scan_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
   ros::Publisher map_pub_, metadata_pub_;
   ros::ServiceServer map_srv_;
   ros::CallbackQueue tf_queue_;
@@ -74,6 +78,7 @@ class SlamNode {
 
   std::mutex transform_mutex_;
   Pose2 map_to_odom_;
+  ros::Time last_tf_stamp_;  // only touched by the tf timer thread
 };
 
 }  // namespace slam

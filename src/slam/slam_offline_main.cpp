@@ -73,12 +73,16 @@ int run(int argc, char** argv) {
   std::vector<Pose2> online(scans.size());
   std::vector<char> processed(scans.size(), 0);
   aos::slam::RbpfSlam slam(options);
+  Pose2 map_to_odom;
   const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < scans.size(); ++i) {
     processed[i] = slam.addScan(scans[i].scan, scans[i].odometry, scans[i].stamp,
                                 static_cast<std::int64_t>(i));
-    online[i] = slam.particle(slam.bestParticleIndex()).pose;
+    // What slam_node publishes: map -> odom of the best particle, updated at processed
+    // scans, applied to the odometry.
+    if (processed[i]) map_to_odom = slam.mapToOdom(slam.bestParticleIndex());
+    online[i] = aos::slam::compose(map_to_odom, scans[i].odometry);
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

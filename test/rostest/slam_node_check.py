@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""rostest for slam_node (see slam_node.test): plays the Intel head bag through the node."""
+import math
+import sys
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+import tf2_ros
+from nav_msgs.msg import MapMetaData, OccupancyGrid
+from nav_msgs.srv import GetMap
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+
+BAG_END = 976052974.83  # last stamp in slam_intel_head.bag (rosbag info)
+
+
+def yaw_of(q) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def pose_of(tf) -> np.ndarray:
+    t = tf.transform
+    return np.array([t.translation.x, t.translation.y, yaw_of(t.rotation)])
+
+
+def relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    dth = (b[2] - a[2] + math.pi) % (2 * math.pi) - math.pi
+    return np.array([c * dx + s * dy, -s * dx + c * dy, dth])
+
+
+class SlamNodeBagTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("slam_node_check")
+        cls.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(400.0))
+        cls.listener = tf2_ros.TransformListener(cls.buffer)
+        cls.maps = []
+        cls.metadata = []
+        cls.scans = []
+        cls.clock = None
+        rospy.Subscriber("map", OccupancyGrid, lambda m: cls.maps.append(m))
+        rospy.Subscriber("map_metadata", MapMetaData, lambda m: cls.metadata.append(m))
+        rospy.Subscriber("scan", LaserScan, lambda m: cls.scans.append(m))
+        rospy.Subscriber("/clock", Clock, lambda m: setattr(cls, "clock", m.clock))
+        deadline = time.time() + 120.0  # wall clock: the test's own patience, not the node's
+        while time.time() < deadline and not rospy.is_shutdown():
+            if cls.clock is not None and cls.clock.to_sec() >= BAG_END - 0.05:
+                break
+            time.sleep(0.2)
+        time.sleep(1.0)  # the node finishes its last scan
+        cls.bad_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
+
+    def test_map_is_ternary_and_latched_with_metadata(self):
+        self.assertTrue(self.maps, "no map received")
+        m = self.maps[-1]
+        self.assertEqual(m.header.frame_id, "map")
+        self.assertAlmostEqual(m.info.resolution, 0.05, places=6)
+        data = np.asarray(m.data, dtype=np.int16)
+        self.assertEqual(len(data), m.info.width * m.info.height)
+        self.assertTrue(set(np.unique(data)) <= {-1, 0, 100}, "map not ternary")
+        free, occ = int(np.sum(data == 0)), int(np.sum(data == 100))
+        # 16 m driven along corridors: at least one wall each side, 2 x 16 m / 0.05 m = 640
+        # cells, and far more free cells (an area) than wall cells (lines)
+        self.assertGreater(occ, 600)
+        self.assertGreater(free, 20 * occ)
+        self.assertTrue(self.metadata)
+        self.assertEqual(self.metadata[-1].width, m.info.width)
+        self.assertEqual(self.metadata[-1].height, m.info.height)
+
+    def test_dynamic_map_service(self):
+        rospy.wait_for_service("dynamic_map", timeout=10.0)
+        res = rospy.ServiceProxy("dynamic_map", GetMap)()
+        self.assertGreater(res.map.info.width, 100)
+        self.assertEqual(res.map.info.width, self.maps[-1].info.width)
+
+    def test_map_to_odom_stamped_ahead(self):
+        tf = self.buffer.lookup_transform("map", "odom", rospy.Time(0), rospy.Duration(5.0))
+        now = rospy.Time.now()
+        # published from its own timer, stamped transform_publish_period (0.05 s) ahead
+        self.assertGreater(tf.header.stamp.to_sec(), now.to_sec() - 0.2)
+        self.assertGreater(tf.header.stamp.to_sec(), BAG_END - 0.5)
+
+    def test_mapped_scan_lands_on_mapped_walls(self):
+        # the scan the last map was made with (the map carries that scan's stamp)
+        m = self.maps[-1]
+        scan = min(self.scans, key=lambda s: abs((s.header.stamp - m.header.stamp).to_sec()))
+        self.assertLess(abs((scan.header.stamp - m.header.stamp).to_sec()), 1e-6)
+        # map -> odom only changes once the node has processed the scan, and it is published
+        # stamped with the time of that change: take the first new value after the stamp.
+        t = scan.header.stamp
+        before = pose_of(self.buffer.lookup_transform("map", "odom", t, rospy.Duration(5.0)))
+        # (between two timer samples tf interpolates: wait until two samples 0.1 s apart agree)
+        mo = before
+        samples = []
+        for k in range(0, 80):
+            try:
+                samples.append(pose_of(self.buffer.lookup_transform(
+                    "map", "odom", t + rospy.Duration(0.05 * k))))
+            except tf2_ros.ExtrapolationException:  # the bag (and /clock) ended
+                samples.append(pose_of(self.buffer.lookup_transform("map", "odom", rospy.Time(0))))
+                samples.append(samples[-1])
+                samples.append(samples[-1])
+                break
+        for k in range(1, len(samples) - 2):
+            if np.any(np.abs(samples[k] - before) > 1e-9) and \
+                    np.all(np.abs(samples[k + 2] - samples[k + 1]) < 1e-9):
+                mo = samples[k + 1]
+                break
+        ol = pose_of(self.buffer.lookup_transform("odom", "laser", t, rospy.Duration(5.0)))
+        c, s_ = math.cos(mo[2]), math.sin(mo[2])
+        p = np.array([mo[0] + c * ol[0] - s_ * ol[1], mo[1] + s_ * ol[0] + c * ol[1], mo[2] + ol[2]])
+        r = np.asarray(scan.ranges, dtype=float)
+        a = scan.angle_min + scan.angle_increment * np.arange(len(r))
+        ok = np.isfinite(r) & (r < 20.0)
+        x = p[0] + r[ok] * np.cos(p[2] + a[ok])
+        y = p[1] + r[ok] * np.sin(p[2] + a[ok])
+        grid = np.asarray(m.data, dtype=np.int16).reshape(m.info.height, m.info.width)
+        ix = np.floor((x - m.info.origin.position.x) / m.info.resolution).astype(int)
+        iy = np.floor((y - m.info.origin.position.y) / m.info.resolution).astype(int)
+        inside = (ix >= 1) & (iy >= 1) & (ix < m.info.width - 1) & (iy < m.info.height - 1)
+        hits = 0
+        for cx, cy in zip(ix[inside], iy[inside]):
+            if np.any(grid[cy - 1:cy + 2, cx - 1:cx + 2] == 100):
+                hits += 1
+        self.assertGreater(ok.sum(), 100)
+        self.assertGreater(hits / ok.sum(), 0.9, f"only {hits}/{ok.sum()} endpoints on walls")
+
+    def test_relations_of_the_stretch(self):
+        rel = np.loadtxt(rospy.get_param("~relations"), ndmin=2)
+        self.assertGreater(len(rel), 20)
+        errs = []
+        for t1, t2, dx, dy, _, _, _, dyaw in rel:
+            a = pose_of(self.buffer.lookup_transform("map", "base_link", rospy.Time.from_sec(t1)))
+            b = pose_of(self.buffer.lookup_transform("map", "base_link", rospy.Time.from_sec(t2)))
+            d = relative(a, b) - np.array([dx, dy, dyaw])
+            errs.append(math.hypot(d[0], d[1]))
+        rospy.loginfo("online relation error on the stretch: %.3f +- %.3f m",
+                      np.mean(errs), np.std(errs))
+        # (odometry alone scores 0.018 m here: these relations are short; the check is that
+        # the published map -> odom chain gives poses of the right size and sense)
+        self.assertLess(np.mean(errs), 0.1)
+
+    def test_zz_bad_scans_are_rejected_not_fatal(self):
+        bad = LaserScan()
+        bad.header.frame_id = "laser"
+        bad.header.stamp = rospy.Time.now()
+        bad.angle_min, bad.angle_increment = -1.0, 0.1
+        bad.range_max = 10.0
+        bad.ranges = [1.0] * 21  # not the 180 beams the filter was set up with
+        nan_scan = LaserScan()
+        nan_scan.header = bad.header
+        nan_scan.angle_min, nan_scan.angle_increment = -math.pi / 2, math.pi / 180
+        nan_scan.range_max = 50.0
+        nan_scan.ranges = [float("nan")] * 180
+        time.sleep(0.5)
+        for _ in range(3):
+            self.bad_pub.publish(bad)
+            self.bad_pub.publish(nan_scan)
+            time.sleep(0.2)
+        rospy.wait_for_service("dynamic_map", timeout=10.0)
+        res = rospy.ServiceProxy("dynamic_map", GetMap)()  # still alive and serving
+        self.assertGreater(res.map.info.width, 100)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("active_object_search", "slam_node_bag", SlamNodeBagTest, sys.argv)
