@@ -1,0 +1,130 @@
+"""Tests of the SLAM benchmark's evaluation side: CARMEN reader, fill-ins, relation metric."""
+from __future__ import annotations
+
+import gzip
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.slam_eval import carmen, fill_in, relations
+from active_object_search.slam_eval.poses import compose, relative, wrap
+
+
+def _flaser(ranges, x, y, th, stamp):
+    r = " ".join(f"{v:.2f}" for v in ranges)
+    return f"FLASER {len(ranges)} {r} {x} {y} {th} {x} {y} {th} {stamp} host {stamp}\n"
+
+
+def test_carmen_reader_keeps_file_order_and_fields(tmp_path):
+    p = tmp_path / "log.clf.gz"
+    with gzip.open(p, "wt") as f:
+        f.write("# header\n")
+        f.write(_flaser([1.0, 2.0, 3.0], 0.5, -0.25, 0.1, 100.5))
+        f.write("ODOM 1 2 3 0 0 0 100.6 host 100.6\n")
+        f.write(_flaser([4.0, 5.0, 6.0], 0.75, -0.5, 0.2, 100.4))  # stamp steps back
+    log = carmen.read_carmen(p)
+    assert log.stamps.tolist() == [100.5, 100.4]
+    np.testing.assert_allclose(log.odometry, [[0.5, -0.25, 0.1], [0.75, -0.5, 0.2]])
+    np.testing.assert_allclose(log.ranges[1], [4.0, 5.0, 6.0])
+    assert log.duration == pytest.approx(-0.1)
+
+
+def test_carmen_reader_names_a_malformed_line(tmp_path):
+    p = tmp_path / "bad.clf"
+    p.write_text(_flaser([1.0, 2.0], 0, 0, 0, 1.0) + "FLASER 3 1.0 2.0\n")
+    with pytest.raises(carmen.CarmenFormatError, match="bad.clf:2"):
+        carmen.read_carmen(p)
+
+
+def test_pose_helpers_invert_each_other():
+    a = np.array([1.0, 2.0, math.pi / 2])
+    b = np.array([0.5, 0.0, 0.1])
+    c = compose(a, b)
+    np.testing.assert_allclose(c, [1.0, 2.5, math.pi / 2 + 0.1], atol=1e-12)
+    np.testing.assert_allclose(relative(a, c), b, atol=1e-12)
+    assert wrap(3 * math.pi / 2) == pytest.approx(-math.pi / 2)
+
+
+def test_relation_metric_on_a_hand_built_trajectory():
+    # Truth: straight along x, 1 m per step. The estimate overshoots every step by 0.1 m in x
+    # and turns 0.02 rad too much at step 2 only.
+    stamps = np.array([0.0, 1.0, 2.0, 3.0])
+    est = np.array([[0.0, 0.0, 0.0], [1.1, 0.0, 0.0], [2.2, 0.0, 0.02], [0.0, 0.0, 0.0]])
+    # last pose: continue from pose 2 with 1.1 m along its heading
+    est[3] = compose(est[2], np.array([1.1, 0.0, 0.0]))
+    rel = relations.Relations(t1=np.array([0.0, 1.0, 2.0, 1.0]), t2=np.array([1.0, 2.0, 3.0, 3.0]),
+                              delta=np.array([[1.0, 0, 0], [1.0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]]))
+    e = relations.relation_errors(stamps, est, rel)
+    # relation 3 (t 1 -> 3): pose 3 in frame 1 = (1.1 + 1.1 cos .02, 1.1 sin .02, 0.02)
+    d3 = (1.1 + 1.1 * math.cos(0.02) - 2.0, 1.1 * math.sin(0.02))
+    np.testing.assert_allclose(e.trans, [0.1, 0.1, 0.1, math.hypot(*d3)], atol=1e-12)
+    np.testing.assert_allclose(e.rot, [0.0, 0.02, 0.0, 0.02], atol=1e-12)
+    assert e.trans_mean == pytest.approx((0.3 + math.hypot(*d3)) / 4)
+    assert e.rot_mean_deg == pytest.approx(math.degrees(0.01))
+    assert e.rot_std_deg == pytest.approx(math.degrees(np.std([0, .02, 0, .02], ddof=1)))
+
+
+def test_relation_ends_match_the_nearest_stamp_in_unsorted_order():
+    stamps = np.array([5.0, 4.0, 4.0, 6.0, 4.5])
+    idx = relations.nearest_index(stamps, np.array([4.02, 4.46, 5.9, 4.0]))
+    assert idx.tolist() == [1, 4, 3, 1]  # of two equal stamps the first in file order
+    with pytest.raises(ValueError, match="within 0.1"):
+        relations.nearest_index(stamps, np.array([7.0]))
+
+
+def test_read_relations(tmp_path):
+    p = tmp_path / "r.relations"
+    p.write_text("1.0 2.0 0.5 -0.25 0 0 0 0.1\n3.0 4.0 1 2 0 0 0 -0.2\n")
+    r = relations.read_relations(p)
+    np.testing.assert_allclose(r.delta, [[0.5, -0.25, 0.1], [1, 2, -0.2]])
+    assert r.t2.tolist() == [2.0, 4.0]
+
+
+def _odometry_line(n):
+    # odometry along x, 0.1 m a scan, heading 0
+    return np.column_stack([0.1 * np.arange(n), np.zeros(n), np.zeros(n)])
+
+
+def test_forward_and_backward_fill_ins():
+    odom = _odometry_line(5)
+    idx = np.array([0, 4])
+    # processed poses: scan 0 at the origin, scan 4 at (0.5, 0.1) heading 0
+    poses = np.array([[0.0, 0.0, 0.0], [0.5, 0.1, 0.0]])
+    fwd = fill_in.fill_forward(odom, idx, poses)
+    bwd = fill_in.fill_backward(odom, idx, poses)
+    np.testing.assert_allclose(fwd[:, 0], [0.0, 0.1, 0.2, 0.3, 0.5])
+    np.testing.assert_allclose(fwd[:, 1], [0, 0, 0, 0, 0.1])
+    np.testing.assert_allclose(bwd[:, 0], [0.0, 0.2, 0.3, 0.4, 0.5])
+    np.testing.assert_allclose(bwd[:, 1], [0, 0.1, 0.1, 0.1, 0.1])
+
+
+def test_blended_fill_in_interpolates_by_motion():
+    odom = _odometry_line(5)
+    idx = np.array([0, 4])
+    poses = np.array([[0.0, 0.0, 0.0], [0.5, 0.1, 0.2]])
+    b = fill_in.fill_blended(odom, idx, poses, linear_update=1.0, angular_update=0.5)
+    # fraction along the odometry path: 0, .25, .5, .75, 1
+    # forward x = 0.1 k; backward x from pose 4 going back (0.4 - 0.1 k) along heading 0.2
+    k = np.arange(5)
+    f = k / 4
+    fx, fy, ft = 0.1 * k, np.zeros(5), np.zeros(5)
+    back = 0.1 * (4 - k)
+    bx, by, bt = 0.5 - back * math.cos(0.2), 0.1 - back * math.sin(0.2), np.full(5, 0.2)
+    fx[4], fy[4], ft[4] = 0.5, 0.1, 0.2  # processed scans keep their pose
+    np.testing.assert_allclose(b[:, 0], (1 - f) * fx + f * bx, atol=1e-12)
+    np.testing.assert_allclose(b[:, 1], (1 - f) * fy + f * by, atol=1e-12)
+    np.testing.assert_allclose(b[:, 2], (1 - f) * ft + f * bt, atol=1e-12)
+
+
+def test_blended_angles_interpolate_across_pi():
+    odom = _odometry_line(3)
+    idx = np.array([0, 2])
+    poses = np.array([[0.0, 0.0, math.pi - 0.1], [0.0, 0.0, -math.pi + 0.1]])
+    b = fill_in.fill_blended(odom, idx, poses)
+    assert abs(wrap(b[1, 2] - math.pi)) < 1e-9  # halfway: pi, not 0
+
+
+def test_fill_in_rejects_bad_indices():
+    with pytest.raises(ValueError, match="strictly increasing"):
+        fill_in.fill_forward(_odometry_line(3), np.array([2, 1]), np.zeros((2, 3)))
