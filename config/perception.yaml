@@ -31,6 +31,7 @@ door_detection:
   green_gap: 0.05               # fig. 6.4 green areas start 5 cm beside the gap (choice)
   green_length: 0.6             # fig. 6.4 green areas are 0.6 m long (choice)
   green_tolerance: 0.15         # fig. 6.4 green areas reach 15 cm off the wall faces (choice)
+  reject_clipped: true          # package's choice: skip lintels that run out of the camera's view
 
 door_gate:                      # 6.3: "runs only when the robot has moved considerably"
   min_translation: 0.1          # package's choice [m]

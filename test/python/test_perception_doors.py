@@ -188,3 +188,44 @@ def test_every_doorway_of_home_found_along_the_scripted_route(capsys):
     assert run("home", None, 0.10, seed=0, noise=True, verbose=False) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
     assert last.startswith("doorways_found=2/2 false_doorways=0")
+
+
+def _sim_views(robot_x):
+    """Door camera cloud (organized, robot frame) and laser points of the simulator,
+    robot at (robot_x, 3.75) facing +y under a doorway centred at (2, 4), 0.8 m wide."""
+    from active_object_search.sim.options import DoorCameraOptions, LidarOptions
+    from active_object_search.sim.scene import Scene
+    from active_object_search.sim.sensors import DepthCamera, Lidar
+    from active_object_search.sim.world import world_from_dict
+    from active_object_search.perception.scan_filter import scan_points
+    world = world_from_dict({
+        "name": "door", "rooms": [
+            {"name": "a", "room_type": "kitchen", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]},
+            {"name": "b", "room_type": "office", "polygon": [[0, 4], [4, 4], [4, 8], [0, 8]]}],
+        "doorways": [{"name": "d", "rooms": ["a", "b"], "center": [2.0, 4.0], "width": 0.8}]})
+    scene = Scene(world)
+    cam, lidar = DepthCamera(DoorCameraOptions()), Lidar(LidarOptions())
+    yaw = math.pi / 2
+    cloud = cam.render(scene, robot_x, 3.75, yaw).points.astype(float)
+    cloud = cloud @ cam.r_base_optical.T + cam.mount
+    r = lidar.true_ranges(scene, robot_x, 3.75, yaw)
+    xy, _ = scan_points(r, lidar.angle_min, lidar.angle_increment, 0.02, 4.0)
+    return cloud, xy + lidar.mount[:2]
+
+
+def test_simulated_doorway_found_when_whole_and_skipped_when_clipped():
+    # centred: the whole lintel is in view; doorway centre (2, 4) is 0.25 m ahead
+    cloud, laser = _sim_views(2.0)
+    res = detect_doorways(cloud, laser, OPTS)
+    assert len(res.doorways) == 1
+    d = res.doorways[0]
+    assert math.hypot(d.x - 0.25, d.y) < 0.03 and abs(d.yaw) < math.radians(3)
+    # 0.3 m to the side the lintel runs out of the 58 deg view at the band height
+    # (+-0.53 m): 0.63 m of it would still pass the size rule, with its centre 0.08 m off
+    cloud, laser = _sim_views(2.3)
+    res = detect_doorways(cloud, laser, OPTS)
+    assert res.doorways == [] and res.rejected_clipped == 1
+    import dataclasses
+    loose = detect_doorways(cloud, laser, dataclasses.replace(OPTS, reject_clipped=False))
+    assert len(loose.doorways) == 1
+    assert math.hypot(loose.doorways[0].x - 0.25, loose.doorways[0].y - 0.3) > 0.05

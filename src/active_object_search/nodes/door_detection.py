@@ -95,7 +95,7 @@ class DoorDetectionNode:
         if not self.gate.moved_enough(pose):
             return
         try:
-            cloud = cloud_to_array(msg).reshape(-1, 3)
+            cloud = cloud_to_array(msg)            # organized: the border rows matter
         except ValueError as err:
             self._drop("malformed cloud", err)
             return
@@ -112,7 +112,7 @@ class DoorDetectionNode:
         except tf2_ros.TransformException as err:
             self._drop("sensor tf", err)
             return
-        pts = apply(cam, cloud[np.isfinite(cloud).all(axis=1)])
+        pts = apply(cam, cloud)                   # NaN stays NaN; the core drops them
         xy, _ = scan_points(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment,
                             scan.range_min, scan.range_max)
         laser = apply(las, np.column_stack([xy, np.zeros(len(xy))]))[:, :2]

@@ -120,8 +120,7 @@ def run(world_name: str, start: Optional[str], tolerance: float, seed: int,
             if not gate.check((odom.x, odom.y, odom.yaw)):
                 continue
             frames += 1
-            pts = ev.door_frame.points.reshape(-1, 3)
-            pts = pts[np.isfinite(pts).all(axis=1)] @ cam.r_base_optical.T + cam.mount
+            pts = ev.door_frame.points.astype(np.float64) @ cam.r_base_optical.T + cam.mount
             xy, _ = scan_points(last_scan, lidar.angle_min, lidar.angle_increment,
                                 lidar.options.range_min, lidar.options.range_max)
             xy = xy + lidar.mount[:2]

@@ -59,6 +59,10 @@ class DoorDetectionOptions:
     green_tolerance: float = param(0.15, "m", lo=0.0, section="",
                                    doc="green areas reach this far beyond the rectangle's "
                                        "depth on both faces")
+    reject_clipped: bool = param(True, section="",
+                                 doc="organized clouds: skip a rectangle that band points "
+                                     "from the image border fall into (the lintel runs "
+                                     "out of the camera's view, so its centre is wrong)")
 
     def __post_init__(self) -> None:
         if self.band_low >= self.band_high:
@@ -92,6 +96,7 @@ class DoorDetectionResult:
     candidates: int                      # rectangles found in the filtered image
     rejected_size: int
     rejected_laser: int
+    rejected_clipped: int
     band_image: np.ndarray = dataclasses.field(repr=False)
     filtered_image: np.ndarray = dataclasses.field(repr=False)
 
@@ -186,18 +191,50 @@ def laser_counts(rect: Rectangle, laser_xy: np.ndarray,
     return int(red.sum()), int(green.sum())
 
 
+def border_band_points(cloud_robot: np.ndarray, options: DoorDetectionOptions
+                       ) -> np.ndarray:
+    """(K, 2) floor positions of the band points on the border rows and columns of an
+    organized (H, W, 3) cloud: where the camera's view ends at the band's height. Empty
+    for an unorganized (N, 3) cloud."""
+    c = np.asarray(cloud_robot, dtype=np.float64)
+    if c.ndim != 3 or c.shape[0] < 3 or c.shape[1] < 3:
+        return np.zeros((0, 2))
+    edge = np.concatenate([c[0], c[-1], c[1:-1, 0], c[1:-1, -1]])
+    edge = edge[np.isfinite(edge).all(axis=1)]
+    band = (edge[:, 2] >= options.band_low) & (edge[:, 2] <= options.band_high)
+    return edge[band, :2]
+
+
+def clipped(rect: Rectangle, border_xy: np.ndarray, options: DoorDetectionOptions) -> bool:
+    """True when band points from the image border lie inside the rectangle: the lintel
+    continues beyond the camera's view, so its size and centre are not measured."""
+    if len(border_xy) == 0:
+        return False
+    d = border_xy - rect.center
+    u = np.abs(d @ rect.axis)
+    v = np.abs(d @ rect.normal)
+    res = options.resolution
+    return bool(((u < rect.width / 2.0 - res / 2.0)
+                 & (v < rect.depth / 2.0 + res)).any())
+
+
 def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
                     options: DoorDetectionOptions) -> DoorDetectionResult:
-    """Thesis 6.3 on one upward cloud (N, 3) and one laser scan (M, 2), both in the robot
-    frame at the cloud's time."""
+    """Thesis 6.3 on one upward cloud ((H, W, 3) organized, or (N, 3)) and one laser scan
+    (M, 2), both in the robot frame at the cloud's time."""
     band, below = projection_images(cloud_robot, options)
     image = filtered_image(band, below, options)
     rects = rectangles(image, options)
+    border = border_band_points(cloud_robot, options) if options.reject_clipped \
+        else np.zeros((0, 2))
     doorways: List[Doorway] = []
-    bad_size = bad_laser = 0
+    bad_size = bad_laser = bad_clip = 0
     for rect in rects:
         if not size_ok(rect, options):
             bad_size += 1
+            continue
+        if clipped(rect, border, options):
+            bad_clip += 1
             continue
         red, green = laser_counts(rect, laser_xy_robot, options)
         if red >= options.max_red_points or green <= options.min_green_points:
@@ -206,4 +243,5 @@ def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
         doorways.append(Doorway(float(rect.center[0]), float(rect.center[1]),
                                 math.atan2(rect.normal[1], rect.normal[0]),
                                 rect.width, rect.depth, red, green))
-    return DoorDetectionResult(doorways, len(rects), bad_size, bad_laser, band, image)
+    return DoorDetectionResult(doorways, len(rects), bad_size, bad_laser, bad_clip, band,
+                               image)
