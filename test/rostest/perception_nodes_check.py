@@ -76,14 +76,12 @@ class PerceptionNodes(unittest.TestCase):
             self.cond.notify_all()
 
     def wait_for(self, seq, count, what):
-        deadline = rospy.get_time() + 10.0
         with self.cond:
-            while len(seq) < count:
+            for _ in range(200):                 # up to 20 s of wall time
+                if len(seq) >= count or rospy.is_shutdown():
+                    break
                 self.tick()
                 self.cond.wait(0.1)
-                self.assertLess(rospy.get_time(), deadline + 1e6, what)
-                if rospy.is_shutdown():
-                    break
         self.assertGreaterEqual(len(seq), count, what)
 
     def wait_connections(self, pub, n):

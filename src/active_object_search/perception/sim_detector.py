@@ -42,6 +42,7 @@ import numpy as np
 
 from active_object_search.core import vocab
 from active_object_search.core.params import param
+from active_object_search.perception.backend import Frame, VisionBackend
 from active_object_search.perception.vision_postprocess import BackendOutput
 
 
@@ -335,14 +336,14 @@ class SimDetector:
         return BackendOutput(b, p, places, np.arange(len(self.rooms)), image_size)
 
 
-class SimBackend:
+class SimBackend(VisionBackend):
     """:class:`SimDetector` behind the backend interface (needs ``Frame.true_robot_pose``)."""
     name = "sim"
 
     def __init__(self, detector: SimDetector):
         self.detector = detector
 
-    def process(self, frame) -> BackendOutput:
+    def process(self, frame: Frame) -> BackendOutput:
         if frame.true_robot_pose is None:
             raise ValueError("the sim backend needs the true robot pose of the frame "
                              "(ground truth); none arrived")
