@@ -57,6 +57,16 @@ class NavHome(unittest.TestCase):
         deadline = time.monotonic() + 30.0
         while (cls.truth is None or cls.collisions is None) and time.monotonic() < deadline:
             time.sleep(0.05)
+        # The server rejects goals while it has no robot pose; on a loaded machine the
+        # latched map -> odom can reach it after the action server is up, so wait for the
+        # whole chain as a move_base client on a robot waits for localisation.
+        cls.tf_buffer = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        deadline = time.monotonic() + 60.0
+        while (not cls.tf_buffer.can_transform("map", "base_footprint", rospy.Time(0))
+               and time.monotonic() < deadline):
+            time.sleep(0.1)
+        time.sleep(1.0)  # and give the server's own listener the same chance
 
     def drive(self, x, y, yaw, timeout=90.0):
         self.feedback = []
