@@ -172,3 +172,50 @@ def test_sim_backend_through_the_shared_postprocessing():
     assert res.object_positions[0, 0] == pytest.approx(0.0, abs=0.03)
     with pytest.raises(ValueError, match="true robot pose"):
         SimBackend(det).process(Frame(cam_frame.rgb, cam_frame.points, 0.0))
+
+
+def test_confidence_falls_with_distance_and_rate_with_hidden_share():
+    # remote profile near 2.5 m, far 4.5 m: at 3.4 m f = 0.55, so the detection rate
+    # falls to 0.55 and the confidence to about sqrt(0.55) = 0.74 of the close-up values
+    sure = {"near": 2.5, "far": 4.5, "p_max": 1.0, "c_max": 0.9}
+    world = world_from_dict({
+        "name": "long", "rooms": [{"name": "a", "room_type": "kitchen",
+                                   "polygon": [[0, 0], [8, 0], [8, 4], [0, 4]]}],
+        "objects": [{"name": "remote_a", "class": "remote", "position": [5.0, 2.0, 0.95],
+                     "size": [0.2, 0.2, 0.1]}]})
+    det = detector(world, false_positives_per_image=0.0, duplicate=0.0, confusion=0.0,
+                   profiles={"remote": sure})
+    oid = det.scene.owner_index("remote_a")
+
+    def confidences(x):
+        frame = det.camera.render(det.scene, x, 2.0, 0.0)
+        pose = det.camera.pose_in_world(x, 2.0, 0.0)
+        out = []
+        for _ in range(300):
+            _, probs, sources = det.detect_objects(frame.owner, frame.depth, pose, 0.0)
+            out += [p.max() for p, s in zip(probs, sources) if s == oid]
+        return np.array(out)
+    near = confidences(3.95)                  # camera 1.0 m from the remote's centre
+    far = confidences(1.55)                   # 3.4 m
+    assert len(near) > 0.85 * 300
+    assert len(far) == pytest.approx(0.55 * 300, abs=0.15 * 300)
+    assert np.median(far) == pytest.approx(0.74 * np.median(near), abs=0.1)
+    # half of a mouse hidden behind a box: detection rate ~ p_max v with v ~ 0.5
+    world = two_rooms([{"name": "mouse_a", "class": "mouse", "position": [2.5, 2.0, 0.9],
+                        "size": [0.1, 0.2, 0.1]}])
+    world_hidden = world_from_dict({
+        "name": "hidden",
+        "rooms": [{"name": "a", "room_type": "kitchen",
+                   "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]}],
+        "furniture": [{"name": "blocker", "kind": "box", "center": [2.3, 1.95],
+                       "size": [0.05, 0.1, 1.2]}],
+        "objects": [{"name": "mouse_a", "class": "mouse", "position": [2.5, 2.0, 0.9],
+                     "size": [0.1, 0.2, 0.1]}]})
+    sure = {"mouse": {"near": 5.0, "far": 9.0, "p_max": 1.0, "c_max": 0.9}}
+    rates = []
+    for w in (world, world_hidden):
+        d = detector(w, false_positives_per_image=0.0, duplicate=0.0, profiles=sure)
+        rates.append(np.mean(["mouse_a" in f for f in classes_of(d, 1.0, 2.0, 0.0,
+                                                                   draws=300)]))
+    assert rates[0] > 0.85
+    assert rates[1] == pytest.approx(0.5 * rates[0], abs=0.15)
