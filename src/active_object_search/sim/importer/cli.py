@@ -15,6 +15,7 @@ import tarfile
 import zlib
 from typing import Iterator, List, Optional, Tuple
 
+import numpy as np
 import yaml
 
 from active_object_search.core.params import from_dict
@@ -55,11 +56,13 @@ def iter_plans(source: str) -> Iterator[Tuple[str, str]]:
 
 
 def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[int] = None,
-        stream=None) -> dict:
+        stream=None, figures: int = 0) -> dict:
     stream = stream or sys.stdout
     os.makedirs(out, exist_ok=True)
     imported: List[dict] = []
     skipped: List[dict] = []
+    bedrooms: List[float] = []   # m2 of bedrooms (without a second label)
+    doors: List[float] = []      # m, hinged doors between two rooms
     for k, (path, text) in enumerate(iter_plans(source)):
         if limit is not None and k >= limit:
             break
@@ -82,23 +85,56 @@ def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[i
                 for k, p in result.loaded.start_poses.items()))
             yaml.safe_dump(result.world, handle, sort_keys=False, default_flow_style=None,
                            width=100)
+        if len(imported) < figures:
+            from active_object_search.sim.importer.figure import plot_world
+            os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+            plot_world(result.loaded, os.path.join(out, "figures", name + ".png"),
+                       "%s: %d rooms, %d doorways, %d furniture, %d objects" % (
+                           name, len(result.loaded.rooms), len(result.loaded.doorways),
+                           len(result.loaded.furniture), len(result.loaded.objects)))
+        bedrooms.extend(r.area_m2 for r in result.loaded.rooms if r.room_type == "bedroom"
+                        and not r.areas)
+        doors.extend(result.layout.door_widths)
         imported.append({"plan": path, "world": name + ".yaml",
                          "rooms": len(result.loaded.rooms),
                          "objects": len(result.loaded.objects) + len(result.loaded.furniture),
                          "scale": round(result.layout.scale, 5)})
     reasons = collections.Counter(s["reason"] for s in skipped)
+    scale_check = _scale_check(bedrooms, doors)
     summary = {"imported": len(imported), "skipped": len(skipped),
                "skip_reasons": dict(sorted(reasons.items())),
+               "scale_check": scale_check,
                "imported_plans": imported, "skipped_plans": skipped}
     with open(os.path.join(out, "summary.yaml"), "w", encoding="utf-8") as handle:
         yaml.safe_dump(summary, handle, sort_keys=False)
     for reason, n in sorted(reasons.items(), key=lambda kv: -kv[1]):
         print("skip reason %-18s %d" % (reason, n), file=stream)
+    print("scale check: " + " ".join("%s=%s" % kv for kv in scale_check.items()),
+          file=stream)
     rooms = sum(i["rooms"] for i in imported) / max(1, len(imported))
     objs = sum(i["objects"] for i in imported) / max(1, len(imported))
     print("imported=%d skipped=%d rooms_per_home=%.2f objects_per_home=%.2f"
           % (len(imported), len(skipped), rooms, objs), file=stream)
     return summary
+
+
+def _scale_check(bedrooms: List[float], doors: List[float]) -> dict:
+    """Real-size check of the scale: bedroom areas (real: 6-15 m2) and hinged door
+    widths (real: 0.7-0.9 m) of the imported homes."""
+    out: dict = {"bedrooms": len(bedrooms), "doors": len(doors)}
+    if bedrooms:
+        b = np.asarray(bedrooms)
+        out.update({"bedroom_m2_p25": round(float(np.percentile(b, 25)), 1),
+                    "bedroom_m2_median": round(float(np.median(b)), 1),
+                    "bedroom_m2_p75": round(float(np.percentile(b, 75)), 1),
+                    "bedrooms_6_15m2_pct": round(100.0 * float(((b >= 6) & (b <= 15)).mean()), 1)})
+    if doors:
+        d = np.asarray(doors)
+        out.update({"door_m_p25": round(float(np.percentile(d, 25)), 2),
+                    "door_m_median": round(float(np.median(d)), 2),
+                    "door_m_p75": round(float(np.percentile(d, 75)), 2),
+                    "doors_0.7_0.9m_pct": round(100.0 * float(((d >= 0.7) & (d <= 0.9)).mean()), 1)})
+    return out
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -111,6 +147,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                         help="YAML mapping of ImportOptions fields (docs/real_homes.md)")
     parser.add_argument("--scale-mode", choices=("door", "fixed"), default=None)
     parser.add_argument("--scale", type=float, default=None, help="m per pixel (fixed mode)")
+    parser.add_argument("--figures", type=int, default=0,
+                        help="draw the first N imported homes into <out>/figures/")
     args = parser.parse_args(argv)
     values = {}
     if args.config:
@@ -123,5 +161,5 @@ def main(argv: Optional[List[str]] = None) -> int:
     opts = from_dict(ImportOptions, values)
     if not os.path.exists(args.r2v):
         parser.error("no such file or folder: %s" % args.r2v)
-    run(args.r2v, args.out, args.seed, opts, args.limit)
+    run(args.r2v, args.out, args.seed, opts, args.limit, figures=args.figures)
     return 0
