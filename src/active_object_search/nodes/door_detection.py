@@ -27,8 +27,8 @@ from active_object_search import config_path
 from active_object_search.perception.door_detection import (DoorDetectionOptions,
                                                             detect_doorways)
 from active_object_search.perception.gating import MotionGate, MotionGateOptions
+from active_object_search.perception.options import options_from
 from active_object_search.perception.msg_conversion import (apply, cloud_to_array,
-                                                            options_from,
                                                             transform_to_matrix,
                                                             yaw_of_matrix,
                                                             yaw_to_quaternion)

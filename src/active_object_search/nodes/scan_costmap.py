@@ -20,8 +20,8 @@ import tf2_ros
 from sensor_msgs.msg import LaserScan, PointCloud2
 
 from active_object_search import config_path
+from active_object_search.perception.options import options_from
 from active_object_search.perception.msg_conversion import (apply, cloud_to_array,
-                                                            options_from,
                                                             transform_to_matrix)
 from active_object_search.perception.scan_costmap import (ScanCostmapOptions,
                                                           costmap_scan, obstacle_points)

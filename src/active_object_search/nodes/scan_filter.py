@@ -11,7 +11,7 @@ import rospy
 from sensor_msgs.msg import LaserScan
 
 from active_object_search import config_path
-from active_object_search.perception.msg_conversion import options_from
+from active_object_search.perception.options import options_from
 from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
 
 

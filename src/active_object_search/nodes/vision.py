@@ -36,8 +36,8 @@ from active_object_search.msg import DetectionSample, HighConfidenceObjects, Vis
 from active_object_search.perception.backend import Frame
 from active_object_search.perception.gating import (LatestSlot, MotionGate,
                                                     MotionGateOptions, angular_velocity)
+from active_object_search.perception.options import options_from
 from active_object_search.perception.msg_conversion import (cloud_to_array, image_to_rgb,
-                                                            options_from,
                                                             quaternion_to_matrix,
                                                             transform_to_matrix,
                                                             yaw_of_matrix)

@@ -29,7 +29,7 @@ from active_object_search.core.params import from_dict, load_yaml
 from active_object_search.perception.door_detection import (DoorDetectionOptions,
                                                             detect_doorways)
 from active_object_search.perception.gating import MotionGate, MotionGateOptions
-from active_object_search.perception.msg_conversion import options_from
+from active_object_search.perception.options import options_from
 from active_object_search.perception.scan_filter import scan_points
 
 

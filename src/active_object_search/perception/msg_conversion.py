@@ -108,13 +108,3 @@ def yaw_to_quaternion(yaw: float) -> Tuple[float, float, float, float]:
     """(x, y, z, w) of a rotation about z."""
     return 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
 
-
-def options_from(cls, yaml_path: str, section: str, overrides: dict):
-    """Options ``cls`` from a YAML file's section, with a node's private parameters of
-    the same names on top (unknown private names are left to the node)."""
-    from active_object_search.core.params import from_dict, load_yaml
-    import dataclasses
-    data = dict(load_yaml(yaml_path).get(section) or {})
-    names = {f.name for f in dataclasses.fields(cls)}
-    data.update({k: v for k, v in (overrides or {}).items() if k in names})
-    return from_dict(cls, data, prefix="%s[%s]" % (cls.__name__, section))

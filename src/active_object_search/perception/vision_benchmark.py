@@ -24,7 +24,7 @@ from active_object_search.core import vocab
 from active_object_search.perception.cnn.darknet import Darknet, parse_cfg_text, yolov3_cfg_text
 from active_object_search.perception.cnn.places import ResNet18, VGG16
 from active_object_search.perception.cnn.yolo import detections_from_heads
-from active_object_search.perception.msg_conversion import options_from
+from active_object_search.perception.options import options_from
 from active_object_search.perception.vision_postprocess import (BackendOutput,
                                                                 PostprocessOptions,
                                                                 postprocess)
