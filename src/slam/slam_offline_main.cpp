@@ -3,7 +3,9 @@
 // online pose estimate, and the final map. Used by scripts/slam_benchmark.
 //
 //   slam_offline --log LOG[.gz] [--seed S] [--trajectory FILE] [--online FILE]
-//                [--map FILE.pgm] [--occ-thresh 0.25] [--NAME VALUE ...]
+//                [--map FILE.pgm] [--occ-thresh 0.25] [--angle-min-deg -90]
+//                [--angle-increment-deg 1] [--initial-x X --initial-y Y --initial-theta T]
+//                [--NAME VALUE ...]
 // where NAME is a slam_gmapping parameter (particles, delta, maxUrange, srr, ...).
 #include <chrono>
 #include <cmath>
@@ -40,6 +42,8 @@ int run(int argc, char** argv) {
   std::string log, trajectory_path, online_path, map_path;
   double occ_thresh = 0.25;
   double angle_increment_deg = -1.0;  // < 0: the reader's FLASER convention (1 deg)
+  double angle_min_deg = -90.0;       // FLASER: first beam at -90 deg
+  Pose2 initial;                      // map-frame pose of the first scan
   aos::slam::SlamOptions options;
   // The Intel log's SICK reports 81.83 m for "no return": readings above maxRange are
   // ignored; maxUrange (slam_gmapping default 80) bounds what a beam may clear.
@@ -57,6 +61,10 @@ int run(int argc, char** argv) {
     else if (name == "map") map_path = v;
     else if (name == "occ-thresh") occ_thresh = std::stod(v);
     else if (name == "angle-increment-deg") angle_increment_deg = std::stod(v);
+    else if (name == "angle-min-deg") angle_min_deg = std::stod(v);
+    else if (name == "initial-x") initial.x = std::stod(v);
+    else if (name == "initial-y") initial.y = std::stod(v);
+    else if (name == "initial-theta") initial.theta = std::stod(v);
     else if (name == "seed") options.seed = std::stoull(v);
     else aos::slam::setSlamOption(&options, name, std::stod(v));
   }
@@ -64,15 +72,17 @@ int run(int argc, char** argv) {
 
   const auto t_read = std::chrono::steady_clock::now();
   std::vector<aos::slam::CarmenScan> scans = aos::slam::readCarmenLog(log);
-  if (angle_increment_deg > 0.0)
-    for (auto& s : scans) s.scan.angle_increment = angle_increment_deg * M_PI / 180.0;
+  for (auto& s : scans) {
+    if (angle_increment_deg > 0.0) s.scan.angle_increment = angle_increment_deg * M_PI / 180.0;
+    s.scan.angle_min = angle_min_deg * M_PI / 180.0;
+  }
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
   if (scans.empty()) throw std::runtime_error("no FLASER lines in " + log);
 
   std::vector<Pose2> online(scans.size());
   std::vector<char> processed(scans.size(), 0);
-  aos::slam::RbpfSlam slam(options);
+  aos::slam::RbpfSlam slam(options, initial);
   Pose2 map_to_odom;
   const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();

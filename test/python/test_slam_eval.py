@@ -128,3 +128,36 @@ def test_blended_angles_interpolate_across_pi():
 def test_fill_in_rejects_bad_indices():
     with pytest.raises(ValueError, match="strictly increasing"):
         fill_in.fill_forward(_odometry_line(3), np.array([2, 1]), np.zeros((2, 3)))
+
+
+def test_map_iou_counts_cells_by_hand():
+    from active_object_search.slam_eval.sim_drive import map_iou
+    gt = np.full((4, 5), -1, dtype=np.int8)
+    gt[1:3, 0:4] = 0
+    gt[1:3, 4] = 100  # a wall in column 4, rows 1-2
+    # SLAM map one column narrower, origin one cell to the right of the ground truth's
+    slam = np.full((4, 4), -1, dtype=np.int16)
+    slam[1:3, 0:2] = 0    # -> gt columns 1-2: free
+    slam[1, 2] = 100      # -> gt (1, 3): one cell off the true wall
+    slam[2, 3] = 100      # -> gt (2, 4): on the wall
+    f = map_iou(slam, np.array([0.1, 0.0]), gt, np.array([0.0, 0.0]), 0.1)
+    assert f["iou_free"] == pytest.approx(4 / 8)       # 4 shared of 8 true free cells
+    assert f["iou_occupied"] == pytest.approx(1 / 3)   # {(1,3),(2,4)} vs {(1,4),(2,4)}
+    # within one cell every one of the 4 occupied cells has a partner
+    assert f["iou_occupied_tol1"] == pytest.approx(1.0)
+    assert f["occupied_precision_tol1"] == pytest.approx(1.0)
+    assert f["free_precision"] == pytest.approx(1.0)
+    assert f["coverage"] == pytest.approx(6 / 10)
+
+
+def test_plan_tour_keeps_clearance():
+    from active_object_search.slam_eval.sim_drive import plan_tour
+    gt = np.zeros((40, 40), dtype=np.int8)
+    gt[0, :] = gt[-1, :] = gt[:, 0] = gt[:, -1] = 100
+    gt[0:30, 20] = 100  # a wall from the bottom with a gap at the top
+    path = plan_tour(gt, np.zeros(2), 0.1, np.array([[0.5, 0.5], [3.5, 0.5]]), clearance=0.3)
+    # it must go round the wall's end at y = 3.0 m, staying 0.3 m clear of it
+    assert path[:, 1].max() > 3.0 + 0.3 - 0.1
+    d_wall = np.hypot(np.maximum(0, np.abs(path[:, 0] - 2.05) - 0.05),
+                      np.maximum(0, path[:, 1] - 3.0))
+    assert d_wall.min() >= 0.3 - 0.08

@@ -53,11 +53,38 @@ def parse_runner_output(text: str) -> dict[str, str]:
     raise ValueError(f"slam_offline printed no summary line:\n{text}")
 
 
+def sim_benchmark(args, params: dict[str, str]) -> int:
+    from . import sim_drive
+    params = {k: v for k, v in params.items() if k != "particles"}
+    t0 = time.monotonic()
+    f = sim_drive.run(args.sim_world, find_runner(args.runner), args.particles, args.seed,
+                      Path(args.out_dir), params)
+    print(f"world {args.sim_world}: scripted drive of {f['path_length_m']:.1f} m in "
+          f"{f['drive_s']:.0f} s simulated ({int(f['scans'])} scans), seed {args.seed}, "
+          f"{time.monotonic() - t0:.1f} s wall")
+    print(f"map vs ground truth: free IoU {f['iou_free']:.3f}, occupied IoU {f['iou_occupied']:.3f} "
+          f"(within one cell: {f['iou_occupied_tol1']:.3f}); {100 * f['occupied_precision_tol1']:.1f} % "
+          f"of mapped walls within one cell of a true obstacle, {100 * f['free_precision']:.1f} % of "
+          f"mapped free cells truly free; {100 * f['coverage']:.1f} % of the known truth mapped")
+    print(f"final pose error: SLAM {f['final_pose_err_m']:.3f} m / {f['final_yaw_err_deg']:.2f} deg, "
+          f"odometry {f['odom_final_err_m']:.3f} m / {f['odom_final_yaw_err_deg']:.2f} deg")
+    print(f"wrote {Path(args.out_dir) / 'slam_sim_map.png'}")
+    print(" ".join(f"{k}={f[k]:.4f}" for k in (
+        "iou_free", "iou_occupied", "iou_occupied_tol1", "occupied_precision_tol1",
+        "free_precision", "coverage", "final_pose_err_m", "final_yaw_err_deg",
+        "odom_final_err_m")) + f" particles={args.particles}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="slam_benchmark", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--log", required=True, help="CARMEN log (.clf or .clf.gz)")
-    ap.add_argument("--relations", required=True, help="Kümmerle relations file")
+    ap.add_argument("--log", help="CARMEN log (.clf or .clf.gz)")
+    ap.add_argument("--relations", help="Kümmerle relations file")
+    ap.add_argument("--sim-world", metavar="WORLD",
+                    help="instead of a log: a scripted drive through a simulator world "
+                         "(e.g. home); prints map IoU against the ground truth and the final "
+                         "pose error")
     ap.add_argument("--particles", type=int, default=30)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out-dir", default="slam_benchmark_out",
@@ -79,6 +106,10 @@ def main(argv: list[str] | None = None) -> int:
     lin = float(params.get("linearUpdate", 1.0))
     ang = float(params.get("angularUpdate", 0.5))
 
+    if args.sim_world:
+        return sim_benchmark(args, params)
+    if not args.log or not args.relations:
+        ap.error("--log and --relations are required (or --sim-world)")
     log = carmen.read_carmen(args.log)
     rel = relations.read_relations(args.relations)
     out = Path(args.out_dir)
