@@ -192,7 +192,7 @@ def test_cli_summary_counts_and_last_line(tmp_path):
     cfg.write_text("scale_mode: fixed\nscale_m_per_px: 0.025\n")
     out = io.StringIO()
     argv = ["--r2v", str(tmp_path / "plans"), "--out", str(tmp_path / "out"), "--seed", "0",
-            "--config", str(cfg)]
+            "--config", str(cfg), "--figures", "1"]
     import contextlib
     with contextlib.redirect_stdout(out):
         assert cli.main(argv) == 0
@@ -202,4 +202,7 @@ def test_cli_summary_counts_and_last_line(tmp_path):
     assert float(fields["rooms_per_home"]) == 3.0
     summary = yaml.safe_load((tmp_path / "out" / "summary.yaml").read_text())
     assert summary["skipped_plans"][0]["reason"] == "unreachable_room"
-    assert os.path.isfile(tmp_path / "out" / summary["imported_plans"][0]["world"])
+    world_file = summary["imported_plans"][0]["world"]
+    assert os.path.isfile(tmp_path / "out" / world_file)
+    picture = tmp_path / "out" / "figures" / world_file.replace(".yaml", ".png")
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"   # render_world's picture

@@ -86,12 +86,7 @@ def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[i
             yaml.safe_dump(result.world, handle, sort_keys=False, default_flow_style=None,
                            width=100)
         if len(imported) < figures:
-            from active_object_search.sim.importer.figure import plot_world
-            os.makedirs(os.path.join(out, "figures"), exist_ok=True)
-            plot_world(result.loaded, os.path.join(out, "figures", name + ".png"),
-                       "%s: %d rooms, %d doorways, %d furniture, %d objects" % (
-                           name, len(result.loaded.rooms), len(result.loaded.doorways),
-                           len(result.loaded.furniture), len(result.loaded.objects)))
+            _picture(result, os.path.join(out, "figures", name + ".png"))
         bedrooms.extend(r.area_m2 for r in result.loaded.rooms if r.room_type == "bedroom"
                         and not r.areas)
         doors.extend(result.layout.door_widths)
@@ -116,6 +111,19 @@ def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[i
     print("imported=%d skipped=%d rooms_per_home=%.2f objects_per_home=%.2f"
           % (len(imported), len(skipped), rooms, objs), file=stream)
     return summary
+
+
+def _picture(result, path: str) -> None:
+    """The simulator's top-down render_world picture of an imported home."""
+    import matplotlib.pyplot as plt
+    from active_object_search.sim.render import render_world
+
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    w = result.loaded
+    fig = render_world(w, path, title="%s: %d rooms, %d doorways, %d furniture, %d objects"
+                       % (w.name, len(w.rooms), len(w.doorways), len(w.furniture),
+                          len(w.objects)), dpi=80)
+    plt.close(fig)
 
 
 def _scale_check(bedrooms: List[float], doors: List[float]) -> dict:

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Dict, List, Optional, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 from matplotlib.path import Path as MplPath
@@ -29,6 +29,7 @@ from active_object_search.sim.importer.labels import (PRIOR_ROOM_KEYS, Priors, T
                                                       thor_extras, thor_map, priors)
 from active_object_search.sim.importer.layout import Layout, RoomShape
 from active_object_search.sim.importer.options import ImportOptions
+from active_object_search.sim.world import DEFAULT_OBJECT_SIZE, DEFAULT_OBJECT_SIZES
 
 SANITARY = ("Toilet", "Sink", "Bathtub")
 WALL_MARGIN = 0.04  # m kept between a wall's face and a placed piece (before rounding)
@@ -264,7 +265,6 @@ def furnish(layout: Layout, rng: np.random.Generator, opts: ImportOptions,
 def _put_on(item: PlacedFurniture, small: str, coco: str, objects: List[PlacedObject],
             rng: np.random.Generator) -> None:
     """A point on the top of ``item`` at least 0.12 m from the objects already there."""
-    from active_object_search.sim.world import DEFAULT_OBJECT_SIZES, DEFAULT_OBJECT_SIZE
     osize = np.array(DEFAULT_OBJECT_SIZES.get(coco, DEFAULT_OBJECT_SIZE))
     half = np.maximum(item.size[:2] / 2.0 - osize[:2].max() / 2.0 - 0.02, 0.0)
     others = [o.xy for o in objects if o.support == item.name]

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import glob
 import json
 import os
 from typing import Dict, Mapping, Optional, Tuple
@@ -158,10 +157,6 @@ def priors(folder: Optional[str] = None) -> Priors:
                 counts[t] = counts.get(t, 0) + 1
         presence[rtype] = {t: c / n for t, c in counts.items()} if n else {}
     return Priors(placement, receptacles, presence)
-
-
-def available_ithor_lists(folder: str) -> int:
-    return len(glob.glob(os.path.join(folder, "ithor_object_lists", "*.json")))
 
 
 @functools.lru_cache(maxsize=None)
