@@ -11,8 +11,7 @@ from std_msgs.msg import Header
 from active_object_search.perception.msg_conversion import (apply, cloud_to_array,
                                                             image_to_rgb,
                                                             transform_to_matrix,
-                                                            yaw_of_matrix,
-                                                            yaw_to_quaternion)
+                                                            yaw_of_matrix)
 
 
 def test_organized_cloud_with_rgb_field_and_nan():
@@ -57,8 +56,8 @@ def test_image_encodings():
 
 def test_transform_matrix_of_a_known_transform():
     # 90 deg about z, then translation (1, 2, 3): (1, 0, 0) -> (1, 3, 3)
-    q = yaw_to_quaternion(math.pi / 2)
-    t = Transform(Vector3(1, 2, 3), Quaternion(*q))
+    h = math.sqrt(0.5)                       # (x, y, z, w) of 90 deg about z, by hand
+    t = Transform(Vector3(1, 2, 3), Quaternion(0.0, 0.0, h, h))
     m = transform_to_matrix(t)
     np.testing.assert_allclose(apply(m, np.array([[1.0, 0.0, 0.0]])), [[1.0, 3.0, 3.0]],
                                atol=1e-12)

@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from active_object_search.perception.scan_costmap import (ScanCostmapOptions, costmap_scan,
-                                                          first_hits, obstacle_points,
-                                                          to_sensor_frame)
+                                                          first_hits, obstacle_points)
 from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
 
 INC = math.radians(1.0)
@@ -88,8 +87,3 @@ def test_costmap_takes_minimum_of_laser_and_camera():
     assert out[2] == pytest.approx(2.0 / math.cos(inc), abs=0.03)  # no echo -> camera
     assert changed == 2 and first == pytest.approx(-inc)
 
-
-def test_to_sensor_frame_known_transform():
-    # laser at (0.1, 0) yawed 90 deg: robot point (0.1, 1) lies 1 m ahead of it
-    p = to_sensor_frame(np.array([[0.1, 1.0]]), 0.1, 0.0, math.pi / 2)
-    np.testing.assert_allclose(p, [[1.0, 0.0]], atol=1e-12)

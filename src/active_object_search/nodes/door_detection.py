@@ -24,14 +24,14 @@ from geometry_msgs.msg import Pose, PoseArray
 from sensor_msgs.msg import LaserScan, PointCloud2
 
 from active_object_search import config_path
+from active_object_search.core.geometry import quaternion_from_yaw
 from active_object_search.perception.door_detection import (DoorDetectionOptions,
                                                             detect_doorways)
 from active_object_search.perception.gating import MotionGate, MotionGateOptions
 from active_object_search.perception.options import options_from
 from active_object_search.perception.msg_conversion import (apply, cloud_to_array,
                                                             transform_to_matrix,
-                                                            yaw_of_matrix,
-                                                            yaw_to_quaternion)
+                                                            yaw_of_matrix)
 from active_object_search.perception.scan_filter import scan_points
 
 
@@ -126,7 +126,7 @@ class DoorDetectionNode:
             p = Pose()
             p.position.x, p.position.y = door.x, door.y
             (p.orientation.x, p.orientation.y, p.orientation.z,
-             p.orientation.w) = yaw_to_quaternion(door.yaw)
+             p.orientation.w) = quaternion_from_yaw(door.yaw)
             out.poses.append(p)
         if result.doorways:
             rospy.loginfo("door_detection: %d doorway(s) at %s", len(result.doorways),

@@ -13,6 +13,7 @@ import math
 import threading
 from typing import Generic, Optional, Tuple, TypeVar
 
+from active_object_search.core.geometry import wrap_angle
 from active_object_search.core.params import param
 
 T = TypeVar("T")
@@ -29,21 +30,11 @@ class MotionGateOptions:
                                        "interval before the image")
 
 
-def angle_diff(a: float, b: float) -> float:
-    """a - b wrapped into (-pi, pi]."""
-    d = math.fmod(a - b, 2.0 * math.pi)
-    if d <= -math.pi:
-        d += 2.0 * math.pi
-    elif d > math.pi:
-        d -= 2.0 * math.pi
-    return d
-
-
 def angular_velocity(yaw_before: float, yaw_now: float, dt: float) -> float:
     """Turn rate between two odometry yaws dt seconds apart (rad/s)."""
     if not dt > 0.0:
         raise ValueError("angular_velocity needs dt > 0, got %r" % dt)
-    return angle_diff(yaw_now, yaw_before) / dt
+    return wrap_angle(yaw_now - yaw_before) / dt
 
 
 class MotionGate:
@@ -61,7 +52,7 @@ class MotionGate:
         x, y, yaw = pose
         lx, ly, lyaw = self._last
         return (math.hypot(x - lx, y - ly) >= self.options.min_translation
-                or abs(angle_diff(yaw, lyaw)) >= self.options.min_rotation)
+                or abs(wrap_angle(yaw - lyaw)) >= self.options.min_rotation)
 
     def check(self, pose: Tuple[float, float, float], turn_rate: float = 0.0) -> bool:
         """True when the image at ``pose`` should be processed; then the pose becomes

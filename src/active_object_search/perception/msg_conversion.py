@@ -5,7 +5,6 @@ No rospy here (the message classes are plain Python); each function has a unit t
 from __future__ import annotations
 
 import math
-from typing import Tuple
 
 import numpy as np
 
@@ -102,9 +101,3 @@ def apply(m: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Points (..., 3) through a 4x4 transform."""
     p = np.asarray(points, dtype=np.float64)
     return p @ m[:3, :3].T + m[:3, 3]
-
-
-def yaw_to_quaternion(yaw: float) -> Tuple[float, float, float, float]:
-    """(x, y, z, w) of a rotation about z."""
-    return 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
-

@@ -48,14 +48,6 @@ def obstacle_points(points: np.ndarray, options: ScanCostmapOptions) -> np.ndarr
     return (cells + 0.5) * options.grid_cell
 
 
-def to_sensor_frame(xy: np.ndarray, sensor_x: float, sensor_y: float,
-                    sensor_yaw: float) -> np.ndarray:
-    """Robot-frame 2D points into the frame of a sensor at (x, y, yaw) in the robot."""
-    c, s = math.cos(sensor_yaw), math.sin(sensor_yaw)
-    d = np.asarray(xy, dtype=np.float64) - np.array([sensor_x, sensor_y])
-    return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
-
-
 def first_hits(angle_min: float, angle_increment: float, count: int,
                discs: np.ndarray, radius: float) -> np.ndarray:
     """Distance along each beam to the first disc it hits (inf where none).
