@@ -68,6 +68,13 @@ def test_parser_reads_segments_boxes_and_short_lines():
     assert plan.doors.tolist() == [[5, 6, 5, 9]] and plan.door_types.tolist() == [3]
     assert [b.category for b in plan.labels] == ["kitchen"]
     assert plan.fixtures[0].box.tolist() == [1, 1, 4, 4]   # corners ordered
+    assert plan.unknown == ()
+    assert parse_plan("0 0 1 1 hot_tub 1 1\n").unknown == ("hot_tub",)  # reported, ignored
+
+
+def test_bad_options_are_refused():
+    with pytest.raises(ValueError, match="scale_mode"):
+        import_plan(two_room_plan(), "x", ImportOptions(scale_mode="guess"))
 
 
 def test_parser_names_the_bad_line():
