@@ -45,15 +45,11 @@ class CameraOptions:
 
 
 @dataclasses.dataclass(frozen=True)
-class DoorCameraOptions:
+class DoorCameraOptions(CameraOptions):
+    """The upward-looking camera: the same sensor model as the main camera (all fields
+    inherited), with its own resolution and mount."""
     width: int = param(80, "px", lo=4, hi=1280, section="")
     height: int = param(60, "px", lo=4, hi=960, section="")
-    hfov_deg: float = param(58.0, "deg", lo=1.0, hi=170.0, section="5.2")
-    vfov_deg: float = param(45.0, "deg", lo=1.0, hi=170.0, section="5.2")
-    range_min: float = param(0.55, "m", lo=0.0, section="5.2")
-    range_max: float = param(3.5, "m", lo=0.1, section="5.2")
-    rate: float = param(5.0, "Hz", lo=0.1, hi=60.0, section="6.1")
-    depth_noise: float = param(0.0015, "1/m", lo=0.0, section="")
     mount_xyz: List[float] = param([-0.05, 0.0, 1.05], "m", section="5.2")
     pitch_down_deg: float = param(-90.0, "deg", lo=-90.0, hi=90.0, section="5.2")
 

@@ -10,7 +10,7 @@ from typing import Optional
 
 import numpy as np
 
-from active_object_search.sim.options import CameraOptions, DoorCameraOptions, LidarOptions
+from active_object_search.sim.options import CameraOptions, LidarOptions
 from active_object_search.sim.scene import Scene
 
 #: rotation from a camera link frame (x forward, y left, z up; REP-103) to its optical
@@ -94,7 +94,7 @@ class DepthCamera:
     """A pinhole RGB-D camera at ``mount_xyz`` pitched ``pitch_down_deg`` below the
     horizon; ``fx = (width / 2) / tan(hfov / 2)``, principal point at the image centre."""
 
-    def __init__(self, options: "CameraOptions | DoorCameraOptions"):
+    def __init__(self, options: CameraOptions):
         self.options = options
         w, h = options.width, options.height
         self.fx = (w / 2.0) / math.tan(math.radians(options.hfov_deg) / 2.0)
