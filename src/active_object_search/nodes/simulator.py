@@ -29,7 +29,7 @@ from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2, PointFiel
 from std_msgs.msg import Int32, String, UInt32
 
 from active_object_search import config_path
-from active_object_search.core.geometry import Pose2D, compose, inverse
+from active_object_search.core.geometry import Pose2D, compose, inverse, quaternion_from_yaw
 from active_object_search.core.params import from_dict, load_yaml
 from active_object_search.sim.options import SimulatorOptions
 from active_object_search.sim.robot import Pose
@@ -175,8 +175,8 @@ def odometry_msg(pose: Pose, v: float, w: float, stamp: rospy.Time) -> Odometry:
     msg.child_frame_id = "base_footprint"
     msg.pose.pose.position.x = pose.x
     msg.pose.pose.position.y = pose.y
-    msg.pose.pose.orientation.z = math.sin(pose.yaw / 2.0)
-    msg.pose.pose.orientation.w = math.cos(pose.yaw / 2.0)
+    o = msg.pose.pose.orientation
+    o.x, o.y, o.z, o.w = quaternion_from_yaw(pose.yaw)
     msg.twist.twist.linear.x = v
     msg.twist.twist.angular.z = w
     cov = np.diag([0.01, 0.01, 1e6, 1e6, 1e6, 0.01]).ravel().tolist()
@@ -339,7 +339,8 @@ class SimulatorNode:
         msg.header.stamp = stamp
         msg.header.frame_id = "world"
         msg.pose.position.x, msg.pose.position.y = p.x, p.y
-        msg.pose.orientation.z, msg.pose.orientation.w = math.sin(p.yaw / 2), math.cos(p.yaw / 2)
+        o = msg.pose.orientation
+        o.x, o.y, o.z, o.w = quaternion_from_yaw(p.yaw)
         self.pub_gt_pose.publish(msg)
         idx = self.sim.room_index()
         if idx != self._room:
