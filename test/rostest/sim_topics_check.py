@@ -11,7 +11,6 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Odometry
-from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image, LaserScan, PointCloud2
 from std_msgs.msg import String
 
@@ -36,9 +35,6 @@ class SimTopics(unittest.TestCase):
         cls.truth = []
         rospy.Subscriber("/sim/robot_pose", PoseStamped,
                          lambda m: cls.truth.append(m), queue_size=100)
-        cls.clock_wall = []
-        rospy.Subscriber("/clock", Clock, lambda m: cls.clock_wall.append(
-            (time.monotonic(), m.clock.to_sec())), queue_size=1000)
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         deadline = time.monotonic() + 60.0
@@ -66,9 +62,9 @@ class SimTopics(unittest.TestCase):
         with self.lock:
             for t in self.arrivals:
                 self.arrivals[t].clear()
-        t0 = rospy.get_time()
+        t0, wall0 = rospy.get_time(), time.monotonic()
         self.wait_sim(6.0)
-        t1 = rospy.get_time()
+        t1, wall1 = rospy.get_time(), time.monotonic()
         with self.lock:
             for topic, (_, rate) in TOPICS.items():
                 stamps = [s for s in self.arrivals[topic] if t0 <= s <= t1]
@@ -76,11 +72,11 @@ class SimTopics(unittest.TestCase):
                 measured = (len(stamps) - 1) / (stamps[-1] - stamps[0])
                 self.assertAlmostEqual(measured, rate, delta=0.05 * rate, msg=topic)
                 self.assertLess(stamps[-1], 1e6, "%s stamps are not sim time" % topic)
-        # the clock runs ahead of the wall clock (rate_factor 2; a busy machine may lag)
-        pairs = self.clock_wall[-200:]
-        speed = (pairs[-1][1] - pairs[0][1]) / (pairs[-1][0] - pairs[0][0])
-        self.assertGreater(speed, 1.05)
-        self.assertLess(speed, 2.3)
+        # pacing: the simulator never runs its clock faster than rate_factor (2) times
+        # the wall clock. Only this bound is checked: a loaded machine makes the clock
+        # slower, never faster, so how much faster than real time it gets is a figure
+        # of sim_benchmark, not an assertion here.
+        self.assertLess((t1 - t0) / (wall1 - wall0), 2.0 * 1.1)
 
     def test_2_message_layout(self):
         self.wait_sim(1.0)
