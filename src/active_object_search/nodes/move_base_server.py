@@ -82,8 +82,8 @@ class MoveBaseServer:
         self.lock = threading.RLock()
         self.map_frame = self.global_frame
         self.goal_msg: Optional[PoseStamped] = None
-        self.drops = {"scan_tf": 0, "scan_nan_beams": 0, "pose_tf": 0, "bad_goal": 0,
-                      "bad_map": 0}
+        self.drops = {"scan_tf": 0, "scan_nan_beams": 0, "scan_empty": 0, "pose_tf": 0,
+                      "bad_goal": 0, "bad_map": 0}
         self.last_costmap_scan = rospy.Time(0)
         self.idle_zero_ticks = 0
         self.no_pose_since: Optional[rospy.Time] = None
@@ -207,6 +207,10 @@ class MoveBaseServer:
                 and self.last_costmap_scan != rospy.Time(0):
             return   # /scan_costmap is alive: it already holds the LIDAR's obstacles
         if len(msg.ranges) == 0:
+            self.drops["scan_empty"] += 1
+            rospy.logwarn_throttle(10.0, "move_base_server: empty LaserScan on %s dropped; "
+                                   "%d so far" % ("scan_costmap" if from_costmap else "scan",
+                                                  self.drops["scan_empty"]))
             return
         try:
             sensor = self._lookup(self.map_frame, msg.header.frame_id, msg.header.stamp, 0.1)
