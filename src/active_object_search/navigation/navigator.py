@@ -380,17 +380,17 @@ class Navigator:
                     self._fail_since = now
                 self._replan = True
                 self._last_plan_time = now
-                if self.plan is not None and not self._plan_blocked:
-                    # like move_base, keep following the last plan while the planner
-                    # fails; the controller's check stops the robot at obstacles
-                    pass
-                elif now - self._fail_since >= so.planner_patience:
+                # like move_base, keep following the last plan while the planner fails
+                # (the controller's check stops the robot at obstacles); without a plan,
+                # or with a blocked one, wait planner_patience, then recover
+                following = self.plan is not None and not self._plan_blocked
+                if not following and now - self._fail_since >= so.planner_patience:
                     self._fail_since = None
                     stop = self._start_recovery(pose, now, "no valid plan")
                     if stop is not None:
                         return stop
                     return self.step(pose, now)
-                else:
+                if not following:
                     cmd = f.brake(dt)
                     return Step(cmd.v, cmd.w, Outcome.ACTIVE, "", "no plan, waiting")
 
