@@ -120,6 +120,9 @@ def write_tiny_weights(path, rng):
                 layer["gamma"] = rng.uniform(0.5, 1.5, n).astype(np.float32)
                 layer["mean"] = rng.normal(size=n).astype(np.float32)
                 layer["var"] = rng.uniform(0.5, 2.0, n).astype(np.float32)
+                # a dead channel: darknet's sqrt(var) + 1e-6 and torch's
+                # sqrt(var + 1e-5) differ by a factor of 3 here
+                layer["var"][0] = 1e-6
                 order = ["beta", "gamma", "mean", "var"]
             else:
                 layer["bias"] = rng.normal(size=n).astype(np.float32)
@@ -161,13 +164,14 @@ def test_darknet_weights_round_trip(tiny_files, tmp_path):
     np.testing.assert_array_equal(convs[0].bn.running_var.numpy(), blobs[0]["var"])
     np.testing.assert_array_equal(convs[5].conv.bias.detach().numpy(), blobs[5]["bias"])
     np.testing.assert_array_equal(convs[3].conv.weight.detach().numpy(), blobs[3]["w"])
-    # first layer at pixel (5, 7), hand-computed: conv, batch norm, leaky 0.1
+    # first layer at pixel (5, 7), hand-computed: conv, darknet's batch norm
+    # (x - mean) / (sqrt(var) + 1e-6) * scale + bias (blas.c normalize_cpu), leaky 0.1
     x = np.random.default_rng(4).uniform(size=(1, 3, 64, 64)).astype(np.float32)
     out = convs[0](torch.from_numpy(x)).detach().numpy()
     b = blobs[0]
     patch = x[0, :, 4:7, 6:9]
     conv = (b["w"] * patch[None]).sum(axis=(1, 2, 3))
-    y = b["gamma"] * (conv - b["mean"]) / np.sqrt(b["var"] + 1e-5) + b["beta"]
+    y = b["gamma"] * (conv - b["mean"]) / (np.sqrt(b["var"]) + 1e-6) + b["beta"]
     y = np.where(y > 0, y, 0.1 * y)
     np.testing.assert_allclose(out[0, :, 5, 7], y, rtol=1e-4, atol=1e-5)
     # the package's writer produces the same bytes

@@ -9,7 +9,8 @@ Weights file format (darknet's ``save_weights``): int32 major, minor, revision; 
 "images seen" counter as int64 when ``major * 10 + minor >= 2`` (else int32); then float32
 blobs, convolutional layers in cfg order: with batch norm ``biases, scales,
 rolling_mean, rolling_variance, weights``; without ``biases, weights``. Weights are
-(out, in, k, k) in C order, which is torch's layout.
+(out, in, k, k) in C order, which is torch's layout. Batch norm normalises as darknet
+does, by ``sqrt(variance) + 1e-6`` (:class:`DarknetBatchNorm`).
 """
 from __future__ import annotations
 
@@ -79,6 +80,21 @@ def parse_cfg(path: str) -> List[Section]:
         return parse_cfg_text(handle.read())
 
 
+class DarknetBatchNorm(nn.BatchNorm2d):
+    """Inference-time batch norm exactly as darknet computes it (``normalize_cpu`` in
+    blas.c and its GPU kernel): ``scale (x - rolling_mean) / (sqrt(rolling_variance) +
+    1e-6) + bias``. torch's BatchNorm2d divides by ``sqrt(var + eps)`` instead, which
+    differs noticeably for the near-zero variances of dead channels. Parameter names
+    stay torch's (weight = scales, bias = biases)."""
+
+    DARKNET_EPS = 1e-6
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        inv = self.weight / (torch.sqrt(self.running_var) + self.DARKNET_EPS)
+        shift = self.bias - self.running_mean * inv
+        return x * inv.view(1, -1, 1, 1) + shift.view(1, -1, 1, 1)
+
+
 class ConvLayer(nn.Module):
     def __init__(self, in_ch: int, section: Section):
         super().__init__()
@@ -94,8 +110,7 @@ class ConvLayer(nn.Module):
         self.leaky = activation == "leaky"
         self.conv = nn.Conv2d(in_ch, filters, size, stride, pad,
                               bias=not self.batch_normalize)
-        # darknet normalises with variance + 1e-5 as well (batchnorm_layer.c)
-        self.bn = nn.BatchNorm2d(filters, eps=1e-5) if self.batch_normalize else None
+        self.bn = DarknetBatchNorm(filters) if self.batch_normalize else None
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         x = self.conv(x)
