@@ -1,4 +1,4 @@
-"""``scripts/import_r2v``: R2V plans (a file, a folder or a .tar.gz) -> world files.
+"""``scripts/import_floorplans``: R2V plans (a file, a folder or a .tar.gz) -> world files.
 
 Writes ``<out>/<plan>.yaml`` per imported home and ``<out>/summary.yaml`` (imported and
 skipped plans with reasons); prints the skip reasons and ends with one line
@@ -76,7 +76,7 @@ def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[i
             print("skipped %s: %s" % (path, err), file=stream)
             continue
         with open(os.path.join(out, name + ".yaml"), "w", encoding="utf-8") as handle:
-            handle.write("# imported from R2V plan %s by scripts/import_r2v --seed %d\n"
+            handle.write("# imported from R2V plan %s by scripts/import_floorplans --seed %d\n"
                          "# schema: docs/world_format.md; notes:\n" % (path, seed))
             for note in result.notes:
                 handle.write("#   %s\n" % note)
