@@ -11,6 +11,7 @@ the Embree path against geometry worked out by hand.
 """
 from __future__ import annotations
 
+import colorsys
 import dataclasses
 import math
 import zlib
@@ -71,14 +72,8 @@ class Hits:
 
 def class_color(name: str) -> Tuple[int, int, int]:
     """A stable, saturated colour for a class name (so images are readable)."""
-    h = zlib.crc32(name.encode("utf-8"))
-    hue = (h % 360) / 360.0
-    # HSV -> RGB with s = 0.75, v = 0.9
-    i = int(hue * 6.0) % 6
-    f = hue * 6.0 - int(hue * 6.0)
-    v, s = 0.9, 0.75
-    p, q, t = v * (1 - s), v * (1 - s * f), v * (1 - s * (1 - f))
-    rgb = [(v, t, p), (q, v, p), (p, v, t), (p, q, v), (t, p, v), (v, p, q)][i]
+    hue = (zlib.crc32(name.encode("utf-8")) % 360) / 360.0
+    rgb = colorsys.hsv_to_rgb(hue, 0.75, 0.9)
     return tuple(int(255 * c) for c in rgb)  # type: ignore[return-value]
 
 
