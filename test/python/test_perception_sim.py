@@ -58,19 +58,29 @@ def test_distance_factor_hand_values():
 
 
 def test_object_behind_a_wall_is_never_reported():
-    world = two_rooms([
-        {"name": "remote_b", "class": "remote", "position": [5.0, 2.0, 0.9],
+    objects = [
+        {"name": "remote_b", "class": "remote", "position": [4.4, 2.0, 0.9],
          "size": [0.15, 0.05, 0.05]},
         {"name": "mouse_a", "class": "mouse", "position": [2.5, 1.6, 0.9],
-         "size": [0.1, 0.06, 0.04]}])
+         "size": [0.1, 0.06, 0.04]}]
     sure = {"near": 100.0, "far": 200.0, "p_max": 1.0, "c_max": 0.9}
-    det = detector(world, false_positives_per_image=0.0, duplicate=0.0,
-                   visibility_exponent=0.0, profiles={"remote": sure, "mouse": sure})
-    # the remote is 4 m ahead behind the wall at x = 4, inside the frustum and (without
-    # the wall) the depth range; the mouse is in the same room, 1.5 m ahead
+    changes = dict(false_positives_per_image=0.0, duplicate=0.0, visibility_exponent=0.0,
+                   profiles={"remote": sure, "mouse": sure})
+    det = detector(two_rooms(objects), **changes)
+    # the camera at x = 1.05: the remote is 3.35 m ahead, behind the wall at x = 4 but
+    # inside the frustum and the 0.55-3.5 m depth range (optical z of its centre
+    # 3.35 cos 7.5 deg + 0.1 sin 7.5 deg = 3.33 m); the mouse is in the same room,
+    # 1.5 m ahead
     found = classes_of(det, 1.0, 2.0, 0.0, draws=40)
     assert all("remote_b" not in f for f in found)
     assert all("mouse_a" in f for f in found)
+    # the same objects in one open room (no wall): the remote is seen, so it was the wall
+    open_room = world_from_dict({
+        "name": "open", "objects": objects,
+        "rooms": [{"name": "a", "room_type": "kitchen",
+                   "polygon": [[0, 0], [8, 0], [8, 4], [0, 4]]}]})
+    found = classes_of(detector(open_room, **changes), 1.0, 2.0, 0.0, draws=10)
+    assert all("remote_b" in f for f in found)
     # out of the frustum (robot facing away): never reported either
     assert all(f == [] for f in classes_of(det, 3.0, 2.0, math.pi, draws=10))
 
