@@ -32,13 +32,13 @@ from std_msgs.msg import String
 
 from active_object_search import config_path
 from active_object_search.core import vocab
+from active_object_search.core.geometry import yaw_from_quaternion
 from active_object_search.msg import DetectionSample, HighConfidenceObjects, VisionResult
 from active_object_search.perception.backend import Frame
 from active_object_search.perception.gating import (LatestSlot, MotionGate,
                                                     MotionGateOptions, angular_velocity)
 from active_object_search.perception.options import options_from
 from active_object_search.perception.msg_conversion import (cloud_to_array, image_to_rgb,
-                                                            quaternion_to_matrix,
                                                             transform_to_matrix,
                                                             yaw_of_matrix)
 from active_object_search.perception.vision_postprocess import (PostprocessOptions,
@@ -55,7 +55,7 @@ class GroundTruthPoses:
 
     def on_pose(self, msg: PoseStamped) -> None:
         q = msg.pose.orientation
-        yaw = yaw_of_matrix(quaternion_to_matrix(q.x, q.y, q.z, q.w))
+        yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
         t = msg.header.stamp.to_sec()
         with self.lock:
             self.poses.append((t, msg.pose.position.x, msg.pose.position.y, yaw))
@@ -142,11 +142,20 @@ class VisionNode:
         from active_object_search.sim.scene import Scene
         from active_object_search.sim.sensors import DepthCamera
         from active_object_search.sim.world import load_world
-        world = load_world(self._sim_world)
-        sim_cfg = load_yaml(self._simulator_cfg).get("simulator", {})
-        camera = DepthCamera(from_dict(CameraOptions, sim_cfg.get("main_camera", {})))
-        options = options_from(SimDetectorOptions, self._sim_cfg, "sim_detector", {})
-        self.backend = SimBackend(SimDetector(Scene(world), camera, options, self.rng))
+        try:
+            world = load_world(self._sim_world)
+            sim_cfg = load_yaml(self._simulator_cfg).get("simulator", {})
+            camera = DepthCamera(from_dict(CameraOptions, sim_cfg.get("main_camera", {})))
+            options = options_from(SimDetectorOptions, self._sim_cfg, "sim_detector", {})
+            self.backend = SimBackend(SimDetector(Scene(world), camera, options,
+                                                  self.rng))
+        except (ValueError, KeyError, OSError) as err:
+            # a bad world or config (e.g. an unknown class or room-type name) does not
+            # get better with the next frame: say so once and stop the node
+            rospy.logfatal("vision: cannot build the simulated detector: %s: %s"
+                           % (type(err).__name__, err))
+            rospy.signal_shutdown("vision: bad sim backend configuration")
+            raise LookupError("sim backend configuration: %s" % err) from err
         rospy.loginfo("vision: simulated detector over world %s", world.name)
 
     # ------------------------------------------------------------ receiving thread
@@ -205,7 +214,11 @@ class VisionNode:
             except tf2_ros.TransformException:
                 turn = 0.0          # no odometry that far back yet (start-up)
         with self.gate_lock:              # image and cloud callbacks run in two threads
-            passed = self.gate.check(pose, turn)
+            try:
+                passed = self.gate.check(pose, turn)
+            except ValueError as err:     # NaN/inf in the odometry tf
+                self._drop("non-finite odometry", err)
+                return
         if passed:
             self.slot.put((image, cloud, turn))
 
