@@ -175,3 +175,30 @@ def test_scan_endpoints_hits_no_returns_and_nan():
     # beam 0 at -90 deg in the sensor frame = world +x; beam 1 (no return) at 0 deg =
     # world +y, 3 m long; beam 2 (NaN) dropped; beam 3 (inf) at 180 deg = world -y, 3 m
     np.testing.assert_allclose(ends, [[2.0, 2.0], [1.0, 5.0], [1.0, -1.0]], atol=1e-12)
+
+
+def test_new_goal_replaces_the_active_one_and_is_reached():
+    nav = make_nav()
+    pose = Pose2D(1.0, 1.0, 0.0)
+    nav.set_goal(Pose2D(5.0, 1.0, 0.0), pose, 0.0)
+    t = 0.0
+    for _ in range(20):                      # 2 s toward the first goal (right room)
+        s = nav.step(pose, t)
+        pose = unicycle(pose, s.v, s.w, 0.1)
+        t += 0.1
+    assert s.outcome == Outcome.ACTIVE and pose.x > 1.1
+    # preempted by a goal back in the left room: it is the one planned and reached
+    step = nav.set_goal(Pose2D(1.0, 3.0, math.pi), pose, t)
+    assert step.outcome == Outcome.ACTIVE
+    assert nav.plan[-1].tolist() == pytest.approx([1.0, 3.0])
+    x_max = pose.x
+    while step.outcome == Outcome.ACTIVE and t < 60.0:
+        step = nav.step(pose, t)
+        pose = unicycle(pose, step.v, step.w, 0.1)
+        x_max = max(x_max, pose.x)
+        t += 0.1
+    assert step.outcome == Outcome.SUCCEEDED
+    assert math.hypot(pose.x - 1.0, pose.y - 3.0) <= 0.1
+    # after the preemption it only braked and turned back: it never got near the wall
+    # at x = 3.0 whose doorway leads to the first goal's room
+    assert x_max < 3.0 - 0.18
