@@ -133,3 +133,15 @@ def test_integrate_unicycle_straight_and_turn_in_place():
     assert (p.x, p.y) == pytest.approx((0.0, 2.0))
     p = integrate_unicycle(Pose(1, 1, 0.0), 0.0, 1.0, 0.5)
     assert (p.x, p.y, p.yaw) == pytest.approx((1.0, 1.0, 0.5))
+
+
+def test_sensor_rate_that_does_not_divide_the_physics_rate_is_kept_on_average():
+    # 30 Hz at 100 Hz physics: one frame per 3.33 steps, 90 frames in 3 s, never two
+    # in one step, gaps of 3 or 4 steps (30 or 40 ms)
+    opts = SimulatorOptions(main_camera=dataclasses.replace(SimulatorOptions().main_camera,
+                                                            rate=30.0))
+    sim = Simulator(EMPTY, opts, StartPose("s", 4.0, 3.0, 0.0), np.random.default_rng(0))
+    sim.enabled.update(scan=False, door=False)
+    steps = [k for k in range(1, 301) if sim.step().main_frame is not None]
+    assert len(steps) == 90
+    assert set(np.diff(steps).tolist()) == {3, 4}

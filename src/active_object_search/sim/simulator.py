@@ -32,13 +32,18 @@ class SensorEvents:
 
 
 class _Schedule:
-    """Fires at multiples of 1/rate of simulated time."""
+    """Fires at the first physics step at or after each multiple of 1/rate of simulated
+    time, so the mean rate is exact also when the physics rate is no multiple of it
+    (30 Hz at 100 Hz physics: steps 4, 7, 10, 14, ...; 10 Hz: every 10th step)."""
 
     def __init__(self, rate: float, dt: float):
-        self.period_steps = max(1, int(round(1.0 / (rate * dt))))
+        self.rate_dt = rate * dt    # periods per step (<= 1 fires at most once a step)
+
+    def _periods(self, step: int) -> int:
+        return int(math.floor(step * self.rate_dt + 1e-9))
 
     def due(self, step: int) -> bool:
-        return step % self.period_steps == 0
+        return step > 0 and self._periods(step) > self._periods(step - 1)
 
 
 class Simulator:
