@@ -145,3 +145,11 @@ def test_sensor_rate_that_does_not_divide_the_physics_rate_is_kept_on_average():
     steps = [k for k in range(1, 301) if sim.step().main_frame is not None]
     assert len(steps) == 90
     assert set(np.diff(steps).tolist()) == {3, 4}
+
+
+def test_a_sensor_rate_above_the_physics_rate_is_an_error():
+    opts = SimulatorOptions(physics_rate=50.0)          # odom_rate 50 Hz is still fine
+    Simulator(EMPTY, opts, StartPose("s", 4.0, 3.0, 0.0))
+    with pytest.raises(ValueError, match="odom_rate: 100 Hz is above physics_rate 50"):
+        Simulator(EMPTY, dataclasses.replace(opts, odom_rate=100.0),
+                  StartPose("s", 4.0, 3.0, 0.0))

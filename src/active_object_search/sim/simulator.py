@@ -49,6 +49,16 @@ class _Schedule:
 class Simulator:
     def __init__(self, world: World, options: SimulatorOptions, start: StartPose,
                  rng: Optional[np.random.Generator] = None):
+        rates = {"lidar.rate": options.lidar.rate,
+                 "main_camera.rate": options.main_camera.rate,
+                 "door_camera.rate": options.door_camera.rate,
+                 "odom_rate": options.odom_rate,
+                 "ground_truth_rate": options.ground_truth_rate}
+        for name, rate in rates.items():
+            if rate > options.physics_rate:
+                raise ValueError("simulator.%s: %g Hz is above physics_rate %g Hz (a "
+                                 "sensor fires at most once a physics step)"
+                                 % (name, rate, options.physics_rate))
         self.world = world
         self.options = options
         self.rng = rng if rng is not None else np.random.default_rng(options.seed)
