@@ -87,8 +87,8 @@ def main(argv: list[str] | None = None) -> int:
                          "pose error")
     ap.add_argument("--particles", type=int, default=30)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out-dir", default="slam_benchmark_out",
-                    help="where the trajectory and map PNG go (created)")
+    ap.add_argument("--out-dir", default=os.path.join(tempfile.gettempdir(), "slam_benchmark"),
+                    help="where the trajectory and map PNG go (created; default: %(default)s)")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                     help="slam_gmapping-named filter parameter, e.g. linearUpdate=0.5")
     ap.add_argument("--runner", help="path of the slam_offline executable")
