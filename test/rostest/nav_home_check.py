@@ -240,6 +240,26 @@ class NavHome(unittest.TestCase):
         self.assertEqual(state, GoalStatus.SUCCEEDED, text)
         self.assertEqual(self.collisions, c0)
 
+    def test_7_bad_goals_rejected_and_the_next_goal_works(self):
+        """A goal with NaN, one with an unset (zero) quaternion and one in a frame tf
+        does not know are ABORTED at once with "Goal rejected: ..."; the node carries
+        on (a short goal afterwards succeeds)."""
+        nan_goal = goal_msg(float("nan"), 6.5)
+        zero_q = goal_msg(4.5, 6.5)
+        zero_q.target_pose.pose.orientation = Quaternion(0.0, 0.0, 0.0, 0.0)
+        no_frame = goal_msg(4.5, 6.5)
+        no_frame.target_pose.header.frame_id = "no_such_frame"
+        for goal, words in ((nan_goal, "NaN"), (zero_q, "unit quaternion"),
+                            (no_frame, "no_such_frame")):
+            self.client.send_goal(goal)
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(5.0)))
+            self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+            text = self.client.get_goal_status_text()
+            self.assertTrue(text.startswith("Goal rejected:"), text)
+            self.assertIn(words, text)
+        state, text = self.drive(4.5, 6.5, math.pi)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, text)
+
 
 if __name__ == "__main__":
     rostest.rosrun("active_object_search", "nav_home", NavHome)
