@@ -84,6 +84,7 @@ int run(int argc, char** argv) {
   std::vector<char> processed(scans.size(), 0);
   aos::slam::RbpfSlam slam(options, initial);
   Pose2 map_to_odom;
+  std::size_t last_best = 0, best_switches = 0;
   const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < scans.size(); ++i) {
@@ -91,7 +92,16 @@ int run(int argc, char** argv) {
                                 static_cast<std::int64_t>(i));
     // What slam_node publishes: map -> odom of the best particle, updated at processed
     // scans, applied to the odometry.
-    if (processed[i]) map_to_odom = slam.mapToOdom(slam.bestParticleIndex());
+    if (processed[i]) {
+      const std::size_t b = slam.bestParticleIndex();
+      // A change of best particle not explained by resampling moves map -> odom abruptly.
+      const bool same = slam.resampledLastUpdate()
+                            ? slam.lastResampleIndices()[b] == last_best
+                            : b == last_best;
+      if (!same && slam.processedScans() > 1) ++best_switches;
+      last_best = b;
+      map_to_odom = slam.mapToOdom(b);
+    }
     online[i] = aos::slam::compose(map_to_odom, scans[i].odometry);
   }
   const double wall_s =
@@ -123,7 +133,7 @@ int run(int argc, char** argv) {
   std::cout << "scans=" << scans.size() << " processed=" << slam.processedScans()
             << " resamplings=" << slam.resamplings() << " particles=" << options.particles
             << " read_s=" << read_s << " processing_wall_s=" << wall_s
-            << " processing_cpu_s=" << cpu_s << " tile_refs=" << tiles
+            << " processing_cpu_s=" << cpu_s << " best_switches=" << best_switches << " tile_refs=" << tiles
             << " unshared_tile_refs=" << unique_tiles << std::endl;
   return 0;
 }

@@ -153,6 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"log: {args.log}: {len(log.stamps)} scans over {log.duration:.1f} s; "
           f"{len(rel.t1)} relations")
     print(f"filter: {summary['processed']} scans processed, {summary['resamplings']} resamplings, "
+          f"best particle changed lineage {summary.get('best_switches', '?')} times, "
           f"{args.particles} particles, seed {args.seed}, params {params}")
     print(f"time: processing {wall:.2f} s wall ({float(summary['processing_cpu_s']):.2f} s CPU, "
           f"one thread), runner total {runner_wall:.2f} s incl. reading")
