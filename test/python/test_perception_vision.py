@@ -156,3 +156,16 @@ def test_latest_slot_keeps_only_the_newest_item():
     slot.put(3)
     t.join(5.0)
     assert got == [3]
+
+
+def test_latest_slot_close_wakes_a_waiting_take():
+    # the vision node's processing thread waits without a timeout; shutdown closes it
+    slot = LatestSlot()
+    got = []
+    t = threading.Thread(target=lambda: got.append(slot.take()))
+    t.start()
+    slot.close()
+    t.join(5.0)                      # a bound on a hang, not a speed check
+    assert not t.is_alive() and got == [None] and slot.closed
+    slot.put(4)                      # an item put after close is still handed out once
+    assert slot.take() == 4 and slot.take() is None

@@ -99,6 +99,9 @@ class DoorDetectionNode:
         except ValueError as err:
             self._drop("malformed cloud", err)
             return
+        if cloud.size == 0:                        # no points: nothing was checked
+            self._drop("empty cloud", "%dx%d points" % (msg.width, msg.height))
+            return
         try:
             scan = self._nearest_scan(stamp)
             cam = transform_to_matrix(self.tf_buffer.lookup_transform(

@@ -120,6 +120,7 @@ class VisionNode:
                          buff_size=2 ** 24)
         rospy.Subscriber("main_camera/depth_registered/points", PointCloud2, self.on_cloud,
                          queue_size=2, buff_size=2 ** 24)
+        rospy.on_shutdown(self.slot.close)
         self.worker = threading.Thread(target=self.process_loop, name="vision_process",
                                        daemon=True)
         self.worker.start()
@@ -224,9 +225,13 @@ class VisionNode:
 
     # ------------------------------------------------------------ processing thread
     def process_loop(self) -> None:
+        # waits on the slot without a wall-clock timeout: put() wakes it, and the
+        # shutdown hook closes the slot (see __init__)
         while not rospy.is_shutdown():
-            item = self.slot.take(timeout=0.5)
+            item = self.slot.take()
             if item is None:
+                if self.slot.closed:
+                    break
                 continue
             try:
                 self.process(*item)
@@ -239,6 +244,10 @@ class VisionNode:
             cloud = cloud_to_array(cloud_msg)
         except ValueError as err:
             self._drop("malformed message", err)
+            return
+        if rgb.size == 0 or cloud.size == 0:
+            self._drop("empty message", "image %dx%d, cloud %dx%d"
+                       % (image.width, image.height, cloud_msg.width, cloud_msg.height))
             return
         true_pose = None
         if self.backend_name == "sim":
