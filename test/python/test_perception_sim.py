@@ -229,3 +229,30 @@ def test_confidence_falls_with_distance_and_rate_with_hidden_share():
                                                                    draws=300)]))
     assert rates[0] > 0.85
     assert rates[1] == pytest.approx(0.5 * rates[0], abs=0.15)
+
+
+def test_places_of_a_view_spanning_two_areas_are_mixed():
+    # one room, its left half a kitchen area, its right half living room; the camera at
+    # x = 4 looks along +y at the boundary, so each type fills half of the view: votes
+    # 1/2 each (squaring keeps them equal), so each keeps own_share / 2 = 0.3 (7.1.1:
+    # "mixed types when an image spans two areas"); from x = 2 the view is all kitchen
+    world = world_from_dict({
+        "name": "split", "rooms": [{
+            "name": "a", "room_type": "living_room",
+            "polygon": [[0, 0], [8, 0], [8, 4], [0, 4]],
+            "areas": [{"room_type": "kitchen",
+                       "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]}]}]})
+    det = detector(world)
+    rt = vocab.room_types()
+    kitchen, living = rt.room_id("kitchen"), rt.room_id("living_room")
+
+    def places(x):
+        frame = det.camera.render(det.scene, x, 0.5, math.pi / 2)
+        return det.place_probabilities(frame.owner, frame.depth,
+                                       det.camera.pose_in_world(x, 0.5, math.pi / 2))
+    p = places(4.0)
+    assert p[kitchen] == pytest.approx(0.3, abs=0.08)
+    assert p[living] == pytest.approx(0.3, abs=0.08)
+    p = places(2.0)
+    assert p[kitchen] == pytest.approx(0.6, abs=0.1)
+    assert p[living] < 0.1
