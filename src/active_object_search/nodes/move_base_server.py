@@ -246,13 +246,11 @@ class MoveBaseServer:
                 target = self.goal_in_map(msg)
             except (ValueError, tf2_ros.TransformException) as err:
                 self.drops["bad_goal"] += 1
-                self.nav.cancel()
-                self.server.set_aborted(MoveBaseResult(), "Goal rejected: %s" % err)
+                self._reject("Goal rejected: %s" % err)
                 return
             if pose is None:
-                self.nav.cancel()
-                self.server.set_aborted(MoveBaseResult(), "Goal rejected: no robot pose "
-                                        "(tf %s -> %s)" % (self.map_frame, self.base_frame))
+                self._reject("Goal rejected: no robot pose (tf %s -> %s)"
+                             % (self.map_frame, self.base_frame))
                 return
             self.goal_msg = msg
             step = self.nav.set_goal(target, pose, rospy.Time.now().to_sec())
@@ -266,6 +264,16 @@ class MoveBaseServer:
                 rospy.loginfo("move_base_server: new goal (%.2f, %.2f, %.2f) in %s"
                               % (target.x, target.y, target.theta, self.map_frame))
             self.publish_plan()
+
+    def _reject(self, text: str) -> None:
+        """ABORT the goal just accepted, stop the robot, log and publish why."""
+        self.nav.cancel()
+        self.goal_msg = None
+        self.publish_cmd(0.0, 0.0)
+        self.idle_zero_ticks = 5
+        rospy.logwarn("move_base_server: %s" % text)
+        self.server.set_aborted(MoveBaseResult(), text)
+        self._status("rejected: " + text)
 
     def on_preempt(self) -> None:
         with self.server.action_server.lock, self.server.lock, self.lock:
