@@ -41,6 +41,8 @@ class ScanCostmapNode:
         self.lock = threading.Lock()
         self.obstacles: Optional[Tuple[rospy.Time, np.ndarray]] = None
         self.unchanged = 0
+        self.dropped_clouds = 0
+        self.dropped_scans = 0
         self.pub = rospy.Publisher("scan_costmap", LaserScan, queue_size=5)
         rospy.Subscriber("main_camera/depth_registered/points", PointCloud2, self.on_cloud,
                          queue_size=1, buff_size=2 ** 24)
@@ -52,7 +54,9 @@ class ScanCostmapNode:
             tf = self.tf_buffer.lookup_transform(self.robot_frame, msg.header.frame_id,
                                                  msg.header.stamp, self.timeout)
         except (ValueError, tf2_ros.TransformException) as err:
-            rospy.logwarn_throttle(5.0, "scan_costmap: cloud dropped: %s" % err)
+            self.dropped_clouds += 1
+            rospy.logwarn_throttle(5.0, "scan_costmap: cloud dropped (%d so far): %s"
+                                   % (self.dropped_clouds, err))
             return
         pts = apply(transform_to_matrix(tf), cloud[np.isfinite(cloud).all(axis=1)])
         xy = obstacle_points(pts, self.options)
@@ -89,7 +93,9 @@ class ScanCostmapNode:
                                             msg.range_min, msg.range_max, discs,
                                             self.options)
         except ValueError as err:
-            rospy.logwarn_throttle(5.0, "scan_costmap: scan dropped: %s" % err)
+            self.dropped_scans += 1
+            rospy.logwarn_throttle(5.0, "scan_costmap: scan dropped (%d so far): %s"
+                                   % (self.dropped_scans, err))
             return
         out = LaserScan()
         out.header = msg.header

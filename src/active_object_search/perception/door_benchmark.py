@@ -6,8 +6,8 @@ of the same instant, the sensor mounts the simulator uses).
 Run it offline, with no ROS master, from the simulator's ROS-free core (Cartographer's
 ``offline_node`` idea); the last line is a ``key=value`` summary::
 
-    python -m active_object_search.perception.door_benchmark --world home
-    # ... doorways_found=2/2 false_doorways=0 max_error_m=0.031
+    scripts/ros_env rosrun active_object_search door_benchmark --world home
+    # ... doorways_found=2/2 false_doorways=0 max_error_m=0.009
 
 A detection counts for a doorway when it lies within ``--tolerance`` (0.10 m) of its
 centre; a detection farther than 0.5 m from every doorway is a false doorway; detections
