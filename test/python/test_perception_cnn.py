@@ -304,3 +304,21 @@ def test_cnn_backend_end_to_end_on_tiny_network(tiny_files, tmp_path):
 def test_cnn_backend_without_weights_says_where_to_put_them():
     with pytest.raises(FileNotFoundError, match="perception.yaml"):
         CnnBackend(CnnOptions())
+
+
+def test_category_files_match_the_vocabulary_for_all_60_room_types():
+    # the cnn backend matches room types to its category file by name; for the two
+    # shipped lists that must agree with the vocabulary's own Places indexes
+    from active_object_search import data_path
+    rt = vocab.room_types()
+    idx205 = room_type_indices(read_categories(data_path("places",
+                                                         "categoryIndex_places205.txt")),
+                               rt.names)
+    assert idx205.tolist() == list(rt.places205_indices)
+    idx365 = room_type_indices(read_categories(data_path("places",
+                                                         "categories_places365.txt")),
+                               rt.names)
+    assert idx365.tolist() == [rt.places365.get(n, -1) for n in rt.names]
+    # Places365 lacks five of the types (docs/perception.md)
+    assert sorted(rt.name(i) for i in range(len(rt)) if idx365[i] < 0) == [
+        "dinette", "game_room", "kitchenette", "parlor", "veranda"]
