@@ -322,3 +322,17 @@ def test_category_files_match_the_vocabulary_for_all_60_room_types():
     # Places365 lacks five of the types (docs/perception.md)
     assert sorted(rt.name(i) for i in range(len(rt)) if idx365[i] < 0) == [
         "dinette", "game_room", "kitchenette", "parlor", "veranda"]
+
+
+def test_decode_yolo_picks_the_right_anchor_channels():
+    # 2 anchors (10 x 10 and 40 x 20 px), 1 class, grid 2 x 3 on a 96 x 64 input; darknet
+    # lays the channels out anchor by anchor: [x y w h obj c] of anchor 0, then anchor 1.
+    # Only anchor 1 at row 0, column 2 fires: t_o = 3, t_c = 0, t_x = t_y = t_w = t_h = 0
+    raw = np.zeros((12, 2, 3))
+    raw[4] = raw[10] = -20.0                 # both objectness maps off ...
+    raw[10, 0, 2] = 3.0                      # ... but anchor 1 at (0, 2)
+    boxes, probs = decode_yolo(raw, np.array([[10.0, 10.0], [40.0, 20.0]]), (96, 64), 1,
+                               0.01)
+    sig3 = 1 / (1 + math.exp(-3.0))
+    np.testing.assert_allclose(boxes, [[(2 + 0.5) / 3, (0 + 0.5) / 2, 40 / 96, 20 / 64]])
+    np.testing.assert_allclose(probs, [[sig3 * 0.5]])
