@@ -29,7 +29,7 @@ from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2, PointFiel
 from std_msgs.msg import Int32, String, UInt32
 
 from active_object_search import config_path
-from active_object_search.core.geometry import Pose2D, compose, inverse, quaternion_from_yaw
+from active_object_search.core.geometry import compose, inverse, quaternion_from_yaw
 from active_object_search.core.params import from_dict, load_yaml
 from active_object_search.sim.options import SimulatorOptions
 from active_object_search.sim.robot import Pose
@@ -89,8 +89,7 @@ def mount_transforms(lidar: Lidar, main: DepthCamera, door: DepthCamera,
 def map_to_odom(true_pose: Pose, odom_pose: Pose) -> Pose:
     """Perfect localisation: the map -> odom transform T = true * odom^-1, so that
     T * (odom -> base_footprint) is the true pose (gt_map with odometry drift)."""
-    t = compose(Pose2D(true_pose.x, true_pose.y, true_pose.yaw),
-                inverse(Pose2D(odom_pose.x, odom_pose.y, odom_pose.yaw)))
+    t = compose(true_pose, inverse(odom_pose))
     return Pose(t.x, t.y, t.theta)
 
 

@@ -10,17 +10,20 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 from scipy import ndimage
 
-from active_object_search.core.geometry import wrap_angle
+from active_object_search.core.geometry import Pose2D, wrap_angle
 from active_object_search.sim.options import DriveOptions, OdometryNoiseOptions
 from active_object_search.sim.scene import BoxPrim, footprint_grid, grid_spec
 from active_object_search.sim.world import World
 
 
-@dataclasses.dataclass
-class Pose:
-    x: float
-    y: float
-    yaw: float
+@dataclasses.dataclass(frozen=True)
+class Pose(Pose2D):
+    """core.geometry's Pose2D, with the heading also readable as ``yaw`` (the name the
+    simulator's users read it by): ``Pose(x, y, yaw)``."""
+
+    @property
+    def yaw(self) -> float:
+        return self.theta
 
 
 def integrate_unicycle(pose: Pose, v: float, w: float, dt: float) -> Pose:
