@@ -162,12 +162,10 @@ class Navigator:
         self.follower.latched = False
         if self.costmap is None:
             return self._abort("no map received yet")
-        try:
-            self._plan_to_goal(pose, now)
-        except PlanError:
-            static = self._static_failure(pose)
-            if static is not None:
-                return self._abort(static)
+        planned, abort = self._try_plan(pose, now)
+        if abort is not None:
+            return abort
+        if not planned:
             self._fail_since = now
             self.plan = None
         return Step(0.0, 0.0, self.outcome, "", "planning")
@@ -245,6 +243,17 @@ class Navigator:
         self._last_plan_time = now
         self._fail_since = None
         self._replan = False
+
+    def _try_plan(self, pose: Pose2D, now: float) -> Tuple[bool, Optional[Step]]:
+        """Plan to the goal: (True, None) planned; (False, None) no plan for now (the
+        scan obstacles cut the goal off); (False, ABORTED step) the bare map rules the
+        goal out."""
+        try:
+            self._plan_to_goal(pose, now)
+        except PlanError:
+            static = self._static_failure(pose)
+            return False, (self._abort(static) if static is not None else None)
+        return True, None
 
     def _static_cost_to_goal(self, pose: Pose2D) -> float:
         """Cost (m) from the robot's cell to the goal on the bare map; inf if none."""
@@ -370,12 +379,10 @@ class Navigator:
         periodic = so.planner_frequency > 0.0 and \
             now - self._last_plan_time >= 1.0 / so.planner_frequency
         if self._replan or periodic or self.plan is None:
-            try:
-                self._plan_to_goal(pose, now)
-            except PlanError:
-                static = self._static_failure(pose)
-                if static is not None:
-                    return self._abort(static)
+            planned, abort = self._try_plan(pose, now)
+            if abort is not None:
+                return abort
+            if not planned:
                 if self._fail_since is None:
                     self._fail_since = now
                 self._replan = True
