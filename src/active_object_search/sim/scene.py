@@ -91,22 +91,18 @@ def _furniture_boxes(item: Furniture, owner: int) -> List[BoxPrim]:
     if item.kind == "box":
         return [at(0.0, 0.0, z0 + height / 2.0, (length, width, height))]
     t, leg = item.top_thickness, item.leg_size
+
+    def slab_on_legs(top: float) -> List[BoxPrim]:
+        """A slab of thickness t whose top is at ``top`` above z0, on four corner legs."""
+        return [at(0.0, 0.0, z0 + top - t / 2.0, (length, width, t))] + [
+            at(sx * (length - leg) / 2.0, sy * (width - leg) / 2.0, z0 + (top - t) / 2.0,
+               (leg, leg, top - t)) for sx in (-1, 1) for sy in (-1, 1)]
+
     if item.kind == "table":
-        boxes = [at(0.0, 0.0, z0 + height - t / 2.0, (length, width, t))]
-        leg_h = height - t
-        for sx in (-1, 1):
-            for sy in (-1, 1):
-                boxes.append(at(sx * (length - leg) / 2.0, sy * (width - leg) / 2.0,
-                                z0 + leg_h / 2.0, (leg, leg, leg_h)))
-        return boxes
+        return slab_on_legs(height)
     if item.kind == "chair":
         seat = min(0.45, 0.55 * height)
-        boxes = [at(0.0, 0.0, z0 + seat - t / 2.0, (length, width, t))]
-        leg_h = seat - t
-        for sx in (-1, 1):
-            for sy in (-1, 1):
-                boxes.append(at(sx * (length - leg) / 2.0, sy * (width - leg) / 2.0,
-                                z0 + leg_h / 2.0, (leg, leg, leg_h)))
+        boxes = slab_on_legs(seat)
         back = height - seat
         boxes.append(at(-(length - leg) / 2.0, 0.0, z0 + seat + back / 2.0,
                         (leg, width, back)))
