@@ -3,10 +3,11 @@
 // online pose estimate, and the final map. Used by scripts/slam_benchmark.
 //
 //   slam_offline --log LOG[.gz] [--seed S] [--trajectory FILE] [--online FILE]
-//                [--map FILE.pgm] [--occ-thresh 0.25] [--angle-min-deg -90]
+//                [--map FILE.pgm] [--refined FILE] [--occ-thresh 0.25] [--angle-min-deg -90]
 //                [--angle-increment-deg 1] [--initial-x X --initial-y Y --initial-theta T]
 //                [--NAME VALUE ...]
 // where NAME is a slam_gmapping parameter (particles, delta, maxUrange, srr, ...).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,7 +40,9 @@ void writePgm(const aos::slam::TernaryMap& m, const std::string& path) {
 }
 
 int run(int argc, char** argv) {
-  std::string log, trajectory_path, online_path, map_path;
+  std::string log, trajectory_path, online_path, map_path, refined_path;
+  double refine_s = 0.0;
+  double refine_sigma = -1.0;  // < 0: the filter's sigma
   double occ_thresh = 0.25;
   double angle_increment_deg = -1.0;  // < 0: the reader's FLASER convention (1 deg)
   double angle_min_deg = -90.0;       // FLASER: first beam at -90 deg
@@ -59,6 +62,8 @@ int run(int argc, char** argv) {
     else if (name == "trajectory") trajectory_path = v;
     else if (name == "online") online_path = v;
     else if (name == "map") map_path = v;
+    else if (name == "refined") refined_path = v;
+    else if (name == "refine-sigma") refine_sigma = std::stod(v);
     else if (name == "occ-thresh") occ_thresh = std::stod(v);
     else if (name == "angle-increment-deg") angle_increment_deg = std::stod(v);
     else if (name == "angle-min-deg") angle_min_deg = std::stod(v);
@@ -123,6 +128,54 @@ int run(int argc, char** argv) {
       f << i << " " << scans[i].stamp << " " << online[i].x << " " << online[i].y << " "
         << online[i].theta << " " << static_cast<int>(processed[i]) << "\n";
   }
+  if (!refined_path.empty()) {
+    // Offline refinement (this package's addition, not GMapping's): every unprocessed scan,
+    // started from the blended fill-in, is scan-matched against the best particle's final
+    // re-registered map.
+    const auto t_ref = std::chrono::steady_clock::now();
+    const aos::slam::TiledGrid final_map = slam.renderTrajectoryMap(best);
+    aos::slam::ScanMatcherOptions refine_options = slam.options().matcher;
+    if (refine_sigma > 0.0) refine_options.sigma = refine_sigma;
+    const aos::slam::ScanMatcher matcher(refine_options);
+    const auto path = slam.trajectory(best);
+    std::vector<Pose2> refined(scans.size());
+    std::vector<double> motion(scans.size(), 0.0);  // update-trigger motion measure, summed
+    for (std::size_t i = 1; i < scans.size(); ++i) {
+      const Pose2 d = aos::slam::relative(scans[i - 1].odometry, scans[i].odometry);
+      motion[i] = motion[i - 1] + std::hypot(d.x, d.y) / std::max(1e-9, options.linear_update) +
+                  std::fabs(d.theta) / std::max(1e-9, options.angular_update);
+    }
+    std::size_t k = 0;  // path[k] is the last processed scan at or before i
+    for (std::size_t i = 0; i < scans.size(); ++i) {
+      while (k + 1 < path.size() && static_cast<std::size_t>(path[k + 1]->scan_index) <= i) ++k;
+      const auto a = static_cast<std::size_t>(path[k]->scan_index);
+      if (a == i) {
+        refined[i] = path[k]->pose;
+        continue;
+      }
+      Pose2 start = aos::slam::compose(path[k]->pose,
+                                       aos::slam::relative(scans[a].odometry, scans[i].odometry));
+      if (k + 1 < path.size()) {
+        const auto b = static_cast<std::size_t>(path[k + 1]->scan_index);
+        const Pose2 back = aos::slam::compose(
+            path[k + 1]->pose, aos::slam::relative(scans[b].odometry, scans[i].odometry));
+        const double span = motion[b] - motion[a];
+        const double f = span > 1e-12 ? (motion[i] - motion[a]) / span
+                                       : static_cast<double>(i - a) / static_cast<double>(b - a);
+        start = {(1 - f) * start.x + f * back.x, (1 - f) * start.y + f * back.y,
+                 aos::slam::wrapAngle(start.theta + f * aos::slam::wrapAngle(back.theta - start.theta))};
+      }
+      const aos::slam::PreparedScan ps = matcher.prepare(scans[i].scan, options.delta);
+      const aos::slam::MatchResult m = matcher.optimize(final_map, start, ps);
+      refined[i] = m.score > options.minimum_score ? m.pose : start;
+    }
+    std::ofstream f(refined_path);
+    f.precision(10);
+    for (std::size_t i = 0; i < scans.size(); ++i)
+      f << i << " " << scans[i].stamp << " " << refined[i].x << " " << refined[i].y << " "
+        << refined[i].theta << "\n";
+    refine_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_ref).count();
+  }
   if (!map_path.empty()) writePgm(aos::slam::toTernaryMap(slam.renderTrajectoryMap(best), occ_thresh), map_path);
 
   std::size_t tiles = 0, unique_tiles = 0;
@@ -133,7 +186,7 @@ int run(int argc, char** argv) {
   std::cout << "scans=" << scans.size() << " processed=" << slam.processedScans()
             << " resamplings=" << slam.resamplings() << " particles=" << options.particles
             << " read_s=" << read_s << " processing_wall_s=" << wall_s
-            << " processing_cpu_s=" << cpu_s << " best_switches=" << best_switches << " tile_refs=" << tiles
+            << " processing_cpu_s=" << cpu_s << " refine_s=" << refine_s << " best_switches=" << best_switches << " tile_refs=" << tiles
             << " unshared_tile_refs=" << unique_tiles << std::endl;
   return 0;
 }

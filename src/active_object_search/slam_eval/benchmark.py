@@ -92,6 +92,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                     help="slam_gmapping-named filter parameter, e.g. linearUpdate=0.5")
     ap.add_argument("--runner", help="path of the slam_offline executable")
+    ap.add_argument("--refine", action="store_true",
+                    help="also score a refined fill-in: every unprocessed scan scan-matched "
+                         "against the final map from its blended pose (this package's addition)")
+    ap.add_argument("--refine-sigma", type=float, default=0.005,
+                    help="score sigma of the refinement matcher [m^2] (the filter's is 0.05)")
     ap.add_argument("--max-dt", type=float, default=0.1,
                     help="largest relation-to-scan time gap [s]")
     args = ap.parse_args(argv)
@@ -121,6 +126,9 @@ def main(argv: list[str] | None = None) -> int:
                "--online", str(online_f), "--map", str(map_f)]
         for k, v in params.items():
             cmd += [f"--{k}", v]
+        refined_f = Path(tmp) / "refined.txt"
+        if args.refine:
+            cmd += ["--refined", str(refined_f), "--refine-sigma", str(args.refine_sigma)]
         t0 = time.monotonic()
         proc = subprocess.run(cmd, capture_output=True, text=True)
         runner_wall = time.monotonic() - t0
@@ -140,6 +148,10 @@ def main(argv: list[str] | None = None) -> int:
         e_fwd = relations.relation_errors(log.stamps, forward, rel, args.max_dt)
         e_online = relations.relation_errors(log.stamps, online[:, 2:5], rel, args.max_dt)
         e_odom = relations.relation_errors(log.stamps, log.odometry, rel, args.max_dt)
+        e_refined = None
+        if args.refine:
+            refined = np.loadtxt(refined_f, ndmin=2)[:, 2:5]
+            e_refined = relations.relation_errors(log.stamps, refined, rel, args.max_dt)
         traj_out = out / "slam_trajectory.txt"
         np.savetxt(traj_out, np.column_stack([np.arange(len(blended)), log.stamps, blended,
                                               np.isin(np.arange(len(blended)), idx)]),
@@ -157,8 +169,11 @@ def main(argv: list[str] | None = None) -> int:
           f"{args.particles} particles, seed {args.seed}, params {params}")
     print(f"time: processing {wall:.2f} s wall ({float(summary['processing_cpu_s']):.2f} s CPU, "
           f"one thread), runner total {runner_wall:.2f} s incl. reading")
-    for name, e in (("blended", e_blend), ("forward", e_fwd), ("online", e_online),
-                    ("odometry", e_odom)):
+    named = [("blended", e_blend), ("forward", e_fwd), ("online", e_online), ("odometry", e_odom)]
+    if e_refined is not None:
+        named.insert(2, ("refined", e_refined))
+        print(f"refinement: {float(summary.get('refine_s', 'nan')):.2f} s wall (sigma {args.refine_sigma})")
+    for name, e in named:
         print(f"{name:>9}: trans {e.trans_mean:.4f} +- {e.trans_std:.4f} m, "
               f"rot {e.rot_mean_deg:.3f} +- {e.rot_std_deg:.3f} deg")
     print(f"wrote {traj_out} and {png_out}")
