@@ -12,7 +12,7 @@ add_compile_options(-Wall -Wextra)
 
 set(AOS_CATKIN_COMPONENTS
   roscpp rospy std_msgs geometry_msgs sensor_msgs nav_msgs actionlib actionlib_msgs
-  move_base_msgs tf2 tf2_ros tf2_msgs rosgraph_msgs message_generation)
+  move_base_msgs tf2 tf2_ros tf2_msgs rosgraph_msgs diagnostic_msgs message_generation)
 find_package(catkin REQUIRED COMPONENTS ${AOS_CATKIN_COMPONENTS})
 find_package(octomap REQUIRED)
 
@@ -31,7 +31,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs nav_msgs actio
 catkin_package(
   INCLUDE_DIRS include
   CATKIN_DEPENDS roscpp rospy std_msgs geometry_msgs sensor_msgs nav_msgs actionlib
-                 actionlib_msgs move_base_msgs tf2 tf2_ros tf2_msgs message_runtime
+                 actionlib_msgs move_base_msgs tf2 tf2_ros tf2_msgs diagnostic_msgs message_runtime
   DEPENDS OCTOMAP
 )
 

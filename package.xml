@@ -32,6 +32,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>octomap</depend>
 
   <exec_depend>rosbag</exec_depend>
