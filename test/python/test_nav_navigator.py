@@ -68,6 +68,7 @@ def test_goal_through_doorway_succeeds_without_touching_walls():
     nav = make_nav()
     step, pose, trace, t = run(nav, Pose2D(1.0, 1.0, 0.0), Pose2D(5.0, 3.0, math.pi / 2))
     assert step.outcome == Outcome.SUCCEEDED and step.text == "Goal reached."
+    assert nav.plan is None                   # the server publishes it empty
     assert math.hypot(pose.x - 5.0, pose.y - 3.0) <= 0.1
     assert clearance(trace) > 0.18
     # straight-line distance 4.47 m; the doorway detour is short, 0.4 m/s

@@ -11,7 +11,7 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, Quaternion
 from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult, MoveBaseGoal
-from nav_msgs.msg import OccupancyGrid, Odometry
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from nav_msgs.srv import GetPlan
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import UInt32
@@ -98,6 +98,9 @@ class NavHome(unittest.TestCase):
             fb = self.feedback[-1].base_position
             self.assertEqual(fb.header.frame_id, "map")
             self.assertLess(math.hypot(fb.pose.position.x - x, fb.pose.position.y - y), 0.3)
+            # the latched global plan is emptied when the goal ends
+            plan = rospy.wait_for_message("/move_base/plan", Path, timeout=5.0)
+            self.assertEqual(len(plan.poses), 0)
         self.assertEqual(self.collisions, c0)
 
     def test_2_goal_in_wall_aborted_within_seconds(self):

@@ -405,6 +405,7 @@ class Navigator:
         if cmd.state == ControlState.REACHED:
             self.outcome = Outcome.SUCCEEDED
             self.goal = None
+            self.plan = None
             return Step(0.0, 0.0, Outcome.SUCCEEDED, "Goal reached.", "reached")
         self._plan_blocked = cmd.state == ControlState.BLOCKED
         if cmd.state == ControlState.BLOCKED:

@@ -272,6 +272,7 @@ class MoveBaseServer:
         self.publish_cmd(0.0, 0.0)
         self.idle_zero_ticks = 5
         rospy.logwarn("move_base_server: %s" % text)
+        self.publish_plan()
         self.server.set_aborted(MoveBaseResult(), text)
         self._status("rejected: " + text)
 
@@ -323,6 +324,7 @@ class MoveBaseServer:
                     self.no_pose_since = now
                 elif (now - self.no_pose_since).to_sec() > 5.0:
                     self.nav.cancel()
+                    self.publish_plan()
                     self.server.set_aborted(MoveBaseResult(), "No robot pose (tf %s -> %s) "
                                             "for 5 s." % (self.map_frame, self.base_frame))
                     self.no_pose_since = None
@@ -336,12 +338,14 @@ class MoveBaseServer:
             if step.outcome == Outcome.SUCCEEDED:
                 self.idle_zero_ticks = 5
                 self.goal_msg = None
+                self.publish_plan()       # empty (the goal has ended), before the result
                 self.server.set_succeeded(MoveBaseResult(), step.text)
                 self._status("succeeded")
             elif step.outcome == Outcome.ABORTED:
                 self.idle_zero_ticks = 5
                 self.goal_msg = None
                 rospy.logwarn("move_base_server: aborted: %s" % step.text)
+                self.publish_plan()
                 self.server.set_aborted(MoveBaseResult(), step.text)
                 self._status("aborted: " + step.text)
             else:
