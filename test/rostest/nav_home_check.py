@@ -9,6 +9,7 @@ import numpy as np
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, Quaternion
 from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
@@ -260,6 +261,20 @@ class NavHome(unittest.TestCase):
             text = self.client.get_goal_status_text()
             self.assertTrue(text.startswith("Goal rejected:"), text)
             self.assertIn(words, text)
+        # the three rejections are counted on /diagnostics
+        seen = {}
+
+        def on_diag(msg):
+            for st in msg.status:
+                if st.name == "move_base_server":
+                    seen.update({kv.key: int(kv.value) for kv in st.values})
+
+        sub = rospy.Subscriber("/diagnostics", DiagnosticArray, on_diag, queue_size=10)
+        deadline = rospy.Time.now() + rospy.Duration(5.0)
+        while rospy.Time.now() < deadline and seen.get("bad_goal", 0) < 3:
+            rospy.sleep(0.1)
+        sub.unregister()
+        self.assertGreaterEqual(seen.get("bad_goal", 0), 3, seen)
         state, text = self.drive(4.5, 6.5, math.pi)
         self.assertEqual(state, GoalStatus.SUCCEEDED, text)
 

@@ -34,6 +34,7 @@ from active_object_search.navigation.grid import GridMap
 from active_object_search.navigation.navigator import (NavigationOptions, Navigator,
                                                        Outcome, merge_overrides)
 from active_object_search.navigation.scan import scan_endpoints
+from active_object_search.nodes.diagnostics import DropCounter
 
 _FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance"}
 
@@ -82,8 +83,9 @@ class MoveBaseServer:
         self.lock = threading.RLock()
         self.map_frame = self.global_frame
         self.goal_msg: Optional[PoseStamped] = None
-        self.drops = {"scan_tf": 0, "scan_nan_beams": 0, "scan_empty": 0, "pose_tf": 0,
-                      "bad_goal": 0, "bad_map": 0}
+        self.drops = DropCounter("move_base_server", ("scan_tf", "scan_nan_beams",
+                                                      "scan_empty", "pose_tf", "bad_goal",
+                                                      "bad_map"))
         self.last_costmap_scan = rospy.Time(0)
         self.idle_zero_ticks = 0
         self.no_pose_since: Optional[rospy.Time] = None
@@ -125,17 +127,13 @@ class MoveBaseServer:
                                                  rospy.Time(0), rospy.Duration(0.05))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
                 tf2_ros.ExtrapolationException) as err:
-            self.drops["pose_tf"] += 1
-            rospy.logwarn_throttle(5.0, "move_base_server: no robot pose %s -> %s (%s); "
-                                   "dropped %d times" % (self.map_frame, self.base_frame,
-                                                         err, self.drops["pose_tf"]))
+            self.drops.drop("pose_tf", "no robot pose %s -> %s (%s)"
+                            % (self.map_frame, self.base_frame, err))
             return None
         age = (rospy.Time.now() - tf.header.stamp).to_sec()
         if age > self.transform_tolerance and tf.header.stamp != rospy.Time(0):
-            self.drops["pose_tf"] += 1
-            rospy.logwarn_throttle(5.0, "move_base_server: robot pose is %.2f s old "
-                                   "(transform_tolerance %.2f)" % (age,
-                                                                  self.transform_tolerance))
+            self.drops.drop("pose_tf", "robot pose is %.2f s old (transform_tolerance "
+                            "%.2f)" % (age, self.transform_tolerance))
             return None
         return transform_to_2d(tf)
 
@@ -174,7 +172,7 @@ class MoveBaseServer:
         return msg
 
     def _status(self, text: str) -> None:
-        self.status_pub.publish(String(data="%s; drops %s" % (text, self.drops)))
+        self.status_pub.publish(String(data="%s; drops %s" % (text, self.drops.totals())))
 
     # ------------------------------------------------------------- callbacks
     def on_map(self, msg: OccupancyGrid) -> None:
@@ -184,8 +182,7 @@ class MoveBaseServer:
                                      pose_msg_to_2d(info.origin),
                                      msg.header.frame_id or self.global_frame)
         except ValueError as err:
-            self.drops["bad_map"] += 1
-            rospy.logwarn("move_base_server: map dropped: %s" % err)
+            self.drops.drop("bad_map", err)
             return
         with self.lock:
             self.map_frame = grid.frame_id.lstrip("/")
@@ -207,27 +204,19 @@ class MoveBaseServer:
                 and self.last_costmap_scan != rospy.Time(0):
             return   # /scan_costmap is alive: it already holds the LIDAR's obstacles
         if len(msg.ranges) == 0:
-            self.drops["scan_empty"] += 1
-            rospy.logwarn_throttle(10.0, "move_base_server: empty LaserScan on %s dropped; "
-                                   "%d so far" % ("scan_costmap" if from_costmap else "scan",
-                                                  self.drops["scan_empty"]))
+            self.drops.drop("scan_empty", "scan_costmap" if from_costmap else "scan")
             return
         try:
             sensor = self._lookup(self.map_frame, msg.header.frame_id, msg.header.stamp, 0.1)
         except tf2_ros.TransformException as err:
-            self.drops["scan_tf"] += 1
-            rospy.logwarn_throttle(5.0, "move_base_server: scan dropped, no tf %s -> %s at "
-                                   "its stamp (%s); %d dropped" % (
-                                       self.map_frame, msg.header.frame_id, err,
-                                       self.drops["scan_tf"]))
+            self.drops.drop("scan_tf", "no tf %s -> %s at the scan's stamp (%s)"
+                            % (self.map_frame, msg.header.frame_id, err))
             return
         ends, hit, nan = scan_endpoints(msg.ranges, msg.angle_min, msg.angle_increment,
                                         msg.range_min, msg.range_max, sensor,
                                         self.options.costmap.raytrace_range)
         if nan:
-            self.drops["scan_nan_beams"] += nan
-            rospy.logwarn_throttle(10.0, "move_base_server: %d NaN beams dropped so far"
-                                   % self.drops["scan_nan_beams"])
+            self.drops.drop("scan_nan_beams", n=nan)
         with self.lock:
             self.nav.add_scan((sensor.x, sensor.y), ends, hit, msg.header.stamp.to_sec())
 
@@ -245,7 +234,7 @@ class MoveBaseServer:
             try:
                 target = self.goal_in_map(msg)
             except (ValueError, tf2_ros.TransformException) as err:
-                self.drops["bad_goal"] += 1
+                self.drops.drop("bad_goal", err)
                 self._reject("Goal rejected: %s" % err)
                 return
             if pose is None:

@@ -31,6 +31,7 @@ from std_msgs.msg import Int32, String, UInt32
 from active_object_search import config_path
 from active_object_search.core.geometry import compose, inverse, quaternion_from_yaw
 from active_object_search.core.params import from_dict, load_yaml
+from active_object_search.nodes.diagnostics import DropCounter
 from active_object_search.sim.options import SimulatorOptions
 from active_object_search.sim.robot import Pose
 from active_object_search.sim.sensors import R_LINK_OPTICAL, DepthCamera, Lidar, rot_z
@@ -268,7 +269,7 @@ class SimulatorNode:
         self.odom_noise = noise and any(getattr(self.options.odometry_noise, a) > 0
                                         for a in ("alpha1", "alpha2", "alpha3", "alpha4"))
         self.lock = threading.Lock()
-        self.dropped_cmds = 0
+        self.drops = DropCounter("simulator", ("cmd_vel_not_finite",))
 
         latched = dict(queue_size=1, latch=True)
         self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=10)
@@ -300,9 +301,8 @@ class SimulatorNode:
         with self.lock:
             ok = self.sim.command(msg.linear.x, msg.angular.z)
         if not ok:
-            self.dropped_cmds += 1
-            rospy.logwarn_throttle(5.0, "simulator: dropped %d non-finite /cmd_vel "
-                                   "commands" % self.dropped_cmds)
+            self.drops.drop("cmd_vel_not_finite", "linear.x %r, angular.z %r"
+                            % (msg.linear.x, msg.angular.z))
 
     # -------------------------------------------------------------- publishing
     def stamp(self) -> rospy.Time:
