@@ -87,3 +87,12 @@ def test_quaternion_yaw():
     q = quaternion_from_yaw(0.7)
     assert q == pytest.approx((0.0, 0.0, math.sin(0.35), math.cos(0.35)))
     assert yaw_from_quaternion(*q) == pytest.approx(0.7)
+
+
+def test_point_segment_distances_by_hand():
+    from active_object_search.core.geometry import point_segment_distances
+    # segment (0,0)-(4,0); (1,2) is 2 above t = 0.25; (6,3) is past the end: 3-4-5
+    # triangle; the zero-length segment at (1,1) is a point
+    d, t = point_segment_distances([[1, 2], [6, 3]], [[0, 0], [1, 1]], [[4, 0], [1, 1]])
+    np.testing.assert_allclose(d, [[2.0, 1.0], [math.hypot(2, 3), math.hypot(5, 2)]])
+    np.testing.assert_allclose(t, [[0.25, 0.0], [1.0, 0.0]])

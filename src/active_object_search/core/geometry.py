@@ -116,3 +116,19 @@ def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
 def quaternion_from_yaw(yaw: float) -> Tuple[float, float, float, float]:
     """(x, y, z, w) of a rotation by ``yaw`` about z."""
     return (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+
+
+def point_segment_distances(points: np.ndarray, starts: np.ndarray,
+                            ends: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Distances of (N, 2) ``points`` to M segments ``starts[j] -> ends[j]`` and the
+    parameter t in [0, 1] of each closest point: two (N, M) arrays. A zero-length segment
+    is its start point (t = 0)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    a = np.asarray(starts, dtype=float).reshape(-1, 2)
+    ab = np.asarray(ends, dtype=float).reshape(-1, 2) - a
+    l2 = np.sum(ab * ab, axis=1)
+    ap = pts[:, None, :] - a[None]
+    t = np.where(l2 > 0.0, np.einsum("nmk,mk->nm", ap, ab) / np.where(l2 > 0.0, l2, 1.0), 0.0)
+    t = np.clip(t, 0.0, 1.0)
+    diff = ap - t[..., None] * ab[None]
+    return np.hypot(diff[..., 0], diff[..., 1]), t

@@ -21,7 +21,7 @@ from typing import Optional
 
 import numpy as np
 
-from active_object_search.core.geometry import Pose2D, wrap_angle
+from active_object_search.core.geometry import Pose2D, point_segment_distances, wrap_angle
 from active_object_search.core.params import param
 
 
@@ -77,12 +77,7 @@ def distance_to_polyline(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     poly = np.asarray(poly, dtype=float).reshape(-1, 2)
     if poly.shape[0] == 1:
         return np.hypot(pts[:, 0] - poly[0, 0], pts[:, 1] - poly[0, 1])
-    a, b = poly[:-1], poly[1:]
-    ab = b - a
-    l2 = np.maximum(np.sum(ab * ab, axis=1), 1e-18)
-    t = np.clip(np.einsum("nmk,mk->nm", pts[:, None, :] - a[None], ab) / l2, 0.0, 1.0)
-    closest = a[None] + t[..., None] * ab[None]
-    return np.min(np.hypot(*(pts[:, None, :] - closest).transpose(2, 0, 1)), axis=1)
+    return point_segment_distances(pts, poly[:-1], poly[1:])[0].min(axis=1)
 
 
 class PathFollower:

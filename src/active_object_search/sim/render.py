@@ -14,6 +14,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import FancyArrow, Polygon  # noqa: E402
 
+from active_object_search.core.geometry import point_segment_distances  # noqa: E402
 from active_object_search.sim.scene import BoxPrim, build_primitives  # noqa: E402
 from active_object_search.sim.world import World  # noqa: E402
 
@@ -62,12 +63,7 @@ def label_point(poly: np.ndarray, step: float = 0.1) -> np.ndarray:
     pts = pts[MplPath(poly).contains_points(pts)]
     if len(pts) == 0:
         return poly.mean(axis=0)
-    a, b = poly, np.roll(poly, -1, axis=0)
-    ab = b - a
-    t = np.clip(np.einsum("pij,ij->pi", pts[:, None, :] - a[None], ab)
-                / np.maximum((ab * ab).sum(axis=1), 1e-12), 0.0, 1.0)
-    closest = a[None] + t[..., None] * ab[None]
-    dist = np.linalg.norm(pts[:, None, :] - closest, axis=2).min(axis=1)
+    dist = point_segment_distances(pts, poly, np.roll(poly, -1, axis=0))[0].min(axis=1)
     return pts[int(np.argmax(dist))]
 
 

@@ -22,6 +22,7 @@ from matplotlib.path import Path as MplPath
 
 from active_object_search import data_path
 from active_object_search.core import vocab
+from active_object_search.core.geometry import point_segment_distances
 
 #: Furniture kinds and how they are built (see scene.py): a solid box, a top slab on
 #: four legs (tables, desks: the LIDAR at 0.15 m sees only the legs), a chair (seat on
@@ -237,10 +238,8 @@ def polygon_area(poly: np.ndarray) -> float:
 
 def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> Tuple[float, float]:
     """Distance of ``p`` to segment ab and the parameter t in [0, 1] of the closest point."""
-    ab = b - a
-    length2 = float(ab @ ab)
-    t = 0.0 if length2 == 0.0 else float(np.clip((p - a) @ ab / length2, 0.0, 1.0))
-    return float(np.linalg.norm(a + t * ab - p)), t
+    dist, t = point_segment_distances(p, a, b)
+    return float(dist[0, 0]), float(t[0, 0])
 
 
 def wall_segments(world: World) -> List[Wall]:
