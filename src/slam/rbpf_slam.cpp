@@ -9,6 +9,12 @@ namespace aos {
 namespace slam {
 
 namespace {
+bool finitePose(const Pose2& p) {
+  // Beyond a million metres the cell indices of a 5 cm grid leave the int range.
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta) &&
+         std::fabs(p.x) < 1e6 && std::fabs(p.y) < 1e6;
+}
+
 void validate(const SlamOptions& o) {
   if (o.particles < 1) throw std::invalid_argument("RbpfSlam: particles must be >= 1");
   if (!(o.delta > 0.0)) throw std::invalid_argument("RbpfSlam: delta must be > 0");
@@ -26,6 +32,8 @@ void validate(const SlamOptions& o) {
 RbpfSlam::RbpfSlam(const SlamOptions& options, const Pose2& initial_pose)
     : options_(options), matcher_(options.matcher), rng_(options.seed) {
   validate(options_);
+  if (!finitePose(initial_pose))
+    throw std::invalid_argument("RbpfSlam: initial pose must be finite");
   particles_.resize(static_cast<std::size_t>(options_.particles));
   for (Particle& p : particles_) {
     p.pose = initial_pose;
@@ -37,8 +45,14 @@ RbpfSlam::RbpfSlam(const SlamOptions& options, const Pose2& initial_pose)
 
 RbpfSlam::~RbpfSlam() = default;
 
+
 bool RbpfSlam::addScan(const RangeScan& scan, const Pose2& odometry, double stamp,
                        std::int64_t scan_index) {
+  if (!finitePose(odometry) || !std::isfinite(stamp))
+    throw std::invalid_argument("RbpfSlam::addScan: odometry pose and stamp must be finite "
+                                "(and |x|, |y| < 1e6 m)");
+  if (!std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment))
+    throw std::invalid_argument("RbpfSlam::addScan: scan angles must be finite");
   if (!initialized_) {
     initialized_ = true;
     odometry_ = odometry;
@@ -146,6 +160,7 @@ void RbpfSlam::duplicateParticle(std::size_t i) {
 }
 
 void RbpfSlam::setAllPoses(const Pose2& pose) {
+  if (!finitePose(pose)) throw std::invalid_argument("RbpfSlam::setAllPoses: pose must be finite");
   for (Particle& p : particles_) p.pose = pose;
 }
 

@@ -141,8 +141,15 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
   if (counts.valid == 0)
     ROS_WARN_THROTTLE(10.0, "slam_node: scan without a single valid beam (%zu no-return, %zu "
                       "invalid); it only moves the particles", counts.no_return, counts.dropped);
-  const bool processed = slam_->addScan(rs, toPose2(odom.transform), scan->header.stamp.toSec(),
-                                        static_cast<std::int64_t>(scan_count_));
+  bool processed = false;
+  try {
+    processed = slam_->addScan(rs, toPose2(odom.transform), scan->header.stamp.toSec(),
+                               static_cast<std::int64_t>(scan_count_));
+  } catch (const std::invalid_argument& e) {
+    ++dropped_shape_;
+    ROS_ERROR_THROTTLE(5.0, "slam_node: scan dropped: %s", e.what());
+    return;
+  }
   if (!processed) return;
   {
     std::lock_guard<std::mutex> lock(transform_mutex_);

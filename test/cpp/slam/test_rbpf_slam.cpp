@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -149,6 +150,18 @@ TEST(RbpfSlam, ResamplingBookkeepingDuplicateAndSetPoses) {
     EXPECT_EQ(p.pose.y, -2.0);
     EXPECT_EQ(p.pose.theta, 0.5);
   }
+}
+
+TEST(RbpfSlam, RejectsNonFiniteInput) {
+  Room room{-4, -3, 4, 3};
+  RbpfSlam slam(smallOptions(2));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(slam.addScan(castScan(room, {0, 0, 0}), {nan, 0, 0}, 0.0), std::invalid_argument);
+  EXPECT_THROW(slam.addScan(castScan(room, {0, 0, 0}), {0, 0, 0}, nan), std::invalid_argument);
+  EXPECT_THROW(slam.addScan(castScan(room, {0, 0, 0}), {2e6, 0, 0}, 0.0), std::invalid_argument);
+  EXPECT_FALSE(slam.initialized());  // nothing was taken in
+  EXPECT_TRUE(slam.addScan(castScan(room, {0, 0, 0}), {0, 0, 0}, 0.0));
+  EXPECT_THROW(slam.setAllPoses({0, nan, 0}), std::invalid_argument);
 }
 
 TEST(SlamOptions, SlamGmappingNamesAndErrors) {
