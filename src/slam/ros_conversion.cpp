@@ -78,5 +78,27 @@ nav_msgs::OccupancyGrid toOccupancyGrid(const TernaryMap& map, const std::string
   return g;
 }
 
+diagnostic_msgs::DiagnosticStatus dropStatus(const std::string& name,
+                                             const std::map<std::string, std::size_t>& totals,
+                                             const std::map<std::string, std::size_t>& previous) {
+  diagnostic_msgs::DiagnosticStatus st;
+  st.name = name;
+  std::string grown;
+  for (const auto& [reason, n] : totals) {
+    const auto it = previous.find(reason);
+    const std::size_t before = it == previous.end() ? 0 : it->second;
+    if (n > before)
+      grown += (grown.empty() ? "" : ", ") + reason + " (+" + std::to_string(n - before) + ")";
+    diagnostic_msgs::KeyValue kv;
+    kv.key = reason;
+    kv.value = std::to_string(n);
+    st.values.push_back(kv);
+  }
+  st.level = grown.empty() ? diagnostic_msgs::DiagnosticStatus::OK
+                           : diagnostic_msgs::DiagnosticStatus::WARN;
+  st.message = grown.empty() ? "ok" : "dropping input: " + grown;
+  return st;
+}
+
 }  // namespace slam
 }  // namespace aos

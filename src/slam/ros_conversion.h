@@ -2,8 +2,10 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <string>
 
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <geometry_msgs/Transform.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/time.h>
@@ -40,6 +42,13 @@ geometry_msgs::Transform toTransform(const Pose2& p);
 /// nav_msgs/OccupancyGrid of a ternary map (data 0 / 100 / -1, row-major from the origin).
 nav_msgs::OccupancyGrid toOccupancyGrid(const TernaryMap& map, const std::string& frame_id,
                                         const ros::Time& stamp);
+
+/// The drop report of a node on /diagnostics (same shape as the Python nodes' DropCounter):
+/// one KeyValue per reason with its total since start; WARN naming the reasons that grew
+/// since `previous`, else OK.
+diagnostic_msgs::DiagnosticStatus dropStatus(const std::string& name,
+                                             const std::map<std::string, std::size_t>& totals,
+                                             const std::map<std::string, std::size_t>& previous);
 
 }  // namespace slam
 }  // namespace aos

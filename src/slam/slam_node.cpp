@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
 
 #include "active_object_search/slam/occupancy_map.h"
@@ -46,6 +47,10 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   map_srv_ = nh_.advertiseService("dynamic_map", &SlamNode::mapService, this);
+  for (const char* reason : {"no_tf", "wrong_beam_geometry", "unusable_first_scan",
+                             "invalid_odometry", "invalid_beams"})
+    drops_[reason] = 0;
+  diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   scan_sub_ = std::make_unique<message_filters::Subscriber<sensor_msgs::LaserScan>>(nh_, "scan", 5);
   scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(
       *scan_sub_, tf_buffer_, options_.odom_frame, 5, nh_);
@@ -54,23 +59,42 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   scan_filter_->registerFailureCallback(
       [this](const sensor_msgs::LaserScan::ConstPtr& scan,
              tf2_ros::filter_failure_reasons::FilterFailureReason) {
-        ++dropped_tf_;
+        const std::size_t n = drop("no_tf");
         ROS_WARN_THROTTLE(5.0, "slam_node: no tf %s -> %s at a scan's stamp %.3f, scan dropped "
                           "(%zu so far)", options_.odom_frame.c_str(),
-                          scan->header.frame_id.c_str(), scan->header.stamp.toSec(), dropped_tf_);
+                          scan->header.frame_id.c_str(), scan->header.stamp.toSec(), n);
       });
+  // map -> odom and /diagnostics go out from their own timers and thread, so a long scan
+  // update never leaves tf without the transform (slam_gmapping #86).
   if (options_.transform_publish_period > 0.0) {
-    // The map -> odom transform goes out from its own timer and thread, so a long scan
-    // update never leaves tf without it (slam_gmapping #86).
     ros::TimerOptions to(ros::Duration(options_.transform_publish_period),
                          [this](const ros::TimerEvent& e) { publishTransform(e); }, &tf_queue_);
     tf_timer_ = nh_.createTimer(to);
-    tf_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &tf_queue_);
-    tf_spinner_->start();
   }
+  ros::TimerOptions dopt(ros::Duration(1.0),
+                         [this](const ros::TimerEvent& e) { publishDiagnostics(e); }, &tf_queue_);
+  diagnostics_timer_ = nh_.createTimer(dopt);
+  tf_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &tf_queue_);
+  tf_spinner_->start();
 }
 
 void SlamNode::spin() { ros::spin(); }
+
+std::size_t SlamNode::drop(const std::string& reason, std::size_t n) {
+  std::lock_guard<std::mutex> lock(drops_mutex_);
+  return drops_[reason] += n;
+}
+
+void SlamNode::publishDiagnostics(const ros::TimerEvent&) {
+  diagnostic_msgs::DiagnosticArray msg;
+  msg.header.stamp = ros::Time::now();
+  {
+    std::lock_guard<std::mutex> lock(drops_mutex_);
+    msg.status.push_back(dropStatus(ros::this_node::getName(), drops_, reported_drops_));
+    reported_drops_ = drops_;
+  }
+  diagnostics_pub_.publish(msg);
+}
 
 bool SlamNode::initialize(const sensor_msgs::LaserScan& scan) {
   geometry_msgs::TransformStamped laser, odom;
@@ -80,13 +104,13 @@ bool SlamNode::initialize(const sensor_msgs::LaserScan& scan) {
     odom = tf_buffer_.lookupTransform(options_.odom_frame, options_.base_frame,
                                       scan.header.stamp, ros::Duration(0));
   } catch (const tf2::TransformException& e) {
-    ++dropped_tf_;
-    ROS_WARN_THROTTLE(5.0, "slam_node: waiting for tf to start (%zu scans dropped): %s",
-                      dropped_tf_, e.what());
+    const std::size_t n = drop("no_tf");
+    ROS_WARN_THROTTLE(5.0, "slam_node: waiting for tf to start (%zu scans dropped): %s", n,
+                      e.what());
     return false;
   }
   if (scan.ranges.empty() || !(scan.angle_increment != 0.0) || !std::isfinite(scan.range_max)) {
-    ++dropped_shape_;
+    drop("unusable_first_scan");
     ROS_ERROR_THROTTLE(5.0, "slam_node: unusable first scan (%zu beams, increment %f, range_max %f)",
                        scan.ranges.size(), scan.angle_increment, scan.range_max);
     return false;
@@ -118,11 +142,11 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
   if (!slam_ && !initialize(*scan)) return;
   if (scan->ranges.size() != beams_ || std::fabs(scan->angle_min - angle_min_) > 1e-6 ||
       std::fabs(scan->angle_increment - angle_increment_) > 1e-9) {
-    ++dropped_shape_;
+    const std::size_t n = drop("wrong_beam_geometry");
     ROS_ERROR_THROTTLE(5.0, "slam_node: scan with %zu beams (angle_min %f, increment %f) "
                        "rejected: the filter was set up for %zu beams (%f, %f); %zu rejected",
                        scan->ranges.size(), scan->angle_min, scan->angle_increment, beams_,
-                       angle_min_, angle_increment_, dropped_shape_);
+                       angle_min_, angle_increment_, n);
     return;
   }
   geometry_msgs::TransformStamped odom;
@@ -130,14 +154,15 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
     odom = tf_buffer_.lookupTransform(options_.odom_frame, options_.base_frame,
                                       scan->header.stamp, ros::Duration(0));
   } catch (const tf2::TransformException& e) {
-    ++dropped_tf_;
+    const std::size_t n = drop("no_tf");
     ROS_WARN_THROTTLE(5.0, "slam_node: no %s -> %s at the scan's stamp, scan dropped (%zu so "
-                      "far): %s", options_.odom_frame.c_str(), options_.base_frame.c_str(),
-                      dropped_tf_, e.what());
+                      "far): %s", options_.odom_frame.c_str(), options_.base_frame.c_str(), n,
+                      e.what());
     return;
   }
   BeamCounts counts;
   const RangeScan rs = toRangeScan(*scan, no_return_range_, upside_down_, &counts);
+  if (counts.dropped > 0) drop("invalid_beams", counts.dropped);  // NaN, -inf, < range_min
   if (counts.valid == 0)
     ROS_WARN_THROTTLE(10.0, "slam_node: scan without a single valid beam (%zu no-return, %zu "
                       "invalid); it only moves the particles", counts.no_return, counts.dropped);
@@ -146,7 +171,7 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
     processed = slam_->addScan(rs, toPose2(odom.transform), scan->header.stamp.toSec(),
                                static_cast<std::int64_t>(scan_count_));
   } catch (const std::invalid_argument& e) {
-    ++dropped_shape_;
+    drop("invalid_odometry");
     ROS_ERROR_THROTTLE(5.0, "slam_node: scan dropped: %s", e.what());
     return;
   }

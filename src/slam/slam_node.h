@@ -2,6 +2,7 @@
 // conversions in ros_conversion.*, the filter in the aos_slam library).
 #pragma once
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -71,7 +72,14 @@ class SlamNode {
   double angle_min_ = 0.0, angle_increment_ = 0.0;
   bool upside_down_ = false;
   double no_return_range_ = 0.0;
-  std::size_t scan_count_ = 0, dropped_tf_ = 0, dropped_shape_ = 0;
+  std::size_t scan_count_ = 0;
+  /// Counted drops by reason, published on /diagnostics (scan thread writes, timer reads).
+  std::size_t drop(const std::string& reason, std::size_t n = 1);
+  void publishDiagnostics(const ros::TimerEvent&);
+  std::mutex drops_mutex_;
+  std::map<std::string, std::size_t> drops_, reported_drops_;
+  ros::Publisher diagnostics_pub_;
+  ros::Timer diagnostics_timer_;
   bool got_map_ = false;
   ros::Time last_map_update_;
   nav_msgs::OccupancyGrid map_;

@@ -9,6 +9,7 @@ import numpy as np
 import rospy
 import rostest
 import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import MapMetaData, OccupancyGrid
 from nav_msgs.srv import GetMap
 from rosgraph_msgs.msg import Clock
@@ -47,6 +48,9 @@ class SlamNodeBagTest(unittest.TestCase):
         rospy.Subscriber("map_metadata", MapMetaData, lambda m: cls.metadata.append(m))
         rospy.Subscriber("scan", LaserScan, lambda m: cls.scans.append(m))
         rospy.Subscriber("/clock", Clock, lambda m: setattr(cls, "clock", m.clock))
+        cls.diagnostics = []
+        rospy.Subscriber("/diagnostics", DiagnosticArray,
+                         lambda m: cls.diagnostics.extend(s for s in m.status if s.name == "/slam_node"))
         deadline = time.time() + 120.0  # wall clock: the test's own patience, not the node's
         while time.time() < deadline and not rospy.is_shutdown():
             if cls.clock is not None and cls.clock.to_sec() >= BAG_END - 0.05:
@@ -165,6 +169,20 @@ class SlamNodeBagTest(unittest.TestCase):
         rospy.wait_for_service("dynamic_map", timeout=10.0)
         res = rospy.ServiceProxy("dynamic_map", GetMap)()  # still alive and serving
         self.assertGreater(res.map.info.width, 100)
+        # the rejected scans are counted on /diagnostics, published on a sim-time timer: the
+        # bag's clock has stopped, so the test drives /clock on from there
+        clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        t = rospy.Time.now()
+        self.diagnostics.clear()
+        deadline = time.time() + 10.0
+        counts = {}
+        while time.time() < deadline and counts.get("wrong_beam_geometry", 0) < 3:
+            t += rospy.Duration(0.1)
+            clock_pub.publish(Clock(clock=t))
+            for st in list(self.diagnostics):
+                counts = {kv.key: int(kv.value) for kv in st.values}
+            time.sleep(0.05)
+        self.assertGreaterEqual(counts.get("wrong_beam_geometry", 0), 3, counts)
 
 
 if __name__ == "__main__":

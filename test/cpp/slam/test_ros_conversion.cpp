@@ -74,3 +74,19 @@ TEST(RosConversion, OccupancyGridKeepsLayoutAndOrigin) {
   EXPECT_EQ(g.data[1], 100);
   EXPECT_EQ(g.data[2], -1);
 }
+
+TEST(RosConversion, DropStatusWarnsOnlyForReasonsThatGrew) {
+  const std::map<std::string, std::size_t> before = {{"no_tf", 2}, {"wrong_beam_geometry", 0}};
+  const std::map<std::string, std::size_t> now = {{"no_tf", 2}, {"wrong_beam_geometry", 3}};
+  const auto warn = dropStatus("/slam_node", now, before);
+  EXPECT_EQ(warn.name, "/slam_node");
+  EXPECT_EQ(warn.level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_EQ(warn.message, "dropping input: wrong_beam_geometry (+3)");
+  ASSERT_EQ(warn.values.size(), 2u);
+  EXPECT_EQ(warn.values[0].key, "no_tf");
+  EXPECT_EQ(warn.values[0].value, "2");
+  EXPECT_EQ(warn.values[1].value, "3");
+  const auto ok = dropStatus("/slam_node", now, now);
+  EXPECT_EQ(ok.level, diagnostic_msgs::DiagnosticStatus::OK);
+  EXPECT_EQ(ok.message, "ok");
+}
