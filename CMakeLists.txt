@@ -12,7 +12,8 @@ add_compile_options(-Wall -Wextra)
 
 set(AOS_CATKIN_COMPONENTS
   roscpp rospy std_msgs geometry_msgs sensor_msgs nav_msgs actionlib actionlib_msgs
-  move_base_msgs tf2 tf2_ros tf2_msgs rosgraph_msgs diagnostic_msgs message_generation)
+  move_base_msgs tf2 tf2_ros tf2_msgs rosgraph_msgs diagnostic_msgs message_filters
+  message_generation)
 find_package(catkin REQUIRED COMPONENTS ${AOS_CATKIN_COMPONENTS})
 find_package(octomap REQUIRED)
 

@@ -17,7 +17,7 @@ APT_PACKAGES := ros-base-dev python3-rospy python3-actionlib libactionlib-dev \
   libmove-base-msgs-dev liboctomap-dev python3-sensor-msgs libsensor-msgs-dev \
   python3-geometry-msgs catkin python3-catkin-pkg rosbash python3-rostopic \
   python3-rosservice python3-rosnode python3-roslaunch python3-rosmsg libgtest-dev \
-  python3-diagnostic-msgs libdiagnostic-msgs-dev \
+  python3-diagnostic-msgs libdiagnostic-msgs-dev zlib1g-dev \
   python3-venv python3-dev g++ cmake
 
 .PHONY: setup apt venv build test clean distclean

@@ -33,6 +33,9 @@
   <depend>tf2_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>message_filters</depend>
+  <!-- optional: slam_offline reads .gz CARMEN logs directly when zlib is found -->
+  <build_depend>zlib</build_depend>
   <depend>octomap</depend>
 
   <exec_depend>rosbag</exec_depend>

@@ -9,7 +9,7 @@ from catkin_pkg.package import parse_package
 from active_object_search import PACKAGE_ROOT
 
 # rosdep keys of the manifest that are not ROS packages, and their Debian 12 packages
-SYSTEM_KEYS = {"gtest": "libgtest-dev", "python3-yaml": "python3-yaml"}
+SYSTEM_KEYS = {"gtest": "libgtest-dev", "python3-yaml": "python3-yaml", "zlib": "zlib1g-dev"}
 
 
 def manifest():
