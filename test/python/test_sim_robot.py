@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from active_object_search.core.geometry import compose
 from active_object_search.sim.options import (DriveOptions, OdometryNoiseOptions,
                                               SimulatorOptions)
 from active_object_search.sim.robot import (CollisionMap, DiffDrive, Odometry, Pose,
@@ -111,6 +112,62 @@ def test_odometry_without_noise_equals_truth_and_drift_matches_alpha3():
         ends.append(o.pose.x)
     assert np.mean(ends) == pytest.approx(1.0, abs=0.004)
     assert np.std(ends) == pytest.approx(0.02, rel=0.15)
+
+
+def test_odom_frame_starts_at_zero_and_composes_with_the_start_to_the_truth():
+    # start (2, 1) facing +y; noise off, instant acceleration, no sensors rendered
+    opts = SimulatorOptions(drive=FAST)
+    sim = Simulator(EMPTY, opts, StartPose("s", 2.0, 1.0, math.pi / 2),
+                    np.random.default_rng(0))
+    sim.enabled.update(scan=False, main=False, door=False)
+    first = [sim.step() for _ in range(2)][-1]        # step 2: the first /odom is due
+    assert first.odom
+    o = sim.odom_pose
+    assert (o.x, o.y, o.yaw) == (0.0, 0.0, 0.0)
+    assert (sim.pose.x, sim.pose.y) == pytest.approx((2.0, 1.0))
+
+    def check(odom_expected, truth_expected):
+        o, t = sim.odom_pose, sim.pose
+        assert (o.x, o.y) == pytest.approx(odom_expected[:2], abs=1e-6)
+        assert math.remainder(o.yaw - odom_expected[2], 2 * math.pi) == \
+            pytest.approx(0.0, abs=1e-6)
+        assert (t.x, t.y) == pytest.approx(truth_expected[:2], abs=1e-6)
+        assert math.remainder(t.yaw - truth_expected[2], 2 * math.pi) == \
+            pytest.approx(0.0, abs=1e-6)
+        c = compose(sim.odom_origin, o)              # start * odom = truth (noise off)
+        assert (c.x, c.y) == pytest.approx((t.x, t.y), abs=1e-9)
+        assert math.remainder(c.theta - t.yaw, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+
+    # 1 m ahead (0.25 m/s for 4 s): odom (1, 0, 0); in the world along +y: (2, 2, 90 deg)
+    sim.command(0.25, 0.0)
+    sim.run_for(4.0)
+    check((1.0, 0.0, 0.0), (2.0, 2.0, math.pi / 2))
+    # a quarter turn left in place (90 deg/s for 1 s): odom yaw 90 deg, world 180 deg
+    sim.command(0.0, math.pi / 2)
+    sim.run_for(1.0)
+    check((1.0, 0.0, math.pi / 2), (2.0, 2.0, math.pi))
+    # 0.5 m ahead: odom +y by 0.5 -> (1, 0.5); in the world facing -x -> (1.5, 2)
+    sim.command(0.25, 0.0)
+    sim.run_for(2.0)
+    check((1.0, 0.5, math.pi / 2), (1.5, 2.0, math.pi))
+
+
+def test_odom_frame_drift_is_the_world_odometry_seen_from_the_start():
+    # with noise the odom pose is the world dead reckoning expressed in the start's
+    # frame: start^-1 * odometry.pose, worked out here by hand (rotation by -90 deg);
+    # the two are integrated separately from the same noisy increments
+    noise = OdometryNoiseOptions(alpha1=0.01, alpha2=0.01, alpha3=0.01, alpha4=0.01)
+    opts = SimulatorOptions(drive=FAST, odometry_noise=noise)
+    sim = Simulator(EMPTY, opts, StartPose("s", 2.0, 1.0, math.pi / 2),
+                    np.random.default_rng(3))
+    sim.enabled.update(scan=False, main=False, door=False)
+    sim.command(0.3, 0.2)
+    sim.run_for(3.0)
+    w, o = sim.odometry.pose, sim.odom_pose
+    assert math.hypot(w.x - sim.pose.x, w.y - sim.pose.y) > 1e-4     # it did drift
+    assert (o.x, o.y) == pytest.approx((w.y - 1.0, -(w.x - 2.0)), abs=1e-9)
+    assert o.yaw == pytest.approx(math.remainder(w.yaw - math.pi / 2, 2 * math.pi),
+                                  abs=1e-9)
 
 
 def test_simulator_schedules_sensors_at_their_rates():

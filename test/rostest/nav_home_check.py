@@ -91,7 +91,8 @@ class NavHome(unittest.TestCase):
             self.assertEqual(state, GoalStatus.SUCCEEDED, text)
             self.assertEqual(text, "Goal reached.")
             p = self.truth.pose
-            # xy_goal_tolerance 0.1, yaw_goal_tolerance 0.1 (noise off: odom = truth)
+            # xy_goal_tolerance 0.1, yaw_goal_tolerance 0.1 (noise off: the static
+            # map -> odom (the start pose) * /odom is the truth)
             self.assertLess(math.hypot(p.position.x - x, p.position.y - y), 0.12)
             self.assertLess(abs(math.remainder(yaw_of(p.orientation) - yaw, 2 * math.pi)),
                             0.12)

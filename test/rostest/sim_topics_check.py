@@ -118,6 +118,27 @@ class SimTopics(unittest.TestCase):
         room = rospy.wait_for_message("/sim/room", String, timeout=10.0)
         self.assertEqual(room.data, "home1")
 
+    def test_3b_odom_starts_at_zero_and_map_to_odom_is_the_start(self):
+        # start 1 of data/worlds/home.yaml is (3.6, 3.05, 0 deg); the robot has not
+        # moved yet (the drive is test_4), so /odom is exactly the odom origin, as a
+        # Kobuki's after power-up, and the ground truth is the start pose in the world
+        self.wait_sim(0.5)
+        odom = self.last["/odom"].pose.pose
+        self.assertEqual((odom.position.x, odom.position.y, odom.orientation.z), (0, 0, 0))
+        self.assertEqual(odom.orientation.w, 1.0)
+        truth = self.truth[-1].pose.position
+        self.assertAlmostEqual(truth.x, 3.6, places=6)
+        self.assertAlmostEqual(truth.y, 3.05, places=6)
+        t = self.tf_buffer.lookup_transform("map", "odom", rospy.Time(0),
+                                            rospy.Duration(5.0)).transform
+        self.assertAlmostEqual(t.translation.x, 3.6, places=6)
+        self.assertAlmostEqual(t.translation.y, 3.05, places=6)
+        self.assertAlmostEqual(t.rotation.z, 0.0, places=6)
+        b = self.tf_buffer.lookup_transform("map", "base_footprint", rospy.Time(0),
+                                            rospy.Duration(5.0)).transform
+        self.assertAlmostEqual(b.translation.x, 3.6, places=6)
+        self.assertAlmostEqual(b.translation.y, 3.05, places=6)
+
     def test_4_drive_known_velocity(self):
         pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
         guard = time.monotonic() + 10.0
@@ -147,9 +168,13 @@ class SimTopics(unittest.TestCase):
         self.assertLess(moved, 0.65)
         self.assertAlmostEqual(float(np.median(twists)), 0.2, delta=0.005)
         self.assertAlmostEqual(end.y, start.y, delta=0.01)       # straight along +x
-        # noise off: odometry moved exactly as the ground truth did
+        # noise off: odometry moved exactly as the ground truth did, and the start pose
+        # (3.6, 3.05, 0 deg: the odom frame's origin) composed with it is the truth
         odom1 = self.last["/odom"].pose.pose.position
         self.assertAlmostEqual(odom1.x - odom0.x, end.x - start.x, delta=0.01)
+        self.assertAlmostEqual(3.6 + odom1.x, end.x, delta=0.01)
+        self.assertAlmostEqual(3.05 + odom1.y, end.y, delta=0.01)
+        self.assertGreater(odom1.x, 0.3)
         self.assertAlmostEqual(self.last["/odom"].twist.twist.linear.x, 0.0, delta=1e-6)
 
 if __name__ == "__main__":

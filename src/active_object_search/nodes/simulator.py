@@ -4,8 +4,11 @@ Owns ``/clock`` (sets nothing else in motion: every node runs on the simulated t
 publishes), steps the ROS-free :class:`~active_object_search.sim.simulator.Simulator`
 and publishes what its drivers would: ``/scan``, ``/main_camera/rgb/image_raw``,
 ``/main_camera/depth_registered/points``, ``/door_camera/depth/points``, ``/odom`` and tf
-``odom -> base_footprint`` plus the static sensor mounts; ground truth only on
-``/sim/...``; with ``~gt_map`` a latched ground-truth ``/map`` and ``map -> odom``.
+``odom -> base_footprint`` plus the static sensor mounts. As on a Kobuki, the odometry is
+relative to where the robot started (the first ``/odom`` pose is (0, 0, 0)); ground
+truth, in world coordinates, only on ``/sim/...``; with ``~gt_map`` a latched
+ground-truth ``/map`` in world coordinates and ``map -> odom`` (the start pose, or the
+live correction with odometry noise: :func:`map_to_odom`).
 The message conversions are plain functions (tested in test/python/test_sim_messages.py).
 See docs/simulator.md.
 """
@@ -89,7 +92,9 @@ def mount_transforms(lidar: Lidar, main: DepthCamera, door: DepthCamera,
 
 def map_to_odom(true_pose: Pose, odom_pose: Pose) -> Pose:
     """Perfect localisation: the map -> odom transform T = true * odom^-1, so that
-    T * (odom -> base_footprint) is the true pose (gt_map with odometry drift)."""
+    T * (odom -> base_footprint) is the true pose (gt_map with odometry drift). ``odom``
+    is the pose in the odom frame (``Simulator.odom_pose``), so T is the start pose while
+    the odometry has not drifted."""
     t = compose(true_pose, inverse(odom_pose))
     return Pose(t.x, t.y, t.theta)
 
@@ -313,7 +318,8 @@ class SimulatorNode:
         tfs = mount_transforms(self.sim.lidar, self.sim.main_camera, self.sim.door_camera,
                                stamp)
         if self.gt_map and not self.odom_noise:
-            tfs.append(make_transform("map", "odom", (0, 0, 0), np.eye(3), stamp))
+            # the odom frame's origin is the start pose, which the map (= world) knows
+            tfs.append(planar_transform("map", "odom", self.sim.odom_origin, stamp))
         self.tf_static.sendTransform(tfs)
         self.pub_world.publish(String(self.world.source))
         self.pub_gt_objects.publish(String(objects_json(self.world)))
@@ -324,7 +330,7 @@ class SimulatorNode:
                                                     self.options.map_resolution, stamp))
 
     def _publish_odom(self, stamp: rospy.Time) -> None:
-        odom = self.sim.odometry.pose
+        odom = self.sim.odom_pose
         self.pub_odom.publish(odometry_msg(odom, self.sim.drive.v, self.sim.drive.w, stamp))
         tfs = [planar_transform("odom", "base_footprint", odom, stamp)]
         if self.gt_map and self.odom_noise:
@@ -447,8 +453,9 @@ def offline_run(sim: Simulator, seconds: float, v: float = 0.15, w: float = 0.5
         out(Clock(stamp))
         counts["steps"] += 1
         if ev.odom:
-            out(odometry_msg(sim.odometry.pose, sim.drive.v, sim.drive.w, stamp))
-            out(planar_transform("odom", "base_footprint", sim.odometry.pose, stamp))
+            odom = sim.odom_pose
+            out(odometry_msg(odom, sim.drive.v, sim.drive.w, stamp))
+            out(planar_transform("odom", "base_footprint", odom, stamp))
             counts["odom"] += 1
         if ev.scan is not None:
             out(scan_msg(ev.scan, sim.lidar, stamp))

@@ -116,7 +116,7 @@ def run(world_name: str, start: Optional[str], tolerance: float, seed: int,
                 last_scan = ev.scan
             if ev.door_frame is None or last_scan is None:
                 continue
-            odom = sim.odometry.pose
+            odom = sim.odom_pose          # what the node's gate sees on tf odom
             if not gate.check((odom.x, odom.y, odom.yaw)):
                 continue
             frames += 1

@@ -131,14 +131,28 @@ class DiffDrive:
         return dtrans, drot
 
 
+def _advance(pose: Pose, dtrans: float, drot: float) -> Pose:
+    """One odometry increment, at the midpoint heading as for a small arc."""
+    mid = pose.yaw + drot / 2.0
+    return Pose(pose.x + dtrans * math.cos(mid), pose.y + dtrans * math.sin(mid),
+                wrap_angle(pose.yaw + drot))
+
+
 class Odometry:
     """Wheel odometry integrating the done motion with drift (OdometryNoiseOptions); with
-    all alphas zero it equals the true motion exactly."""
+    all alphas zero it equals the true motion exactly.
+
+    The same noisy increments are integrated twice: ``pose`` from the start pose given
+    (world coordinates: dead reckoning from a known start), and ``local`` from (0, 0, 0)
+    (the ``odom`` frame of a real base, whose origin is where it started). Integrating
+    ``local`` on its own, rather than computing start^-1 * pose, keeps it exactly zero
+    until the robot moves."""
 
     def __init__(self, options: OdometryNoiseOptions, pose: Pose,
                  rng: Optional[np.random.Generator] = None):
         self.options = options
         self.pose = Pose(pose.x, pose.y, pose.yaw)
+        self.local = Pose(0.0, 0.0, 0.0)
         self.rng = rng or np.random.default_rng(0)
 
     def update(self, dtrans: float, drot: float) -> None:
@@ -148,8 +162,5 @@ class Odometry:
             st = math.sqrt(o.alpha3 * abs(dtrans) + o.alpha4 * abs(drot))
             drot = drot + float(self.rng.normal(0.0, sr)) if sr > 0 else drot
             dtrans = dtrans + float(self.rng.normal(0.0, st)) if st > 0 else dtrans
-        # midpoint heading, as for a small arc
-        mid = self.pose.yaw + drot / 2.0
-        self.pose = Pose(self.pose.x + dtrans * math.cos(mid),
-                         self.pose.y + dtrans * math.sin(mid),
-                         wrap_angle(self.pose.yaw + drot))
+        self.pose = _advance(self.pose, dtrans, drot)
+        self.local = _advance(self.local, dtrans, drot)

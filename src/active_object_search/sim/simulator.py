@@ -3,6 +3,12 @@
 ROS-free; the node (nodes/simulator.py) turns its outputs into messages and owns
 ``/clock``. Time advances only through :meth:`Simulator.step`; randomness comes from one
 seeded generator, so a run is reproducible.
+
+Frames: :attr:`Simulator.pose` is the true pose in the world; ``odometry.pose`` is the
+dead-reckoned pose in the world (the odometry integrated from the known start pose, what
+the offline evaluations compare with the truth); :attr:`Simulator.odom_pose` is what a
+Kobuki's ``/odom`` reports: the same odometry in the ``odom`` frame, whose origin is the
+start pose (:attr:`Simulator.odom_origin`), so it starts at (0, 0, 0).
 """
 from __future__ import annotations
 
@@ -65,6 +71,8 @@ class Simulator:
         self.scene = Scene(world, ceiling=options.ceiling)
         self.collision_map = CollisionMap(world, self.scene.boxes, options.drive)
         pose = Pose(start.x, start.y, start.yaw)
+        #: the world pose of the odom frame's origin: where the robot started
+        self.odom_origin = Pose(start.x, start.y, start.yaw)
         self.drive = DiffDrive(options.drive, self.collision_map, pose)
         self.odometry = Odometry(options.odometry_noise, pose, self.rng)
         self.lidar = Lidar(options.lidar)
@@ -86,6 +94,13 @@ class Simulator:
     @property
     def pose(self) -> Pose:
         return self.drive.pose
+
+    @property
+    def odom_pose(self) -> Pose:
+        """The odometry in the ``odom`` frame (origin = the start pose): (0, 0, 0) at the
+        start, drift accumulating as in ``odometry.pose``. odom_origin * odom_pose =
+        odometry.pose, which equals the true pose when the odometry noise is off."""
+        return self.odometry.local
 
     @property
     def collisions(self) -> int:
