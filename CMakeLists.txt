@@ -59,6 +59,9 @@ install(DIRECTORY launch config data msg srv action
 # ---- tests ----------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  # every launch file resolves: args, includes, node executables
+  roslaunch_add_file_check(launch)
   # C++ can include and (de)serialise every generated type
   catkin_add_gtest(test_interfaces test/cpp/test_interfaces.cpp)
   if(TARGET test_interfaces)

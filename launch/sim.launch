@@ -8,7 +8,10 @@
        second (0 = as fast as possible); gt_map: publish the ground-truth /map and
        map -> odom; gt_map_mode: slice (obstacles at the LIDAR's 0.15 m, default) or
        footprint (everything the robot's body would hit, table tops included); nav: also start the navigation (launch/navigation.launch);
-       noise: false turns range, depth and odometry noise off. -->
+       noise: false turns range, depth and odometry noise off;
+       perception: also start scan filter, scan costmap, doorway detection and vision
+       (sim backend, launch/perception.launch); slam: also start the SLAM node on the
+       filtered scans (launch/slam.launch; use it instead of gt_map). -->
   <arg name="world" default="home"/>
   <arg name="start" default="1"/>
   <arg name="rate_factor" default="1.0"/>
@@ -16,6 +19,8 @@
   <arg name="gt_map_mode" default="slice"/>
   <arg name="nav" default="false"/>
   <arg name="noise" default="true"/>
+  <arg name="perception" default="false"/>
+  <arg name="slam" default="false"/>
   <arg name="seed" default="0"/>
   <arg name="config" default="$(find active_object_search)/config/simulator.yaml"/>
 
@@ -34,4 +39,9 @@
   </node>
 
   <include if="$(arg nav)" file="$(find active_object_search)/launch/navigation.launch"/>
+  <include if="$(arg perception)" file="$(find active_object_search)/launch/perception.launch">
+    <arg name="backend" value="sim"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+  <include if="$(arg slam)" file="$(find active_object_search)/launch/slam.launch"/>
 </launch>

@@ -50,6 +50,8 @@ def suite_of(name):
         return "gtest"
     if name.startswith("rosunit-"):
         return "rostest"          # the test cases inside a rostest's test nodes
+    if name.startswith("roslaunch-check"):
+        return "rostest"          # roslaunch_add_file_check: every launch file resolves
     if name.startswith("rostest-"):
         return "rostest-nodes"    # one case per test node: counted for its failures
     return "other"
