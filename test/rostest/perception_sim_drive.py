@@ -7,6 +7,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, PoseStamped, Twist
 from sensor_msgs.msg import LaserScan
 
@@ -29,7 +30,9 @@ class PerceptionSimDrive(unittest.TestCase):
         self.objects = []
         self.filtered = []
         self.costmap = []
+        self.diagnostics = {}            # status name -> last {reason: count}
         rospy.Subscriber("/sim/robot_pose", PoseStamped, self.on_truth)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics)
         rospy.Subscriber("/door_detection/doorways", PoseArray, self.on_doors)
         rospy.Subscriber("/vision/result", VisionResult, self.results.append)
         rospy.Subscriber("/vision/high_confidence_objects", HighConfidenceObjects,
@@ -42,6 +45,11 @@ class PerceptionSimDrive(unittest.TestCase):
         with self.lock:
             self.truth.append((msg.header.stamp.to_sec(), msg.pose.position.x,
                                msg.pose.position.y, yaw_of(msg.pose.orientation)))
+
+    def on_diagnostics(self, msg):
+        with self.lock:
+            for st in msg.status:
+                self.diagnostics[st.name] = {kv.key: int(kv.value) for kv in st.values}
 
     def on_doors(self, msg):
         poses = [(p.position.x, p.position.y, yaw_of(p.orientation)) for p in msg.poses]
@@ -130,6 +138,18 @@ class PerceptionSimDrive(unittest.TestCase):
         self.assertTrue(self.filtered and self.costmap)
         self.assertEqual(len(self.filtered[-1].ranges), 667 - 2 * 27)
         self.assertEqual(len(self.costmap[-1].ranges), 667 - 2 * 27)
+
+        # every perception node reports its drop counts on /diagnostics; the simulator's
+        # well-formed input gives none of the malformed-message kinds
+        with self.lock:
+            diag = dict(self.diagnostics)
+        for name in ("scan_filter", "scan_costmap", "door_detection", "vision"):
+            self.assertIn(name, diag, "no /diagnostics status from %s" % name)
+        self.assertEqual(diag["scan_filter"], {"bad_scan": 0})
+        self.assertEqual(diag["scan_costmap"]["cloud_malformed"], 0)
+        self.assertEqual(diag["door_detection"]["malformed_cloud"], 0)
+        self.assertEqual(diag["vision"]["malformed_message"], 0)
+        self.assertEqual(diag["vision"]["processing_error"], 0)
 
 
 if __name__ == "__main__":

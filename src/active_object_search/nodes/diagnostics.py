@@ -4,7 +4,8 @@ Every node that drops an input (NaN, empty message, missing tf, malformed data) 
 ``drops.drop(reason, detail)``: the drop is counted per reason, logged with a throttled
 warning that carries the running count, and the counts go out periodically (on sim time)
 as a ``diagnostic_msgs/DiagnosticArray`` whose status is WARN while a reason gained drops
-since the previous report and OK otherwise. ``rostopic echo /diagnostics`` shows them
+since the previous report and OK otherwise; the reports go on when the sim clock jumps
+back (a restarted simulator, a looped bag). ``rostopic echo /diagnostics`` shows them
 without rviz or rqt.
 """
 from __future__ import annotations
@@ -55,7 +56,9 @@ class DropCounter:
         self._timer = None
         if publish:
             self._pub = ros.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
-            self._timer = ros.Timer(ros.Duration(period), self._on_timer)
+            # reset: a sim clock that jumps back (a restarted simulator, a looped bag)
+            # restarts the period instead of killing the timer thread
+            self._timer = ros.Timer(ros.Duration(period), self._on_timer, reset=True)
 
     def drop(self, reason: str, detail: object = "", n: int = 1) -> int:
         """Count ``n`` drops for ``reason`` and log (throttled per reason, on ROS time);

@@ -9,7 +9,11 @@ then the core. An empty PoseArray is published when the check ran and found noth
 Parameters: ``~config`` (sections ``door_detection`` and ``door_gate``) plus private
 overrides of the door_detection fields, ``~robot_frame``, ``~odom_frame``,
 ``~tf_timeout`` (s, 0.1), ``~scan_buffer`` (s, 1.0), ``~max_scan_offset`` (s, 0.2).
-Malformed clouds, missing tf and missing scans are counted and logged, never fatal.
+Dropped clouds are counted per reason on ``/diagnostics`` (status ``door_detection``,
+with a throttled warning), never fatal: ``odom_tf`` (no robot pose in odom at the
+cloud's stamp), ``malformed_cloud`` (no x/y/z field, truncated), ``empty_cloud`` (no
+points), ``no_scan`` (none within ``~max_scan_offset``), ``sensor_tf`` (no camera or
+laser tf).
 """
 from __future__ import annotations
 
@@ -25,6 +29,7 @@ from sensor_msgs.msg import LaserScan, PointCloud2
 
 from active_object_search import config_path
 from active_object_search.core.geometry import quaternion_from_yaw
+from active_object_search.nodes.diagnostics import DropCounter
 from active_object_search.perception.door_detection import (DoorDetectionOptions,
                                                             detect_doorways)
 from active_object_search.perception.gating import MotionGate, MotionGateOptions
@@ -50,7 +55,8 @@ class DoorDetectionNode:
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.scans: Deque[LaserScan] = collections.deque()
         self.lock = threading.Lock()
-        self.dropped = collections.Counter()
+        self.drops = DropCounter("door_detection", ("odom_tf", "malformed_cloud",
+                                                    "empty_cloud", "no_scan", "sensor_tf"))
         self.processed = 0
         self.pub = rospy.Publisher("door_detection/doorways", PoseArray, queue_size=5)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=10)
@@ -63,11 +69,6 @@ class DoorDetectionNode:
             while self.scans and \
                     (msg.header.stamp - self.scans[0].header.stamp).to_sec() > self.scan_keep:
                 self.scans.popleft()
-
-    def _drop(self, why: str, err: object) -> None:
-        self.dropped[why] += 1
-        rospy.logwarn_throttle(5.0, "door_detection: cloud dropped (%s, %d so far): %s"
-                               % (why, self.dropped[why], err))
 
     def _nearest_scan(self, stamp: rospy.Time) -> LaserScan:
         with self.lock:
@@ -90,17 +91,17 @@ class DoorDetectionNode:
         try:
             pose = self._robot_pose(stamp)
         except tf2_ros.TransformException as err:
-            self._drop("odom tf", err)
+            self.drops.drop("odom_tf", err)
             return
         if not self.gate.moved_enough(pose):
             return
         try:
             cloud = cloud_to_array(msg)            # organized: the border rows matter
         except ValueError as err:
-            self._drop("malformed cloud", err)
+            self.drops.drop("malformed_cloud", err)
             return
         if cloud.size == 0:                        # no points: nothing was checked
-            self._drop("empty cloud", "%dx%d points" % (msg.width, msg.height))
+            self.drops.drop("empty_cloud", "%dx%d points" % (msg.width, msg.height))
             return
         try:
             scan = self._nearest_scan(stamp)
@@ -110,10 +111,10 @@ class DoorDetectionNode:
                 self.robot_frame, stamp, scan.header.frame_id, scan.header.stamp,
                 self.odom_frame, self.timeout))
         except LookupError as err:
-            self._drop("no scan", err)
+            self.drops.drop("no_scan", err)
             return
         except tf2_ros.TransformException as err:
-            self._drop("sensor tf", err)
+            self.drops.drop("sensor_tf", err)
             return
         pts = apply(cam, cloud)                   # NaN stays NaN; the core drops them
         xy, _ = scan_points(np.asarray(scan.ranges), scan.angle_min, scan.angle_increment,

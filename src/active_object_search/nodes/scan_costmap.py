@@ -6,8 +6,13 @@ its stamp; each scan is then shortened to the first hit with them, after moving 
 through ``odom`` to the laser at the scan's stamp (the robot moves between the two).
 Parameters: ``~config`` (section ``scan_costmap``) plus overrides, ``~robot_frame``
 (base_footprint), ``~odom_frame`` (odom), ``~max_cloud_age`` (s, 1.0),
-``~tf_timeout`` (s, 0.1). Without a usable cloud (none yet, too old, tf missing) the scan
-is published unchanged and the cause is counted and logged.
+``~tf_timeout`` (s, 0.1). Drops are counted per reason on ``/diagnostics`` (status
+``scan_costmap``, with a throttled warning): ``cloud_malformed`` (no x/y/z field,
+truncated) and ``cloud_tf`` (no tf from the cloud's frame at its stamp) drop the cloud;
+``scan_without_camera``: the latest cloud is too old or the tf to the scan's time is
+missing, so the scan is published unchanged (before the first cloud it is, uncounted);
+``bad_scan``: the core rejects the scan (bad increment, too short for the trim), nothing
+is published.
 """
 from __future__ import annotations
 
@@ -20,6 +25,7 @@ import tf2_ros
 from sensor_msgs.msg import LaserScan, PointCloud2
 
 from active_object_search import config_path
+from active_object_search.nodes.diagnostics import DropCounter
 from active_object_search.perception.options import options_from
 from active_object_search.perception.msg_conversion import (apply, cloud_to_array,
                                                             transform_to_matrix)
@@ -40,9 +46,8 @@ class ScanCostmapNode:
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.lock = threading.Lock()
         self.obstacles: Optional[Tuple[rospy.Time, np.ndarray]] = None
-        self.unchanged = 0
-        self.dropped_clouds = 0
-        self.dropped_scans = 0
+        self.drops = DropCounter("scan_costmap", ("cloud_malformed", "cloud_tf",
+                                                  "scan_without_camera", "bad_scan"))
         self.pub = rospy.Publisher("scan_costmap", LaserScan, queue_size=5)
         rospy.Subscriber("main_camera/depth_registered/points", PointCloud2, self.on_cloud,
                          queue_size=1, buff_size=2 ** 24)
@@ -51,14 +56,16 @@ class ScanCostmapNode:
     def on_cloud(self, msg: PointCloud2) -> None:
         try:
             cloud = cloud_to_array(msg).reshape(-1, 3)
-            tf = self.tf_buffer.lookup_transform(self.robot_frame, msg.header.frame_id,
-                                                 msg.header.stamp, self.timeout)
-        except (ValueError, tf2_ros.TransformException) as err:
-            self.dropped_clouds += 1
-            rospy.logwarn_throttle(5.0, "scan_costmap: cloud dropped (%d so far): %s"
-                                   % (self.dropped_clouds, err))
+        except ValueError as err:
+            self.drops.drop("cloud_malformed", err)
             return
-        pts = apply(transform_to_matrix(tf), cloud[np.isfinite(cloud).all(axis=1)])
+        try:
+            tf = transform_to_matrix(self.tf_buffer.lookup_transform(
+                self.robot_frame, msg.header.frame_id, msg.header.stamp, self.timeout))
+        except (ValueError, tf2_ros.TransformException) as err:   # ValueError: bad quaternion
+            self.drops.drop("cloud_tf", err)
+            return
+        pts = apply(tf, cloud[np.isfinite(cloud).all(axis=1)])
         xy = obstacle_points(pts, self.options)
         with self.lock:
             self.obstacles = (msg.header.stamp, xy)
@@ -81,11 +88,9 @@ class ScanCostmapNode:
     def on_scan(self, msg: LaserScan) -> None:
         try:
             discs = self._discs_in_laser(msg)
-        except (LookupError, tf2_ros.TransformException) as err:
+        except (LookupError, ValueError, tf2_ros.TransformException) as err:
             discs = None
-            self.unchanged += 1
-            rospy.logwarn_throttle(5.0, "scan_costmap: scan passed on without camera "
-                                   "obstacles (%d so far): %s" % (self.unchanged, err))
+            self.drops.drop("scan_without_camera", err)
         if discs is None:
             discs = np.zeros((0, 2))
         try:
@@ -93,9 +98,7 @@ class ScanCostmapNode:
                                             msg.range_min, msg.range_max, discs,
                                             self.options)
         except ValueError as err:
-            self.dropped_scans += 1
-            rospy.logwarn_throttle(5.0, "scan_costmap: scan dropped (%d so far): %s"
-                                   % (self.dropped_scans, err))
+            self.drops.drop("bad_scan", err)
             return
         out = LaserScan()
         out.header = msg.header

@@ -2,8 +2,10 @@
 
 Parameters: ``~config`` (default config/perception.yaml, section ``scan_filter``) and
 private overrides of its fields (``~trim_deg_each_side``, ``~max_range_every_nth``).
-A scan the core rejects (bad increment, too short for the trim) is dropped, counted and
-logged; NaN/inf beams are handled by the core (ignored, or range_max every fifth scan).
+A scan the core rejects (bad increment or range_max, empty or too short for the trim) is
+dropped and counted as ``bad_scan`` on ``/diagnostics`` (status ``scan_filter``, with a
+throttled warning); NaN/inf beams are handled by the core (ignored, or range_max every
+fifth scan).
 """
 from __future__ import annotations
 
@@ -11,6 +13,7 @@ import rospy
 from sensor_msgs.msg import LaserScan
 
 from active_object_search import config_path
+from active_object_search.nodes.diagnostics import DropCounter
 from active_object_search.perception.options import options_from
 from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
 
@@ -21,7 +24,7 @@ class ScanFilterNode:
         self.options = options_from(ScanFilterOptions, cfg, "scan_filter",
                                     rospy.get_param("~", {}))
         self.count = 0
-        self.dropped = 0
+        self.drops = DropCounter("scan_filter", ("bad_scan",))
         self.pub = rospy.Publisher("scan_filtered", LaserScan, queue_size=5)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=5)
         rospy.loginfo("scan_filter: %s", self.options)
@@ -33,9 +36,7 @@ class ScanFilterNode:
             out = filter_scan(msg.ranges, msg.angle_min, msg.angle_increment,
                               msg.range_min, msg.range_max, index, self.options)
         except ValueError as err:
-            self.dropped += 1
-            rospy.logwarn_throttle(5.0, "scan_filter: dropped scan (%d so far): %s"
-                                   % (self.dropped, err))
+            self.drops.drop("bad_scan", err)
             return
         res = LaserScan()
         res.header = msg.header

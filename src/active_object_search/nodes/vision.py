@@ -13,8 +13,13 @@ Parameters: ``~config`` (config/perception.yaml), ``~backend`` (sim), ``~seed`` 
 ``~sync_tolerance`` (0.02 s between image and cloud stamps); sim backend:
 ``~sim_config`` (config/sim_detector.yaml), ``~simulator_config``
 (config/simulator.yaml, for the camera model), ``~world`` (default: the simulator's
-latched /sim/world), ground truth from /sim/robot_pose. Every dropped frame (no cloud
-partner, missing tf, malformed message, backend error) is counted and logged.
+latched /sim/world), ground truth from /sim/robot_pose. Every dropped frame is counted
+per reason on ``/diagnostics`` (status ``vision``, with a throttled warning):
+``odom_tf`` (no robot pose in odom at the image's stamp), ``odom_not_finite`` (NaN/inf in
+that pose), ``malformed_message`` (image or cloud unreadable), ``empty_message``,
+``ground_truth`` (sim backend: no world or true pose near the stamp),
+``processing_error`` (the backend raised). An image without a cloud of the same stamp
+waits and is not counted.
 """
 from __future__ import annotations
 
@@ -34,6 +39,7 @@ from active_object_search import config_path
 from active_object_search.core import vocab
 from active_object_search.core.geometry import yaw_from_quaternion
 from active_object_search.msg import DetectionSample, HighConfidenceObjects, VisionResult
+from active_object_search.nodes.diagnostics import DropCounter
 from active_object_search.perception.backend import Frame
 from active_object_search.perception.gating import (LatestSlot, MotionGate,
                                                     MotionGateOptions, angular_velocity)
@@ -94,7 +100,9 @@ class VisionNode:
         self.gate_lock = threading.Lock()
         self.images: Deque[Image] = collections.deque(maxlen=5)
         self.clouds: Deque[PointCloud2] = collections.deque(maxlen=5)
-        self.dropped = collections.Counter()
+        self.drops = DropCounter("vision", ("odom_tf", "odom_not_finite",
+                                            "malformed_message", "empty_message",
+                                            "ground_truth", "processing_error"))
         self.processed = 0
         self.ground_truth: Optional[GroundTruthPoses] = None
         self.backend = None
@@ -160,11 +168,6 @@ class VisionNode:
         rospy.loginfo("vision: simulated detector over world %s", world.name)
 
     # ------------------------------------------------------------ receiving thread
-    def _drop(self, why: str, err: object) -> None:
-        self.dropped[why] += 1
-        rospy.logwarn_throttle(5.0, "vision: frame dropped (%s, %d so far): %s"
-                               % (why, self.dropped[why], err))
-
     def on_image(self, msg: Image) -> None:
         with self.lock:
             self.images.append(msg)
@@ -204,7 +207,7 @@ class VisionNode:
         try:
             pose = self._pose(stamp)
         except tf2_ros.TransformException as err:
-            self._drop("odom tf", err)
+            self.drops.drop("odom_tf", err)
             return
         window = self.gate.options.velocity_window
         turn = 0.0
@@ -218,7 +221,7 @@ class VisionNode:
             try:
                 passed = self.gate.check(pose, turn)
             except ValueError as err:     # NaN/inf in the odometry tf
-                self._drop("non-finite odometry", err)
+                self.drops.drop("odom_not_finite", err)
                 return
         if passed:
             self.slot.put((image, cloud, turn))
@@ -236,17 +239,17 @@ class VisionNode:
             try:
                 self.process(*item)
             except Exception as err:  # a backend failure must not kill the node
-                self._drop("processing error", "%s: %s" % (type(err).__name__, err))
+                self.drops.drop("processing_error", "%s: %s" % (type(err).__name__, err))
 
     def process(self, image: Image, cloud_msg: PointCloud2, turn: float) -> None:
         try:
             rgb = image_to_rgb(image)
             cloud = cloud_to_array(cloud_msg)
         except ValueError as err:
-            self._drop("malformed message", err)
+            self.drops.drop("malformed_message", err)
             return
         if rgb.size == 0 or cloud.size == 0:
-            self._drop("empty message", "image %dx%d, cloud %dx%d"
+            self.drops.drop("empty_message", "image %dx%d, cloud %dx%d"
                        % (image.width, image.height, cloud_msg.width, cloud_msg.height))
             return
         true_pose = None
@@ -255,7 +258,7 @@ class VisionNode:
                 self._ensure_sim_backend()
                 true_pose = self.ground_truth.at(image.header.stamp.to_sec())
             except LookupError as err:
-                self._drop("ground truth", err)
+                self.drops.drop("ground_truth", err)
                 return
         frame = Frame(rgb, cloud, image.header.stamp.to_sec(), turn, true_pose)
         output = self.backend.process(frame)
