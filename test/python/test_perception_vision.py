@@ -143,6 +143,24 @@ def test_motion_gate_thresholds_of_section_6_4():
     assert angular_velocity(math.pi - 0.05, -math.pi + 0.05, 0.2) == pytest.approx(0.5)
 
 
+def test_motion_gate_revert_after_a_dropped_frame():
+    gate = MotionGate(MotionGateOptions())
+    assert gate.check((0.0, 0.0, 0.0))
+    assert gate.check((1.0, 0.0, 0.0))
+    gate.revert((1.0, 0.0, 0.0))                  # dropped: (0, 0, 0) is the reference again
+    assert not gate.check((0.2, 0.0, 0.0))        # 0.2 m from (0, 0, 0)
+    assert gate.check((1.0, 0.0, 0.0))            # 1 m from it
+    first = MotionGate(MotionGateOptions())
+    assert first.check((2.0, 2.0, 0.0))
+    first.revert((2.0, 2.0, 0.0))                 # the very first frame was dropped
+    assert first.check((2.0, 2.0, 0.0))           # standing still, it is processed again
+    late = MotionGate(MotionGateOptions())
+    late.check((0.0, 0.0, 0.0))
+    late.check((1.0, 0.0, 0.0))
+    late.revert((0.0, 0.0, 0.0))                  # a later image passed since: no change
+    assert not late.check((1.1, 0.0, 0.0))
+
+
 def test_latest_slot_keeps_only_the_newest_item():
     slot = LatestSlot()
     slot.put(1)

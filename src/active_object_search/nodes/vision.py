@@ -224,7 +224,7 @@ class VisionNode:
                 self.drops.drop("odom_not_finite", err)
                 return
         if passed:
-            self.slot.put((image, cloud, turn))
+            self.slot.put((image, cloud, turn, pose))
 
     # ------------------------------------------------------------ processing thread
     def process_loop(self) -> None:
@@ -236,22 +236,28 @@ class VisionNode:
                 if self.slot.closed:
                     break
                 continue
+            image, cloud, turn, pose = item
             try:
-                self.process(*item)
+                done = self.process(image, cloud, turn)
             except Exception as err:  # a backend failure must not kill the node
                 self.drops.drop("processing_error", "%s: %s" % (type(err).__name__, err))
+                done = False
+            if not done:
+                with self.gate_lock:
+                    self.gate.revert(pose)
 
-    def process(self, image: Image, cloud_msg: PointCloud2, turn: float) -> None:
+    def process(self, image: Image, cloud_msg: PointCloud2, turn: float) -> bool:
+        """Process one gated pair; False when it was dropped (counted)."""
         try:
             rgb = image_to_rgb(image)
             cloud = cloud_to_array(cloud_msg)
         except ValueError as err:
             self.drops.drop("malformed_message", err)
-            return
+            return False
         if rgb.size == 0 or cloud.size == 0:
             self.drops.drop("empty_message", "image %dx%d, cloud %dx%d"
                        % (image.width, image.height, cloud_msg.width, cloud_msg.height))
-            return
+            return False
         true_pose = None
         if self.backend_name == "sim":
             try:
@@ -259,13 +265,14 @@ class VisionNode:
                 true_pose = self.ground_truth.at(image.header.stamp.to_sec())
             except LookupError as err:
                 self.drops.drop("ground_truth", err)
-                return
+                return False
         frame = Frame(rgb, cloud, image.header.stamp.to_sec(), turn, true_pose)
         output = self.backend.process(frame)
         res = postprocess(output, cloud, self.objects.darknet_to_object_id, self.post,
                           self.rng)
         self.publish(res, image, cloud_msg)
         self.processed += 1
+        return True
 
     def publish(self, res, image: Image, cloud_msg: PointCloud2) -> None:
         msg = VisionResult()

@@ -43,6 +43,7 @@ class MotionGate:
     def __init__(self, options: MotionGateOptions):
         self.options = options
         self._last: Optional[Tuple[float, float, float]] = None
+        self._before: Optional[Tuple[float, float, float]] = None
         self.rejected_still = 0
         self.rejected_turning = 0
 
@@ -66,8 +67,18 @@ class MotionGate:
         if not self.moved_enough(pose):
             self.rejected_still += 1
             return False
+        self._before = self._last
         self._last = (float(pose[0]), float(pose[1]), float(pose[2]))
         return True
+
+    def revert(self, pose: Tuple[float, float, float]) -> None:
+        """The image that passed at ``pose`` was dropped before it was processed (no
+        ground truth yet, malformed message ...): the robot has not really seen from
+        there, so the previous reference comes back, unless a later image has passed
+        since. Without this a robot standing still after a dropped first frame would
+        never get an image processed."""
+        if self._last == (float(pose[0]), float(pose[1]), float(pose[2])):
+            self._last, self._before = self._before, None
 
 
 class LatestSlot(Generic[T]):
