@@ -48,7 +48,7 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   map_srv_ = nh_.advertiseService("dynamic_map", &SlamNode::mapService, this);
   for (const char* reason : {"no_tf", "wrong_beam_geometry", "unusable_first_scan",
-                             "invalid_odometry", "invalid_beams"})
+                             "invalid_odometry"})
     drops_[reason] = 0;
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   scan_sub_ = std::make_unique<message_filters::Subscriber<sensor_msgs::LaserScan>>(nh_, "scan", 5);
@@ -92,6 +92,12 @@ void SlamNode::publishDiagnostics(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(drops_mutex_);
     msg.status.push_back(dropStatus(ros::this_node::getName(), drops_, reported_drops_));
     reported_drops_ = drops_;
+    // reported, but not a reason for WARN: scan_filter leaves invalid beams NaN on
+    // purpose (thesis 6.2), so every scan of a healthy robot has some
+    diagnostic_msgs::KeyValue ignored;
+    ignored.key = "ignored_beams";
+    ignored.value = std::to_string(ignored_beams_);
+    msg.status.back().values.push_back(ignored);
   }
   diagnostics_pub_.publish(msg);
 }
@@ -162,7 +168,10 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
   }
   BeamCounts counts;
   const RangeScan rs = toRangeScan(*scan, no_return_range_, upside_down_, &counts);
-  if (counts.dropped > 0) drop("invalid_beams", counts.dropped);  // NaN, -inf, < range_min
+  if (counts.dropped > 0) {  // NaN, -inf, < range_min: ignored beam by beam, counted
+    std::lock_guard<std::mutex> lock(drops_mutex_);
+    ignored_beams_ += counts.dropped;
+  }
   if (counts.valid == 0)
     ROS_WARN_THROTTLE(10.0, "slam_node: scan without a single valid beam (%zu no-return, %zu "
                       "invalid); it only moves the particles", counts.no_return, counts.dropped);

@@ -78,6 +78,7 @@ class SlamNode {
   void publishDiagnostics(const ros::TimerEvent&);
   std::mutex drops_mutex_;
   std::map<std::string, std::size_t> drops_, reported_drops_;
+  std::size_t ignored_beams_ = 0;  // invalid beams, expected after scan_filter (6.2)
   ros::Publisher diagnostics_pub_;
   ros::Timer diagnostics_timer_;
   bool got_map_ = false;
