@@ -98,7 +98,9 @@ def main():
     if failures:
         ok = False
     passed = sum(t[0] for t in totals.values())
-    failed = sum(t[1] for t in totals.values()) + (0 if ok or any(t[1] for t in totals.values()) else 1)
+    failed = sum(t[1] for t in totals.values())
+    if not ok and failed == 0:
+        failed = 1  # a suite that ran nothing or a missing result file is a failure too
     print("%d passed, %d failed" % (passed, failed))
     return 0 if ok else 1
 
