@@ -78,15 +78,31 @@ TEST(ScanMatcher, ScoreAndLikelihoodOfAKnownEndpointDistance) {
   EXPECT_NEAR(none.log_likelihood, -0.5 / 0.075, 1e-9);
 }
 
-TEST(ScanMatcher, EndpointBehindAWallDoesNotMatchItsFrontSide) {
-  ScanMatcher m(ScanMatcherOptions{});
+TEST(ScanMatcher, ObstacleCellCountsOnlyWhenTheCellBeforeItAlongTheBeamIsFree) {
+  ScanMatcher m(ScanMatcherOptions{});  // kernelSize 1, sigma 0.05, lsigma 0.075
   TiledGrid g(0.05);
+  // Two beams from (0.025, 0.025) along +x: 1.0 m ends at the centre of cell 20 (x 1.025),
+  // 1.05 m at the centre of cell 21 (x 1.075). Cell 20: 1 hit / 2 visits, cell 21: 1 / 1,
+  // both occupied (> 0.1); cells 0..19 free.
   m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
-  // A beam arriving from the far side (+x, looking -x) at the same wall cell: the cell before
-  // its endpoint is unknown, so it may match; a beam from the near side whose free cell is
-  // the occupied wall itself (endpoint one cell behind) may not match the wall.
-  const MatchScore behind = m.evaluate(g, {0.025 + 0.1, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
-  // endpoint at cell 22; its kernel holds no occupied cell (wall at 20 is two cells away)
+  m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.05), 0.05));
+  ASSERT_EQ(g.cell(20, 0)->visits, 2);
+  ASSERT_EQ(g.cell(21, 0)->hits, 1);
+  // From the near side (looking +x) a 1.0 m beam ends on cell 20's mean; the point
+  // sqrt(2) cells (0.0707 m) back lies in free cell 19: d = 0, score 1.
+  const MatchScore near = m.evaluate(g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(near.matched, 1);
+  EXPECT_NEAR(near.score, 1.0, 1e-9);
+  // From the far side (at x 2.025 looking -x) the same endpoint's back point lies in cell 21,
+  // which is occupied, so cell 20 may not match; cell 21 (back cell 22 unknown) does, at
+  // d = 0.05 m: score exp(-0.0025 / 0.05), log-likelihood -0.0025 / 0.075.
+  const MatchScore far = m.evaluate(g, {2.025, 0.025, M_PI}, m.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(far.matched, 1);
+  EXPECT_NEAR(far.score, std::exp(-0.0025 / 0.05), 1e-6);
+  EXPECT_NEAR(far.log_likelihood, -0.0025 / 0.075, 1e-6);
+  // Two cells behind the wall (endpoint in cell 22): the window 21..23 holds cell 21,
+  // whose back cell along a +x beam is occupied cell 20: no match.
+  const MatchScore behind = m.evaluate(g, {0.125, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
   EXPECT_EQ(behind.matched, 0);
 }
 
