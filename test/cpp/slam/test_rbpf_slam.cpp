@@ -125,18 +125,26 @@ TEST(RbpfSlam, ResamplingBookkeepingDuplicateAndSetPoses) {
   RbpfSlam slam(o);
   slam.addScan(castScan(room, {0, 0, 0}), {0, 0, 0}, 0.0);
   EXPECT_FALSE(slam.resampledLastUpdate());
-  std::vector<Pose2> before;
   slam.addScan(castScan(room, {0.25, 0, 0}), {0.25, 0, 0}, 0.1);
+  ASSERT_TRUE(slam.resampledLastUpdate());
+  // After this update every particle has a node of its own (made after resampling), so
+  // the next update's indices can be checked against the ancestry they claim.
+  std::vector<const TrajectoryNode*> old_nodes;
+  for (const Particle& p : slam.particles()) old_nodes.push_back(p.node.get());
+  ASSERT_EQ(std::set<const TrajectoryNode*>(old_nodes.begin(), old_nodes.end()).size(), 6u);
+  slam.addScan(castScan(room, {0.5, 0, 0}), {0.5, 0, 0}, 0.2);
   ASSERT_TRUE(slam.resampledLastUpdate());
   const auto idx = slam.lastResampleIndices();
   ASSERT_EQ(idx.size(), 6u);
   for (std::size_t i = 1; i < idx.size(); ++i) EXPECT_LE(idx[i - 1], idx[i]);
   EXPECT_NEAR(slam.neff(), 6.0, 1e-9);  // weights reset after resampling
-  // Particles drawn from the same parent share the parent's trajectory node.
-  for (std::size_t i = 1; i < idx.size(); ++i)
-    if (idx[i] == idx[i - 1]) {
-      EXPECT_EQ(slam.trajectory(i)[1]->parent, slam.trajectory(i - 1)[1]->parent);
-    }
+  // New particle i descends from old particle idx[i]: its new node's parent is that
+  // particle's node, and particles drawn from one parent share it.
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    ASSERT_LT(idx[i], old_nodes.size());
+    EXPECT_EQ(slam.particle(i).node->parent.get(), old_nodes[idx[i]]) << i;
+    EXPECT_EQ(slam.trajectory(i).size(), 3u);
+  }
 
   slam.duplicateParticle(4);
   for (std::size_t i = 0; i < 6; ++i) {
