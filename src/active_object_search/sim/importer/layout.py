@@ -28,9 +28,11 @@ from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from active_object_search.core.geometry import point_segment_distances
 from active_object_search.sim.importer.labels import LabelMap
 from active_object_search.sim.importer.options import ImportOptions
 from active_object_search.sim.importer.r2v import Plan
+from active_object_search.sim.world import polygon_area
 
 #: raster cell of the room reconstruction (m); 2.5 cm is about one R2V pixel
 RASTER_CELL = 0.025
@@ -231,7 +233,7 @@ def build_layout(plan: Plan, labels: LabelMap, opts: ImportOptions) -> Layout:
         areas = _split_areas(mask, frame, entries, poly, opts.simplify) \
             if len(set(types)) > 1 else []
         if areas:   # the room's own type: that of its largest area
-            main = max(areas, key=lambda a: abs(_signed_area(a[1])))[0]
+            main = max(areas, key=lambda a: abs(polygon_area(a[1])))[0]
         else:
             main = max(set(types), key=lambda t: (types.count(t), -types.index(t)))
         base = entries[types.index(main)][0]
@@ -273,23 +275,19 @@ def _mask_polygon(mask: np.ndarray, frame: _Frame, simplify: float) -> Optional[
     if len(approx) < 3:
         return None
     poly = frame.cell_to_world(approx)
-    if _signed_area(poly) < 0:
+    if polygon_area(poly) < 0:
         poly = poly[::-1].copy()
     if not is_simple_polygon(poly):
         return None
     return poly
 
 
-def _signed_area(poly: np.ndarray) -> float:
-    x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
-
-
 def is_simple_polygon(poly: np.ndarray) -> bool:
-    """True when no two non-adjacent edges of the closed polygon cross or touch
-    (vectorised orientation test over all edge pairs)."""
+    """True when no two non-adjacent edges of the closed polygon cross properly
+    (vectorised orientation test over all edge pairs; edges that only touch at a point
+    pass)."""
     n = len(poly)
-    if n < 3 or abs(_signed_area(poly)) < 1e-9:
+    if n < 3 or abs(polygon_area(poly)) < 1e-9:
         return False
     a = poly
     b = np.roll(poly, -1, axis=0)
@@ -333,14 +331,10 @@ def _split_areas(mask: np.ndarray, frame: _Frame, entries, poly: np.ndarray,
 
 def _closest_on_polygon(poly: np.ndarray, p: np.ndarray) -> Tuple[np.ndarray, float, float]:
     """Closest point of the outline to ``p``, its distance and the edge direction."""
-    a = poly
-    ab = np.roll(poly, -1, axis=0) - a
-    l2 = np.maximum((ab ** 2).sum(axis=1), 1e-12)
-    t = np.clip(((p - a) * ab).sum(axis=1) / l2, 0.0, 1.0)
-    c = a + t[:, None] * ab
-    d = np.linalg.norm(c - p, axis=1)
-    k = int(np.argmin(d))
-    return c[k], float(d[k]), math.atan2(ab[k, 1], ab[k, 0])
+    ab = np.roll(poly, -1, axis=0) - poly
+    dist, t = point_segment_distances(p, poly, poly + ab)
+    k = int(np.argmin(dist[0]))
+    return poly[k] + t[0, k] * ab[k], float(dist[0, k]), math.atan2(ab[k, 1], ab[k, 0])
 
 
 def _doorways(plan: Plan, frame: _Frame, regions: np.ndarray, room_of_region: Dict[int, str],
