@@ -1,6 +1,7 @@
 #include "active_object_search/slam/slam_options.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace aos {
@@ -66,6 +67,10 @@ void setSlamOption(SlamOptions* options, const std::string& name, double value) 
   if (f.integer) {
     if (std::floor(value) != value)
       throw std::invalid_argument("SLAM option '" + name + "' must be an integer");
+    // A double outside int's range would make the cast below undefined behaviour.
+    if (value < static_cast<double>(std::numeric_limits<int>::min()) ||
+        value > static_cast<double>(std::numeric_limits<int>::max()))
+      throw std::invalid_argument("SLAM option '" + name + "' is out of the integer range");
     *f.get_int(options) = static_cast<int>(value);
   } else {
     *f.get(options) = value;

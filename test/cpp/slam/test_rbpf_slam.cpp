@@ -182,6 +182,9 @@ TEST(SlamOptions, SlamGmappingNamesAndErrors) {
   EXPECT_EQ(o.matcher.lstep, 0.02);
   EXPECT_EQ(o.matcher.kernel_size, 2);
   EXPECT_THROW(setSlamOption(&o, "kernelSize", 1.5), std::invalid_argument);
+  EXPECT_THROW(setSlamOption(&o, "particles", 1e10), std::invalid_argument);  // > INT_MAX
+  EXPECT_THROW(setSlamOption(&o, "lskip", -3e9), std::invalid_argument);
+  EXPECT_EQ(o.particles, 30);
   EXPECT_THROW(setSlamOption(&o, "no_such", 1.0), std::invalid_argument);
   SlamOptions bad;
   bad.particles = 0;
