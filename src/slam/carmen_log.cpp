@@ -65,7 +65,8 @@ std::vector<CarmenScan> readCarmenLog(const std::string& path) {
   char buf[65536];
   while (gzgets(f.get(), buf, sizeof(buf)) != nullptr) {
     line += buf;
-    if (line.back() != '\n' && !gzeof(f.get())) continue;  // longer than the buffer
+    // longer than the buffer (an embedded NUL can leave the line empty: no back() then)
+    if (!line.empty() && line.back() != '\n' && !gzeof(f.get())) continue;
     parseInto(&out, line, path, ++line_no);
     line.clear();
   }
