@@ -63,6 +63,14 @@ def test_relation_metric_on_a_hand_built_trajectory():
     assert e.trans_mean == pytest.approx((0.3 + math.hypot(*d3)) / 4)
     assert e.rot_mean_deg == pytest.approx(math.degrees(0.01))
     assert e.rot_std_deg == pytest.approx(math.degrees(np.std([0, .02, 0, .02], ddof=1)))
+    # sample standard deviation (n - 1) of the four translational errors, by hand
+    h = math.hypot(*d3)
+    m = (0.3 + h) / 4
+    assert e.trans_std == pytest.approx(math.sqrt((3 * (0.1 - m) ** 2 + (h - m) ** 2) / 3))
+    # relation ends up to 0.1 s off a pose stamp still take the nearest pose
+    shifted = relations.Relations(t1=rel.t1 + 0.09, t2=rel.t2 - 0.04, delta=rel.delta)
+    np.testing.assert_allclose(relations.relation_errors(stamps, est, shifted).trans, e.trans,
+                               atol=1e-12)
 
 
 def test_relation_ends_match_the_nearest_stamp_in_unsorted_order():
