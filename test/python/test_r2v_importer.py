@@ -213,3 +213,33 @@ def test_cli_summary_counts_and_last_line(tmp_path):
     assert os.path.isfile(tmp_path / "out" / world_file)
     picture = tmp_path / "out" / "figures" / world_file.replace(".yaml", ".png")
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"   # render_world's picture
+
+
+def test_absurd_extent_is_skipped_before_the_raster_is_made():
+    # one stray coordinate 10^6 px = 25 km away at 0.025 m/px
+    text = two_room_plan() + wall(0, 0, 1000000, 0) + "\n"
+    with pytest.raises(PlanSkipped) as err:
+        build_layout(parse_plan(text), label_map(), FIXED)
+    assert err.value.reason == "too_large"
+
+
+def test_cli_skips_an_undecodable_file_and_refuses_bad_options(tmp_path, capsys):
+    src = tmp_path / "plans"
+    src.mkdir()
+    (src / "0001.txt").write_text(three_room_plan())
+    (src / "0002.txt").write_bytes(b"0 0 10 0 wall 1 1\n\xff\xfe garbage\n")
+    cfg = tmp_path / "fixed.yaml"
+    cfg.write_text("scale_mode: fixed\nscale_m_per_px: 0.025\n")
+    out = tmp_path / "out"
+    assert cli.main(["--r2v", str(src), "--out", str(out), "--config", str(cfg)]) == 0
+    summary = yaml.safe_load((out / "summary.yaml").read_text())
+    assert summary["imported"] == 1 and summary["skipped"] == 1
+    assert summary["skipped_plans"][0]["reason"] == "parse_error"
+    assert "UTF-8" in summary["skipped_plans"][0]["detail"]
+    for bad in ("scale_mode: guess\n", "door_widht: 0.8\n", "- 1\n- 2\n"):
+        cfg.write_text(bad)
+        with pytest.raises(SystemExit) as exit_:
+            cli.main(["--r2v", str(src), "--out", str(out), "--config", str(cfg)])
+        assert exit_.value.code == 2   # argparse's usage error, not a traceback
+    err = capsys.readouterr().err
+    assert "scale_mode" in err and "door_widht" in err and "mapping" in err

@@ -21,7 +21,7 @@ import yaml
 from active_object_search.core.params import from_dict
 from active_object_search.sim.importer.build import import_plan
 from active_object_search.sim.importer.layout import PlanSkipped
-from active_object_search.sim.importer.options import ImportOptions
+from active_object_search.sim.importer.options import ImportOptions, check_options
 from active_object_search.sim.importer.r2v import R2VParseError
 
 
@@ -34,13 +34,15 @@ def plan_name(path: str) -> str:
     return re.sub(r"[^A-Za-z0-9_]", "_", "_".join(["r2v"] + folders + [stem]))
 
 
-def iter_plans(source: str) -> Iterator[Tuple[str, str]]:
-    """(path, text) of every ``.txt`` plan in a file, folder or tar archive, sorted."""
+def iter_plans(source: str) -> Iterator[Tuple[str, bytes]]:
+    """(path, raw bytes) of every ``.txt`` plan in a file, folder or tar archive, sorted
+    (decoded by :func:`decode_plan`, so one undecodable file is a skipped plan, not the
+    end of the run)."""
     if os.path.isdir(source):
         paths = sorted(os.path.join(d, f) for d, _, fs in os.walk(source) for f in fs
                        if f.endswith(".txt"))
         for p in paths:
-            with open(p, encoding="utf-8") as handle:
+            with open(p, "rb") as handle:
                 yield os.path.abspath(p), handle.read()
     elif tarfile.is_tarfile(source):
         with tarfile.open(source) as tar:
@@ -49,10 +51,19 @@ def iter_plans(source: str) -> Iterator[Tuple[str, str]]:
             for m in members:
                 handle = tar.extractfile(m)
                 if handle is not None:
-                    yield m.name, handle.read().decode("utf-8")
+                    yield m.name, handle.read()
     else:
-        with open(source, encoding="utf-8") as handle:
+        with open(source, "rb") as handle:
             yield source, handle.read()
+
+
+def decode_plan(path: str, raw: bytes) -> str:
+    """The text of a plan file; :class:`R2VParseError` when it is not UTF-8 text."""
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise R2VParseError("%s: not a UTF-8 text file (byte %d): %s"
+                            % (path, err.start, err.reason)) from None
 
 
 def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[int] = None,
@@ -63,13 +74,14 @@ def run(source: str, out: str, seed: int, opts: ImportOptions, limit: Optional[i
     skipped: List[dict] = []
     bedrooms: List[float] = []   # m2 of bedrooms (without a second label)
     doors: List[float] = []      # m, hinged doors between two rooms
-    for k, (path, text) in enumerate(iter_plans(source)):
+    for k, (path, raw) in enumerate(iter_plans(source)):
         if limit is not None and k >= limit:
             break
         name = plan_name(path)
         plan_seed = (seed * 1000003 + zlib.crc32(name.encode())) % (2 ** 32)
         try:
-            result = import_plan(text, name, opts, seed=plan_seed, source=path)
+            result = import_plan(decode_plan(path, raw), name, opts, seed=plan_seed,
+                                 source=path)
         except (PlanSkipped, R2VParseError) as err:
             reason = getattr(err, "reason", "parse_error")
             skipped.append({"plan": path, "reason": reason, "detail": str(err)})
@@ -160,13 +172,23 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = parser.parse_args(argv)
     values = {}
     if args.config:
-        with open(args.config, encoding="utf-8") as handle:
-            values = yaml.safe_load(handle) or {}
+        try:
+            with open(args.config, encoding="utf-8") as handle:
+                values = yaml.safe_load(handle) or {}
+        except (OSError, yaml.YAMLError) as err:
+            parser.error("--config %s: %s" % (args.config, err))
+        if not isinstance(values, dict):
+            parser.error("--config %s: expected a mapping of ImportOptions fields, got %s"
+                         % (args.config, type(values).__name__))
     if args.scale_mode:
         values["scale_mode"] = args.scale_mode
     if args.scale is not None:
         values["scale_m_per_px"] = args.scale
-    opts = from_dict(ImportOptions, values)
+    try:
+        opts = from_dict(ImportOptions, values)
+        check_options(opts)
+    except (TypeError, ValueError) as err:
+        parser.error("options: %s" % err)
     if not os.path.exists(args.r2v):
         parser.error("no such file or folder: %s" % args.r2v)
     run(args.r2v, args.out, args.seed, opts, args.limit, figures=args.figures)

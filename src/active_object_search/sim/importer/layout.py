@@ -43,6 +43,10 @@ HINGED_DOOR_TYPES = (1, 2)
 #: labelled closet without a door segment; such a closet is dropped, not the plan
 DOORLESS_OK = ("closet",)
 _PAD = 8  # raster cells of outside around the plan
+#: a plan wider or deeper than this (m, after scaling) is refused before its raster is
+#: allocated: a stray coordinate or a wrong scale, not a home (the 640 shared plans are
+#: at most 47 m)
+MAX_PLAN_EXTENT = 100.0
 
 
 class PlanSkipped(Exception):
@@ -174,6 +178,11 @@ def build_layout(plan: Plan, labels: LabelMap, opts: ImportOptions) -> Layout:
         raise PlanSkipped("no_labels", "no room label boxes")
     scale = plan_scale(plan, opts)
     frame = _make_frame(plan, scale)
+    extent = max(frame.width, frame.height) * RASTER_CELL
+    if extent > MAX_PLAN_EXTENT:
+        raise PlanSkipped("too_large", "the plan spans %.0f m at %.4f m/px (more than "
+                          "%.0f m: a stray coordinate or a wrong scale)"
+                          % (extent, scale, MAX_PLAN_EXTENT))
     notes: List[str] = []
 
     wall_img = np.zeros((frame.height, frame.width), np.uint8)
