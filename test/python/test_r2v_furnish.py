@@ -166,3 +166,42 @@ def test_same_seed_same_home_other_seed_other_home(worlds):
     assert again.world == worlds[0].world
     layouts = {tuple(f["name"] for f in r.world["furniture"]) for r in worlds}
     assert len(layouts) > 1
+
+
+def test_forced_receptacle_contents_still_obey_the_room_priors():
+    """With ProcTHOR's receptacle lists forced to p = 1, the room weights alone decide:
+    ProcTHOR gives Spoon and Knife weight 2 in kitchens and 0 in living rooms, and
+    RemoteControl 0 in kitchens and 2 in living rooms; so the kitchen counter carries a
+    spoon and a knife but no remote, the sofa a remote but no spoon. A toilet made
+    certain in kitchens by the priors still comes only from the plan."""
+    import copy
+    import dataclasses
+    from active_object_search.sim.importer.furnish import furnish
+    from active_object_search.sim.importer.labels import label_map, priors
+    from active_object_search.sim.importer.layout import build_layout
+    from active_object_search.sim.importer.r2v import parse_plan
+
+    base = priors()
+    placement = copy.deepcopy(base.placement)
+    placement["inKitchens"]["Toilet"] = 2
+    receptacles = dict(base.receptacles)
+    forced = {"Spoon": 1.0, "Knife": 1.0, "RemoteControl": 1.0}
+    receptacles["CounterTop"] = receptacles["Sofa"] = forced
+    presence = copy.deepcopy(base.presence)
+    presence["living_room"]["Sofa"] = 1.0
+    presence["kitchen"]["Toilet"] = 1.0
+    pri = dataclasses.replace(base, placement=placement, receptacles=receptacles,
+                              presence=presence)
+    layout = build_layout(parse_plan(home_plan()), label_map(), FIXED)
+    for seed in range(3):
+        furn = furnish(layout, np.random.default_rng(seed), FIXED, pri)
+        kinds = {f.name: f.thor_type for f in furn.furniture}
+        on = {}
+        for o in furn.objects:
+            on.setdefault(kinds[o.support], set()).add(o.coco)
+        assert on["CounterTop"] == {"spoon", "knife"}
+        sofas = [f for f in furn.furniture if f.thor_type == "Sofa"]
+        assert len(sofas) == 1 and sofas[0].room.startswith("living_room")
+        assert on["Sofa"] == {"remote"}
+        toilets = [f for f in furn.furniture if f.thor_type == "Toilet"]
+        assert [t.room for t in toilets] == ["bathroom_1"]   # the plan's, nothing else
