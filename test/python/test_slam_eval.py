@@ -35,6 +35,10 @@ def test_carmen_reader_names_a_malformed_line(tmp_path):
     p.write_text(_flaser([1.0, 2.0], 0, 0, 0, 1.0) + "FLASER 3 1.0 2.0\n")
     with pytest.raises(carmen.CarmenFormatError, match="bad.clf:2"):
         carmen.read_carmen(p)
+    # a zero-beam line parsed as a scan without beams before the count was checked
+    p.write_text("FLASER 0 0 0 0 0 0 0 5.0 host 5.0\n")
+    with pytest.raises(carmen.CarmenFormatError, match="bad.clf:1.*not positive"):
+        carmen.read_carmen(p)
 
 
 def test_pose_helpers_invert_each_other():
@@ -79,6 +83,8 @@ def test_relation_ends_match_the_nearest_stamp_in_unsorted_order():
     assert idx.tolist() == [1, 4, 3, 1]  # of two equal stamps the first in file order
     with pytest.raises(ValueError, match="within 0.1"):
         relations.nearest_index(stamps, np.array([7.0]))
+    with pytest.raises(ValueError, match="no pose stamps"):
+        relations.nearest_index(np.array([]), np.array([1.0]))
 
 
 def test_read_relations(tmp_path):

@@ -43,6 +43,8 @@ def read_carmen(path: str | Path) -> CarmenLog:
             tok = line.split()
             try:
                 n = int(tok[1])
+                if n < 1:
+                    raise CarmenFormatError(f"beam count {n} is not positive")
                 if len(tok) < 2 + n + 7:
                     raise CarmenFormatError(f"expected {2 + n + 7} fields, got {len(tok)}")
                 r = [float(v) for v in tok[2:2 + n]]

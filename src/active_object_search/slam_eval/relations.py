@@ -55,6 +55,8 @@ def nearest_index(stamps: np.ndarray, t: np.ndarray, max_dt: float = 0.1) -> np.
     Raises ValueError when some t has no stamp within max_dt."""
     stamps = np.asarray(stamps, dtype=float)
     t = np.asarray(t, dtype=float)
+    if len(stamps) == 0:
+        raise ValueError("no pose stamps to match relation times against")
     order = np.argsort(stamps, kind="stable")
     sorted_stamps = stamps[order]
     pos = np.clip(np.searchsorted(sorted_stamps, t), 1, len(stamps) - 1) if len(stamps) > 1 \
