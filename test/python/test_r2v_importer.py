@@ -139,6 +139,22 @@ def test_two_rooms_and_their_door():
     assert abs(math.sin(d.yaw)) == pytest.approx(1.0)   # the wall runs along y
 
 
+def test_door_in_a_horizontal_wall():
+    layout = build_layout(parse_plan(three_room_plan(), "three"), label_map(), FIXED)
+    rooms = rooms_by_type(layout)
+    bath = rooms["shower"]
+    # bathroom x 120-200 px, image y -80..0: 2 x 2 m
+    assert 0.5 * abs(np.dot(bath.polygon[:, 0], np.roll(bath.polygon[:, 1], -1))
+                     - np.dot(bath.polygon[:, 1], np.roll(bath.polygon[:, 0], -1))) \
+        == pytest.approx(4.0, abs=0.25)
+    d = [d for d in layout.doorways if bath.name in d.rooms]
+    assert len(d) == 1 and set(d[0].rooms) == {bath.name, rooms["kitchen"].name}
+    # image x 144-176 -> 3.6-4.4 m, centre 4.0; image y 0 -> world y (160 - 0) * 0.025
+    assert d[0].center == pytest.approx([4.0, 4.0], abs=0.04)
+    assert d[0].width == pytest.approx(0.8)
+    assert abs(math.cos(d[0].yaw)) == pytest.approx(1.0)   # the wall runs along x
+
+
 def test_room_with_two_labels_becomes_two_areas():
     text = two_room_plan().replace("kitchen", "living_room") + label("kitchen", 30, 20) + "\n"
     layout = build_layout(parse_plan(text), label_map(), FIXED)
