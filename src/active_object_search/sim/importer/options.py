@@ -35,8 +35,9 @@ class ImportOptions:
     sliver_area: float = param(0.15, "m^2", lo=0.0, hi=2.0, section="",
                                doc="free regions smaller than this (between a door line "
                                    "and its wall, between doubled walls) count as wall")
-    simplify: float = param(1.5, "px", lo=0.0, hi=10.0, section="",
-                            doc="cv2.approxPolyDP tolerance of the room outlines")
+    simplify: float = param(1.5, "cells", lo=0.0, hi=10.0, section="",
+                            doc="cv2.approxPolyDP tolerance of the room outlines, in "
+                                "cells of the 2.5 cm reconstruction raster (not plan px)")
     min_room_area: float = param(0.5, "m^2", lo=0.0, hi=10.0, section="",
                                  doc="labelled regions smaller than this are dropped")
     # --- robot and furnishing
