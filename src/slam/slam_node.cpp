@@ -1,6 +1,7 @@
 #include "slam_node.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -130,7 +131,16 @@ bool SlamNode::initialize(const sensor_msgs::LaserScan& scan) {
   beams_ = scan.ranges.size();
   angle_min_ = scan.angle_min;
   angle_increment_ = scan.angle_increment;
-  slam_ = std::make_unique<RbpfSlam>(so, toPose2(odom.transform));
+  try {
+    slam_ = std::make_unique<RbpfSlam>(so, toPose2(odom.transform));
+  } catch (const std::invalid_argument& e) {
+    // e.g. range_max <= 0.01 leaves no usable range, or a non-finite odometry pose: the
+    // filter cannot be set up from this scan (uncaught, this ended the node)
+    drop("unusable_first_scan");
+    ROS_ERROR_THROTTLE(5.0, "slam_node: cannot set the filter up from the first scan "
+                       "(range_max %f): %s", scan.range_max, e.what());
+    return false;
+  }
   {
     std::lock_guard<std::mutex> lock(transform_mutex_);
     map_to_odom_ = Pose2{};
