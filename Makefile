@@ -47,15 +47,16 @@ venv: $(VENV)/.requirements.stamp
 	@echo "[setup] venv: $(VENV) up to date"
 
 build: | $(VENV)/bin/python
-	@# The package in the workspace is a folder of links to the repository's top-level
-	@# entries (not one link to the root, which would contain .ws itself and send
-	@# rosrun's `find -L` round a file-system loop).
+	@# Builds everything, gtest binaries included ('tests'), so a changed test never runs
+	@# stale. The package in the workspace is a folder of links to the repository's
+	@# top-level entries (not one link to the root, which would contain .ws itself and
+	@# send rosrun's `find -L` round a file-system loop).
 	@[ ! -L $(WS)/src/active_object_search ] || rm $(WS)/src/active_object_search
 	@mkdir -p $(WS)/src/active_object_search
 	@find $(WS)/src/active_object_search -maxdepth 1 -xtype l -delete
 	@for f in $(ROOT)/*; do ln -sfn "$$f" $(WS)/src/active_object_search/; done
 	@cd $(WS) && flock $(WS)/.build.lock \
-	  catkin_make -DPYTHON_EXECUTABLE=$(SYS_PYTHON) -DCMAKE_BUILD_TYPE=Release \
+	  catkin_make all tests -DPYTHON_EXECUTABLE=$(SYS_PYTHON) -DCMAKE_BUILD_TYPE=Release \
 	    -DCATKIN_ENABLE_TESTING=ON > $(WS)/build.log 2>&1 \
 	  || { tail -n 60 $(WS)/build.log; echo "[build] FAILED, full log: .ws/build.log"; exit 1; }
 	@echo "[build] catkin workspace .ws built"
