@@ -131,6 +131,7 @@ bool SlamNode::initialize(const sensor_msgs::LaserScan& scan) {
   beams_ = scan.ranges.size();
   angle_min_ = scan.angle_min;
   angle_increment_ = scan.angle_increment;
+  range_max_ = scan.range_max;
   try {
     slam_ = std::make_unique<RbpfSlam>(so, toPose2(odom.transform));
   } catch (const std::invalid_argument& e) {
@@ -156,13 +157,17 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
   ++scan_count_;
   if (options_.throttle_scans > 1 && scan_count_ % options_.throttle_scans != 0) return;
   if (!slam_ && !initialize(*scan)) return;
+  // range_max too: the no-return and maximum ranges were fixed from the first scan, and a
+  // later scan with another range_max would clear or mark space with the wrong ranges
   if (scan->ranges.size() != beams_ || std::fabs(scan->angle_min - angle_min_) > 1e-6 ||
-      std::fabs(scan->angle_increment - angle_increment_) > 1e-9) {
+      std::fabs(scan->angle_increment - angle_increment_) > 1e-9 ||
+      !(std::fabs(scan->range_max - range_max_) <= 1e-6)) {
     const std::size_t n = drop("wrong_beam_geometry");
-    ROS_ERROR_THROTTLE(5.0, "slam_node: scan with %zu beams (angle_min %f, increment %f) "
-                       "rejected: the filter was set up for %zu beams (%f, %f); %zu rejected",
-                       scan->ranges.size(), scan->angle_min, scan->angle_increment, beams_,
-                       angle_min_, angle_increment_, n);
+    ROS_ERROR_THROTTLE(5.0, "slam_node: scan with %zu beams (angle_min %f, increment %f, "
+                       "range_max %f) rejected: the filter was set up for %zu beams (%f, %f, "
+                       "%f); %zu rejected", scan->ranges.size(), scan->angle_min,
+                       scan->angle_increment, scan->range_max, beams_, angle_min_,
+                       angle_increment_, range_max_, n);
     return;
   }
   geometry_msgs::TransformStamped odom;

@@ -69,7 +69,7 @@ class SlamNode {
 
   std::unique_ptr<RbpfSlam> slam_;
   std::size_t beams_ = 0;
-  double angle_min_ = 0.0, angle_increment_ = 0.0;
+  double angle_min_ = 0.0, angle_increment_ = 0.0, range_max_ = 0.0;
   bool upside_down_ = false;
   double no_return_range_ = 0.0;
   std::size_t scan_count_ = 0;

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """rostest for slam_node (see slam_node_first_scan.test): an unusable first scan is a counted
-drop, not the end of the node."""
+drop, not the end of the node; a later scan with another range_max is rejected."""
 import sys
 import time
 import unittest
@@ -77,6 +77,13 @@ class FirstScanTest(unittest.TestCase):
         data = self.maps[-1].data
         self.assertIn(100, data)  # the 21 endpoints 2 m away are walls
         self.assertIn(0, data)    # and the cells before them free
+        # a later scan with another range_max would map with the wrong no-return range:
+        # rejected and counted, like a changed beam count
+        before = self.counts.get("wrong_beam_geometry", 0)
+        self._tick()
+        self._scan(4.0, [2.0] * 21)
+        self.assertTrue(self._drive_clock_until(
+            lambda: self.counts.get("wrong_beam_geometry", 0) == before + 1), self.counts)
 
 
 if __name__ == "__main__":
