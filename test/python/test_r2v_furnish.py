@@ -205,3 +205,36 @@ def test_forced_receptacle_contents_still_obey_the_room_priors():
         assert on["Sofa"] == {"remote"}
         toilets = [f for f in furn.furniture if f.thor_type == "Toilet"]
         assert [t.room for t in toilets] == ["bathroom_1"]   # the plan's, nothing else
+
+
+def test_receptacle_in_a_kitchen_area_carries_kitchen_things():
+    """A bedroom with a second (kitchen) label near its top-left corner and a counter
+    drawn there: the counter stands in the kitchen area, so with its receptacle list
+    forced to p = 1 it carries a spoon and a knife (kitchen weight 2) but no remote
+    (kitchen weight 0, bedroom weight 1), whatever the room's own type."""
+    import copy
+    import dataclasses
+    from active_object_search.sim.importer.furnish import furnish
+    from active_object_search.sim.importer.labels import label_map, priors
+    from active_object_search.sim.importer.layout import build_layout
+    from active_object_search.sim.importer.r2v import parse_plan
+
+    plan = "\n".join(rect(0, 0, 200, 160) + [
+        "120 0 120 60 wall 1 1", "120 92 120 160 wall 1 1", "120 60 120 92 door 1 1",
+        "50 75 70 85 bedroom 1 1", "20 15 40 25 kitchen 1 1", "150 75 170 85 living_room 1 1",
+        # counter x 4-60 px, image y 4-28 px: world x 0.1-1.5 m, y 3.3-3.9 m, next to
+        # the kitchen label (0.75, 3.5 m), far from the bedroom label (1.5, 2.0 m)
+        "4 4 60 28 cooking_counter 1 1"]) + "\n"
+    base = priors()
+    receptacles = dict(base.receptacles)
+    receptacles["CounterTop"] = {"Spoon": 1.0, "Knife": 1.0, "RemoteControl": 1.0}
+    pri = dataclasses.replace(base, receptacles=receptacles)
+    layout = build_layout(parse_plan(plan), label_map(), FIXED)
+    left = [r for r in layout.rooms if len(r.labels) == 2][0]
+    assert sorted(t for t, _ in left.areas) == ["bedroom", "kitchen"]
+    for seed in range(3):
+        furn = furnish(layout, np.random.default_rng(seed), FIXED, pri)
+        counter = [f for f in furn.furniture if f.thor_type == "CounterTop"]
+        assert len(counter) == 1 and counter[0].room == left.name
+        assert {o.coco for o in furn.objects if o.support == counter[0].name} == \
+            {"spoon", "knife"}

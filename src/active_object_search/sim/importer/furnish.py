@@ -8,8 +8,9 @@ Per room of a type the priors know (kitchen, living_room, bedroom, shower):
    the category, biggest first; ProcTHOR's ``onEdge``/``inCorner`` flags put it against a
    wall (back to the wall), ``inMiddle`` anywhere. Sanitary types come only from the plan.
 3. Small objects: on each receptacle, every type of ProcTHOR's receptacle list is drawn
-   with its probability, when it has a COCO class and ProcTHOR allows it in this room
-   category (so no spoon in a bedroom, no toilet outside a bathroom).
+   with its probability, when it has a COCO class and ProcTHOR allows it in the room
+   category where the receptacle stands (the area's, in a room with two labels), so no
+   spoon in a bedroom.
 A piece is placed only where its footprint is free (no overlap, half a wall off the
 outline, doorway clearance kept) and where the room stays navigable for the robot:
 every doorway of the room stays in one connected region of cells farther than the
@@ -242,8 +243,11 @@ def furnish(layout: Layout, rng: np.random.Generator, opts: ImportOptions,
                         furniture.append(item)
                         placed_here.append(item)
                         break
-        # 3. small objects on the receptacles
+        # 3. small objects on the receptacles, by the room type where the receptacle
+        # stands (the area's type in a room with two labels: the counter in the kitchen
+        # area of a living room carries kitchen things)
         for item in placed_here:
+            here = _type_at(room, item.center)
             contents = dict(pri.receptacles.get(item.thor_type, {}))
             comp = companions.get(item.thor_type)
             for small, p in sorted(contents.items()):
@@ -253,13 +257,21 @@ def furnish(layout: Layout, rng: np.random.Generator, opts: ImportOptions,
                 ts = types.get(small)
                 if ts is None or ts.kind != "object" or ts.coco is None:
                     continue
-                if key is None or pri.room_weight(room.room_type, small) <= 0:
+                if pri.room_weight(here, small) <= 0:   # 0 where ProcTHOR has no such room
                     continue
                 if rng.random() < p:
                     _put_on(item, small, ts.coco, objects, rng)
             if comp is not None and rng.random() < comp[1]:
                 _put_on(item, comp[0], types[comp[0]].coco, objects, rng)
     return Furnishing(furniture, objects, notes)
+
+
+def _type_at(room: RoomShape, xy: np.ndarray) -> str:
+    """Room type at ``xy``: that of the area containing it, else the room's own."""
+    for rtype, poly in room.areas:
+        if MplPath(poly).contains_point(xy):
+            return rtype
+    return room.room_type
 
 
 def _put_on(item: PlacedFurniture, small: str, coco: str, objects: List[PlacedObject],
