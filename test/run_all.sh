@@ -5,6 +5,8 @@
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
+# ROS logs of the test runs stay in the workspace (and work where HOME is unset)
+export ROS_HOME="${ROS_HOME:-$root/.ws/ros_home}"
 results="$root/.ws/test_results_all"
 rm -rf "$results" "$root/.ws/build/test_results"
 mkdir -p "$results"

@@ -83,7 +83,9 @@ class PerceptionNodes(unittest.TestCase):
             for _ in range(200):                 # up to 20 s of wall time
                 if len(seq) >= count or rospy.is_shutdown():
                     break
-                self.tick()
+                # let sim time creep on: a node whose tf lookup raced ahead of the tf
+                # message waits in tf2's sim-time rate loop until the clock moves
+                self.tick(0.01)
                 self.cond.wait(0.1)
         self.assertGreaterEqual(len(seq), count, what)
 
@@ -118,8 +120,10 @@ class PerceptionNodes(unittest.TestCase):
             self.tick(0.1)
             self.tf.sendTransform(transform("odom", "base_footprint", 0, 0, 0, self.now))
             self.pub_scan.publish(scan(self.now, ranges))
+            # one scan at a time through both nodes: six scans published back to back
+            # could overflow a subscriber queue on a slow machine
             self.wait_for(self.filtered, i + 1, "scan_filter output %d" % i)
-        self.wait_for(self.costmap, 6, "scan_costmap output")
+            self.wait_for(self.costmap, i + 1, "scan_costmap output %d" % i)
 
         for i, msg in enumerate(self.filtered[:6]):
             self.assertEqual(len(msg.ranges), N - 20)              # 10 beams each side
