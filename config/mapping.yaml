@@ -3,16 +3,16 @@
 # Loaded by active_object_search.core.options.load_mapping(); the C++ mapping node reads
 # the same keys from its private namespace.
 mapping:
-  particles: 30                     # 4.3: RBPF particles (slam_gmapping default)
+  particles: 30                     # 4.3 (choice): RBPF particles, slam_gmapping's default
   resolution_2d: 0.05               # 5.5 (choice): [m] 2D navigation / room-type map cells
   resolution_3d: 0.1                # 5.5.2 (choice): [m] OctoMap and Object-Map voxels
-  occupancy_threshold: 0.5          # 5.5.1: OctoMap nodes above it are projected down
+  occupancy_threshold: 0.5          # 5.5.1 (choice): OctoMap nodes above it are projected down
   ground_margin: 0.05               # 6.5.2 (choice): [m] points below are ground (clear only)
   object_prior: 0.01                # 5.5.2 (choice): P(O_c^o | occ_c), Eq. 5.3 prior
   v_hit: 0.7                        # 5.5.2 (choice): Eq. 5.5 weight of a detection
   v_miss: 0.005                     # 5.5.2 (choice): Eq. 5.5 false-negative term
   v_eq: 0.3                         # 5.5.3 (choice): diagonal V_eq of P(R_c | R_I), Eq. 5.9
-  room_type_view_range: 3.5         # 5.5.3: [m] cells in the view cone up to this range
+  room_type_view_range: 3.5         # 5.5.3 (choice): [m] cells in the view cone up to this range
   gaussian_sigma: 0.5               # 5.5.5 (choice): [m] kernel G of Eq. 5.11
   n_v: 400.0                        # 5.5.5 (choice): cells seen in a dataset image, Eq. 5.12
   min_probability_factor: 0.5       # 5.5.5: floor = half the room-type based probability

@@ -57,10 +57,10 @@ class RobotOptions:
 @dataclasses.dataclass(frozen=True)
 class MappingOptions:
     """Semantic room maps, thesis 5.5.1-5.5.5."""
-    particles: int = param(30, "", lo=1, hi=1000, section="4.3 (slam_gmapping default)")
+    particles: int = param(30, "", lo=1, hi=1000, section="4.3 (choice: slam_gmapping default)")
     resolution_2d: float = param(0.05, "m", lo=0.005, hi=1.0, section="5.5 (choice)")
     resolution_3d: float = param(0.1, "m", lo=0.01, hi=1.0, section="5.5.2 (choice)")
-    occupancy_threshold: float = param(0.5, "", lo=0.0, hi=1.0, section="5.5.1")
+    occupancy_threshold: float = param(0.5, "", lo=0.0, hi=1.0, section="5.5.1 (choice)")
     ground_margin: float = param(0.05, "m", lo=0.0, hi=0.5, section="6.5.2 (choice)")
     object_prior: float = param(0.01, "", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
                                 section="5.5.2 (choice)", doc="P(O_c^o | occ_c), Eq. 5.3")
@@ -69,7 +69,7 @@ class MappingOptions:
                           doc="Eq. 5.5")
     v_eq: float = param(0.3, "", lo=0.0, hi=1.0, lo_open=True,
                         section="5.5.3 (choice)", doc="diagonal of P(R_c|R_I), Eq. 5.9")
-    room_type_view_range: float = param(3.5, "m", lo=0.1, section="5.5.3")
+    room_type_view_range: float = param(3.5, "m", lo=0.1, section="5.5.3 (choice)")
     gaussian_sigma: float = param(0.5, "m", lo=0.01, section="5.5.5 (choice)",
                                   doc="kernel G of Eq. 5.11")
     n_v: float = param(400.0, "cells", lo=1.0, section="5.5.5 (choice)",
