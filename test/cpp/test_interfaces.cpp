@@ -1,5 +1,8 @@
 // Every generated message, service and action type of the package can be included from
-// C++ and survives a serialisation round trip with its field values (foundation issue).
+// C++, and the composite ones survive a serialisation round trip with their field values
+// (foundation issue). ObjectProbabilityMap's flat index (x + size_x * (y + size_y * z)) is
+// tested with the mapping code that fills it, not here: writing and reading the same
+// element tested nothing.
 #include <gtest/gtest.h>
 
 #include <ros/serialization.h>
@@ -72,19 +75,6 @@ TEST(Interfaces, TopologicalMapResponseRoundTrip) {
   EXPECT_FLOAT_EQ(back.rooms[0].to_doorway_times[1], 7.5f);
   EXPECT_EQ(back.doorways[0].room2, -1);
   EXPECT_FLOAT_EQ(back.doorways[0].traverse_times[0], -1.0f);
-}
-
-TEST(Interfaces, ObjectProbabilityMapIndexing) {
-  aos::ObjectProbabilityMap::Response res;
-  res.size_x = 2;
-  res.size_y = 3;
-  res.size_z = 4;
-  res.data.assign(res.size_x * res.size_y * res.size_z, 0.0f);
-  // documented index: x + size_x * (y + size_y * z)
-  res.data[1 + 2 * (2 + 3 * 3)] = 0.5f;
-  const aos::ObjectProbabilityMap::Response back = roundTrip(res);
-  EXPECT_FLOAT_EQ(back.data[23], 0.5f);
-  EXPECT_EQ(back.data.size(), 24u);
 }
 
 TEST(Interfaces, ActionConstantsAndTypes) {
