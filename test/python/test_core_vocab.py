@@ -79,13 +79,24 @@ def test_id_out_of_range():
 
 
 def test_bad_class_file_names_line(tmp_path):
+    # errors name the line of the file (comments and blank lines counted), not the data row
     bad = tmp_path / "classes.txt"
-    bad.write_text("# header\nperson\t1\tperson\n")
-    with pytest.raises(ValueError, match="line 1.*4 tab-separated"):
+    bad.write_text("# header\n\nperson\t1\tperson\n")
+    with pytest.raises(ValueError, match="line 3: expected 4 tab-separated"):
         vocab.ObjectVocabulary(str(bad))
-    bad.write_text("person\t1\tperson\tyes\n")
-    with pytest.raises(ValueError, match="used flag"):
+    bad.write_text("# header\nperson\t1\tperson\t1\nbicycle\t2\tbicycle\tyes\n")
+    with pytest.raises(ValueError, match="line 3: class 'bicycle': used flag"):
         vocab.ObjectVocabulary(str(bad))
+    bad.write_text("# a\n# b\nperson\tone\tperson\t1\n")
+    with pytest.raises(ValueError, match="line 3: class 'person': coco id"):
+        vocab.ObjectVocabulary(str(bad))
+
+
+def test_duplicate_room_type_names_line(tmp_path):
+    bad = tmp_path / "rooms.txt"
+    bad.write_text("# header\nkitchen\n\nbedroom\nkitchen\n")
+    with pytest.raises(ValueError, match="line 5: duplicate room type 'kitchen'"):
+        vocab.RoomTypeVocabulary(str(bad))
 
 
 def test_data_files_shipped_with_sources():

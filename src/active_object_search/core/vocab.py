@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from active_object_search import data_path
 
@@ -45,14 +45,16 @@ class ObjectClass:
         return normalise_name(self.name)
 
 
-def _read_rows(path: str) -> List[List[str]]:
+def _read_rows(path: str) -> List[Tuple[int, List[str]]]:
+    """(file line number, 1-based; tab-separated fields) of each data row, skipping blank
+    and ``#`` comment lines, so that errors name the line an editor shows."""
     rows = []
     with open(path, encoding="utf-8") as handle:
-        for line in handle:
+        for number, line in enumerate(handle, start=1):
             line = line.rstrip("\n")
             if not line.strip() or line.lstrip().startswith("#"):
                 continue
-            rows.append(line.split("\t"))
+            rows.append((number, line.split("\t")))
     return rows
 
 
@@ -63,15 +65,18 @@ class ObjectVocabulary:
         self.path = path or data_path("coco_classes.txt")
         self.all_classes: List[ObjectClass] = []
         used: List[ObjectClass] = []
-        for index, row in enumerate(_read_rows(self.path)):
+        for index, (line_number, row) in enumerate(_read_rows(self.path)):
             if len(row) != 4:
                 raise ValueError("%s: line %d: expected 4 tab-separated columns "
                                  "(name, coco id, darknet name, used), got %r"
-                                 % (self.path, index + 1, row))
+                                 % (self.path, line_number, row))
             name, coco_id, darknet_name, flag = row
             if flag not in ("0", "1"):
-                raise ValueError("%s: class %r: used flag must be 0 or 1, got %r"
-                                 % (self.path, name, flag))
+                raise ValueError("%s: line %d: class %r: used flag must be 0 or 1, got %r"
+                                 % (self.path, line_number, name, flag))
+            if not coco_id.strip().isdigit():
+                raise ValueError("%s: line %d: class %r: coco id must be a whole number, "
+                                 "got %r" % (self.path, line_number, name, coco_id))
             cls = ObjectClass(len(used) if flag == "1" else None, index, int(coco_id),
                               name, darknet_name)
             self.all_classes.append(cls)
@@ -131,10 +136,12 @@ class RoomTypeVocabulary:
                  places365_index: Optional[str] = None):
         self.path = path or data_path("places205_indoor.txt")
         self.names: List[str] = []
-        for row in _read_rows(self.path):
-            self.names.append(row[0].strip())
-        if len(set(self.names)) != len(self.names):
-            raise ValueError("%s: duplicate room type" % self.path)
+        for line_number, row in _read_rows(self.path):
+            name = row[0].strip()
+            if name in self.names:
+                raise ValueError("%s: line %d: duplicate room type %r"
+                                 % (self.path, line_number, name))
+            self.names.append(name)
         self._by_key = {normalise_name(n): i for i, n in enumerate(self.names)}
         self._by_key.update({normalise_name(n).replace("_", ""): i
                              for i, n in enumerate(self.names)})
