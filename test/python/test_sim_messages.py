@@ -171,3 +171,27 @@ def test_camera_info_projects_the_cloud_back_onto_its_pixels():
     vv, uu = np.divmod(np.nonzero(ok)[0], cam.options.width)
     assert np.abs(u - uu).max() < 1e-3 and np.abs(v - vv).max() < 1e-3
     assert (info.width, info.height) == (160, 120)
+
+
+def test_node_ends_cleanly_on_an_absurd_world(tmp_path, monkeypatch):
+    # a world coordinate of 1e308 loaded and then raised OverflowError (not caught) when
+    # the ground-truth map was built; now the load rejects it and main() logs the field
+    import yaml
+    from active_object_search.sim.world import world_file
+    data = yaml.safe_load(open(world_file("home")))
+    data["furniture"][0]["center"] = [1e308, 1.0]
+    bad = tmp_path / "absurd.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    params = {"~world": str(bad), "~gt_map": True}
+    fatal = []
+    monkeypatch.setattr(node.rospy, "init_node", lambda *a, **k: None)
+    monkeypatch.setattr(node.rospy, "get_param",
+                        lambda name, default=None: params.get(name, {} if name == "~"
+                                                               else default))
+    monkeypatch.setattr(node.rospy, "logfatal", fatal.append)
+    monkeypatch.setattr(node.rospy, "logwarn", lambda *a: None)
+    with pytest.raises(SystemExit) as end:
+        node.main()
+    assert end.value.code == 1
+    assert len(fatal) == 1
+    assert "furniture[0].center[0]" in fatal[0] and "within +-200 m" in fatal[0], fatal

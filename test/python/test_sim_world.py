@@ -69,12 +69,30 @@ def test_minimal_world_loads_and_derives_fields():
     (("settings", "x", "object"), "knife", "settings.x.target", "not a knife"),
     (("settings", "x", "start"), "9", "settings.x.start", "unknown start pose"),
     (("name",), KeyError, "world", "missing field(s) name"),
+    # absurd coordinates and lengths are rejected at load (1e308 used to load and then
+    # overflow the ground-truth grid's extent)
+    (("rooms", 0, "polygon"), [[0, 0], [1e308, 0], [0, 4]], "rooms[0].polygon[1][0]",
+     "within +-200 m"),
+    (("doorways", 0, "center"), [4, -250], "doorways[0].center[1]", "within +-200 m"),
+    (("furniture", 0, "center"), [1e308, 2], "furniture[0].center[0]", "within +-200 m"),
+    (("furniture", 0, "size"), [1, 0.6, 1e308], "furniture[0].size[2]", "within +-200 m"),
+    (("furniture", 0, "z"), 1e308, "furniture[0].z", "within +-200 m"),
+    (("objects", 0, "size"), [0.1, 1e308, 0.1], "objects[0].size[1]", "within +-200 m"),
+    (("start_poses", "1"), [1, -1e308, 0], "start_poses.1[1]", "within +-200 m"),
 ])
 def test_bad_fields_are_named(path, value, field, words):
     with pytest.raises(WorldFormatError) as err:
         world_from_dict(_with(path, value), "bad.yaml")
     text = str(err.value)
     assert "bad.yaml" in text and field in text and words in text, text
+
+
+def test_bounded_coordinates_still_load():
+    # the bound is on the coordinates, not the yaw: 200 m and a yaw of 720 deg are fine
+    data = _with(("start_poses", "1"), [1, 1, 720])
+    data["walls"] = [{"from": [-200, 10], "to": [200, 10]}]
+    w = world_from_dict(data, "test")
+    assert w.start("1").yaw == pytest.approx(4 * math.pi)
 
 
 def test_unknown_world_name_and_bad_yaml(tmp_path):

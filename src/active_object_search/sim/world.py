@@ -29,6 +29,12 @@ from active_object_search.core.geometry import point_segment_distances
 #: legs plus a backrest), open shelves (side boards and shelf boards).
 FURNITURE_KINDS = ("box", "table", "chair", "shelf")
 
+#: [m] largest coordinate (and length) a world file may give. A building fits (the
+#: ground-truth grid of the 400 m square is 8000 x 8000 cells at 0.05 m); a bigger value
+#: is a typo or a unit mix-up (millimetres) whose grid would not fit in memory, and 1e308
+#: overflowed the grid's extent. Checked at load, naming the field.
+MAX_COORDINATE_M = 200.0
+
 
 class WorldFormatError(ValueError):
     """A world file that does not follow docs/world_format.md; the message names the
@@ -297,12 +303,17 @@ class _Reader:
                 ", ".join(map(str, unknown)), ", ".join(list(required) + list(optional))))
 
     def number(self, value: Any, path: str, lo: Optional[float] = None,
-               hi: Optional[float] = None, positive: bool = False) -> float:
+               hi: Optional[float] = None, positive: bool = False,
+               metres: bool = False) -> float:
+        """A finite number in [lo, hi]; ``metres``: also within +-MAX_COORDINATE_M."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(path, "expected a number, got %r" % (value,))
         v = float(value)
         if not math.isfinite(v):
             raise self.fail(path, "expected a finite number, got %r" % (value,))
+        if metres and abs(v) > MAX_COORDINATE_M:
+            raise self.fail(path, "expected a length or coordinate within +-%g m, got %r"
+                            % (MAX_COORDINATE_M, value))
         if positive and v <= 0.0:
             raise self.fail(path, "expected a number > 0, got %r" % (value,))
         if lo is not None and v < lo:
@@ -319,10 +330,13 @@ class _Reader:
             raise self.fail(path, "expected a non-empty string")
         return text
 
-    def vector(self, value: Any, path: str, n: int, positive: bool = False) -> np.ndarray:
+    def vector(self, value: Any, path: str, n: int, positive: bool = False,
+               metres: bool = True) -> np.ndarray:
+        """``n`` numbers; ``metres`` (default): each one a bounded coordinate or length."""
         if not isinstance(value, (list, tuple)) or len(value) != n:
             raise self.fail(path, "expected a list of %d numbers, got %r" % (n, value))
-        return np.array([self.number(v, "%s[%d]" % (path, i), positive=positive)
+        return np.array([self.number(v, "%s[%d]" % (path, i), positive=positive,
+                                     metres=metres)
                          for i, v in enumerate(value)])
 
     def polygon(self, value: Any, path: str) -> np.ndarray:
@@ -339,7 +353,7 @@ class _Reader:
     def color(self, value: Any, path: str) -> Optional[Tuple[int, int, int]]:
         if value is None:
             return None
-        vec = self.vector(value, path, 3)
+        vec = self.vector(value, path, 3, metres=False)
         if (vec < 0).any() or (vec > 255).any():
             raise self.fail(path, "expected three values 0..255, got %r" % (value,))
         return (int(vec[0]), int(vec[1]), int(vec[2]))
@@ -450,9 +464,9 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
         if np.linalg.norm(b - a) < 1e-6:
             raise r.fail(p, "wall has zero length")
         walls.append(Wall(a, b, r.number(e.get("thickness", wall_thickness),
-                                         p + ".thickness", positive=True),
+                                         p + ".thickness", positive=True, metres=True),
                           r.number(e.get("height", wall_height), p + ".height",
-                                   positive=True)))
+                                   positive=True, metres=True)))
 
     partial = World(name, "", source, wall_height, wall_thickness, tuple(rooms),
                     tuple(walls), (), (), (), {}, {})
@@ -502,8 +516,10 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
             raise r.fail(p + ".kind", "unknown kind %r; valid kinds: %s"
                          % (kind, ", ".join(FURNITURE_KINDS)))
         size = r.vector(e["size"], p + ".size", 3, positive=True)
-        top_t = r.number(e.get("top_thickness", 0.04), p + ".top_thickness", positive=True)
-        leg = r.number(e.get("leg_size", 0.05), p + ".leg_size", positive=True)
+        top_t = r.number(e.get("top_thickness", 0.04), p + ".top_thickness", positive=True,
+                         metres=True)
+        leg = r.number(e.get("leg_size", 0.05), p + ".leg_size", positive=True,
+                       metres=True)
         if kind in ("table", "chair") and (top_t >= size[2] or 2 * leg >= min(size[:2])):
             raise r.fail(p + ".size", "%s of size %s cannot hold a %.2f m top on %.2f m "
                          "legs" % (kind, size.tolist(), top_t, leg))
@@ -511,7 +527,7 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
         furniture.append(Furniture(
             r.string(e["name"], p + ".name"), kind, r.vector(e["center"], p + ".center", 2),
             size, math.radians(r.number(e.get("yaw", 0.0), p + ".yaw")),
-            r.number(e.get("z", 0.0), p + ".z", lo=0.0), cls,
+            r.number(e.get("z", 0.0), p + ".z", lo=0.0, metres=True), cls,
             r.color(e.get("color"), p + ".color"), top_t, leg))
     _unique(r, [f.name for f in furniture], "furniture")
     by_furniture = {f.name: f for f in furniture}
@@ -552,7 +568,9 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
     smap = r.mapping(top.get("start_poses") or {}, "start_poses")
     for key, value in smap.items():
         p = "start_poses.%s" % key
-        vec = r.vector(value, p, 3)
+        vec = r.vector(value, p, 3, metres=False)   # x, y [m], yaw [deg]
+        for j in range(2):
+            r.number(vec[j], "%s[%d]" % (p, j), metres=True)
         if partial.room_index_at(vec[None, :2])[0] < 0:
             raise r.fail(p, "start pose %s lies outside every room" % vec[:2].tolist())
         starts[str(key)] = StartPose(str(key), float(vec[0]), float(vec[1]),
