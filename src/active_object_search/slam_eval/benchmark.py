@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from . import carmen, fill_in, plot, relations
+from .sim_drive import SimBenchmarkError
 
 
 def find_runner(explicit: str | None) -> str:
@@ -53,27 +54,89 @@ def parse_runner_output(text: str) -> dict[str, str]:
     raise ValueError(f"slam_offline printed no summary line:\n{text}")
 
 
-def sim_benchmark(args, params: dict[str, str]) -> int:
-    from . import sim_drive
-    params = {k: v for k, v in params.items() if k != "particles"}
-    t0 = time.monotonic()
-    f = sim_drive.run(args.sim_world, find_runner(args.runner), args.particles, args.seed,
-                      Path(args.out_dir), params)
-    print(f"world {args.sim_world}: scripted drive of {f['path_length_m']:.1f} m in "
-          f"{f['drive_s']:.0f} s simulated ({int(f['scans'])} scans), seed {args.seed}, "
-          f"{time.monotonic() - t0:.1f} s wall")
+SIM_KEYS = ("iou_free", "iou_occupied", "iou_occupied_tol1", "occupied_precision_tol1",
+            "free_precision", "coverage", "final_pose_err_m", "final_yaw_err_deg",
+            "odom_final_err_m", "path_length_m")
+
+
+def print_sim_figures(f: dict, seed: int, wall: float) -> None:
+    rooms = f"{int(f['rooms_visited'])}/{int(f['rooms'])} rooms"
+    if f["unreachable"]:
+        rooms += f" (unreachable: {', '.join(f['unreachable'])})"
+    done = "" if f["drive_completed"] else " (stopped before the end: stalled or out of time)"
+    print(f"world {f['world']}: scripted drive of {f['path_length_m']:.1f} m in "
+          f"{f['drive_s']:.0f} s simulated ({int(f['scans'])} scans){done}, {rooms}, "
+          f"{f['narrow_m']:.1f} m of the plan closer than the preferred clearance, "
+          f"seed {seed}, {wall:.1f} s wall")
     print(f"map vs ground truth: free IoU {f['iou_free']:.3f}, occupied IoU {f['iou_occupied']:.3f} "
           f"(within one cell: {f['iou_occupied_tol1']:.3f}); {100 * f['occupied_precision_tol1']:.1f} % "
           f"of mapped walls within one cell of a true obstacle, {100 * f['free_precision']:.1f} % of "
           f"mapped free cells truly free; {100 * f['coverage']:.1f} % of the known truth mapped")
     print(f"final pose error: SLAM {f['final_pose_err_m']:.3f} m / {f['final_yaw_err_deg']:.2f} deg, "
-          f"odometry {f['odom_final_err_m']:.3f} m / {f['odom_final_yaw_err_deg']:.2f} deg")
-    print(f"wrote {Path(args.out_dir) / 'slam_sim_map.png'}")
-    print(" ".join(f"{k}={f[k]:.4f}" for k in (
-        "iou_free", "iou_occupied", "iou_occupied_tol1", "occupied_precision_tol1",
-        "free_precision", "coverage", "final_pose_err_m", "final_yaw_err_deg",
-        "odom_final_err_m")) + f" particles={args.particles}")
-    return 0
+          f"odometry {f['odom_final_err_m']:.3f} m / {f['odom_final_yaw_err_deg']:.2f} deg", flush=True)
+
+
+def world_files(folder: str, limit: int | None) -> list[Path]:
+    """The world files (``*.yaml`` but import_floorplans' ``summary.yaml``) of a folder,
+    sorted, the first ``limit``."""
+    d = Path(folder)
+    if not d.is_dir():
+        raise FileNotFoundError(f"--homes {folder}: no such folder")
+    files = sorted(p for p in d.glob("*.yaml") if p.name != "summary.yaml")
+    if not files:
+        raise FileNotFoundError(f"--homes {folder}: no world files (*.yaml) in it")
+    return files[:limit] if limit is not None else files
+
+
+def sim_benchmark(args, params: dict[str, str]) -> int:
+    from . import sim_drive
+    params = {k: v for k, v in params.items() if k != "particles"}
+    runner = find_runner(args.runner)
+    out = Path(args.out_dir)
+    if not args.homes:
+        t0 = time.monotonic()
+        f = sim_drive.run(args.sim_world, runner, args.particles, args.seed, out, params)
+        print_sim_figures(f, args.seed, time.monotonic() - t0)
+        print(f"wrote {out / 'slam_sim_map.png'}")
+        print(" ".join(f"{k}={f[k]:.4f}" for k in SIM_KEYS)
+              + f" rooms_visited={int(f['rooms_visited'])}/{int(f['rooms'])}"
+              f" drive_completed={int(f['drive_completed'])} particles={args.particles}")
+        return 0
+    results = []
+    for wf in world_files(args.homes, args.limit):
+        t0 = time.monotonic()
+        try:
+            f = sim_drive.run(str(wf), runner, args.particles, args.seed, out, params,
+                              png_name=f"slam_sim_map_{wf.stem}.png")
+        except (sim_drive.SimBenchmarkError, ValueError) as err:
+            # one bad home is reported and counted, the others still run
+            print(f"world {wf.stem}: failed: {one_line(err)}", flush=True)
+            results.append(None)
+            continue
+        print_sim_figures(f, args.seed, time.monotonic() - t0)
+        results.append(f)
+    ok = [f for f in results if f is not None]
+    print(f"wrote {out}/slam_sim_map_<world>.png")
+    line = f"homes={len(ok)} failed={len(results) - len(ok)}"
+    if ok:
+        err = np.array([f["final_pose_err_m"] for f in ok])
+        line += (f" rooms_visited={int(sum(f['rooms_visited'] for f in ok))}"
+                 f"/{int(sum(f['rooms'] for f in ok))}"
+                 f" drives_completed={int(sum(f['drive_completed'] for f in ok))}"
+                 f" final_pose_err_mean_m={err.mean():.4f} final_pose_err_max_m={err.max():.4f}"
+                 f" odom_final_err_mean_m={np.mean([f['odom_final_err_m'] for f in ok]):.4f}"
+                 f" occupied_precision_tol1_mean="
+                 f"{np.mean([f['occupied_precision_tol1'] for f in ok]):.4f}"
+                 f" free_precision_mean={np.mean([f['free_precision'] for f in ok]):.4f}"
+                 f" path_length_mean_m={np.mean([f['path_length_m'] for f in ok]):.1f}")
+    print(line + f" particles={args.particles}")
+    return 0 if len(ok) == len(results) else 1
+
+
+def one_line(err: BaseException) -> str:
+    """The first line of an error's message (a runner's output can follow it)."""
+    text = str(err).strip() or type(err).__name__
+    return text.splitlines()[0]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -85,6 +148,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="instead of a log: a scripted drive through a simulator world "
                          "(e.g. home); prints map IoU against the ground truth and the final "
                          "pose error")
+    ap.add_argument("--homes", metavar="DIR",
+                    help="instead of a log: the --sim-world drive in every world file of DIR "
+                         "(e.g. import_floorplans' output), one line each and a summary")
+    ap.add_argument("--limit", type=int, default=None, metavar="N",
+                    help="with --homes: only the first N world files (sorted by name)")
     ap.add_argument("--particles", type=int, default=30)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out-dir", default=os.path.join(tempfile.gettempdir(), "slam_benchmark"),
@@ -108,13 +176,35 @@ def main(argv: list[str] | None = None) -> int:
         k, v = p.split("=", 1)
         params[k] = v
     params["particles"] = str(args.particles)
-    lin = float(params.get("linearUpdate", 1.0))
-    ang = float(params.get("angularUpdate", 0.5))
+    try:
+        lin = float(params.get("linearUpdate", 1.0))
+        ang = float(params.get("angularUpdate", 0.5))
+    except ValueError as err:
+        ap.error(f"--param linearUpdate / angularUpdate: {err}")
 
-    if args.sim_world:
-        return sim_benchmark(args, params)
-    if not args.log or not args.relations:
-        ap.error("--log and --relations are required (or --sim-world)")
+    if args.particles < 1:
+        ap.error(f"--particles must be at least 1, got {args.particles}")
+    if args.limit is not None and args.limit < 1:
+        ap.error(f"--limit must be at least 1, got {args.limit}")
+    if args.sim_world and args.homes:
+        ap.error("--sim-world and --homes exclude each other")
+    try:
+        if args.sim_world or args.homes:
+            return sim_benchmark(args, params)
+        if not args.log or not args.relations:
+            ap.error("--log and --relations are required (or --sim-world / --homes)")
+        return log_benchmark(args, params, lin, ang)
+    except (OSError, ValueError, SimBenchmarkError) as err:
+        # a bad world, an unreachable start, a missing or malformed file: one line, exit 1
+        print(f"slam_benchmark: {one_line(err)}", file=sys.stderr)
+        return 1
+
+
+def log_benchmark(args, params: dict[str, str], lin: float, ang: float) -> int:
+    """The relation-metric benchmark over a CARMEN log (see the module's docstring)."""
+    for name, path in (("--log", args.log), ("--relations", args.relations)):
+        if not os.path.isfile(path):
+            raise FileNotFoundError(f"{name} {path}: no such file")
     log = carmen.read_carmen(args.log)
     rel = relations.read_relations(args.relations)
     out = Path(args.out_dir)

@@ -14,6 +14,7 @@ import math
 import subprocess
 import tempfile
 from pathlib import Path
+from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 import scipy.ndimage as ndi
@@ -40,32 +41,147 @@ def free_space_graph(free: np.ndarray):
                       shape=(h * w, h * w)).tocsr()
 
 
-def plan_tour(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.ndarray,
-              clearance: float) -> np.ndarray:
-    """Shortest path (world xy, (K, 2)) through the waypoints in order over the free cells
-    of the ternary map ``gt`` that lie at least ``clearance`` from any non-free cell."""
-    free = ndi.distance_transform_edt(gt == 0) * res >= clearance
-    h, w = free.shape
-    graph = free_space_graph(free)
-    fy, fx = np.nonzero(free)
+class UnreachableWaypoints(ValueError):
+    """Waypoints of a tour that no free cell connected to the start can stand in for."""
 
-    def snap(p):
-        cx, cy = (p - origin) / res - 0.5
-        k = int(np.argmin((fx - cx) ** 2 + (fy - cy) ** 2))
-        return int(fy[k] * w + fx[k])
+    def __init__(self, names: Sequence[str]):
+        self.names = list(names)
+        super().__init__("not reachable from the start through free space: "
+                         + ", ".join(self.names))
 
-    nodes = [snap(p) for p in waypoints]
-    path = []
+
+@dataclasses.dataclass
+class Tour:
+    path: np.ndarray          # (K, 2) world xy, cell centres, start to end
+    points: np.ndarray        # (M, 2) the reachable points that stand in for the waypoints
+    visited: List[str]        # names of the waypoints the path goes through, in order
+    unreachable: List[str]    # names of the waypoints left out (no reachable cell)
+    narrow_m: float = 0.0     # length of the path closer than the preferred clearance
+
+
+def _cell_centres(shape: Tuple[int, int], origin: np.ndarray, res: float) -> np.ndarray:
+    h, w = shape
+    yy, xx = np.mgrid[0:h, 0:w]
+    return origin + (np.column_stack([xx.ravel(), yy.ravel()]) + 0.5) * res
+
+
+def _free_graph(gt: np.ndarray, res: float, clearance: float, min_clearance: float,
+                narrow_cost: float):
+    """Clearance of every cell [m], the cells usable (>= min_clearance) and the graph over
+    them, edges into a cell closer than ``clearance`` costing ``narrow_cost`` times more."""
+    dist = ndi.distance_transform_edt(gt == 0) * res
+    usable = dist >= min_clearance
+    graph = free_space_graph(usable).tocoo()
+    if min_clearance < clearance:
+        narrow = (dist < clearance).ravel()
+        scale = np.where(narrow[graph.row] | narrow[graph.col], narrow_cost, 1.0)
+        graph = coo_matrix((graph.data * scale, (graph.row, graph.col)), shape=graph.shape)
+    return dist, usable, graph.tocsr()
+
+
+def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.ndarray,
+                 clearance: float, *, names: Optional[Sequence[str]] = None,
+                 regions: Optional[Sequence[Optional[np.ndarray]]] = None,
+                 min_clearance: Optional[float] = None, narrow_cost: float = 10.0) -> Tour:
+    """The tour of :func:`plan_tour` with what it could and could not reach.
+
+    The first waypoint is the start: the cell it snaps to (the nearest usable one) decides
+    which cells are reachable. Every later waypoint is stood in for by a reachable cell:
+    with ``regions[i]`` (a polygon, e.g. a room's outline) the reachable cell inside it
+    nearest to the waypoint, among those at least ``clearance`` clear when there are any
+    (so a room is visited at a point the robot can stand on, not at a label point on a
+    table); without a region, the nearest reachable cell. A waypoint with no such cell is
+    named in ``unreachable`` and left out. With ``min_clearance`` below ``clearance`` the
+    path may pass cells down to ``min_clearance`` clear (a narrow doorway), each step
+    there costing ``narrow_cost`` times its length, so it does only where it must."""
+    waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
+    names = list(names) if names is not None else [f"waypoint {i}" for i in range(len(waypoints))]
+    if len(names) != len(waypoints):
+        raise ValueError(f"{len(names)} names for {len(waypoints)} waypoints")
+    if regions is not None and len(regions) != len(waypoints):
+        raise ValueError(f"{len(regions)} regions for {len(waypoints)} waypoints")
+    lo = clearance if min_clearance is None else min(min_clearance, clearance)
+    dist, usable, graph = _free_graph(gt, res, clearance, lo, narrow_cost)
+    h, w = usable.shape
+    if not usable.any():
+        raise UnreachableWaypoints(names)
+    centres = _cell_centres((h, w), origin, res)
+    flat_usable = usable.ravel()
+    fidx = np.flatnonzero(flat_usable)
+    d0 = np.sum((centres[fidx] - waypoints[0]) ** 2, axis=1)
+    start = int(fidx[int(np.argmin(d0))])
+    cost, pred = dijkstra(graph, indices=start, return_predecessors=True)
+    reach = np.isfinite(cost)
+    reach_open = reach & (dist.ravel() >= clearance)
+    nodes, visited, unreachable = [start], [names[0]], []
+    for i in range(1, len(waypoints)):
+        cand = reach
+        if regions is not None and regions[i] is not None:
+            from matplotlib.path import Path as MplPath
+            poly = np.asarray(regions[i], dtype=float)
+            lo_xy, hi_xy = poly.min(axis=0), poly.max(axis=0)
+            box = np.all((centres >= lo_xy) & (centres <= hi_xy), axis=1) & reach
+            inside = np.zeros(h * w, dtype=bool)
+            inside[box] = MplPath(poly).contains_points(centres[box])
+            cand = inside & reach_open if (inside & reach_open).any() else inside
+        ks = np.flatnonzero(cand)
+        if len(ks) == 0:
+            unreachable.append(names[i])
+            continue
+        nodes.append(int(ks[int(np.argmin(np.sum((centres[ks] - waypoints[i]) ** 2, axis=1)))]))
+        visited.append(names[i])
+    path: List[int] = []
+    preds = {start: pred}  # the tour returns to its start: one search per distinct source
     for a, b in zip(nodes[:-1], nodes[1:]):
-        _, pred = dijkstra(graph, indices=a, return_predecessors=True)
-        if pred[b] < 0 and a != b:
-            raise ValueError("waypoints not connected through free space")
+        if a not in preds:
+            preds[a] = dijkstra(graph, indices=a, return_predecessors=True)[1]
+        pred = preds[a]
         seg = [b]
         while seg[-1] != a:
             seg.append(int(pred[seg[-1]]))
         path.extend(seg[::-1][1:] if path else seg[::-1])
-    path = np.asarray(path)
-    return origin + (np.column_stack([path % w, path // w]) + 0.5) * res
+    cells = np.asarray(path if path else nodes[:1])
+    xy = centres[cells]
+    narrow = dist.ravel()[cells] < clearance
+    steps = np.hypot(*np.diff(xy, axis=0).T) if len(xy) > 1 else np.zeros(0)
+    narrow_m = float(np.sum(steps * (narrow[1:] | narrow[:-1]))) if len(steps) else 0.0
+    return Tour(xy, centres[np.asarray(nodes)], visited, unreachable, narrow_m)
+
+
+def plan_tour(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.ndarray,
+              clearance: float, *, names: Optional[Sequence[str]] = None,
+              regions: Optional[Sequence[Optional[np.ndarray]]] = None,
+              min_clearance: Optional[float] = None, narrow_cost: float = 10.0,
+              skip_unreachable: bool = False) -> np.ndarray:
+    """Shortest path (world xy, (K, 2)) through the waypoints in order over the free cells
+    of the ternary map ``gt`` that lie at least ``clearance`` from any non-free cell (see
+    :func:`tour_through` for ``names``, ``regions``, ``min_clearance``). A waypoint nothing
+    reachable stands in for raises :class:`UnreachableWaypoints` (a ValueError naming it),
+    or with ``skip_unreachable`` is left out."""
+    tour = tour_through(gt, origin, res, waypoints, clearance, names=names, regions=regions,
+                        min_clearance=min_clearance, narrow_cost=narrow_cost)
+    if tour.unreachable and not skip_unreachable:
+        raise UnreachableWaypoints(tour.unreachable)
+    return tour.path
+
+
+def room_tour(gt: np.ndarray, origin: np.ndarray, res: float, start: np.ndarray,
+              rooms: Sequence[Tuple[str, np.ndarray]], clearance: float,
+              min_clearance: Optional[float] = None, narrow_cost: float = 10.0) -> Tour:
+    """From ``start`` to every room (name, outline polygon) and back to the start after
+    each, visiting each room at its reachable point nearest its label point; rooms with no
+    reachable cell are named in ``Tour.unreachable``, never an error."""
+    from active_object_search.sim.render import label_point
+    start = np.asarray(start, dtype=float)
+    pts, names, regions = [start], ["start"], [None]
+    for name, poly in rooms:
+        pts += [np.asarray(label_point(np.asarray(poly, dtype=float))), start]
+        names += [name, "start"]
+        regions += [np.asarray(poly, dtype=float), None]
+    tour = tour_through(gt, origin, res, np.asarray(pts), clearance, names=names,
+                        regions=regions, min_clearance=min_clearance, narrow_cost=narrow_cost)
+    tour.unreachable = [n for n in tour.unreachable if n != "start"]
+    return tour
 
 
 @dataclasses.dataclass
@@ -74,15 +190,21 @@ class DriveLog:
     truth: np.ndarray     # (N, 3)
     odometry: np.ndarray  # (N, 3)
     ranges: np.ndarray    # (N, B)
+    completed: bool = True  # False: stopped by max_time or a stall before the path's end
 
 
 def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
-          max_time: float = 900.0) -> DriveLog:
-    """Pure pursuit along the path; records every scan with true pose and odometry."""
+          max_time: float = 900.0, stall_s: Optional[float] = None) -> DriveLog:
+    """Pure pursuit along the path; records every scan with true pose and odometry.
+    Stops at the path's end, at ``max_time`` (simulated) or, with ``stall_s``, when the
+    pursuit has not advanced along the path for that long (``DriveLog.completed`` says
+    which)."""
     stamps, truth, odom, ranges = [], [], [], []
     k = 0
     turn = 0.0
     backing = 0
+    completed = False
+    k_best, t_best = 0, sim.time
 
     def record(ev) -> None:
         if ev.scan is not None:
@@ -96,9 +218,14 @@ def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
         p = sim.pose
         while k < len(path) - 1 and math.hypot(path[k][0] - p.x, path[k][1] - p.y) < lookahead:
             k += 1
+        if k > k_best:
+            k_best, t_best = k, sim.time
+        elif stall_s is not None and sim.time - t_best > stall_s:
+            break
         tx, ty = path[k]
         d = math.hypot(tx - p.x, ty - p.y)
         if k == len(path) - 1 and d < 0.1:
+            completed = True
             break
         err = wrap(math.atan2(ty - p.y, tx - p.x) - p.yaw)
         if sim.drive.in_collision:
@@ -119,7 +246,8 @@ def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
             v = speed * math.cos(err) ** 2
         sim.command(v, w)
         record(sim.step())
-    return DriveLog(np.asarray(stamps), np.asarray(truth), np.asarray(odom), np.asarray(ranges))
+    return DriveLog(np.asarray(stamps), np.asarray(truth), np.asarray(odom), np.asarray(ranges),
+                    completed)
 
 
 def write_carmen(log: DriveLog, path: Path) -> None:
@@ -186,15 +314,27 @@ def overlay_png(slam: np.ndarray, slam_origin: np.ndarray, gt: np.ndarray,
     cv2.imwrite(str(out_png), img)
 
 
+class SimBenchmarkError(RuntimeError):
+    """A simulated SLAM run that cannot be done (no start pose, no reachable room, the
+    runner failing); the message is one line naming the world."""
+
+
 def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
-        params: dict[str, str]) -> dict[str, float]:
+        params: dict[str, str], *, clearance: float = 0.35,
+        min_clearance: Optional[float] = None,
+        png_name: str = "slam_sim_map.png") -> dict[str, Any]:
+    """Drive the world's room tour, run ``runner`` (slam_offline) over it, score the map.
+    ``min_clearance`` (default: the robot's radius + 0.05 m) is how close the tour may
+    pass obstacles where ``clearance`` leaves no way (see :func:`tour_through`). Returns
+    the figures; ``unreachable`` lists the rooms the tour could not reach."""
     from active_object_search.sim.options import OdometryNoiseOptions, SimulatorOptions
     from active_object_search.sim.simulator import Simulator
     from active_object_search.sim.world import load_world
-    from active_object_search.sim.render import label_point
     from .plot import read_pgm_map
 
     world = load_world(world_name)
+    if not world.start_poses:
+        raise SimBenchmarkError(f"world {world.name}: no start pose")
     noise = OdometryNoiseOptions(alpha1=0.02, alpha2=0.005, alpha3=0.005, alpha4=0.001)
     options = dataclasses.replace(SimulatorOptions(), seed=seed, odometry_noise=noise)
     start = world.start_poses[sorted(world.start_poses)[0]]
@@ -202,15 +342,22 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
     sim.enabled.update(main=False, door=False)
     gt, gt_origin = sim.ground_truth_map("slice")
     res = options.map_resolution
-    pts = [np.array([start.x, start.y])]
-    for room in world.rooms:
-        pts.append(np.asarray(label_point(room.polygon)))
-        pts.append(np.array([start.x, start.y]))
+    if min_clearance is None:
+        min_clearance = options.drive.robot_radius + 0.05
     # plan on everything the robot's body can hit (table tops, chair seats), map at the
     # LIDAR's height
     body, _ = sim.ground_truth_map("footprint")
-    path = plan_tour(body, gt_origin, res, np.asarray(pts), clearance=0.35)
-    log = drive(sim, path)
+    tour = room_tour(body, gt_origin, res, np.array([start.x, start.y]),
+                     [(r.name, r.polygon) for r in world.rooms], clearance, min_clearance)
+    if len(tour.visited) < 2:
+        raise SimBenchmarkError(f"world {world.name}: no room reachable from start pose "
+                                f"{start.name} with {min_clearance:.2f} m clearance "
+                                f"(unreachable: {', '.join(tour.unreachable)})")
+    planned = float(np.sum(np.hypot(*np.diff(tour.path, axis=0).T)))
+    # generous time: three times the planned length at the cruise speed, plus turns
+    log = drive(sim, tour.path, max_time=max(900.0, 3.0 * planned / 0.3 + 120.0), stall_s=60.0)
+    if len(log.stamps) < 2:
+        raise SimBenchmarkError(f"world {world.name}: the drive recorded {len(log.stamps)} scans")
     lid = options.lidar
     with tempfile.TemporaryDirectory() as tmp:
         clf = Path(tmp) / "sim.clf"
@@ -226,14 +373,15 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
             cmd += [f"--{k}", v]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
-            raise RuntimeError(f"slam_offline failed: {proc.stderr}")
+            last = (proc.stderr.strip().splitlines() or ["no message"])[-1]
+            raise SimBenchmarkError(f"world {world.name}: slam_offline failed "
+                                    f"(exit {proc.returncode}): {last}")
         traj = np.loadtxt(traj_f, ndmin=2)
         img, mres, mox, moy = read_pgm_map(map_f)
     slam = np.where(img == 0, 100, np.where(img == 254, 0, -1))[::-1]  # rows south-up
     figures = map_iou(slam, np.array([mox, moy]), gt, gt_origin, res)
     out_dir.mkdir(parents=True, exist_ok=True)
-    overlay_png(slam, np.array([mox, moy]), gt, gt_origin, res, log.truth,
-                out_dir / "slam_sim_map.png")
+    overlay_png(slam, np.array([mox, moy]), gt, gt_origin, res, log.truth, out_dir / png_name)
     last = traj[-1]
     i_last = int(last[0])
     # final pose: last processed pose + odometry since (the forward fill-in)
@@ -246,4 +394,11 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
     figures["path_length_m"] = float(np.sum(np.hypot(*np.diff(log.truth[:, :2], axis=0).T)))
     figures["drive_s"] = float(log.stamps[-1] - log.stamps[0]) if len(log.stamps) else 0.0
     figures["scans"] = float(len(log.stamps))
+    figures["planned_length_m"] = planned
+    figures["narrow_m"] = tour.narrow_m
+    figures["rooms"] = float(len(world.rooms))
+    figures["rooms_visited"] = float(len(set(tour.visited) - {"start"}))
+    figures["drive_completed"] = float(log.completed)
+    figures["unreachable"] = list(tour.unreachable)
+    figures["world"] = world.name
     return figures
