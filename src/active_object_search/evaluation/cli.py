@@ -1,0 +1,79 @@
+"""search_episode: one whole search in the simulator, the way ``make demo`` runs it.
+
+    scripts/ros_env rosrun active_object_search search_episode --world home --setting 7
+    scripts/ros_env rosrun active_object_search search_episode --object remote --start 3
+
+Prints a progress line whenever the task or the room changes (and every 30 s of sim time),
+then one result line ``found=1 search_s=X path_m=X rooms_visited=N ...``; writes the launch
+log, ``trajectory.csv``, ``trajectory.png`` (thesis figure 7.27) and ``result.json`` into
+``--out``. Exits 0 when the object was found, 1 when it was not, 2 on a usage error.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+from typing import Optional, Sequence
+
+from active_object_search.evaluation.episode import (STRATEGIES, EpisodeSpec, run_episode,
+                                                     spec_for_setting)
+
+RESULT_KEYS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
+               "collisions", "realtime_factor", "wall_s", "outcome")
+
+
+def result_line(row) -> str:
+    def fmt(v):
+        if isinstance(v, float):
+            return "nan" if math.isnan(v) else "%g" % v
+        return str(v)
+    return " ".join("%s=%s" % (k, fmt(row.get(k, ""))) for k in RESULT_KEYS)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    ap = argparse.ArgumentParser(prog="search_episode", description=__doc__.splitlines()[0])
+    ap.add_argument("--world", default="home", help="built-in world name or world file")
+    ap.add_argument("--setting", help="one of the world's search settings (home: 1-8, "
+                    "thesis table 7.3); sets --object and --start")
+    ap.add_argument("--object", default="spoon", help="COCO class to search")
+    ap.add_argument("--start", default="1", help="named start pose of the world")
+    ap.add_argument("--strategy", default="intelligent", choices=STRATEGIES)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--rate-factor", type=float, default=0.0,
+                    help="sim seconds per wall second (0 = as fast as the stack runs)")
+    ap.add_argument("--time-limit", type=float, default=1800.0, help="[s] sim time")
+    ap.add_argument("--wall-limit", type=float, default=1500.0, help="[s] wall time")
+    ap.add_argument("--out", default="search_output", help="directory for the log, "
+                    "trajectory CSV and PNG, result.json")
+    args = ap.parse_args(argv)
+
+    from active_object_search.core.vocab import UnknownNameError, objects
+    from active_object_search.sim.world import WorldFormatError, load_world
+    try:
+        world = load_world(args.world)
+        common = dict(strategy=args.strategy, seed=args.seed, rate_factor=args.rate_factor,
+                      time_limit=args.time_limit, wall_limit=args.wall_limit)
+        if args.setting:
+            spec = spec_for_setting(world, args.setting, world_name=args.world, **common)
+        else:
+            objects().object_id(args.object)
+            if args.start not in world.start_poses:
+                raise ValueError("world %s has no start pose %r; its start poses: %s" % (
+                    world.name, args.start, ", ".join(sorted(world.start_poses))))
+            spec = EpisodeSpec(world=args.world, object_class=args.object,
+                               start=args.start, **common)
+    except (OSError, WorldFormatError, UnknownNameError, ValueError) as e:
+        print("search_episode: %s" % e, file=sys.stderr)
+        return 2
+
+    out = Path(args.out)
+    print("search_episode: world=%s object=%s start=%s strategy=%s%s -> %s" % (
+        spec.world, spec.object_class, spec.start, spec.strategy,
+        " setting=%s" % spec.setting if spec.setting else "", out), flush=True)
+    row = run_episode(spec, out, progress=lambda line: print(line, flush=True))
+    if row.get("message"):
+        print("search ended: %s" % row["message"], flush=True)
+    print("trajectory: %s" % (out / "trajectory.png"), flush=True)
+    print(result_line(row), flush=True)
+    return 0 if row["found"] else 1

@@ -1,0 +1,273 @@
+"""One whole search (an *episode*, thesis 7.3.1) on its own ROS master.
+
+``run_episode`` starts ``launch/sim_search.launch`` on a free port (simulator, perception,
+mapping node, navigation server and both planners), sends one ``search_object`` goal and
+follows the search until it ends or its time limit passes. It records the ground-truth
+path (``/sim/robot_pose``, world frame: evaluation only) labelled by the task the planner
+reports in its feedback, and returns one row: found, search time (sim), path length,
+rooms entered, the reported position's error against the nearest true object of the
+class, the real-time factor, and how the search ended. The episode's log, trajectory CSV
+and PNG (thesis figure 7.27) go to ``out_dir``.
+
+The ROS client side runs in this process (``rospy.init_node`` once per process), so each
+episode is its own process: ``scripts/search_episode`` for one, ``search_benchmark`` for
+many.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+from active_object_search.evaluation.trajectory import TrajectoryLog, plot_trajectory
+
+STRATEGIES = ("intelligent", "uninformed")
+
+
+@dataclasses.dataclass(frozen=True)
+class EpisodeSpec:
+    world: str = "home"
+    object_class: str = "spoon"
+    start: str = "1"
+    strategy: str = "intelligent"
+    setting: str = ""               # the world's setting name, when the episode is one
+    seed: int = 0
+    rate_factor: float = 0.0        # sim seconds per wall second, 0 = as fast as it goes
+    time_limit: float = 1800.0      # [s] sim time given to the search
+    wall_limit: float = 1500.0      # [s] wall time after which the episode is abandoned
+    startup_timeout: float = 180.0  # [s] wall time for the stack to come up
+
+    def __post_init__(self):
+        if self.strategy not in STRATEGIES:
+            raise ValueError("strategy must be one of %s, got %r"
+                             % (", ".join(STRATEGIES), self.strategy))
+        for name in ("time_limit", "wall_limit", "startup_timeout"):
+            if not getattr(self, name) > 0:
+                raise ValueError("%s must be > 0, got %r" % (name, getattr(self, name)))
+        if self.rate_factor < 0:
+            raise ValueError("rate_factor must be >= 0, got %r" % self.rate_factor)
+
+
+def spec_for_setting(world, setting: str, world_name: Optional[str] = None,
+                     **kw) -> EpisodeSpec:
+    """The episode of one of the world's search settings (table 7.3 for ``home``);
+    ``world_name`` is how the launch file is told the world (a name or a file path),
+    by default the world's own name."""
+    if setting not in world.settings:
+        raise ValueError("world %s has no setting %r; its settings: %s"
+                         % (world.name, setting, ", ".join(sorted(world.settings))))
+    s = world.settings[setting]
+    return EpisodeSpec(world=world_name or world.name, object_class=s.object_class,
+                       start=s.start, setting=setting, **kw)
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def position_error(world, object_class: str, xy) -> float:
+    """[m] distance in the plane from ``xy`` to the nearest object of the class."""
+    best = math.inf
+    for obj in world.objects:
+        if obj.coco_class == object_class:
+            best = min(best, math.hypot(obj.position[0] - xy[0], obj.position[1] - xy[1]))
+    return best
+
+
+def run_episode(spec: EpisodeSpec, out_dir: Path,
+                progress: Optional[Callable[[str], None]] = None) -> Dict[str, object]:
+    """Runs one episode and returns its row (see the module docstring). Never raises for
+    a failed search: a stack that does not come up, dies or runs out of time is a row with
+    ``found=0`` and ``outcome`` saying what happened."""
+    from active_object_search.sim.world import load_world
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    world = load_world(spec.world)
+    port = free_port()
+    os.environ["ROS_MASTER_URI"] = "http://localhost:%d" % port
+    log_path = out_dir / "launch.log"
+    cmd = ["roslaunch", "-p", str(port), "active_object_search", "sim_search.launch",
+           "world:=" + spec.world, "start:=" + spec.start, "strategy:=" + spec.strategy,
+           "rate_factor:=%g" % spec.rate_factor, "seed:=%d" % spec.seed, "headless:=true"]
+    wall0 = time.monotonic()
+    with open(log_path, "w") as log:
+        launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
+                                  start_new_session=True)
+        try:
+            row = _follow(spec, world, launch, out_dir, progress or (lambda s: None))
+        finally:
+            _stop(launch)
+    row["wall_s"] = round(time.monotonic() - wall0, 1)
+    row["log"] = str(log_path)
+    with open(out_dir / "result.json", "w") as f:
+        json.dump(row, f, indent=1, sort_keys=True)
+    return row
+
+
+def _stop(launch: subprocess.Popen) -> None:
+    if launch.poll() is not None:
+        return
+    try:
+        os.killpg(launch.pid, signal.SIGINT)
+        launch.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        os.killpg(launch.pid, signal.SIGKILL)
+        launch.wait()
+    except ProcessLookupError:
+        pass
+
+
+def _base_row(spec: EpisodeSpec) -> Dict[str, object]:
+    return {"world": spec.world, "setting": spec.setting, "object": spec.object_class,
+            "start": spec.start, "strategy": spec.strategy, "seed": spec.seed,
+            "found": 0, "search_s": math.nan, "path_m": math.nan, "rooms_visited": 0,
+            "position_error_m": math.nan, "collisions": 0, "realtime_factor": math.nan,
+            "outcome": "", "message": ""}
+
+
+def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
+    row = _base_row(spec)
+    deadline = time.monotonic() + spec.startup_timeout
+    import rosgraph
+    while not rosgraph.is_master_online():
+        if launch.poll() is not None or time.monotonic() > deadline:
+            row["outcome"] = "launch_failed"
+            row["message"] = "sim_search.launch did not start (see the log)"
+            return row
+        time.sleep(0.5)
+
+    import actionlib
+    import rospy
+    import tf2_ros
+    from actionlib_msgs.msg import GoalStatus
+    from geometry_msgs.msg import PoseStamped
+    from std_msgs.msg import String, UInt32
+
+    from active_object_search.core.geometry import Pose2D, yaw_from_quaternion
+    from active_object_search.msg import SearchObjectAction, SearchObjectGoal
+
+    rospy.init_node("search_episode", anonymous=True, disable_signals=True)
+    traj = TrajectoryLog()
+    state = {"task": "IDLE", "room": -1, "rooms": set(), "collisions": 0, "elapsed": 0.0,
+             "last_print": -1e9, "last_key": None, "gt_pose": None}
+
+    def on_pose(msg: PoseStamped) -> None:
+        p, q = msg.pose.position, msg.pose.orientation
+        if traj.append(msg.header.stamp.to_sec(), p.x, p.y, state["task"]):
+            state["gt_pose"] = Pose2D(p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
+
+    def on_room(msg: String) -> None:
+        if msg.data:
+            state["rooms"].add(msg.data)
+
+    rospy.Subscriber("/sim/robot_pose", PoseStamped, on_pose, queue_size=100)
+    rospy.Subscriber("/sim/room", String, on_room, queue_size=10)
+    rospy.Subscriber("/sim/collisions", UInt32,
+                     lambda m: state.__setitem__("collisions", int(m.data)), queue_size=5)
+    tf_buffer = tf2_ros.Buffer(rospy.Duration(30.0))
+    tf2_ros.TransformListener(tf_buffer)
+
+    client = actionlib.SimpleActionClient("search_object", SearchObjectAction)
+    while not client.wait_for_server(rospy.Duration(1.0)):
+        if launch.poll() is not None or time.monotonic() > deadline:
+            row["outcome"] = "launch_failed"
+            row["message"] = "no search_object action server (see the log)"
+            return row
+
+    def on_feedback(fb) -> None:
+        state["task"], state["room"], state["elapsed"] = fb.current_task, fb.current_room, fb.elapsed
+        key = (fb.current_task, fb.current_room)
+        if key != state["last_key"] or fb.elapsed - state["last_print"] >= 30.0:
+            state["last_key"], state["last_print"] = key, fb.elapsed
+            progress("t=%6.1f s  task=%-20s room=%d  rooms_entered=%d"
+                     % (fb.elapsed, fb.current_task, fb.current_room, len(state["rooms"])))
+
+    sim0 = rospy.Time.now().to_sec()
+    wall0 = time.monotonic()
+    client.send_goal(SearchObjectGoal(object_class=spec.object_class,
+                                      time_limit=spec.time_limit), feedback_cb=on_feedback)
+    wall_deadline = wall0 + spec.wall_limit
+    finished = False
+    while time.monotonic() < wall_deadline and launch.poll() is None:
+        if client.wait_for_result(rospy.Duration(0.5)):
+            finished = True
+            break
+        if rospy.Time.now().to_sec() - sim0 > spec.time_limit + 60.0:
+            break  # the planner should have ended the search at its time limit
+    sim_s = rospy.Time.now().to_sec() - sim0
+    wall_s = time.monotonic() - wall0
+    row["realtime_factor"] = round(sim_s / wall_s, 3) if wall_s > 0 else math.nan
+    row["collisions"] = state["collisions"]
+    row["rooms_visited"] = len(state["rooms"])
+    row["path_m"] = round(traj.path_length(), 2)
+    if not finished:
+        client.cancel_goal()
+        row["outcome"] = "crashed" if launch.poll() is not None else "wall_timeout"
+        row["message"] = ("the stack ended during the search" if launch.poll() is not None
+                          else "no result within %.0f s of wall time" % spec.wall_limit)
+        row["search_s"] = round(sim_s, 1)
+    else:
+        result = client.get_result()
+        status = client.get_state()
+        row["message"] = result.message if result else client.get_goal_status_text()
+        row["search_s"] = round(result.search_time, 1) if result else round(sim_s, 1)
+        if result and result.found:
+            row["found"] = 1
+            row["outcome"] = "found"
+            world_xy = _to_world(tf_buffer, state["gt_pose"], result.position)
+            if world_xy is not None:
+                row["position_error_m"] = round(position_error(world, spec.object_class,
+                                                               world_xy), 3)
+                row["found_x"], row["found_y"] = round(world_xy[0], 3), round(world_xy[1], 3)
+        else:
+            row["outcome"] = {GoalStatus.PREEMPTED: "preempted",
+                              GoalStatus.ABORTED: "aborted",
+                              GoalStatus.REJECTED: "rejected"}.get(status, "not_found")
+    traj.write_csv(out_dir / "trajectory.csv")
+    try:
+        plot_trajectory(world, traj, str(out_dir / "trajectory.png"),
+                        found=(row.get("found_x", math.nan), row.get("found_y", math.nan)),
+                        title="%s: %s, start %s, %s search, %s" % (
+                            spec.world, spec.object_class, spec.start, spec.strategy,
+                            row["outcome"]))
+    except Exception as e:  # a figure must not lose the row
+        row["message"] += " (trajectory figure failed: %s)" % e
+    rospy.signal_shutdown("episode over")
+    return row
+
+
+def map_point_to_world(point_xy, robot_in_map, robot_in_world) -> tuple:
+    """A point of a room's map frame in world coordinates, through the robot seen in
+    both: world <- map = (world <- robot) * (map <- robot)^-1."""
+    from active_object_search.core.geometry import compose, inverse
+    world_from_map = compose(robot_in_world, inverse(robot_in_map))
+    out = world_from_map.transform_points([[point_xy[0], point_xy[1]]])[0]
+    return float(out[0]), float(out[1])
+
+
+def _to_world(tf_buffer, gt_pose, position) -> Optional[tuple]:
+    """The reported object position (in a room's map frame) in world coordinates, or None
+    without the transforms to do it."""
+    import rospy
+    from active_object_search.core.geometry import Pose2D, yaw_from_quaternion
+    if gt_pose is None:
+        return None
+    try:
+        t = tf_buffer.lookup_transform(position.header.frame_id, "base_footprint",
+                                       rospy.Time(0), rospy.Duration(2.0))
+    except Exception:
+        return None
+    q = t.transform.rotation
+    robot_in_map = Pose2D(t.transform.translation.x, t.transform.translation.y,
+                          yaw_from_quaternion(q.x, q.y, q.z, q.w))
+    return map_point_to_world((position.point.x, position.point.y), robot_in_map, gt_pose)

@@ -1,0 +1,115 @@
+"""Episode bookkeeping of the whole-search evaluation: path length and its split by task,
+the CSV round trip, the trajectory figure, and the map -> world relocation of a reported
+object position, each against numbers worked out by hand."""
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.core.geometry import Pose2D
+from active_object_search.evaluation.episode import (EpisodeSpec, map_point_to_world,
+                                                     position_error, spec_for_setting)
+from active_object_search.evaluation.trajectory import TrajectoryLog, plot_trajectory
+from active_object_search.sim.world import load_world
+
+
+def test_path_length_and_split_by_task():
+    log = TrajectoryLog()
+    # 3-4-5 triangle legs: (0,0) -> (3,0) exploring, (3,0) -> (3,4) through a doorway,
+    # then back to (0,0) searching: 3 + 4 + 5 = 12 m
+    assert log.append(0.0, 0.0, 0.0, "EXPLORE")
+    assert log.append(1.0, 3.0, 0.0, "MOVE_THROUGH_DOORWAY")
+    assert log.append(2.0, 3.0, 4.0, "SEARCH")
+    assert log.append(3.0, 0.0, 0.0, "SEARCH")
+    assert log.path_length() == pytest.approx(12.0)
+    assert log.length_by_task() == pytest.approx(
+        {"EXPLORE": 3.0, "MOVE_THROUGH_DOORWAY": 4.0, "SEARCH": 5.0})
+
+
+def test_bad_poses_are_refused_and_do_not_bend_the_path():
+    log = TrajectoryLog()
+    log.append(0.0, 0.0, 0.0, "EXPLORE")
+    assert not log.append(1.0, float("nan"), 0.0, "EXPLORE")
+    assert not log.append(-1.0, 5.0, 0.0, "EXPLORE")     # older than the last pose
+    assert log.append(2.0, 1.0, 0.0, "no such task")      # unknown task -> IDLE
+    assert log.tasks == ["EXPLORE", "IDLE"]
+    assert log.path_length() == pytest.approx(1.0)
+
+
+def test_csv_round_trip_and_bad_file(tmp_path):
+    log = TrajectoryLog()
+    for i, task in enumerate(["PEEK", "EXPLORE", "SEARCH"]):
+        log.append(0.5 * i, 0.1 * i, -0.2 * i, task)
+    path = tmp_path / "t.csv"
+    log.write_csv(path)
+    back = TrajectoryLog.read_csv(path)
+    assert back.tasks == log.tasks
+    np.testing.assert_allclose(back.points(), log.points())
+    path.write_text("stamp,x,y,task\n0,0,0,SEARCH\n1,nan,0,SEARCH\n")
+    with pytest.raises(ValueError, match="line 3"):
+        TrajectoryLog.read_csv(path)
+
+
+def test_map_point_to_world_through_the_robot():
+    # the room's map frame is the world shifted by (2, 1) and turned by +90 deg; a robot at
+    # world (2, 3) heading 90 deg is at map (2, 0) heading 0 there; the map point (1, 0)
+    # is world (2, 1) + R(90) (1, 0) = (2, 2)
+    robot_world = Pose2D(2.0, 3.0, math.pi / 2)
+    robot_map = Pose2D(2.0, 0.0, 0.0)
+    assert map_point_to_world((1.0, 0.0), robot_map, robot_world) == pytest.approx((2.0, 2.0))
+    assert map_point_to_world((2.0, 0.0), robot_map, robot_world) == pytest.approx((2.0, 3.0))
+
+
+def test_position_error_against_the_nearest_object_of_the_class():
+    world = load_world("home")
+    spoons = [o for o in world.objects if o.coco_class == "spoon"]
+    assert spoons
+    s = spoons[0]
+    assert position_error(world, "spoon", (s.position[0] + 0.3, s.position[1] + 0.4)) \
+        <= 0.5 + 1e-9
+    assert position_error(world, "no such class", (0.0, 0.0)) == math.inf
+
+
+def test_setting_spec_follows_table_7_3_and_rejects_bad_values():
+    world = load_world("home")
+    spec = spec_for_setting(world, "7", seed=3)
+    assert (spec.object_class, spec.start, spec.setting, spec.seed) == ("spoon", "1", "7", 3)
+    with pytest.raises(ValueError, match="settings: 1, 2"):
+        spec_for_setting(world, "9")
+    with pytest.raises(ValueError, match="strategy"):
+        EpisodeSpec(strategy="random")
+    with pytest.raises(ValueError, match="time_limit"):
+        EpisodeSpec(time_limit=0)
+
+
+def test_trajectory_figure_is_written(tmp_path):
+    world = load_world("home")
+    log = TrajectoryLog()
+    for i, (x, task) in enumerate([(3.6, "PEEK"), (3.0, "EXPLORE"), (2.0, "SEARCH"),
+                                   (1.5, "SEARCH")]):
+        log.append(float(i), x, 3.05, task)
+    out = tmp_path / "traj.png"
+    plot_trajectory(world, log, str(out), found=(1.4, 3.0))
+    assert out.stat().st_size > 10000
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_usage_errors_are_one_line_and_exit_2(capsys):
+    from active_object_search.evaluation.cli import main
+    assert main(["--object", "unicorn"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown object class 'unicorn'" in err and "Traceback" not in err
+    assert main(["--start", "9"]) == 2
+    assert "no start pose '9'" in capsys.readouterr().err
+    assert main(["--setting", "12"]) == 2
+    assert "no setting '12'" in capsys.readouterr().err
+    assert main(["--world", "no_such_world"]) == 2
+    assert "no_such_world" in capsys.readouterr().err
+
+
+def test_result_line_keys():
+    from active_object_search.evaluation.cli import result_line
+    line = result_line({"found": 1, "search_s": 95.25, "path_m": 12.0, "rooms_visited": 2,
+                        "position_error_m": float("nan"), "outcome": "found"})
+    assert line.startswith("found=1 search_s=95.25 path_m=12 rooms_visited=2 "
+                           "position_error_m=nan")
