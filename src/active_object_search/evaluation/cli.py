@@ -77,3 +77,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     print("trajectory: %s" % (out / "trajectory.png"), flush=True)
     print(result_line(row), flush=True)
     return 0 if row["found"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,230 @@
+"""search_benchmark: whole searches in the simulator, many episodes, spread over a Dask
+cluster (thesis 7.3.1: table 7.3 and figures 7.23, 7.24, 7.26, 7.27).
+
+    scripts/ros_env rosrun active_object_search search_benchmark --world home \\
+        --settings 1-8 --runs 3 --strategies intelligent,uninformed
+
+Each episode is an independent job: a worker runs ``search_episode`` in its own process
+group (its own ROS master on a free port, the whole stack of ``sim_search.launch``) and
+returns the result row and the episode's files (trajectory PNG and CSV, result, launch
+log). ``--scheduler tcp://HOST:PORT`` sends the jobs to an existing Dask cluster whose
+workers have this package built (run them through ``scripts/ros_env dask worker ...``);
+without it a ``LocalCluster`` runs here. A progress line is printed per finished episode;
+``episodes.csv`` (one row per episode with its seed and the git revision), ``summary.md``
+and the figures go to ``--out``. A failed or crashed episode is a row with its outcome and
+log, never dropped. The last line is
+``episodes=N found=N time_ratio=X path_ratio=X worse_settings=K realtime_factor=X``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+from active_object_search.evaluation import summary
+from active_object_search.evaluation.episode import STRATEGIES
+
+EPISODE_FILES = ("result.json", "trajectory.csv", "trajectory.png", "launch.log")
+MAX_LOG_BYTES = 2_000_000
+
+
+def parse_settings(text: str, available: Sequence[str]) -> List[str]:
+    """'1-8', '1,3,5' or '2-3,7' -> setting names, each one the world must have."""
+    out: List[str] = []
+    for part in text.split(","):
+        part = part.strip()
+        if not part:
+            continue
+        if "-" in part:
+            lo, hi = part.split("-", 1)
+            try:
+                names = [str(i) for i in range(int(lo), int(hi) + 1)]
+            except ValueError:
+                raise ValueError("--settings: %r is not a range like 1-8" % part)
+        else:
+            names = [part]
+        for n in names:
+            if n not in available:
+                raise ValueError("--settings: the world has no setting %r; its settings: %s"
+                                 % (n, ", ".join(sorted(available, key=lambda s: (len(s), s)))))
+            if n not in out:
+                out.append(n)
+    if not out:
+        raise ValueError("--settings: no setting given")
+    return out
+
+
+def episode_jobs(world_name: str, world, settings: Sequence[str], strategies: Sequence[str],
+                 runs: int, seed: int, time_limit: float, wall_limit: float,
+                 rate_factor: float) -> List[Dict]:
+    jobs = []
+    for setting in settings:
+        for strategy in strategies:
+            for run in range(runs):
+                s = world.settings[setting]
+                jobs.append({"name": "s%s_%s_r%d" % (setting, strategy, run),
+                             "world": world_name, "setting": setting,
+                             "object": s.object_class, "start": s.start,
+                             "strategy": strategy, "run": run, "seed": seed + run,
+                             "time_limit": time_limit, "wall_limit": wall_limit,
+                             "rate_factor": rate_factor})
+    return jobs
+
+
+def run_episode_job(job: Dict) -> Tuple[Dict, Dict[str, bytes]]:
+    """One episode in a fresh process group on the worker; returns its row and files.
+    Never raises: a crash or a hung stack is a row saying so."""
+    with tempfile.TemporaryDirectory(prefix="aos_episode_") as tmp:
+        cmd = [sys.executable, "-m", "active_object_search.evaluation.cli",
+               "--world", job["world"], "--setting", job["setting"],
+               "--strategy", job["strategy"], "--seed", str(job["seed"]),
+               "--time-limit", str(job["time_limit"]), "--wall-limit", str(job["wall_limit"]),
+               "--rate-factor", str(job["rate_factor"]), "--out", tmp]
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+        try:
+            out, _ = proc.communicate(timeout=job["wall_limit"] + 300.0)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            out, _ = proc.communicate()
+        files = {}
+        for name in EPISODE_FILES:
+            p = Path(tmp) / name
+            if p.is_file():
+                data = p.read_bytes()
+                files[name] = data[-MAX_LOG_BYTES:] if name.endswith(".log") else data
+        files["episode.out"] = out[-MAX_LOG_BYTES:]
+        if "result.json" in files:
+            row = json.loads(files["result.json"])
+        else:
+            tail = out.decode(errors="replace").strip().splitlines()[-1:] or [""]
+            row = {"found": 0, "search_s": math.nan, "path_m": math.nan,
+                   "rooms_visited": 0, "realtime_factor": math.nan, "outcome": "crashed",
+                   "message": "episode exited %s without a result: %s"
+                              % (proc.returncode, tail[0])}
+    for key in ("world", "setting", "object", "start", "strategy", "run", "seed"):
+        row[key] = job[key]
+    return row, files
+
+
+def run_jobs(jobs: Sequence[Dict], client, job_fn: Callable = run_episode_job,
+             on_done: Optional[Callable[[Dict, Dict[str, bytes], int, float], None]] = None
+             ) -> List[Dict]:
+    """Submits every job to the Dask client and collects the rows as they finish."""
+    from distributed import as_completed
+    futures = {client.submit(job_fn, job, key="episode-%s-%d" % (job["name"], i),
+                             pure=False): job for i, job in enumerate(jobs)}
+    rows, t0 = [], time.monotonic()
+    for fut in as_completed(list(futures)):
+        job = futures[fut]
+        try:
+            row, files = fut.result()
+        except Exception as e:  # the worker died under the job: record, never drop
+            row, files = {"found": 0, "search_s": math.nan, "path_m": math.nan,
+                          "rooms_visited": 0, "realtime_factor": math.nan,
+                          "outcome": "crashed", "message": "worker failed: %s" % e}, {}
+            for key in ("world", "setting", "object", "start", "strategy", "run", "seed"):
+                row[key] = job[key]
+        row["name"] = job["name"]
+        rows.append(row)
+        if on_done:
+            on_done(row, files, len(rows), time.monotonic() - t0)
+    order = {job["name"]: i for i, job in enumerate(jobs)}
+    rows.sort(key=lambda r: order[r["name"]])
+    return rows
+
+
+def git_revision() -> str:
+    root = Path(__file__).resolve().parents[3]
+    try:
+        return subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    ap = argparse.ArgumentParser(prog="search_benchmark",
+                                 description=__doc__.splitlines()[0])
+    ap.add_argument("--world", default="home")
+    ap.add_argument("--settings", default="1-8")
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--strategies", default="intelligent,uninformed")
+    ap.add_argument("--seed", type=int, default=0, help="seed of run 0 (run k: seed + k)")
+    ap.add_argument("--time-limit", type=float, default=1800.0, help="[s] sim time")
+    ap.add_argument("--wall-limit", type=float, default=1500.0, help="[s] wall time")
+    ap.add_argument("--rate-factor", type=float, default=0.0)
+    ap.add_argument("--workers", type=int, default=0, help="LocalCluster workers "
+                    "(default: one per two cores, an episode's stack keeps about two busy)")
+    ap.add_argument("--scheduler", help="tcp://HOST:PORT of a Dask scheduler")
+    ap.add_argument("--out", default="search_benchmark_output")
+    args = ap.parse_args(argv)
+
+    from active_object_search.sim.world import WorldFormatError, load_world
+    try:
+        world = load_world(args.world)
+        settings = parse_settings(args.settings, list(world.settings))
+        strategies = [s.strip() for s in args.strategies.split(",") if s.strip()]
+        for s in strategies:
+            if s not in STRATEGIES:
+                raise ValueError("--strategies: unknown strategy %r (valid: %s)"
+                                 % (s, ", ".join(STRATEGIES)))
+        if args.runs < 1:
+            raise ValueError("--runs must be >= 1, got %d" % args.runs)
+    except (OSError, WorldFormatError, ValueError) as e:
+        print("search_benchmark: %s" % e, file=sys.stderr)
+        return 2
+
+    out = Path(args.out)
+    (out / "episodes").mkdir(parents=True, exist_ok=True)
+    jobs = episode_jobs(args.world, world, settings, strategies, args.runs, args.seed,
+                        args.time_limit, args.wall_limit, args.rate_factor)
+    revision = git_revision()
+
+    from distributed import Client, LocalCluster
+    if args.scheduler:
+        client, cluster = Client(args.scheduler), None
+    else:
+        workers = args.workers or max(1, (os.cpu_count() or 2) // 2)
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    print("search_benchmark: %d episodes on %s, revision %s" % (
+        len(jobs), args.scheduler or "a LocalCluster of %d" % len(cluster.workers),
+        revision or "?"), flush=True)
+
+    def on_done(row, files, done, elapsed):
+        row["revision"] = revision
+        ep_dir = out / "episodes" / row["name"]
+        ep_dir.mkdir(parents=True, exist_ok=True)
+        for name, data in files.items():
+            (ep_dir / name).write_bytes(data)
+        row["log"] = str(ep_dir / "launch.log")
+        eta = elapsed / done * (len(jobs) - done)
+        print("[%d/%d] setting %s %-11s found=%d time=%.1f s path=%.1f m wall=%.0f s  "
+              "%s  ETA %.0f min" % (done, len(jobs), row["setting"], row["strategy"],
+                                    int(row["found"]), float(row["search_s"]),
+                                    float(row["path_m"]), float(row.get("wall_s", math.nan)),
+                                    row.get("outcome", ""), eta / 60.0), flush=True)
+
+    try:
+        rows = run_jobs(jobs, client, on_done=on_done)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    summary.write_csv(rows, out / "episodes.csv")
+    table = summary.summary_table(rows)
+    (out / "summary.md").write_text(table + "\n\n" + summary.summary_line(rows) + "\n")
+    summary.plot_figures(rows, out)
+    print(table)
+    print(summary.summary_line(rows), flush=True)
+    return 0
