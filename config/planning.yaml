@@ -33,6 +33,17 @@ low_level:
   stuck_timeout: 20.0               # 6.7.3 (choice): [s] no motion -> new goal
   border_penalty: 0.5               # 6.7.3 (choice): [m] added near the accessible border
   frontier_goal_distance: 0.3       # 6.7.3 (choice): [m] goal cells kept off frontiers
+  clearance: 0.05                   # 6.7.3 (choice): [m] robot radius + this = accessibility kernel
+  min_frontier_cells: 5             # 6.7.3 (choice): smaller frontier clusters are noise
+  failed_goal_radius: 0.5           # 6.7.3 (choice): [m] goals near a failed one are skipped
+  goal_change_distance: 0.5         # 6.7.1, 6.7.3 (choice): [m] a goal moved this far is re-sent
+  doorway_shift_step: 0.1           # 6.7.1 (choice): [m] side shift of a blocked doorway goal
+  doorway_max_shift: 0.4            # 6.7.1 (choice): [m] largest side shift
+  doorway_match_distance: 0.5       # 6.7.1 (choice): [m] task pose -> tracked doorway id
+  door_block_half_width: 0.6        # 5.7.3 (choice): [m] virtual obstacle across doorways
+  move_retries: 1                   # 6.7 (choice): shifted retries after a move_base abort
+  wait_timeout: 10.0                # 6.7 (choice): [s] sim time to wait for map, pose, service
+  control_rate: 10.0                # 6.7 (choice): [Hz] task loop (peek commands, checks)
 
 search:
   sectors: 8                        # 6.7.4 (choice): orientation sectors of the view poses
@@ -47,3 +58,7 @@ search:
   visibility_sigma_deg: 45.0        # 5.7.4 (choice): Eq. 5.34 (lost), see docs/parameters.md
   found_threshold: 0.5              # 5.7.4 (choice): multi-image object-found probability
   sample_spacing: 0.25              # 5.7.4 (choice): [m] x/y spacing of sample view poses
+  kernel_full_range: 1.5            # 5.7.4 (choice): [m] fig. 5.19, P(det) 1 up to here
+  kernel_edge_deg: 10.0             # 5.7.4 (choice): [deg] fig. 5.19, P(det) falls to 0 at the FOV edge
+  border_dilation: 0.15             # 6.7.4 (choice): [m] dilation of the accessible map, fig. 6.13
+  uniform_probability: 0.01         # 7.3.1 (choice): uninformed baseline, P on occupied cells

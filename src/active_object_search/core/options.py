@@ -138,6 +138,26 @@ class LowLevelPlannerOptions:
     stuck_timeout: float = param(20.0, "s", lo=0.0, section="6.7.3 (choice)")
     border_penalty: float = param(0.5, "m", lo=0.0, section="6.7.3 (choice)")
     frontier_goal_distance: float = param(0.3, "m", lo=0.0, section="6.7.3 (choice)")
+    clearance: float = param(0.05, "m", lo=0.0, section="6.7.3 (choice)",
+                             doc="added to the robot radius for the accessibility kernel")
+    min_frontier_cells: int = param(5, "cells", lo=1, section="6.7.3 (choice)",
+                                    doc="smaller frontier clusters are noise")
+    failed_goal_radius: float = param(0.5, "m", lo=0.0, section="6.7.3 (choice)",
+                                      doc="goals near a failed one are skipped")
+    goal_change_distance: float = param(0.5, "m", lo=0.0, section="6.7.1, 6.7.3 (choice)",
+                                        doc="a new goal this far off the sent one is sent")
+    doorway_shift_step: float = param(0.1, "m", lo=0.0, section="6.7.1 (choice)",
+                                      doc="side shift of a blocked doorway goal")
+    doorway_max_shift: float = param(0.4, "m", lo=0.0, section="6.7.1 (choice)")
+    doorway_match_distance: float = param(0.5, "m", lo=0.0, section="6.7.1 (choice)",
+                                          doc="task pose -> tracked doorway id")
+    door_block_half_width: float = param(0.6, "m", lo=0.0, section="5.7.3 (choice)",
+                                         doc="virtual obstacle across each doorway")
+    move_retries: int = param(1, "", lo=0, section="6.7 (choice)",
+                              doc="shifted retries after a move_base abort")
+    wait_timeout: float = param(10.0, "s", lo=0.0, section="6.7 (choice)",
+                                doc="sim time to wait for a map, pose or service")
+    control_rate: float = param(10.0, "Hz", lo=0.1, section="6.7 (choice)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -164,6 +184,16 @@ class SearchOptions:
                                    section="5.7.4 (choice)",
                                    doc="multi-image object-found probability")
     sample_spacing: float = param(0.25, "m", lo=0.01, section="5.7.4 (choice)")
+    kernel_full_range: float = param(1.5, "m", lo=0.0, section="5.7.4 (choice)",
+                                     doc="figure 5.19: P(det) 1 up to here, 0 at max range")
+    kernel_edge_deg: float = param(10.0, "deg", lo=0.0, lo_open=True,
+                                   section="5.7.4 (choice)",
+                                   doc="figure 5.19: P(det) falls to 0 over this FOV edge")
+    border_dilation: float = param(0.15, "m", lo=0.0, section="6.7.4 (choice)",
+                                   doc="dilation of the accessible map, figure 6.13")
+    uniform_probability: float = param(0.01, "", lo=0.0, hi=1.0, lo_open=True,
+                                       section="7.3.1 (choice)",
+                                       doc="uninformed baseline: P on occupied cells")
 
 
 def load_mapping(path: Optional[str] = None):
