@@ -175,3 +175,90 @@ def test_plan_tour_keeps_clearance():
     d_wall = np.hypot(np.maximum(0, np.abs(path[:, 0] - 2.05) - 0.05),
                       np.maximum(0, path[:, 1] - 3.0))
     assert d_wall.min() >= 0.3 - 0.08
+
+
+def _two_rooms_with_pocket():
+    """0.1 m cells, 40 rows x 60 columns, border walls. A wall in column 25 with a 1 m gap
+    (rows 15-24) parts room A (x < 2.5) from room B (x > 2.6). In B an obstacle block
+    (columns 40-55, rows 5-34) encloses a 9 x 9-cell free pocket (columns 43-51, rows
+    16-24) around B's label point (4.75, 2.05), whose cells are up to 0.5 m clear: the
+    nearest clear cell to the label point lies in the pocket, cut off from the start."""
+    gt = np.zeros((40, 60), dtype=np.int8)
+    gt[0, :] = gt[-1, :] = gt[:, 0] = gt[:, -1] = 100
+    gt[:, 25] = 100
+    gt[15:25, 25] = 0
+    gt[5:35, 40:56] = 100
+    gt[16:25, 43:52] = 0
+    room_b = np.array([[2.6, 0.0], [6.0, 0.0], [6.0, 4.0], [2.6, 4.0]])
+    return gt, room_b
+
+
+def test_plan_tour_names_a_waypoint_it_cannot_reach():
+    from active_object_search.slam_eval.sim_drive import UnreachableWaypoints, plan_tour
+    gt, _ = _two_rooms_with_pocket()
+    with pytest.raises(UnreachableWaypoints, match="room B") as err:
+        plan_tour(gt, np.zeros(2), 0.1, np.array([[1.05, 2.05], [4.75, 2.05]]),
+                  clearance=0.3, names=["start", "room B"])
+    assert isinstance(err.value, ValueError) and err.value.names == ["room B"]
+    # left out on request: the path stays at the start
+    path = plan_tour(gt, np.zeros(2), 0.1, np.array([[1.05, 2.05], [4.75, 2.05]]),
+                     clearance=0.3, skip_unreachable=True)
+    np.testing.assert_allclose(path, [[1.05, 2.05]])
+
+
+def test_tour_visits_a_reachable_point_of_the_room_not_its_label_point():
+    from active_object_search.slam_eval.sim_drive import room_tour, tour_through
+    gt, room_b = _two_rooms_with_pocket()
+    tour = tour_through(gt, np.zeros(2), 0.1, np.array([[1.05, 2.05], [4.75, 2.05],
+                                                        [1.05, 2.05]]), 0.3,
+                        names=["start", "B", "start"], regions=[None, room_b, None])
+    # cells of B at least 3 cells (0.3 m) clear and connected to the start: columns
+    # 28-37 left of the block (column 37 is 3 cells from column 40); the one nearest the
+    # label point is column 37 on its row 20: (3.75, 2.05)
+    np.testing.assert_allclose(tour.points[1], [3.75, 2.05])
+    assert tour.unreachable == [] and tour.visited == ["start", "B", "start"]
+    # straight along row 20 through the gap and back: 2 x 2.7 m
+    steps = np.hypot(*np.diff(tour.path, axis=0).T)
+    assert steps.sum() == pytest.approx(2 * 2.7)
+    np.testing.assert_allclose(tour.path[:, 1], 2.05)
+    assert tour.narrow_m == 0.0
+    # room_tour: from the start to each room (a room outline, its label point) and back
+    # label point (about (4.3, 2.0)) inside the block: B is visited on column 37 again
+    tour = room_tour(gt, np.zeros(2), 0.1, np.array([1.05, 2.05]), [("B", room_b)], 0.3)
+    assert tour.visited == ["start", "B", "start"]
+    assert tour.points[1][0] == pytest.approx(3.75)
+    np.testing.assert_allclose(tour.path[[0, -1]], [[1.05, 2.05], [1.05, 2.05]])
+
+
+def test_room_tour_names_a_closed_room_instead_of_raising():
+    from active_object_search.slam_eval.sim_drive import room_tour
+    gt, room_b = _two_rooms_with_pocket()
+    gt[29, :26] = 100  # rows 30-38 of A's columns become a closed room C
+    room_c = np.array([[0.0, 2.95], [2.5, 2.95], [2.5, 4.0], [0.0, 4.0]])
+    room_a = np.array([[0.0, 0.0], [2.5, 0.0], [2.5, 2.9], [0.0, 2.9]])
+    tour = room_tour(gt, np.zeros(2), 0.1, np.array([1.05, 2.05]),
+                     [("C", room_c), ("A", room_a), ("B", room_b)], 0.3)
+    assert tour.unreachable == ["C"]
+    assert tour.visited == ["start", "A", "start", "B", "start"]
+    # every point of the path is one of the start's component, none in C
+    assert tour.path[:, 1].max() < 2.9
+
+
+def test_tour_squeezes_through_a_narrow_doorway_only_with_min_clearance():
+    from active_object_search.slam_eval.sim_drive import UnreachableWaypoints, tour_through
+    gt = np.zeros((40, 60), dtype=np.int8)
+    gt[0, :] = gt[-1, :] = gt[:, 0] = gt[:, -1] = 100
+    gt[:, 25] = 100
+    gt[18:23, 25] = 0  # a 0.5 m gap, rows 18-22: its middle row 20 is 0.3 m from the jambs
+    wps = np.array([[1.05, 2.05], [4.05, 2.05]])
+    from active_object_search.slam_eval.sim_drive import plan_tour
+    with pytest.raises(UnreachableWaypoints):
+        plan_tour(gt, np.zeros(2), 0.1, wps, clearance=0.35)
+    tour = tour_through(gt, np.zeros(2), 0.1, wps, 0.35, min_clearance=0.2)
+    assert tour.unreachable == []
+    np.testing.assert_allclose(tour.path[:, 1], 2.05)  # straight through the gap's middle
+    assert np.hypot(*np.diff(tour.path, axis=0).T).sum() == pytest.approx(3.0)
+    # cells of row 20 closer than 0.35 m (3.5 cells) to a jamb cell (rows 17 and 23 of
+    # column 25): |dx| <= 1 (sqrt(1 + 9) < 3.5 < sqrt(4 + 9)), columns 24-26; the steps
+    # touching them are 23-24, 24-25, 25-26, 26-27: 0.4 m
+    assert tour.narrow_m == pytest.approx(0.4)

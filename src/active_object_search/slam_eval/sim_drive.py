@@ -82,7 +82,8 @@ def _free_graph(gt: np.ndarray, res: float, clearance: float, min_clearance: flo
 def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.ndarray,
                  clearance: float, *, names: Optional[Sequence[str]] = None,
                  regions: Optional[Sequence[Optional[np.ndarray]]] = None,
-                 min_clearance: Optional[float] = None, narrow_cost: float = 10.0) -> Tour:
+                 min_clearance: Optional[float] = None, narrow_cost: float = 10.0,
+                 max_snap: float = 0.5) -> Tour:
     """The tour of :func:`plan_tour` with what it could and could not reach.
 
     The first waypoint is the start: the cell it snaps to (the nearest usable one) decides
@@ -90,8 +91,9 @@ def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.n
     with ``regions[i]`` (a polygon, e.g. a room's outline) the reachable cell inside it
     nearest to the waypoint, among those at least ``clearance`` clear when there are any
     (so a room is visited at a point the robot can stand on, not at a label point on a
-    table); without a region, the nearest reachable cell. A waypoint with no such cell is
-    named in ``unreachable`` and left out. With ``min_clearance`` below ``clearance`` the
+    table); without a region, the nearest reachable cell if it lies within ``max_snap``
+    [m] (a doorway's centre stands for its own side of the wall, not the far one). A
+    waypoint with no such cell is named in ``unreachable`` and left out. With ``min_clearance`` below ``clearance`` the
     path may pass cells down to ``min_clearance`` clear (a narrow doorway), each step
     there costing ``narrow_cost`` times its length, so it does only where it must."""
     waypoints = np.asarray(waypoints, dtype=float).reshape(-1, 2)
@@ -125,10 +127,12 @@ def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.n
             inside[box] = MplPath(poly).contains_points(centres[box])
             cand = inside & reach_open if (inside & reach_open).any() else inside
         ks = np.flatnonzero(cand)
-        if len(ks) == 0:
+        d2 = np.sum((centres[ks] - waypoints[i]) ** 2, axis=1)
+        has_region = regions is not None and regions[i] is not None
+        if len(ks) == 0 or (not has_region and d2.min() > max_snap ** 2):
             unreachable.append(names[i])
             continue
-        nodes.append(int(ks[int(np.argmin(np.sum((centres[ks] - waypoints[i]) ** 2, axis=1)))]))
+        nodes.append(int(ks[int(np.argmin(d2))]))
         visited.append(names[i])
     path: List[int] = []
     preds = {start: pred}  # the tour returns to its start: one search per distinct source
@@ -152,14 +156,16 @@ def plan_tour(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.ndar
               clearance: float, *, names: Optional[Sequence[str]] = None,
               regions: Optional[Sequence[Optional[np.ndarray]]] = None,
               min_clearance: Optional[float] = None, narrow_cost: float = 10.0,
-              skip_unreachable: bool = False) -> np.ndarray:
+              max_snap: float = 0.5, skip_unreachable: bool = False) -> np.ndarray:
     """Shortest path (world xy, (K, 2)) through the waypoints in order over the free cells
     of the ternary map ``gt`` that lie at least ``clearance`` from any non-free cell (see
-    :func:`tour_through` for ``names``, ``regions``, ``min_clearance``). A waypoint nothing
+    :func:`tour_through` for ``names``, ``regions``, ``min_clearance``, ``max_snap``). A
+    waypoint nothing
     reachable stands in for raises :class:`UnreachableWaypoints` (a ValueError naming it),
     or with ``skip_unreachable`` is left out."""
     tour = tour_through(gt, origin, res, waypoints, clearance, names=names, regions=regions,
-                        min_clearance=min_clearance, narrow_cost=narrow_cost)
+                        min_clearance=min_clearance, narrow_cost=narrow_cost,
+                        max_snap=max_snap)
     if tour.unreachable and not skip_unreachable:
         raise UnreachableWaypoints(tour.unreachable)
     return tour.path
@@ -181,6 +187,11 @@ def room_tour(gt: np.ndarray, origin: np.ndarray, res: float, start: np.ndarray,
     tour = tour_through(gt, origin, res, np.asarray(pts), clearance, names=names,
                         regions=regions, min_clearance=min_clearance, narrow_cost=narrow_cost)
     tour.unreachable = [n for n in tour.unreachable if n != "start"]
+    # an unreachable room leaves two returns to the start in a row: keep one
+    keep = [0] + [i for i in range(1, len(tour.visited))
+                  if not (tour.visited[i] == tour.visited[i - 1] == "start")]
+    tour.visited = [tour.visited[i] for i in keep]
+    tour.points = tour.points[keep]
     return tour
 
 
