@@ -1,0 +1,140 @@
+"""The next best view of the search task (thesis 5.7.4, 6.7.4, listings 6.22, 6.24).
+
+Sample poses lie at the centres of ``step`` x ``step`` cell blocks (``sample_spacing``),
+one per sector heading. A pose is a candidate when its cell is accessible and no image was
+taken from its block and sector before. For each candidate, Eq. 5.33 runs over the
+detection kernel of its heading (figure 5.19) with the visibility model (Eq. 5.34, our
+choice) and the 2D object probability map; Eq. 5.35 counts the not-fully-viewed border
+cells whose counter the view would increase (inside the seen cone, outward direction in
+the view's sector or a neighbour); Eq. 5.32 uses the path length from the robot; Eq. 5.31
+picks the best.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Optional
+
+import numpy as np
+
+from active_object_search.core.geometry import Pose2D
+from active_object_search.navigation.grid import GridMap
+from active_object_search.planning.low_level.detection_kernel import Kernel, make_kernel
+from active_object_search.planning.low_level.seen_maps import sector_heading, sector_of
+from active_object_search.planning.low_level.view_value import (coverage_term,
+                                                                 finding_probability,
+                                                                 travel_times, view_value)
+from active_object_search.planning.low_level.visibility import visibility_probability
+
+
+@dataclasses.dataclass(frozen=True)
+class ViewModel:
+    """What the view evaluation needs of the robot, camera and search options."""
+    sectors: int
+    sample_spacing: float
+    half_fov: float
+    min_range: float
+    full_range: float
+    max_range: float
+    edge: float
+    seen_range: float
+    visibility_sigma: float
+    v_b: float
+    omega: float
+    v: float
+    t_const: float
+
+
+@dataclasses.dataclass
+class BestView:
+    pose: Optional[Pose2D]     # None: no candidate pose at all
+    value: float               # Eq. 5.31 objective of the best pose (-inf: none)
+    p_find: float              # P(o | p*)
+    coverage: float            # B(p*)
+    time: float                # T(p0, p*)
+    candidates: int            # poses evaluated
+
+
+def sample_cells(shape, step: int) -> np.ndarray:
+    """(n, 2) centre cells of the step x step blocks, and their (n, 2) block indices."""
+    br, bc = np.mgrid[0:shape[0] // step + 1, 0:shape[1] // step + 1]
+    cells = np.stack([br.ravel() * step + step // 2, bc.ravel() * step + step // 2], axis=1)
+    blocks = np.stack([br.ravel(), bc.ravel()], axis=1)
+    inside = (cells[:, 0] < shape[0]) & (cells[:, 1] < shape[1])
+    return cells[inside], blocks[inside]
+
+
+def _gather(img: np.ndarray, cells: np.ndarray, fill) -> np.ndarray:
+    """img at (..., 2) cells, ``fill`` outside."""
+    r, c = cells[..., 0], cells[..., 1]
+    ok = (r >= 0) & (r < img.shape[0]) & (c >= 0) & (c < img.shape[1])
+    out = np.full(r.shape, fill, dtype=float)
+    out[ok] = img[r[ok], c[ok]]
+    return out
+
+
+def evaluate_views(cells: np.ndarray, sector: int, kernel: Kernel, cone: Kernel,
+                   prob: np.ndarray, direction: np.ndarray, interest: np.ndarray,
+                   border_sector: np.ndarray, model: ViewModel):
+    """(P(o|p), |C_B_interest|) of Eq. 5.33 and 5.35 for candidate ``cells`` viewing
+    along ``sector``. ``interest`` marks not-fully-viewed border cells and
+    ``border_sector`` their outward sector (-1 elsewhere)."""
+    kc = cells[:, None, :] + kernel.offsets[None, :, :]
+    p = _gather(prob, kc, 0.0)
+    best = _gather(direction, kc, np.nan)
+    vis = visibility_probability(kernel.bearings[None, :], best, model.visibility_sigma)
+    p_find = finding_probability(p, vis, kernel.values[None, :], axis=1)
+    cc = cells[:, None, :] + cone.offsets[None, :, :]
+    ks = _gather(border_sector, cc, -1)
+    near = np.zeros(ks.shape, dtype=bool)
+    for k in {(sector - 1) % model.sectors, sector, (sector + 1) % model.sectors}:
+        near |= ks == k
+    n_interest = np.sum((_gather(interest, cc, 0) > 0) & near, axis=1)
+    return p_find, n_interest
+
+
+def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
+              direction: np.ndarray, interest: np.ndarray, visited: np.ndarray,
+              distances: np.ndarray, robot: Pose2D, model: ViewModel,
+              chunk: int = 256) -> BestView:
+    """Listing 6.22 with Eq. 5.31: the best accessible, unvisited sample pose.
+    ``visited`` is ``PreviousPoses.visited(grid, step)``; ``distances`` the path lengths
+    from the robot (inf where unreachable)."""
+    step = max(1, int(round(model.sample_spacing / grid.resolution)))
+    cells, blocks = sample_cells(grid.shape, step)
+    ok = (accessible[cells[:, 0], cells[:, 1]] > 0) & np.isfinite(
+        distances[cells[:, 0], cells[:, 1]])
+    cells, blocks = cells[ok], blocks[ok]
+    border_sector = np.where((interest > 0) & np.isfinite(direction),
+                             sector_of(np.nan_to_num(direction), model.sectors), -1)
+    yaw0 = grid.origin.theta
+    best = BestView(None, -math.inf, 0.0, -math.inf, math.inf, 0)
+    centres = grid.cell_to_world(cells) if len(cells) else np.zeros((0, 2))
+    for s in range(model.sectors):
+        free = ~visited[s, blocks[:, 0], blocks[:, 1]] if len(cells) else np.zeros(0, bool)
+        cs, xy = cells[free], centres[free]
+        if not len(cs):
+            continue
+        heading = sector_heading(s, model.sectors)
+        kernel = make_kernel(heading, grid.resolution, min_range=model.min_range,
+                             full_range=model.full_range, max_range=model.max_range,
+                             half_fov=model.half_fov, edge=model.edge, map_yaw=yaw0)
+        cone = make_kernel(heading, grid.resolution, min_range=0.0,
+                           full_range=model.seen_range, max_range=model.seen_range + 1e-6,
+                           half_fov=model.half_fov, edge=1e-9, map_yaw=yaw0)
+        for i in range(0, len(cs), chunk):
+            part = cs[i:i + chunk]
+            p_find, n_int = evaluate_views(part, s, kernel, cone, prob, direction,
+                                           interest, border_sector, model)
+            b = coverage_term(n_int, model.v_b)
+            t = travel_times(robot, xy[i:i + chunk, 0], xy[i:i + chunk, 1],
+                             np.full(len(part), heading), model.omega, model.v,
+                             model.t_const, distances[part[:, 0], part[:, 1]])
+            value = view_value(p_find, b, t)
+            best.candidates += len(part)
+            j = int(np.argmax(value))
+            if value[j] > best.value:
+                best = BestView(Pose2D(float(xy[i + j, 0]), float(xy[i + j, 1]), heading),
+                                float(value[j]), float(p_find[j]), float(b[j]),
+                                float(t[j]), best.candidates)
+    return best

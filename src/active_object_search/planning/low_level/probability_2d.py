@@ -1,0 +1,111 @@
+"""The 2D object probability map the search task plans on (thesis 6.7.4, listing 6.23),
+and the uninformed baseline's uniform map (7.3.1).
+
+Informed: the mapping node's 3D Object-Probability-Map (``ObjectProbabilityMap`` service)
+is collapsed over z, skipping voxels the search's *own* 3D map updated at least
+``threshold`` times (listing 6.23; the service's ``update_counts`` are not used, so cells
+seen during exploration still count as unseen when the search starts), then sampled into
+the navigation map's cells. A service column of edge ``r`` covers ``(r / res)^2``
+navigation cells; each gets ``1 - (1 - P)^((res / r)^2)``, so the product of Eq. 5.33 over
+the cells of one column gives the column's probability back.
+
+Uninformed: every occupied cell of the navigation map gets the same probability, except
+columns the search's own map has seen ``threshold`` times.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from active_object_search.navigation.grid import GridMap
+from active_object_search.planning.low_level.search_object_map import (SearchObjectMap,
+                                                                        voxel_keys)
+
+
+@dataclasses.dataclass
+class ProbabilityGrid3D:
+    """The fields of an ``ObjectProbabilityMap`` response."""
+    resolution: float
+    origin: np.ndarray          # (3,) corner of voxel (0, 0, 0)
+    size: tuple                 # (size_x, size_y, size_z)
+    data: np.ndarray            # flat, index x + size_x * (y + size_y * z)
+
+    def __post_init__(self) -> None:
+        sx, sy, sz = (int(v) for v in self.size)
+        self.size = (sx, sy, sz)
+        self.data = np.asarray(self.data, dtype=float).reshape(-1)
+        self.origin = np.asarray(self.origin, dtype=float).reshape(3)
+        if not (self.resolution > 0.0) or self.data.size != sx * sy * sz:
+            raise ValueError("ObjectProbabilityMap: %d values for a %dx%dx%d grid at "
+                             "resolution %r" % (self.data.size, sx, sy, sz,
+                                                self.resolution))
+        if not np.all(np.isfinite(self.data)):
+            raise ValueError("ObjectProbabilityMap: non-finite probabilities")
+
+
+def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int) -> np.ndarray:
+    """Listing 6.23 on the service grid: (size_y, size_x) 1 - prod_z (1 - P) over voxels
+    the search's own map updated fewer than ``threshold`` times."""
+    sx, sy, sz = grid3.size
+    p = np.clip(grid3.data, 0.0, 1.0)
+    nz = np.nonzero(p > 0.0)[0]
+    k, rest = nz // (sx * sy), nz % (sx * sy)
+    j, i = rest // sx, rest % sx
+    centres = grid3.origin + (np.stack([i, j, k], axis=1) + 0.5) * grid3.resolution
+    counts = own.counts_at(voxel_keys(centres, own.resolution))
+    keep = counts < threshold
+    log_miss = np.zeros(sx * sy)
+    with np.errstate(divide="ignore"):
+        np.add.at(log_miss, rest[keep], np.log1p(-p[nz][keep]))
+    return (1.0 - np.exp(log_miss)).reshape(sy, sx)
+
+
+def cell_centres(grid: GridMap) -> np.ndarray:
+    rows, cols = np.indices(grid.shape)
+    return grid.cell_to_world(np.stack([rows.ravel(), cols.ravel()], axis=1))
+
+
+def to_navigation_grid(p2: np.ndarray, grid3: ProbabilityGrid3D,
+                       grid: GridMap) -> np.ndarray:
+    """Sample the collapsed service map into ``grid``'s cells (same frame), with the
+    per-cell exponent that keeps Eq. 5.33's product per column."""
+    xy = cell_centres(grid)
+    ix = np.floor((xy[:, 0] - grid3.origin[0]) / grid3.resolution).astype(int)
+    iy = np.floor((xy[:, 1] - grid3.origin[1]) / grid3.resolution).astype(int)
+    ok = (ix >= 0) & (ix < p2.shape[1]) & (iy >= 0) & (iy < p2.shape[0])
+    out = np.zeros(len(xy))
+    scale = (grid.resolution / grid3.resolution) ** 2
+    out[ok] = 1.0 - np.power(1.0 - p2[iy[ok], ix[ok]], scale)
+    return out.reshape(grid.shape)
+
+
+def informed_probability(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
+                         grid: GridMap) -> np.ndarray:
+    return to_navigation_grid(collapse(grid3, own, threshold), grid3, grid)
+
+
+def column_max_counts(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
+    """(rows, cols) the highest own update count in the voxel column over each cell."""
+    out = np.zeros(grid.shape, dtype=np.int64)
+    if not len(own.keys):
+        return out
+    col_keys = own.keys >> 21          # drop the z bits: one key per (x, y) column
+    cols, inv = np.unique(col_keys, return_inverse=True)
+    col_max = np.zeros(len(cols), dtype=np.int64)
+    np.maximum.at(col_max, inv, own.counts)
+    xy = cell_centres(grid)
+    cell_keys = voxel_keys(np.column_stack([xy, np.zeros(len(xy))]), own.resolution) >> 21
+    at = np.clip(np.searchsorted(cols, cell_keys), 0, len(cols) - 1)
+    found = cols[at] == cell_keys
+    out.reshape(-1)[found] = col_max[at[found]]
+    return out
+
+
+def uniform_probability(grid: GridMap, own: SearchObjectMap, value: float,
+                        threshold: int, occupied_value: int = 50) -> np.ndarray:
+    """7.3.1: ``value`` on every occupied cell whose column was seen fewer than
+    ``threshold`` times by the search's own map, 0 elsewhere."""
+    occupied = grid.data >= occupied_value
+    seen = column_max_counts(own, grid) >= threshold
+    return np.where(occupied & ~seen, value, 0.0)

@@ -1,0 +1,116 @@
+"""The search task's own 3D map and Object-Map of the searched class (thesis 5.7.4,
+6.7.4, listing 6.21).
+
+As in the thesis, the search task maps for the robot pose only (localisation is good
+enough after exploration) and only the searched class, from the VisionResult samples
+instead of the point cloud. Each voxel keeps its own update count (the number of images
+whose samples fell into it), so cells seen during exploration are not already "seen
+enough" when the search starts (the listing 6.23 threshold uses these counts, not the
+mapping node's). The object probability follows the mapping's Eq. 5.3-5.5 with the
+sample's probability of the searched class. Voxels are stored sparsely in sorted arrays
+keyed by their world indices (vectorised merges, no per-voxel loops).
+"""
+from __future__ import annotations
+
+from typing import Optional, Tuple
+
+import numpy as np
+
+_OFF = 1 << 20
+_BITS = 21
+
+
+def voxel_keys(points: np.ndarray, resolution: float) -> np.ndarray:
+    """int64 keys of the voxels holding (N, 3) points."""
+    idx = np.floor(np.asarray(points, dtype=float) / resolution).astype(np.int64) + _OFF
+    return (idx[:, 0] << (2 * _BITS)) | (idx[:, 1] << _BITS) | idx[:, 2]
+
+
+def key_indices(keys: np.ndarray) -> np.ndarray:
+    """(N, 3) integer voxel indices of ``keys``."""
+    mask = (1 << _BITS) - 1
+    k = np.asarray(keys, dtype=np.int64)
+    return np.stack([(k >> (2 * _BITS)) & mask, (k >> _BITS) & mask, k & mask],
+                    axis=1) - _OFF
+
+
+def inverse_sensor_model(p: np.ndarray, v_hit: float, v_miss: float) -> np.ndarray:
+    """Eq. 5.5 for one sample: V_hit P(O_s|I) + V_miss (1 - P(O_s|I))."""
+    p = np.asarray(p, dtype=float)
+    return v_hit * p + v_miss * (1.0 - p)
+
+
+def object_update(previous: np.ndarray, sensor: np.ndarray, prior: float) -> np.ndarray:
+    """Eq. 5.3 with the normaliser Z of Eq. 5.4."""
+    hit = sensor * previous / prior
+    miss = (1.0 - sensor) * (1.0 - previous) / (1.0 - prior)
+    return hit / (hit + miss)
+
+
+class SearchObjectMap:
+    """Sparse voxels: sorted keys, update counts and P(O_c^o | I, x, occ_c)."""
+
+    def __init__(self, resolution: float, prior: float, v_hit: float,
+                 v_miss: float) -> None:
+        if not (resolution > 0.0 and 0.0 < prior < 1.0):
+            raise ValueError("SearchObjectMap: resolution > 0 and 0 < prior < 1 expected, "
+                             "got %r, %r" % (resolution, prior))
+        self.resolution = resolution
+        self.prior = prior
+        self.v_hit = v_hit
+        self.v_miss = v_miss
+        self.keys = np.zeros(0, dtype=np.int64)
+        self.counts = np.zeros(0, dtype=np.int64)
+        self.prob = np.zeros(0, dtype=float)
+        self.images = 0
+
+    def integrate(self, points: np.ndarray, p_target: np.ndarray) -> int:
+        """One image: (N, 3) sample points in the map frame with the searched class'
+        probability each; non-finite samples are skipped (their number is returned)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 3)
+        p = np.asarray(p_target, dtype=float).reshape(-1)
+        if len(pts) != len(p):
+            raise ValueError("SearchObjectMap.integrate: %d points but %d probabilities"
+                             % (len(pts), len(p)))
+        good = np.all(np.isfinite(pts), axis=1) & np.isfinite(p)
+        bad = int(np.count_nonzero(~good))
+        pts, p = pts[good], np.clip(p[good], 0.0, 1.0)
+        self.images += 1
+        if not len(pts):
+            return bad
+        keys, inv = np.unique(voxel_keys(pts, self.resolution), return_inverse=True)
+        sensor = np.zeros(len(keys))
+        # Eq. 5.5: the highest sample of the voxel
+        np.maximum.at(sensor, inv, inverse_sensor_model(p, self.v_hit, self.v_miss))
+        new = ~np.isin(keys, self.keys)
+        if new.any():
+            all_keys = np.concatenate([self.keys, keys[new]])
+            order = np.argsort(all_keys, kind="stable")
+            self.keys = all_keys[order]
+            self.counts = np.concatenate([self.counts, np.zeros(int(new.sum()),
+                                                                np.int64)])[order]
+            self.prob = np.concatenate([self.prob, np.full(int(new.sum()),
+                                                           self.prior)])[order]
+        at = np.searchsorted(self.keys, keys)
+        self.counts[at] += 1
+        self.prob[at] = object_update(self.prob[at], sensor, self.prior)
+        return bad
+
+    def counts_at(self, keys: np.ndarray) -> np.ndarray:
+        """Update counts of ``keys`` (0 for voxels never updated)."""
+        keys = np.asarray(keys, dtype=np.int64)
+        if not len(self.keys):
+            return np.zeros(len(keys), dtype=np.int64)
+        at = np.clip(np.searchsorted(self.keys, keys), 0, len(self.keys) - 1)
+        return np.where(self.keys[at] == keys, self.counts[at], 0)
+
+    def centres(self) -> np.ndarray:
+        """(n, 3) voxel centres."""
+        return (key_indices(self.keys) + 0.5) * self.resolution
+
+    def most_likely(self) -> Optional[Tuple[np.ndarray, float]]:
+        """(centre, probability) of the most likely voxel, None when empty."""
+        if not len(self.keys):
+            return None
+        i = int(np.argmax(self.prob))
+        return self.centres()[i], float(self.prob[i])

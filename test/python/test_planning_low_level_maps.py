@@ -1,0 +1,234 @@
+"""Low-level planner cores on hand-made grids: accessibility and frontiers (figure 6.11,
+6.12), border and direction maps (figures 5.18, 5.20, 6.13), doorway goals and their
+Eq. 5.16 re-expression, the peek turn."""
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.core.geometry import Pose2D, wrap_angle
+from active_object_search.navigation.grid import GridMap
+from active_object_search.planning.low_level import accessibility as A
+from active_object_search.planning.low_level import frontiers as F
+from active_object_search.planning.low_level import search_maps as S
+from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
+                                                             goal_changed)
+from active_object_search.planning.low_level.peek import PeekTask
+
+RES = 0.1
+
+
+def corridor_map():
+    """12 x 22 cells at 0.1 m: walls on row 0, row 11 and column 0 (columns 0..15), free
+    rows 1..10 x columns 1..15, unknown from column 16 on."""
+    d = np.full((12, 22), -1, np.int16)
+    d[0, :16] = 100
+    d[11, :16] = 100
+    d[:, 0] = 100
+    d[1:11, 1:16] = 0
+    return GridMap(d, RES)
+
+
+def cell_pose(r, c, yaw=0.0):
+    return Pose2D((c + 0.5) * RES, (r + 0.5) * RES, yaw)
+
+
+def test_disk_kernel_radius_one_cell_is_a_cross():
+    k = A.disk_kernel(0.1, RES)
+    assert k.tolist() == [[0, 1, 0], [1, 1, 1], [0, 1, 0]]
+
+
+def test_accessible_and_frontier_cells_of_the_corridor():
+    # kernel radius 0.1 m = the cross: walls dilated by one cell (rows 1, 10, column 1
+    # forbidden); the opened free area keeps columns 2..15 of rows 2..9; 8 x 14 = 112
+    g = corridor_map()
+    acc = A.compute_accessibility(g, cell_pose(5, 3), 0.1)
+    expected = np.zeros(g.shape, np.uint8)
+    expected[2:10, 2:16] = 1
+    assert np.array_equal(acc.accessible, expected)
+    # frontiers: accessible cells next to unknown = column 15, rows 2..9
+    fr = F.frontier_cells(acc)
+    assert sorted(map(tuple, np.argwhere(fr))) == [(r, 15) for r in range(2, 10)]
+    # a cluster below the minimum size is dropped
+    assert not F.frontier_cells(acc, min_cells=9).any()
+    assert F.frontier_cells(acc, min_cells=8).sum() == 8
+
+
+def test_unreachable_free_space_is_not_accessible():
+    g = corridor_map()
+    d = g.data.copy()
+    d[:, 8] = 100               # a wall cuts the corridor: the frontier is behind it
+    acc = A.compute_accessibility(GridMap(d, RES), cell_pose(5, 3), 0.1)
+    assert acc.accessible[:, 8:].sum() == 0
+    assert acc.accessible[2:10, 2:7].all()
+    assert not F.frontier_cells(acc).any()
+
+
+def test_blocked_doorway_removes_the_frontier_behind_it():
+    # the corridor's open end at column 16 is a doorway facing +x at x = 1.6 m
+    g = corridor_map()
+    door = Pose2D(1.65, 0.6, 0.0)
+    acc = A.compute_accessibility(g, cell_pose(5, 3), 0.1, doorways=[door],
+                                  door_half_width=0.6)
+    assert not F.frontier_cells(acc).any()
+    assert acc.occupied[:, 16].sum() >= 10      # the virtual wall
+
+
+def test_robot_next_to_a_wall_starts_from_the_nearest_accessible_cell():
+    g = corridor_map()
+    acc = A.compute_accessibility(g, cell_pose(1, 5), 0.1, escape_radius=0.15)
+    assert acc.start_cell == (2, 5)
+    assert acc.accessible.sum() == 112
+
+
+def test_exploration_goal_nearest_with_border_penalty():
+    # robot at cell (5, 3); possible goals: columns 13..15 (within 0.2 m of the
+    # frontier); column 15 is within 0.1 m of the border (penalty 0.5); the cheapest is
+    # (5, 13): 10 straight cells = 1.0 m, facing its frontier cell (5, 15) along +x
+    g = corridor_map()
+    robot = cell_pose(5, 3)
+    acc = A.compute_accessibility(g, robot, 0.1)
+    goal = F.exploration_goal(g, acc, robot, robot_radius=0.1, goal_distance=0.2,
+                              border_band=0.1, border_penalty=0.5)
+    assert goal.cell == (5, 13)
+    assert goal.cost == pytest.approx(1.0)
+    assert goal.frontier_cell == (5, 15)
+    assert goal.pose.theta == pytest.approx(0.0)
+    assert (goal.pose.x, goal.pose.y) == pytest.approx((1.35, 0.55))
+    # the failed goal excluded: next are (4, 13) / (6, 13): 9 straight + 1 diagonal
+    goal2 = F.exploration_goal(g, acc, robot, robot_radius=0.1, goal_distance=0.2,
+                               border_band=0.1, border_penalty=0.5,
+                               excluded=[(1.35, 0.55)], excluded_radius=0.05)
+    assert goal2.cell in ((4, 13), (6, 13))
+    assert goal2.cost == pytest.approx(0.9 + 0.1 * math.sqrt(2))
+
+
+def test_border_penalty_is_paid_only_when_needed():
+    # goal_distance 0: only frontier cells (column 15, all in the border band) remain,
+    # so the penalty is paid: 12 cells + 0.5 m
+    g = corridor_map()
+    robot = cell_pose(5, 3)
+    acc = A.compute_accessibility(g, robot, 0.1)
+    goal = F.exploration_goal(g, acc, robot, robot_radius=0.1, goal_distance=0.0,
+                              border_band=0.1, border_penalty=0.5)
+    assert goal.cell == (5, 15)
+    assert goal.cost == pytest.approx(1.2 + 0.5)
+
+
+def test_no_frontier_no_goal():
+    d = np.full((10, 10), 100, np.int16)
+    d[1:9, 1:9] = 0
+    g = GridMap(d, RES)
+    robot = cell_pose(4, 4)
+    acc = A.compute_accessibility(g, robot, 0.1)
+    assert F.exploration_goal(g, acc, robot, robot_radius=0.1, goal_distance=0.2,
+                              border_band=0.1, border_penalty=0.5) is None
+
+
+def square_block():
+    acc = np.zeros((15, 15), np.uint8)
+    acc[5:10, 5:10] = 1
+    return acc
+
+
+def test_border_map_is_the_ring_around_the_dilated_area():
+    b = S.border_map(square_block(), 0.0, RES)
+    expected = np.zeros((15, 15), np.uint8)
+    expected[4:11, 4:11] = 1
+    expected[5:10, 5:10] = 0
+    assert np.array_equal(b, expected) and b.sum() == 24
+    # with a one-cell dilation (the cross kernel) the dilated area reaches column 10,
+    # the ring moves out to column 11
+    b1 = S.border_map(square_block(), 0.1, RES)
+    assert b1[7, 10] == 0 and b1[7, 11] == 1 and b1[7, 12] == 0
+
+
+def test_direction_map_points_away_from_the_accessible_area():
+    dm = S.direction_map(square_block(), 0.0, RES)
+    assert dm[7, 12] == pytest.approx(0.0, abs=1e-6)          # right: +x
+    assert dm[7, 2] == pytest.approx(math.pi, abs=1e-6) or \
+        dm[7, 2] == pytest.approx(-math.pi, abs=1e-6)           # left: -x
+    assert dm[12, 7] == pytest.approx(math.pi / 2, abs=1e-6)   # rows grow with y
+    assert dm[2, 7] == pytest.approx(-math.pi / 2, abs=1e-6)
+    assert dm[13, 13] == pytest.approx(math.pi / 4, abs=1e-6)  # diagonal off a corner
+    assert np.isnan(dm[7, 7])                                   # inside: none
+    # a grid rotated by 90 deg turns every direction with it
+    rot = S.direction_map(square_block(), 0.0, RES, map_yaw=math.pi / 2)
+    assert rot[7, 12] == pytest.approx(math.pi / 2, abs=1e-6)
+
+
+# doorway: old room door at (2, 1) facing +x; the same doorway in the new room's frame at
+# (5, -3) facing +y. Eq. 5.16 by hand: T = D_new T_flip D_old^-1 = (4, -1, -pi/2)
+DOOR_OLD = Pose2D(2.0, 1.0, 0.0)
+DOOR_NEW = Pose2D(5.0, -3.0, math.pi / 2)
+T_OLD_NEW = Pose2D(4.0, -1.0, -math.pi / 2)
+
+
+def assert_pose(p, x, y, theta):
+    assert (p.x, p.y) == pytest.approx((x, y), abs=1e-9)
+    assert wrap_angle(p.theta - theta) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_doorway_goals_before_and_after_the_room_switch():
+    task = DoorwayTask(DOOR_OLD, 3, 0.5, 0.1, 0.4)
+    assert_pose(task.goal(), 1.5, 1.0, 0.0)                    # in front, facing it
+    assert task.goal_reached() == DoorwayState.FIRST_GOAL_REACHED
+    assert_pose(task.goal(), 2.5, 1.0, 0.0)                    # behind it
+    assert task.room_switched(T_OLD_NEW) == DoorwayState.OTHER_ROOM_REACHED
+    # the doorway followed into the new frame, facing out of the new room
+    assert_pose(task.door, 5.0, -3.0, math.pi / 2)
+    # the goal: the same place as before (T maps (2.5, 1) to (5, -3.5)), heading
+    # flipped away from the doorway: -pi/2
+    assert_pose(task.goal(), 5.0, -3.5, -math.pi / 2)
+    assert task.goal_reached() == DoorwayState.FINISHED
+    assert task.goal() is None
+
+
+def test_doorway_goal_is_shifted_sideways_when_blocked():
+    task = DoorwayTask(DOOR_OLD, 0, 0.5, 0.1, 0.4)
+    # the preferred goal (1.5, 1.0) and the +0.1 shift (to the door's left, +y) blocked
+    blocked = {(1.5, 1.0), (1.5, 1.1)}
+    ok = lambda p: (round(p.x, 6), round(p.y, 6)) not in blocked  # noqa: E731
+    assert_pose(task.goal(ok), 1.5, 0.9, 0.0)
+    assert task.goal(lambda p: False) is None
+
+
+def test_doorway_update_and_switch_without_reaching_the_first_goal():
+    task = DoorwayTask(DOOR_OLD, 0, 0.5, 0.1, 0.4)
+    task.update_doorway(Pose2D(2.0, 1.2, 0.0))
+    assert_pose(task.goal(), 1.5, 1.2, 0.0)
+    task.room_switched(T_OLD_NEW)
+    # door (2, 1.2) -> R(-pi/2) (2, 1.2) + (4, -1) = (5.2, -3)
+    assert_pose(task.door, 5.2, -3.0, math.pi / 2)
+    assert task.state == DoorwayState.OTHER_ROOM_REACHED
+
+
+def test_goal_changed_thresholds():
+    a = Pose2D(0.0, 0.0, 0.0)
+    assert not goal_changed(a, Pose2D(0.3, 0.0, 0.1), 0.5, 0.5)
+    assert goal_changed(a, Pose2D(0.6, 0.0, 0.0), 0.5, 0.5)
+    assert goal_changed(a, Pose2D(0.0, 0.0, 0.6), 0.5, 0.5)
+    assert goal_changed(None, a, 0.5, 0.5)
+
+
+def test_peek_turns_minus_then_plus_then_back_across_pi():
+    start = 3.0                                       # wraps through +-pi on the way
+    peek = PeekTask(start, math.pi / 2, 0.3, tolerance=0.02)
+    yaw, dt, turned, signs, extremes = start, 0.05, 0.0, [], [0.0, 0.0]
+    for _ in range(2000):
+        w = peek.command(yaw)
+        if w is None:
+            break
+        assert abs(w) == pytest.approx(0.3)
+        if not signs or signs[-1] != np.sign(w):
+            signs.append(np.sign(w))
+        turned += w * dt
+        extremes = [min(extremes[0], turned), max(extremes[1], turned)]
+        yaw = wrap_angle(yaw + w * dt)
+    assert peek.done
+    assert signs == [-1, 1, -1]
+    assert extremes[0] == pytest.approx(-math.pi / 2, abs=0.02 + 0.3 * dt)
+    assert extremes[1] == pytest.approx(math.pi / 2, abs=0.02 + 0.3 * dt)
+    assert wrap_angle(yaw - start) == pytest.approx(0.0, abs=0.02 + 0.3 * dt)
+    # total rotation: 90 + 180 + 90 deg at 0.3 rad/s = 2 pi / 0.3 s
+    assert turned == pytest.approx(0.0, abs=0.05)

@@ -1,0 +1,243 @@
+"""Search-room cores against hand-computed numbers: Eq. 5.31-5.35 for one pose, the
+detection kernel and visibility model, the termination rule, the search's own
+Object-Map (Eq. 5.3-5.5) and update counts, listing 6.23, the uninformed map, seen maps,
+object-found decisions."""
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.core.geometry import Pose2D
+from active_object_search.navigation.grid import GridMap
+from active_object_search.planning.low_level import probability_2d as P2
+from active_object_search.planning.low_level.detection_kernel import (angle_term,
+                                                                      make_kernel,
+                                                                      range_term)
+from active_object_search.planning.low_level.next_best_view import ViewModel, best_view
+from active_object_search.planning.low_level.object_found import (multi_image_found,
+                                                                  single_image_found)
+from active_object_search.planning.low_level.search_object_map import (
+    SearchObjectMap, inverse_sensor_model, object_update, voxel_keys)
+from active_object_search.planning.low_level.seen_maps import (PreviousPoses, SeenMaps,
+                                                               sector_heading, sector_of)
+from active_object_search.planning.low_level.view_value import (coverage_term,
+                                                                search_finished,
+                                                                travel_time)
+from active_object_search.planning.low_level.visibility import visibility_probability
+
+RES = 0.1
+HALF_FOV = math.radians(29.0)
+EDGE = math.radians(10.0)
+SIGMA = math.radians(45.0)
+MODEL = ViewModel(sectors=8, sample_spacing=0.1, half_fov=HALF_FOV, min_range=0.55,
+                  full_range=1.5, max_range=3.5, edge=EDGE, seen_range=2.2,
+                  visibility_sigma=SIGMA, v_b=0.002, omega=0.4, v=0.2, t_const=3.0)
+
+
+def test_travel_time_eq_5_32():
+    # from (0, 0) facing +y to (3, 4) facing +x: turn from 90 deg to the line's 53.13
+    # deg, drive 5 m, turn to 0: (0.6435 + 0.9273) / 0.4 + 5 / 0.2 + 3
+    line = math.atan2(4, 3)
+    t = travel_time(Pose2D(0, 0, math.pi / 2), Pose2D(3, 4, 0), 0.4, 0.2, 3.0)
+    assert t == pytest.approx((abs(math.pi / 2 - line) + line) / 0.4 + 25.0 + 3.0)
+    # a known path length replaces the straight line
+    t2 = travel_time(Pose2D(0, 0, math.pi / 2), Pose2D(3, 4, 0), 0.4, 0.2, 3.0, 7.0)
+    assert t2 - t == pytest.approx(2.0 / 0.2)
+    # turning on the spot: pi / omega + T_const
+    assert travel_time(Pose2D(1, 1, 0), Pose2D(1, 1, math.pi), 0.4, 0.2, 3.0) == \
+        pytest.approx(math.pi / 0.4 + 3.0)
+
+
+def test_detection_kernel_terms():
+    assert range_term(np.array([0.5, 0.55, 1.5, 2.5, 3.5, 4.0]), 0.55, 1.5,
+                      3.5).tolist() == pytest.approx([0, 1, 1, 0.5, 0, 0])
+    a = np.radians([0.0, 19.0, 24.0, 29.0, 40.0])
+    assert angle_term(a, HALF_FOV, EDGE).tolist() == pytest.approx([1, 1, 0.5, 0, 0])
+    k = make_kernel(0.0, RES, min_range=0.55, full_range=1.5, max_range=3.5,
+                    half_fov=HALF_FOV, edge=EDGE)
+    # every kernel cell lies ahead within the field of view and the range band
+    r = np.hypot(k.offsets[:, 0], k.offsets[:, 1]) * RES
+    assert (r >= 0.55).all() and (r < 3.5).all()
+    assert (np.abs(k.bearings) < HALF_FOV).all()
+    one_m = np.nonzero((k.offsets[:, 0] == 0) & (k.offsets[:, 1] == 10))[0]
+    assert k.values[one_m] == pytest.approx([1.0])
+    # the kernel of heading 90 deg is the heading-0 kernel turned: (0, 10) -> (10, 0)
+    k90 = make_kernel(math.pi / 2, RES, min_range=0.55, full_range=1.5, max_range=3.5,
+                      half_fov=HALF_FOV, edge=EDGE)
+    assert len(k90.values) == len(k.values)
+    assert np.any((k90.offsets[:, 0] == 10) & (k90.offsets[:, 1] == 0))
+
+
+def test_visibility_model_eq_5_34_choice():
+    v = visibility_probability(np.array([0.0, math.pi / 4, math.pi / 2, 0.0]),
+                               np.array([0.0, 0.0, 0.0, np.nan]), SIGMA)
+    assert v.tolist() == pytest.approx([1.0, math.exp(-0.5), 0.0, 1.0])
+
+
+def test_coverage_term_and_termination():
+    assert coverage_term(np.array([0, 3]), 0.002).tolist() == [-math.inf, 0.006]
+    assert search_finished(0.0, 0.5)
+    assert search_finished(0.3, -math.inf)
+    assert search_finished(0.3, 0.0)
+    assert not search_finished(0.3, 0.002)
+
+
+def one_pose_setup():
+    """Only cell (30, 10) accessible (the pose at (1.05, 3.05)), sectors 1..7 already
+    visited there, so only heading 0 is left."""
+    shape = (60, 60)
+    grid = GridMap(np.zeros(shape, np.int16), RES)
+    acc = np.zeros(shape, np.uint8)
+    acc[30, 10] = 1
+    prob = np.zeros(shape)
+    direction = np.full(shape, np.nan)
+    # A: 1 m straight ahead, best direction 0: vis 1, det 1
+    prob[30, 20], direction[30, 20] = 0.5, 0.0
+    # B: offset (3, 8): 0.854 m at 20.56 deg, best direction 0
+    prob[33, 18], direction[33, 18] = 0.2, 0.0
+    # C: 2.5 m ahead, best direction 60 deg: range term 0.5
+    prob[30, 35], direction[30, 35] = 0.4, math.pi / 3
+    # D: behind the robot, outside the field of view
+    prob[30, 0], direction[30, 0] = 0.9, math.pi
+    interest = np.zeros(shape, np.uint8)
+    for cell, d in (((30, 15), 0.0), ((30, 40), 0.0), ((31, 16), math.pi / 4),
+                    ((30, 17), math.pi / 2)):
+        interest[cell], direction[cell] = 1, d
+    prev = PreviousPoses(8)
+    for s in range(1, 8):
+        prev.add(1.05, 3.05, sector_heading(s, 8))
+    dist = np.full(shape, np.inf)
+    dist[30, 10] = 1.0
+    return grid, acc, prob, direction, interest, prev, dist
+
+
+def test_view_value_of_one_pose_worked_out_by_hand():
+    grid, acc, prob, direction, interest, prev, dist = one_pose_setup()
+    robot = Pose2D(0.05, 3.05, math.pi / 2)
+    best = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                     robot, MODEL)
+    assert best.candidates == 1
+    assert (best.pose.x, best.pose.y, best.pose.theta) == pytest.approx((1.05, 3.05, 0.0))
+    bearing_b = math.atan2(3, 8)
+    vis_b = math.exp(-bearing_b ** 2 / (2 * SIGMA ** 2))
+    det_b = (HALF_FOV - bearing_b) / EDGE            # range 0.854 m: range term 1
+    vis_c = math.exp(-(math.pi / 3) ** 2 / (2 * SIGMA ** 2))
+    det_c = (3.5 - 2.5) / (3.5 - 1.5)
+    p_find = 1 - (1 - 0.5) * (1 - 0.2 * vis_b * det_b) * (1 - 0.4 * vis_c * det_c)
+    assert best.p_find == pytest.approx(p_find, rel=1e-6)
+    # border cells of interest: (30, 15) sector 0 at 0.5 m, (31, 16) sector 1 (a
+    # neighbour); (30, 40) lies beyond the 2.2 m seen range, (30, 17) faces sector 2
+    assert best.coverage == pytest.approx(2 * 0.002)
+    # Eq. 5.32: turn 90 deg onto the line, 1 m path, no final turn
+    t = (math.pi / 2) / 0.4 + 1.0 / 0.2 + 3.0
+    assert best.time == pytest.approx(t)
+    assert best.value == pytest.approx((p_find + 0.004) / t, rel=1e-6)
+    assert not search_finished(best.p_find, best.coverage)
+
+
+def test_search_ends_when_the_border_is_fully_viewed_or_poses_are_used_up():
+    grid, acc, prob, direction, interest, prev, dist = one_pose_setup()
+    robot = Pose2D(0.05, 3.05, math.pi / 2)
+    none_left = best_view(grid, acc, prob, direction, np.zeros_like(interest),
+                          prev.visited(grid, 1), dist, robot, MODEL)
+    assert none_left.value == -math.inf
+    assert search_finished(none_left.p_find, none_left.coverage)
+    prev.add(1.05, 3.05, 0.0)                       # the last heading visited too
+    used_up = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                        robot, MODEL)
+    assert used_up.pose is None and used_up.candidates == 0
+    assert search_finished(used_up.p_find, used_up.coverage)
+
+
+def test_sectors_and_seen_maps():
+    assert sector_of(np.array([0.0, 0.39, 0.4, math.pi, -math.pi / 2]), 8).tolist() == \
+        [0, 0, 1, 4, 6]
+    grid = GridMap(np.zeros((40, 40), np.int16), RES)
+    seen = SeenMaps(grid, 8, 2.2, HALF_FOV)
+    seen.add_view(0.55, 2.05, 0.0)                  # at cell (20, 5) looking +x
+    # (20, 15): 1 m ahead -> sectors 7, 0, 1 incremented; (20, 30): 2.5 m, too far
+    assert seen.counts[:, 20, 15].tolist() == [1, 1, 0, 0, 0, 0, 0, 1]
+    assert seen.counts[:, 20, 30].sum() == 0
+    assert seen.counts[:, 20, 2].sum() == 0         # behind
+    border = np.zeros(grid.shape, np.uint8)
+    direction = np.full(grid.shape, np.nan)
+    border[20, 15], direction[20, 15] = 1, 0.0
+    border[21, 15], direction[21, 15] = 1, math.pi / 2   # its sector 2 was not counted
+    assert seen.not_fully_viewed(border, direction, 1)[20:22, 15].tolist() == [0, 1]
+    assert seen.not_fully_viewed(border, direction, 2)[20:22, 15].tolist() == [1, 1]
+    # a map that grew by 10 cells on the left replays the views: same world cell
+    bigger = GridMap(np.zeros((40, 50), np.int16), RES, Pose2D(-1.0, 0.0, 0.0))
+    seen.set_grid(bigger)
+    assert seen.counts[:, 20, 25].tolist() == [1, 1, 0, 0, 0, 0, 0, 1]
+
+
+def test_object_map_eq_5_3_to_5_5_and_own_update_counts():
+    assert inverse_sensor_model(0.5, 0.7, 0.005) == pytest.approx(0.3525)
+    m = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    # two samples in one voxel in one image: Eq. 5.5 takes the higher one, one update
+    pts = np.array([[1.01, 2.01, 0.51], [1.08, 2.05, 0.55], [np.nan, 0, 0]])
+    assert m.integrate(pts, np.array([0.2, 0.5, 1.0])) == 1    # the NaN sample skipped
+    key = voxel_keys(np.array([[1.05, 2.05, 0.55]]), 0.1)
+    assert m.counts_at(key).tolist() == [1]
+    # from the prior the posterior equals the sensor model (Eq. 5.3 with Z of Eq. 5.4)
+    assert m.prob[0] == pytest.approx(0.3525)
+    m.integrate(pts[:2], np.array([0.5, 0.0]))
+    hit = 0.3525 * 0.3525 / 0.01
+    miss = 0.6475 * 0.6475 / 0.99
+    assert m.prob[0] == pytest.approx(hit / (hit + miss))       # 0.967
+    assert m.counts_at(key).tolist() == [2]
+    # a sensor value equal to the prior changes nothing; V_miss lowers the probability:
+    # 0.005 * 0.3 / 0.01 = 0.15 against 0.995 * 0.7 / 0.99 = 0.7035
+    assert object_update(np.array([0.3]), np.array([0.01]), 0.01)[0] == pytest.approx(0.3)
+    assert object_update(np.array([0.3]), np.array([0.005]), 0.01)[0] == \
+        pytest.approx(0.15 / (0.15 + 0.995 * 0.7 / 0.99))
+    # multi-image decision above 0.5; single-image one from high-confidence detections
+    assert multi_image_found(m, 0.5) == pytest.approx([1.05, 2.05, 0.55])
+    assert multi_image_found(m, 0.99) is None
+    assert single_image_found([25, 3, 25], [0.95, 0.99, 0.97],
+                              np.array([[1, 1, 1], [2, 2, 2], [3, 3, 3]]), 25, 0.9) == 2
+    assert single_image_found([25], [0.95], np.array([[np.nan, 1, 1]]), 25, 0.9) is None
+    assert single_image_found([3], [0.99], np.array([[1, 1, 1]]), 25, 0.9) is None
+
+
+def test_listing_6_23_collapse_skips_voxels_seen_often_enough():
+    # a 2 x 1 x 2 service grid at 0.1 m from (0, 0, 0): column x=0 holds 0.5 (z=0) and
+    # 0.2 (z=1); column x=1 holds 0.4 (z=1)
+    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (2, 1, 2), [0.5, 0.0, 0.2, 0.4])
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    p2 = P2.collapse(grid3, own, threshold=2)
+    assert p2 == pytest.approx(np.array([[1 - 0.5 * 0.8, 0.4]]))
+    for _ in range(2):                       # voxel (0, 0, 0) seen twice: skipped
+        own.integrate(np.array([[0.05, 0.05, 0.05]]), np.array([0.0]))
+    p2 = P2.collapse(grid3, own, threshold=2)
+    assert p2 == pytest.approx(np.array([[0.2, 0.4]]))
+    # into a 0.05 m navigation grid: each column covers 4 cells of 1 - (1 - P)^(1/4)
+    nav = GridMap(np.zeros((2, 4), np.int16), 0.05)
+    cells = P2.to_navigation_grid(p2, grid3, nav)
+    assert cells[:, :2] == pytest.approx(1 - 0.8 ** 0.25)
+    assert 1 - np.prod(1 - cells[:, :2]) == pytest.approx(0.2)
+    assert 1 - np.prod(1 - cells[:, 2:]) == pytest.approx(0.4)
+
+
+def test_uninformed_uniform_probability_on_occupied_cells():
+    d = np.zeros((4, 4), np.int16)
+    d[0, :] = 100
+    d[3, 3] = 100
+    grid = GridMap(d, 0.1)
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    for _ in range(3):                              # column over cell (0, 1) seen 3 times
+        own.integrate(np.array([[0.15, 0.05, 0.75]]), np.array([0.0]))
+    u = P2.uniform_probability(grid, own, 0.01, threshold=3)
+    expected = np.zeros((4, 4))
+    expected[0, :] = 0.01
+    expected[3, 3] = 0.01
+    expected[0, 1] = 0.0
+    assert u == pytest.approx(expected)
+    assert P2.uniform_probability(grid, own, 0.01, threshold=4)[0, 1] == 0.01
+
+
+def test_bad_service_grid_is_an_error():
+    with pytest.raises(ValueError, match="values for a"):
+        P2.ProbabilityGrid3D(0.1, np.zeros(3), (2, 2, 2), [0.1] * 7)
+    with pytest.raises(ValueError, match="non-finite"):
+        P2.ProbabilityGrid3D(0.1, np.zeros(3), (1, 1, 1), [float("nan")])
