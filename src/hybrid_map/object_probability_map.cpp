@@ -1,0 +1,256 @@
+#include "active_object_search/hybrid_map/object_probability_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace aos {
+namespace hybrid_map {
+
+// Eq. 5.10.
+RoomTypeDistribution averageRoomType(const std::vector<float>& room_types,
+                                     const std::vector<std::uint8_t>& mask,
+                                     std::size_t* cells_used) {
+  RoomTypeDistribution avg{};
+  std::size_t used = 0;
+  for (std::size_t c = 0; c < mask.size(); ++c) {
+    if (!mask[c]) continue;
+    const float* p = &room_types[c * kNumRoomTypes];
+    for (int r = 0; r < kNumRoomTypes; ++r) avg[static_cast<std::size_t>(r)] += p[r];
+    ++used;
+  }
+  if (cells_used) *cells_used = used;
+  for (double& v : avg) v = used ? v / static_cast<double>(used) : 1.0 / kNumRoomTypes;
+  return avg;
+}
+
+// Eq. 5.11, written as P_avg + G * (P(R_c2) - P_avg)[c2 seen by camera]: G sums to 1, so
+// every cell not seen by the camera (and every cell beyond the grid) contributes P_avg.
+std::vector<double> estimateRoomTypes(int width, int height, const std::vector<float>& room_types,
+                                      const std::vector<std::uint8_t>& camera_seen,
+                                      const RoomTypeDistribution& p_avg, double sigma_cells,
+                                      const std::vector<std::uint8_t>& want) {
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  constexpr int R = kNumRoomTypes;
+  std::vector<double> out(n * R, 0.0);
+  if (n == 0) return out;
+  const int radius = std::max(0, static_cast<int>(std::ceil(3.0 * sigma_cells)));
+  std::vector<double> g(static_cast<std::size_t>(2 * radius + 1));
+  double sum = 0.0;
+  for (int k = -radius; k <= radius; ++k) {
+    const double v = sigma_cells > 0.0 ? std::exp(-0.5 * k * k / (sigma_cells * sigma_cells))
+                                       : (k == 0 ? 1.0 : 0.0);
+    g[static_cast<std::size_t>(k + radius)] = v;
+    sum += v;
+  }
+  for (double& v : g) v /= sum;
+  // Rows that hold a wanted cell, and the rows within the kernel of them.
+  std::vector<std::uint8_t> row_wanted(static_cast<std::size_t>(height), 0),
+      row_needed(static_cast<std::size_t>(height), 0);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if (want[static_cast<std::size_t>(y) * width + x]) row_wanted[static_cast<std::size_t>(y)] = 1;
+  for (int y = 0; y < height; ++y)
+    if (row_wanted[static_cast<std::size_t>(y)])
+      for (int k = std::max(0, y - radius); k <= std::min(height - 1, y + radius); ++k)
+        row_needed[static_cast<std::size_t>(k)] = 1;
+  // Horizontal pass of D = (P - P_avg) on camera cells.
+  std::vector<double> h(n * R, 0.0);
+  for (int y = 0; y < height; ++y) {
+    if (!row_needed[static_cast<std::size_t>(y)]) continue;
+    for (int x = 0; x < width; ++x) {
+      const std::size_t c = static_cast<std::size_t>(y) * width + x;
+      if (!camera_seen[c]) continue;
+      const float* p = &room_types[c * R];
+      for (int k = std::max(0, x - radius); k <= std::min(width - 1, x + radius); ++k) {
+        const double wk = g[static_cast<std::size_t>(k - x + radius)];
+        double* dst = &h[(static_cast<std::size_t>(y) * width + k) * R];
+        for (int r = 0; r < R; ++r) dst[r] += wk * (p[r] - p_avg[static_cast<std::size_t>(r)]);
+      }
+    }
+  }
+  // Vertical pass, only where wanted.
+  for (int y = 0; y < height; ++y) {
+    if (!row_wanted[static_cast<std::size_t>(y)]) continue;
+    for (int x = 0; x < width; ++x) {
+      const std::size_t c = static_cast<std::size_t>(y) * width + x;
+      if (!want[c]) continue;
+      double* dst = &out[c * R];
+      for (int r = 0; r < R; ++r) dst[r] = p_avg[static_cast<std::size_t>(r)];
+      for (int k = std::max(0, y - radius); k <= std::min(height - 1, y + radius); ++k) {
+        const double wk = g[static_cast<std::size_t>(k - y + radius)];
+        const double* src = &h[(static_cast<std::size_t>(k) * width + x) * R];
+        for (int r = 0; r < R; ++r) dst[r] += wk * src[r];
+      }
+      for (int r = 0; r < R; ++r) dst[r] = std::max(0.0, dst[r]);
+    }
+  }
+  return out;
+}
+
+// Eq. 5.13.
+double roomTypeObjectProbability(const double* p_room, const RoomObjectMatrix& kb_star,
+                                 int object) {
+  double p = 0.0;
+  for (int r = 0; r < kNumRoomTypes; ++r) p += p_room[r] * kb_star.at(r, object);
+  return p;
+}
+
+// Eq. 5.14 with Z of Eq. 5.15.
+double fuseObjectProbability(double p_room_type, double p_object_map) {
+  const double num = p_room_type * p_object_map;
+  const double z = num + (1.0 - p_room_type) * (1.0 - p_object_map);
+  return z > 0.0 ? num / z : 0.5;
+}
+
+ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
+                                                 const RoomRegion& region,
+                                                 const RoomObjectMatrix& kb_star, int object,
+                                                 const ObjectProbabilityOptions& options) {
+  const std::string who = "Object-Probability-Map of room " + std::to_string(room.room_id);
+  if (object < 0 || object >= kNumObjects)
+    throw std::invalid_argument(who + ": object id " + std::to_string(object) +
+                                " outside [0, " + std::to_string(kNumObjects) + ")");
+  if (!room.object_map.empty() && room.object_id != object)
+    throw std::invalid_argument(who + ": the snapshot holds the Object-Map of object " +
+                                std::to_string(room.object_id) + ", not " +
+                                std::to_string(object));
+  const slam::TernaryMap& nav = room.navigation;
+  const std::size_t ncells = nav.data.size();
+  if (region.in_room.size() != ncells)
+    throw std::invalid_argument(who + ": region does not match the navigation map");
+  bool any_camera = false;
+  for (std::uint8_t c : room.camera_seen) any_camera = any_camera || c;
+  if (any_camera && room.room_types.size() != ncells * kNumRoomTypes)
+    throw std::invalid_argument(who + ": room_types has " +
+                                std::to_string(room.room_types.size()) + " values, expected " +
+                                std::to_string(ncells * kNumRoomTypes));
+  const VoxelGridGeometry& geo = room.voxels;
+  if (geo.numVoxels() > 0 && !(geo.resolution > 0.0))
+    throw std::invalid_argument(who + ": voxel resolution must be > 0");
+  if (geo.numVoxels() > std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument(who + ": voxel grid too large for 32-bit indexes");
+
+  ObjectProbabilityMap out;
+  out.room_id = room.room_id;
+  out.object_id = object;
+  out.geometry = geo;
+  const std::size_t nv = geo.numVoxels(), ncol = geo.numColumns();
+  out.data.assign(nv, 0.0f);
+  out.update_counts.assign(nv, 0);
+  out.data_2d.assign(ncol, 0.0f);
+  out.explored_columns.assign(ncol, 0);
+
+  // Eq. 5.10 over the room's camera-seen cells.
+  std::vector<std::uint8_t> camera_in_room(ncells, 0);
+  if (any_camera)
+    for (std::size_t i = 0; i < ncells; ++i)
+      camera_in_room[i] = room.camera_seen[i] && region.in_room[i];
+  out.average_room_type = averageRoomType(room.room_types, camera_in_room, &out.camera_cells);
+  if (nv == 0) return out;
+
+  // Dense 3D layers.
+  std::vector<float> p_occ(nv, -1.0f);  // -1: unknown
+  std::vector<std::uint8_t> ground(nv, 0);
+  for (const OccupancyVoxel& v : room.occupancy) {
+    if (v.index >= nv)
+      throw std::invalid_argument(who + ": occupancy voxel index " + std::to_string(v.index) +
+                                  " outside the grid of " + std::to_string(nv));
+    if (!(v.p_occ >= 0.0f && v.p_occ <= 1.0f))
+      throw std::invalid_argument(who + ": occupancy voxel " + std::to_string(v.index) +
+                                  " has P(occ) " + std::to_string(v.p_occ));
+    p_occ[v.index] = v.p_occ;
+    ground[v.index] = v.ground ? 1 : 0;
+    out.update_counts[v.index] = v.updates;
+  }
+  std::vector<float> p_obj(nv, static_cast<float>(options.object_prior));
+  for (const ObjectVoxel& v : room.object_map) {
+    if (v.index >= nv)
+      throw std::invalid_argument(who + ": object voxel index " + std::to_string(v.index) +
+                                  " outside the grid of " + std::to_string(nv));
+    if (!(v.p >= 0.0f && v.p <= 1.0f))
+      throw std::invalid_argument(who + ": object voxel " + std::to_string(v.index) +
+                                  " has probability " + std::to_string(v.p));
+    p_obj[v.index] = v.p;
+  }
+
+  // 2D layers sampled at the column centres.
+  const int sx = static_cast<int>(geo.size_x), sy = static_cast<int>(geo.size_y);
+  std::vector<std::int64_t> nav_cell(ncol, -1);
+  std::vector<std::uint8_t> cam_col(ncol, 0), want(ncol, 0);
+  std::vector<float> rt_col(any_camera ? ncol * kNumRoomTypes : 0, 0.0f);
+  for (int y = 0; y < sy; ++y)
+    for (int x = 0; x < sx; ++x) {
+      const std::size_t col = static_cast<std::size_t>(y) * sx + x;
+      if (ncells == 0 || !(nav.resolution > 0.0)) continue;
+      const double cx = geo.origin_x + (x + 0.5) * geo.resolution;
+      const double cy = geo.origin_y + (y + 0.5) * geo.resolution;
+      const int ix = static_cast<int>(std::floor((cx - nav.origin_x) / nav.resolution));
+      const int iy = static_cast<int>(std::floor((cy - nav.origin_y) / nav.resolution));
+      if (ix < 0 || iy < 0 || ix >= nav.width || iy >= nav.height) continue;
+      const std::size_t c = static_cast<std::size_t>(iy) * nav.width + ix;
+      if (!region.in_room[c]) continue;
+      nav_cell[col] = static_cast<std::int64_t>(c);
+      out.explored_columns[col] = 1;
+      ++out.num_explored_columns;
+      if (any_camera && room.camera_seen[c]) {
+        cam_col[col] = 1;
+        std::copy_n(&room.room_types[c * kNumRoomTypes], kNumRoomTypes,
+                    &rt_col[col * kNumRoomTypes]);
+      } else {
+        want[col] = 1;
+      }
+    }
+  // Eq. 5.11 for the explored columns the camera never saw.
+  const std::vector<double> estimated =
+      estimateRoomTypes(sx, sy, rt_col, cam_col, out.average_room_type,
+                        options.gaussian_sigma / geo.resolution, want);
+
+  const std::size_t stride = ncol;
+  std::vector<double> p_room(kNumRoomTypes);
+  for (std::size_t col = 0; col < ncol; ++col) {
+    if (!out.explored_columns[col]) continue;
+    const double* pr;
+    if (cam_col[col]) {
+      for (int r = 0; r < kNumRoomTypes; ++r) p_room[static_cast<std::size_t>(r)] =
+          rt_col[col * kNumRoomTypes + static_cast<std::size_t>(r)];
+      pr = p_room.data();
+    } else {
+      pr = &estimated[col * kNumRoomTypes];
+    }
+    const double a_col = roomTypeObjectProbability(pr, kb_star, object);  // Eq. 5.13
+    const bool nav_free = nav.data[static_cast<std::size_t>(nav_cell[col])] == 0;
+    // Candidate voxels of the column (post-processing of 5.5.5).
+    int candidates = 0;
+    for (std::uint32_t z = 0; z < geo.size_z; ++z) {
+      const std::size_t i = col + stride * z;
+      const double zc = geo.origin_z + (z + 0.5) * geo.resolution;
+      const bool known = p_occ[i] >= 0.0f;
+      const bool is_free = known && p_occ[i] < options.occupancy_threshold;
+      const bool drivable = nav_free && zc < options.robot_height;
+      if ((known && ground[i]) || is_free || drivable) continue;
+      out.data[i] = -1.0f;  // mark as candidate
+      ++candidates;
+    }
+    if (candidates == 0) continue;
+    const double a_v = 1.0 - std::pow(1.0 - a_col, 1.0 / candidates);
+    double log_none = 0.0;
+    for (std::uint32_t z = 0; z < geo.size_z; ++z) {
+      const std::size_t i = col + stride * z;
+      if (out.data[i] != -1.0f) continue;
+      const double occ = p_occ[i] >= 0.0f ? p_occ[i] : options.unknown_occupancy;
+      const double b = unconditionalObjectProbability(p_obj[i], occ);  // Eq. 5.6
+      const double p = std::max(fuseObjectProbability(a_v, b),          // Eq. 5.14
+                                options.min_probability_factor * a_v);
+      out.data[i] = static_cast<float>(p);
+      log_none += std::log1p(-std::min(p, 1.0 - 1e-12));
+    }
+    out.data_2d[col] = static_cast<float>(-std::expm1(log_none));
+  }
+  return out;
+}
+
+}  // namespace hybrid_map
+}  // namespace aos
