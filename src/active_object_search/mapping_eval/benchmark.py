@@ -1,0 +1,230 @@
+"""``mapping_benchmark``: the semantic room maps of issue 11 on the simulator.
+
+Records the mapping node's input while the simulated robot visits every room of a world
+(:mod:`.recorder`), runs the C++ offline runner ``mapping_offline`` over that bag (the
+node's code, as fast as it can), scores its output directory against the world
+(:mod:`.score`), writes a PNG per room (:mod:`.figures`) and ends with one line::
+
+    table_top_recall=X object_auc=X room_type_accuracy=X doorways=N/N particles=N \
+realtime_factor=X peak_rss_mb=X
+
+(``realtime_factor`` and ``peak_rss_mb`` are the runner's). ``record_mapping_bag``
+records the bag alone (for the mapping node's rostest).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Dict, Optional, Sequence
+
+RUNNER = "mapping_offline"
+SUMMARY_KEYS = ("particles", "realtime_factor", "peak_rss_mb")
+
+
+class BenchmarkError(RuntimeError):
+    """A one-line reason the benchmark cannot go on."""
+
+
+def find_runner(explicit: Optional[str]) -> str:
+    """The mapping_offline executable: --runner, $AOS_MAPPING_OFFLINE, the catkin
+    workspace (devel/lib/active_object_search), PATH."""
+    if explicit:
+        if not (os.path.isfile(explicit) and os.access(explicit, os.X_OK)):
+            raise BenchmarkError("runner %s is not an executable file" % explicit)
+        return explicit
+    env = os.environ.get("AOS_MAPPING_OFFLINE")
+    if env:
+        if not (os.path.isfile(env) and os.access(env, os.X_OK)):
+            raise BenchmarkError("$AOS_MAPPING_OFFLINE=%s is not an executable file" % env)
+        return env
+    try:
+        from catkin.find_in_workspaces import find_in_workspaces
+        found = find_in_workspaces(search_dirs=["libexec"], project="active_object_search",
+                                   path=RUNNER, first_match_only=True)
+        if found:
+            return found[0]
+    except ImportError:
+        pass
+    which = shutil.which(RUNNER)
+    if which:
+        return which
+    raise BenchmarkError("cannot find the %s executable; build it (catkin_make %s) or "
+                         "pass --runner" % (RUNNER, RUNNER))
+
+
+def parse_summary(stdout: str) -> Dict[str, str]:
+    """The key=value pairs of the runner's last line that carries them all."""
+    for line in reversed(stdout.strip().splitlines()):
+        pairs = dict(kv.split("=", 1) for kv in line.split() if "=" in kv)
+        if all(k in pairs for k in SUMMARY_KEYS):
+            return pairs
+    raise BenchmarkError("%s printed no summary line with %s" % (RUNNER, ", ".join(SUMMARY_KEYS)))
+
+
+def run_runner(runner: str, bag: Path, out: Path, particles: Optional[int], seed: int,
+               params: Optional[str]) -> Dict[str, str]:
+    cmd = [runner, "--bag", str(bag), "--out", str(out), "--seed", str(seed)]
+    if particles is not None:
+        cmd += ["--particles", str(particles)]
+    if params:
+        cmd += ["--params", params]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+    except OSError as err:
+        raise BenchmarkError("cannot run %s: %s" % (runner, err)) from None
+    for line in proc.stdout.strip().splitlines():
+        print("  %s: %s" % (RUNNER, line))
+    if proc.returncode != 0:
+        err = (proc.stderr.strip().splitlines() or ["(no message)"])[-1]
+        raise BenchmarkError("%s failed (exit %d): %s" % (RUNNER, proc.returncode, err))
+    return parse_summary(proc.stdout)
+
+
+def _load_world(name: str):
+    from active_object_search.sim.world import load_world
+    try:
+        return load_world(name)
+    except (ValueError, KeyError, OSError) as err:
+        raise BenchmarkError("bad world %r: %s" % (name, err)) from None
+
+
+def _fmt(v: float) -> str:
+    return "nan" if v != v else "%.3f" % v
+
+
+def benchmark(args: argparse.Namespace) -> int:
+    from active_object_search.core.geometry import Pose2D
+    from active_object_search.mapping_eval.figures import room_figures
+    from active_object_search.mapping_eval.outputs import ContractError, read_output
+    from active_object_search.mapping_eval.recorder import RecorderOptions, record_bag
+    from active_object_search.mapping_eval.score import score
+
+    world = _load_world(args.world)
+    runner = find_runner(args.runner)
+    out = Path(args.out or os.path.join(tempfile.gettempdir(), "mapping_benchmark"))
+    out.mkdir(parents=True, exist_ok=True)
+    bag = out / "mapping_input.bag"
+    maps = out / "maps"
+    if maps.exists():
+        shutil.rmtree(maps)
+    maps.mkdir()
+    t0 = time.monotonic()
+    try:
+        summary = record_bag(world, str(bag), RecorderOptions(seed=args.seed,
+                                                              start=args.start or ""))
+    except KeyError as err:
+        raise BenchmarkError(str(err).strip("'\"")) from None
+    t_rec = time.monotonic() - t0
+    (out / "recording.json").write_text(json.dumps(dataclasses.asdict(summary)))
+    print("world %s: drove %.1f m in %.0f s simulated through %s (%d collisions), "
+          "recorded in %.0f s wall: %s"
+          % (world.name, summary.path_length_m, summary.sim_s, ", ".join(summary.rooms_visited),
+             summary.collisions, t_rec,
+             ", ".join("%s %d" % (k, v) for k, v in summary.messages.items())))
+    if summary.rooms_unreachable:
+        print("rooms not reachable on the planned tour: %s" % ", ".join(summary.rooms_unreachable))
+    t0 = time.monotonic()
+    runner_summary = run_runner(runner, bag, maps, args.particles, args.seed, args.params)
+    print("%s: %.0f s wall" % (RUNNER, time.monotonic() - t0))
+    try:
+        output = read_output(maps)
+    except ContractError as err:
+        raise BenchmarkError("%s output does not match the contract: %s" % (RUNNER, err)) from None
+    start = Pose2D(*summary.start)
+    seen = summary.seen_classes()
+    s = score(output, world, start, seen_classes=seen, rooms=summary.rooms_visited)
+    print("table and desk tops: %d footprint cells in %s, recall %s"
+          % (s.table_cells, ", ".join(s.rooms_driven), _fmt(s.table_top_recall)))
+    for a in s.class_aucs:
+        print("  object %-14s positives %5d negatives %6d  AUC %s"
+              % (a.name, a.positives, a.negatives, _fmt(a.auc)))
+    scored = [a for a in s.class_aucs if a.auc == a.auc]
+    print("object maps: %d classes placed and seen, %d with occupied voxels scored, "
+          "mean AUC %s" % (len(s.class_aucs), len(scored), _fmt(s.object_auc)))
+    print("room types: %d camera-seen free cells, accuracy %s"
+          % (s.room_type_cells, _fmt(s.room_type_accuracy)))
+    print("doorways: %d mapped, found %d/%d, false %d"
+          % (len(output.doorways), s.doorways_found, s.doorways_total, s.doorways_false))
+    figures = Path(args.figures) if args.figures else out / "figures"
+    written = room_figures(output, world, start, [r.name for r in world.rooms], figures,
+                           args.figure_class)
+    for name, p in written.items():
+        print("figure %s: %s" % (name, p))
+    if not args.keep_bag:
+        bag.unlink()
+    print("table_top_recall=%s object_auc=%s room_type_accuracy=%s doorways=%d/%d "
+          "particles=%s realtime_factor=%s peak_rss_mb=%s"
+          % (_fmt(s.table_top_recall), _fmt(s.object_auc), _fmt(s.room_type_accuracy),
+             s.doorways_found, s.doorways_total, runner_summary["particles"],
+             runner_summary["realtime_factor"], runner_summary["peak_rss_mb"]))
+    return 0
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    ap = argparse.ArgumentParser(prog="mapping_benchmark", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--world", default="home", help="built-in world name or world file")
+    ap.add_argument("--start", help="named start pose (default: the first)")
+    ap.add_argument("--particles", type=int, help="particles (default: the runner's)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", help="working directory (bag, maps/, recording.json)")
+    ap.add_argument("--figures", help="folder of the PNGs (default: OUT/figures)")
+    ap.add_argument("--figure-class", help="object class of the third panel "
+                    "(default: per room, see docs/mapping_benchmark.md)")
+    ap.add_argument("--runner", help="path of the mapping_offline executable")
+    ap.add_argument("--params", help="YAML of mapping parameters passed to the runner")
+    ap.add_argument("--keep-bag", action="store_true", help="keep OUT/mapping_input.bag")
+    args = ap.parse_args(argv)
+    if args.particles is not None and args.particles < 1:
+        ap.error("--particles must be >= 1")
+    try:
+        return benchmark(args)
+    except BenchmarkError as err:
+        print("mapping_benchmark: %s" % err, file=sys.stderr)
+        return 1
+
+
+def record_main(argv: Optional[Sequence[str]] = None) -> int:
+    """``record_mapping_bag``: the mapping node's input on the simulator, as a bag."""
+    ap = argparse.ArgumentParser(prog="record_mapping_bag", description=record_main.__doc__)
+    ap.add_argument("--world", default="home", help="built-in world name or world file")
+    ap.add_argument("--start", help="named start pose (default: the first)")
+    ap.add_argument("--out", required=True, help="bag file to write")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--max-time", type=float, default=None,
+                    help="stop after this many simulated seconds (default: the whole tour)")
+    ap.add_argument("--no-spin", action="store_true", help="no turn on the spot per room")
+    args = ap.parse_args(argv)
+    from active_object_search.mapping_eval.recorder import RecorderOptions, record_bag
+    try:
+        world = _load_world(args.world)
+        opts = RecorderOptions(seed=args.seed, start=args.start or "")
+        if args.max_time is not None:
+            if not args.max_time > 0:
+                raise BenchmarkError("--max-time must be > 0")
+            opts = dataclasses.replace(opts, max_time=args.max_time)
+        if args.no_spin:
+            opts = dataclasses.replace(opts, spin_rate=0.0)
+        try:
+            summary = record_bag(world, args.out, opts)
+        except KeyError as err:
+            raise BenchmarkError(str(err).strip("'\"")) from None
+        except OSError as err:
+            raise BenchmarkError("cannot write %s: %s" % (args.out, err)) from None
+    except BenchmarkError as err:
+        print("record_mapping_bag: %s" % err, file=sys.stderr)
+        return 1
+    print("world %s: %.0f s simulated, %.1f m through %s; %s"
+          % (world.name, summary.sim_s, summary.path_length_m,
+             ", ".join(summary.rooms_visited),
+             ", ".join("%s %d" % (k, v) for k, v in summary.messages.items())))
+    print("wrote %s" % args.out)
+    return 0

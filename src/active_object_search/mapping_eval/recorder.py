@@ -1,0 +1,427 @@
+"""Record the mapping node's input on the simulator, without a ROS master: the bag that
+``mapping_offline`` reads (the contract of docs/mapping_benchmark.md).
+
+The robot stands still for a second (so that the map frame, the odom frame at the first
+scan, is the start pose), then visits every room of the world, nearest first: the tour
+planning and the pure-pursuit driving are ``slam_eval.sim_drive``'s (``plan_tour``,
+``drive``), and at each room's label point it turns once on the spot, slowly enough for
+the vision gate (6.4), so that the camera sees the room around it. It ends back at the
+start. The simulator runs with its configured sensor and odometry noise
+(config/simulator.yaml) and every sensor on; every step's output goes through the same
+cores and message conversions as the live nodes:
+
+- ``/scan_filtered``: the simulator's ``scan_msg``, then the scan_filter core
+  (perception/scan_filter.py), as nodes/scan_filter.py builds its message;
+- ``/tf``: ``odom -> base_footprint`` from the noisy odometry at the odometry rate and at
+  every scan and cloud; ``/tf_static``: the simulator's ``mount_transforms``;
+- ``/main_camera/depth_registered/points``: the simulator's ``cloud_msg`` (organized,
+  NaN where no depth, x/y/z only: the mapping reads no colour);
+- ``/vision/result``: the main camera frames that pass the vision gate (odometry pose and
+  turn rate, section ``vision_gate``) through the ``sim`` backend and the shared
+  post-processing, as nodes/vision.py builds the message;
+- ``/door_detection/doorways``: the door camera frames that pass the door gate through
+  the doorway detection core with the raw scan nearest in time moved to the cloud's
+  instant through the odometry, as nodes/door_detection.py does.
+
+Stamps are the simulator node's: sim time plus its ``TIME_OFFSET``.
+"""
+from __future__ import annotations
+
+import collections
+import dataclasses
+import math
+from typing import Callable, Deque, Dict, List, Optional, Tuple
+
+import numpy as np
+
+import rosbag
+import rospy
+from geometry_msgs.msg import Point, Pose as PoseMsg, PoseArray
+from sensor_msgs.msg import LaserScan
+from tf2_msgs.msg import TFMessage
+
+from active_object_search import config_path
+from active_object_search.core import vocab
+from active_object_search.core.geometry import Pose2D, compose, inverse, quaternion_from_yaw
+from active_object_search.core.params import load_yaml, param
+from active_object_search.msg import DetectionSample, VisionResult
+from active_object_search.nodes.simulator import (TIME_OFFSET, cloud_msg, mount_transforms,
+                                                  options_from_params, planar_transform,
+                                                  scan_msg)
+from active_object_search.perception.backend import Frame
+from active_object_search.perception.door_detection import (DoorDetectionOptions,
+                                                            detect_doorways)
+from active_object_search.perception.gating import (MotionGate, MotionGateOptions,
+                                                    angular_velocity)
+from active_object_search.perception.options import options_from
+from active_object_search.perception.scan_filter import (ScanFilterOptions, filter_scan,
+                                                         scan_points)
+from active_object_search.perception.sim_detector import (SimBackend, SimDetector,
+                                                          SimDetectorOptions)
+from active_object_search.perception.vision_postprocess import (PostprocessOptions,
+                                                                VisionOutput, postprocess)
+from active_object_search.sim.render import label_point
+from active_object_search.sim.simulator import SensorEvents, Simulator
+from active_object_search.sim.world import World
+from active_object_search.slam_eval.sim_drive import drive, plan_tour, tour_through
+
+#: the topics of the contract, in the order a step writes them
+TOPIC_TF = "/tf"
+TOPIC_TF_STATIC = "/tf_static"
+TOPIC_SCAN = "/scan_filtered"
+TOPIC_CLOUD = "/main_camera/depth_registered/points"
+TOPIC_VISION = "/vision/result"
+TOPIC_DOORS = "/door_detection/doorways"
+TOPICS = (TOPIC_TF, TOPIC_TF_STATIC, TOPIC_SCAN, TOPIC_CLOUD, TOPIC_VISION, TOPIC_DOORS)
+
+ROBOT_FRAME = "base_footprint"
+ODOM_FRAME = "odom"
+MAIN_OPTICAL = "main_camera_optical_frame"
+
+
+@dataclasses.dataclass(frozen=True)
+class RecorderOptions:
+    seed: int = param(0, "", section="", doc="simulator, detector and sampling seed")
+    start: str = param("", "", section="", doc="named start pose ('' = the first)")
+    speed: float = param(0.3, "m/s", lo=0.05, hi=0.7, section="",
+                         doc="cruise speed of the pure pursuit (slam_benchmark's)")
+    clearance: float = param(0.35, "m", lo=0.0, section="",
+                             doc="planned path kept this far from obstacles")
+    spin_rate: float = param(0.4, "rad/s", lo=0.0, hi=3.0, section="",
+                             doc="turn on the spot at each room (0: no turn); below the "
+                                 "vision gate's 0.5 rad/s")
+    stand_s: float = param(1.0, "s", lo=0.0, section="",
+                           doc="standing still at the start and at the end")
+    max_time: float = param(1500.0, "s", lo=0.0, lo_open=True, section="",
+                            doc="the recording stops at this sim time")
+    max_scan_offset: float = param(0.2, "s", lo=0.0, section="",
+                                   doc="door detection: the scan must be this close")
+
+
+@dataclasses.dataclass
+class RecordSummary:
+    """What the recording did, for the scorer and the report (JSON-able)."""
+    world: str
+    start: Tuple[float, float, float]
+    sim_s: float = 0.0
+    messages: Dict[str, int] = dataclasses.field(default_factory=dict)
+    rooms_planned: List[str] = dataclasses.field(default_factory=list)
+    rooms_unreachable: List[str] = dataclasses.field(default_factory=list)
+    rooms_visited: List[str] = dataclasses.field(default_factory=list)
+    #: object id -> most valid-depth pixels of it in one processed vision frame
+    seen_pixels: Dict[int, int] = dataclasses.field(default_factory=dict)
+    collisions: int = 0
+    path_length_m: float = 0.0
+    truth: List[Tuple[float, float, float, float]] = dataclasses.field(default_factory=list)
+    odometry_final_error_m: float = 0.0
+
+    def seen_classes(self, min_pixels: int = 1) -> List[int]:
+        return sorted(c for c, n in self.seen_pixels.items() if n >= min_pixels)
+
+
+# ------------------------------------------------------------------ message builders
+def stamp_of(sim_time: float) -> rospy.Time:
+    """The simulator node's stamp of a sim time."""
+    return rospy.Time.from_sec(TIME_OFFSET + sim_time)
+
+
+def filtered_scan_msg(raw: LaserScan, index: int, options: ScanFilterOptions) -> LaserScan:
+    """/scan_filtered of one /scan, as nodes/scan_filter.py builds it (ValueError from the
+    core for a scan it rejects)."""
+    out = filter_scan(raw.ranges, raw.angle_min, raw.angle_increment, raw.range_min,
+                      raw.range_max, index, options)
+    res = LaserScan()
+    res.header = raw.header
+    res.angle_min = out.angle_min
+    res.angle_max = out.angle_max
+    res.angle_increment = raw.angle_increment
+    res.time_increment = raw.time_increment
+    res.scan_time = raw.scan_time
+    res.range_min = raw.range_min
+    res.range_max = raw.range_max
+    res.ranges = out.ranges.tolist()
+    return res
+
+
+def vision_result_msg(res: VisionOutput, stamp: rospy.Time, frame: str,
+                      odom_frame: str = ODOM_FRAME) -> VisionResult:
+    """VisionResult of one post-processed image, as nodes/vision.py publishes it (image
+    and cloud share the stamp in the simulator)."""
+    msg = VisionResult()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame
+    msg.camera_pose_stamp = stamp
+    msg.odom_frame = odom_frame
+    msg.room_type_probabilities = np.asarray(res.room_type_probabilities).tolist()
+    for p, probs in zip(res.sample_points, res.sample_probabilities):
+        s = DetectionSample()
+        s.position = Point(float(p[0]), float(p[1]), float(p[2]))
+        s.probabilities = np.asarray(probs).tolist()
+        msg.samples.append(s)
+    return msg
+
+
+def doorways_msg(doorways, stamp: rospy.Time, frame: str = ROBOT_FRAME) -> PoseArray:
+    """/door_detection/doorways of one check, as nodes/door_detection.py publishes it."""
+    out = PoseArray()
+    out.header.stamp = stamp
+    out.header.frame_id = frame
+    for door in doorways:
+        p = PoseMsg()
+        p.position.x, p.position.y = door.x, door.y
+        (p.orientation.x, p.orientation.y, p.orientation.z,
+         p.orientation.w) = quaternion_from_yaw(door.yaw)
+        out.poses.append(p)
+    return out
+
+
+# ------------------------------------------------------------------ the recorder
+class _Tap:
+    """The simulator as ``sim_drive.drive`` sees it, with every step's sensor events
+    handed to ``on_step``."""
+
+    def __init__(self, sim: Simulator, on_step: Callable[[SensorEvents], None]):
+        self._sim = sim
+        self._on_step = on_step
+
+    def __getattr__(self, name: str):
+        return getattr(self._sim, name)
+
+    def step(self) -> SensorEvents:
+        ev = self._sim.step()
+        self._on_step(ev)
+        return ev
+
+
+Writer = Callable[[str, object, rospy.Time], None]
+
+
+class MappingRecorder:
+    """Steps the simulator along the tour and turns every step into the contract's
+    messages, handed to ``write(topic, msg, stamp)`` in stamp order."""
+
+    def __init__(self, world: World, options: RecorderOptions, write: Writer,
+                 perception_config: Optional[str] = None,
+                 simulator_config: Optional[str] = None,
+                 sim_detector_config: Optional[str] = None):
+        self.world = world
+        self.options = options
+        self.write = write
+        sim_cfg = load_yaml(simulator_config or config_path("simulator.yaml"))
+        sim_opts = options_from_params(sim_cfg.get("simulator", {}), {}, noise=True)
+        sim_opts = dataclasses.replace(sim_opts, seed=options.seed)
+        start = world.start(options.start) if options.start else \
+            world.start_poses[sorted(world.start_poses)[0]]
+        self.start = start
+        self.sim = Simulator(world, sim_opts, start, rng=np.random.default_rng(options.seed))
+        self.sim.enabled.update(scan=True, main=True, door=True)
+        self.tap = _Tap(self.sim, self.on_step)
+        cfg = perception_config or config_path("perception.yaml")
+        self.scan_options = options_from(ScanFilterOptions, cfg, "scan_filter", {})
+        self.vision_gate = MotionGate(options_from(MotionGateOptions, cfg, "vision_gate", {}))
+        self.door_gate = MotionGate(options_from(MotionGateOptions, cfg, "door_gate", {}))
+        self.door_options = options_from(DoorDetectionOptions, cfg, "door_detection", {})
+        self.post = options_from(PostprocessOptions, cfg, "postprocess", {})
+        self.rng = np.random.default_rng(options.seed + 1)
+        det_opts = options_from(SimDetectorOptions,
+                                sim_detector_config or config_path("sim_detector.yaml"),
+                                "sim_detector", {})
+        # the vision node builds its own Scene and camera from the same world and config;
+        # the simulator's are the same objects
+        self.detector = SimDetector(self.sim.scene, self.sim.main_camera, det_opts, self.rng)
+        self.backend = SimBackend(self.detector)
+        self.darknet_to_object_id = vocab.objects().darknet_to_object_id
+        self.summary = RecordSummary(world.name, (start.x, start.y, start.yaw),
+                                     messages={t: 0 for t in TOPICS})
+        self.scan_count = 0
+        self.last_scan: Optional[Tuple[float, np.ndarray, Pose2D]] = None
+        self.yaw_history: Deque[Tuple[float, float]] = collections.deque()
+        self._last_truth_xy: Optional[Tuple[float, float]] = None
+        self._visited: List[str] = []
+
+    # -------------------------------------------------------------- per step
+    def _emit(self, topic: str, msg, stamp: rospy.Time) -> None:
+        self.write(topic, msg, stamp)
+        self.summary.messages[topic] += 1
+
+    def write_static(self) -> None:
+        stamp = stamp_of(self.sim.time)
+        tfs = mount_transforms(self.sim.lidar, self.sim.main_camera, self.sim.door_camera,
+                               stamp)
+        self._emit(TOPIC_TF_STATIC, TFMessage(tfs), stamp)
+
+    def _odom(self) -> Pose2D:
+        o = self.sim.odom_pose
+        return Pose2D(o.x, o.y, o.yaw)
+
+    def _turn_rate(self, t: float, yaw: float) -> float:
+        """Turn rate over the gate's velocity window before t (0 at start-up), as the
+        vision node measures it from the tf odometry."""
+        window = self.vision_gate.options.velocity_window
+        if t <= window or not self.yaw_history:
+            return 0.0
+        target = t - window
+        t0, yaw0 = min(self.yaw_history, key=lambda e: abs(e[0] - target))
+        if abs(t0 - target) > 0.02:
+            return 0.0
+        return angular_velocity(yaw0, yaw, window)
+
+    def on_step(self, ev: SensorEvents) -> None:
+        t = self.sim.time
+        stamp = stamp_of(t)
+        odom = self._odom()
+        self.yaw_history.append((t, odom.theta))
+        while self.yaw_history and t - self.yaw_history[0][0] > 1.0:
+            self.yaw_history.popleft()
+        truth = self.sim.pose
+        if self._last_truth_xy is not None:
+            self.summary.path_length_m += math.hypot(truth.x - self._last_truth_xy[0],
+                                                     truth.y - self._last_truth_xy[1])
+        self._last_truth_xy = (truth.x, truth.y)
+        sensing = ev.scan is not None or ev.main_frame is not None or ev.door_frame is not None
+        if ev.odom or sensing:
+            self._emit(TOPIC_TF, TFMessage([planar_transform(ODOM_FRAME, ROBOT_FRAME,
+                                                             self.sim.odom_pose, stamp)]),
+                       stamp)
+        if ev.scan is not None:
+            self._on_scan(ev.scan, t, stamp, odom)
+            self.summary.truth.append((t, truth.x, truth.y, truth.yaw))
+            room = self.world.room_at(truth.x, truth.y)
+            if room is not None and room.name not in self._visited:
+                self._visited.append(room.name)
+        if ev.main_frame is not None:
+            self._on_main(ev, t, stamp, odom)
+        if ev.door_frame is not None:
+            self._on_door(ev, t, stamp, odom)
+
+    def _on_scan(self, ranges: np.ndarray, t: float, stamp: rospy.Time, odom: Pose2D) -> None:
+        raw = scan_msg(ranges, self.sim.lidar, stamp)
+        self.last_scan = (t, np.asarray(ranges, dtype=np.float64), odom)
+        index = self.scan_count
+        self.scan_count += 1
+        self._emit(TOPIC_SCAN, filtered_scan_msg(raw, index, self.scan_options), stamp)
+
+    def _on_main(self, ev: SensorEvents, t: float, stamp: rospy.Time, odom: Pose2D) -> None:
+        frame = ev.main_frame
+        self._emit(TOPIC_CLOUD, cloud_msg(frame.points, None, stamp, MAIN_OPTICAL), stamp)
+        turn = self._turn_rate(t, odom.theta)
+        if not self.vision_gate.check(odom.as_tuple(), turn):
+            return
+        truth = self.sim.pose
+        output = self.backend.process(Frame(frame.rgb, frame.points, t, turn,
+                                            (truth.x, truth.y, truth.yaw)))
+        res = postprocess(output, frame.points, self.darknet_to_object_id, self.post,
+                          self.rng)
+        self._emit(TOPIC_VISION, vision_result_msg(res, stamp, MAIN_OPTICAL), stamp)
+        self._count_seen(frame)
+
+    def _count_seen(self, frame) -> None:
+        """Which labelled things this processed frame showed with valid depth."""
+        valid = np.isfinite(frame.points).all(axis=2)
+        owners, counts = np.unique(frame.owner[valid], return_counts=True)
+        for owner, n in zip(owners.tolist(), counts.tolist()):
+            item = self.detector.labelled.get(owner)
+            if item is None:
+                continue
+            cls = int(item.object_id)
+            self.summary.seen_pixels[cls] = max(self.summary.seen_pixels.get(cls, 0), int(n))
+
+    def _on_door(self, ev: SensorEvents, t: float, stamp: rospy.Time, odom: Pose2D) -> None:
+        pose = odom.as_tuple()
+        if not self.door_gate.moved_enough(pose):
+            return
+        if self.last_scan is None or abs(self.last_scan[0] - t) > self.options.max_scan_offset:
+            return                      # the node counts a no_scan drop
+        cam, lidar = self.sim.door_camera, self.sim.lidar
+        pts = ev.door_frame.points.astype(np.float64) @ cam.r_base_optical.T + cam.mount
+        t_scan, ranges, odom_scan = self.last_scan
+        xy, _ = scan_points(ranges, lidar.angle_min, lidar.angle_increment,
+                            lidar.options.range_min, lidar.options.range_max)
+        # laser -> base_footprint at the scan's time -> odom -> base_footprint now
+        moved = compose(inverse(odom), odom_scan)
+        laser = moved.transform_points(xy + lidar.mount[:2])
+        result = detect_doorways(pts, laser, self.door_options)
+        self.door_gate.check(pose)
+        self._emit(TOPIC_DOORS, doorways_msg(result.doorways, stamp), stamp)
+
+    # -------------------------------------------------------------- the tour
+    def room_order(self) -> List[Tuple[str, np.ndarray]]:
+        """Rooms by their label points, greedily nearest first from the start."""
+        left = [(r.name, np.asarray(label_point(r.polygon), float)) for r in self.world.rooms]
+        pos = np.array([self.start.x, self.start.y])
+        order = []
+        while left:
+            k = int(np.argmin([np.hypot(*(p - pos)) for _, p in left]))
+            order.append(left.pop(k))
+            pos = order[-1][1]
+        return order
+
+    def _stand(self, seconds: float) -> None:
+        end = self.sim.time + seconds
+        while self.sim.time < end - 1e-9 and self.sim.time < self.options.max_time:
+            self.sim.command(0.0, 0.0)
+            self.tap.step()
+
+    def _spin(self) -> None:
+        rate = self.options.spin_rate
+        if rate <= 0.0:
+            return
+        end = self.sim.time + 2.0 * math.pi / rate + 0.5   # + the acceleration
+        while self.sim.time < end and self.sim.time < self.options.max_time:
+            self.sim.command(0.0, rate)
+            self.tap.step()
+        self._stand(0.5)
+
+    def _go(self, goal: np.ndarray, body: np.ndarray, origin: np.ndarray, res: float,
+            min_clearance: float) -> bool:
+        """Drive to ``goal`` (a reachable cell); False when the drive stalled."""
+        p = self.sim.pose
+        path = plan_tour(body, origin, res, np.array([[p.x, p.y], goal]),
+                         self.options.clearance, min_clearance=min_clearance)
+        log = drive(self.tap, path, speed=self.options.speed, max_time=self.options.max_time,
+                    stall_s=60.0)
+        return log.completed
+
+    def run(self) -> RecordSummary:
+        """The whole recording: start, every reachable room (turning there), back."""
+        self.write_static()
+        self._stand(self.options.stand_s)
+        # plan on everything the robot's body can hit (table tops, chair seats), as
+        # slam_benchmark --sim-world does; rooms are visited at their reachable point
+        # nearest the label point (sim_drive.tour_through)
+        body, origin = self.sim.ground_truth_map("footprint")
+        res = self.sim.options.map_resolution
+        min_clearance = self.sim.options.drive.robot_radius + 0.05
+        order = self.room_order()
+        home = np.array([self.start.x, self.start.y])
+        tour = tour_through(body, origin, res, np.vstack([home] + [p for _, p in order]),
+                            self.options.clearance, names=["start"] + [n for n, _ in order],
+                            regions=[None] + [self.world.room(n).polygon for n, _ in order],
+                            min_clearance=min_clearance)
+        self.summary.rooms_unreachable = list(tour.unreachable)
+        for name, point in zip(tour.visited[1:], tour.points[1:]):
+            if self.sim.time >= self.options.max_time:
+                break
+            self.summary.rooms_planned.append(name)
+            self._go(point, body, origin, res, min_clearance)
+            self._spin()
+        if self.sim.time < self.options.max_time:
+            self._go(tour.points[0], body, origin, res, min_clearance)
+            self._stand(self.options.stand_s)
+        self.sim.command(0.0, 0.0)
+        s = self.summary
+        s.sim_s = self.sim.time
+        s.collisions = self.sim.collisions
+        s.rooms_visited = list(self._visited)
+        o, q = self.sim.odometry.pose, self.sim.pose
+        s.odometry_final_error_m = math.hypot(o.x - q.x, o.y - q.y)
+        return s
+
+
+def record_bag(world: World, path: str, options: RecorderOptions = RecorderOptions(),
+               **configs) -> RecordSummary:
+    """Drive ``world``'s tour and write the contract's bag to ``path``."""
+    with rosbag.Bag(path, "w") as bag:
+        def write(topic: str, msg, stamp: rospy.Time) -> None:
+            bag.write(topic, msg, t=stamp)
+        return MappingRecorder(world, options, write, **configs).run()

@@ -1,0 +1,263 @@
+"""Scorer of the mapping benchmark (mapping_eval.outputs / score / figures) on output
+directories written here in the contract's format, with answers worked out by hand."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from active_object_search.core import vocab
+from active_object_search.core.geometry import Pose2D
+from active_object_search.mapping_eval import outputs, score
+from active_object_search.sim.world import load_world
+
+# Room a (0..4 x 0..3): kitchen, with a dining-room area x >= 2; room b above it
+# (0..4 x 3..6): bedroom. A table in a, a desk in b, a cup on the table.
+WORLD = """
+name: tiny
+rooms:
+  - name: a
+    room_type: kitchen
+    polygon: [[0, 0], [4, 0], [4, 3], [0, 3]]
+    areas:
+      - {room_type: dining_room, polygon: [[2, 0], [4, 0], [4, 3], [2, 3]]}
+  - name: b
+    room_type: bedroom
+    polygon: [[0, 3], [4, 3], [4, 6], [0, 6]]
+doorways:
+  - {name: d, rooms: [a, b], center: [2.0, 3.0], width: 0.8}
+furniture:
+  - {name: table, kind: table, class: dining table, center: [1.0, 1.0], size: [1.0, 0.6, 0.75]}
+  - {name: desk, kind: table, center: [1.0, 5.0], size: [0.8, 0.4, 0.75]}
+objects:
+  - {name: cup_1, class: cup, on_top_of: table, position: [1.2, 1.0], size: [0.1, 0.1, 0.1]}
+start_poses:
+  "1": [2.0, 1.0, 90]
+"""
+START = Pose2D(2.0, 1.0, math.pi / 2)   # the world's start pose "1"
+CUP = vocab.objects().object_id("cup")
+
+
+@pytest.fixture(scope="module")
+def world(tmp_path_factory):
+    path = tmp_path_factory.mktemp("world") / "tiny.yaml"
+    path.write_text(WORLD)
+    return load_world(str(path))
+
+
+# ------------------------------------------------------------------ contract writer
+def write_map(folder: Path, stem: str, grid: np.ndarray, res: float, origin) -> None:
+    """map_server files of a ternary grid (row 0 = smallest y): the PGM's first row is
+    the grid's last."""
+    pix = np.full(grid.shape, 205, np.uint8)
+    pix[grid == 0] = 254
+    pix[grid == 100] = 0
+    pix = pix[::-1]
+    h, w = grid.shape
+    (folder / (stem + ".pgm")).write_bytes(b"P5\n# test\n%d %d\n255\n" % (w, h) + pix.tobytes())
+    (folder / (stem + ".yaml")).write_text(yaml.safe_dump({
+        "image": stem + ".pgm", "resolution": res, "origin": [origin[0], origin[1], 0.0],
+        "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196}))
+
+
+def write_output(folder: Path, grid: np.ndarray, res: float, origin, room_types=None,
+                 seen=None, object_cells=None, voxels=None, doorways=(), trajectory=()):
+    folder.mkdir(parents=True, exist_ok=True)
+    write_map(folder, "navigation_map", grid, res, origin)
+    write_map(folder, "slam_map", grid, res, origin)
+    h, w = grid.shape
+    if room_types is None:
+        room_types = np.full((h, w, 60), 1.0 / 60, np.float32)
+    np.save(folder / "room_types.npy", room_types.astype(np.float32))
+    np.save(folder / "room_types_seen.npy",
+            (np.zeros((h, w)) if seen is None else seen).astype(np.uint8))
+    np.save(folder / "object_cells.npy",
+            np.zeros((0, 5), np.float32) if object_cells is None
+            else np.asarray(object_cells, np.float32))
+    np.save(folder / "occupied_voxels.npy",
+            np.zeros((0, 4), np.float32) if voxels is None else np.asarray(voxels, np.float32))
+    (folder / "doorways.yaml").write_text(yaml.safe_dump({"doorways": [
+        {"id": i, "x": float(x), "y": float(y), "yaw": 0.0} for i, (x, y) in enumerate(doorways)]}))
+    lines = ["stamp,x,y,yaw"] + ["%g,%g,%g,%g" % tuple(r) for r in trajectory]
+    (folder / "trajectory.csv").write_text("\n".join(lines) + "\n")
+
+
+# ------------------------------------------------------------------ frames, PGM
+def test_map_world_transform_with_a_known_start_pose():
+    # start (2, 1, 90 deg): map x runs along world +y, map y along world -x
+    assert score.map_to_world(START, np.array([1.0, 0.0])) == pytest.approx([2.0, 2.0])
+    assert score.map_to_world(START, np.array([0.0, 1.0])) == pytest.approx([1.0, 1.0])
+    assert score.world_to_map(START, np.array([0.0, 2.0])) == pytest.approx([1.0, 2.0])
+    # a 30 deg start, point (1, 1): (3 + cos30 - sin30, -1 + sin30 + cos30)
+    s = Pose2D(3.0, -1.0, math.radians(30))
+    c, n = math.cos(math.radians(30)), math.sin(math.radians(30))
+    assert score.map_to_world(s, np.array([1.0, 1.0])) == pytest.approx([3 + c - n, -1 + n + c])
+    back = score.world_to_map(s, score.map_to_world(s, np.array([[0.3, -2.0]])))
+    assert back == pytest.approx(np.array([[0.3, -2.0]]))
+
+
+def test_pgm_rows_are_flipped_to_smallest_y_first(tmp_path):
+    # a 4 x 3 PGM whose top row (largest y) holds one obstacle pixel at column 2, its
+    # bottom row one free pixel at column 0, the rest unknown
+    pix = np.full((3, 4), 205, np.uint8)
+    pix[0, 2] = 0
+    pix[2, 0] = 254
+    (tmp_path / "m.pgm").write_bytes(b"P5\n4 3\n255\n" + pix.tobytes())
+    (tmp_path / "m.yaml").write_text("image: m.pgm\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\n"
+                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    m = outputs.read_map(tmp_path / "m.yaml")
+    assert m.grid.shape == (3, 4)
+    assert m.grid[2, 2] == outputs.OCCUPIED          # top image row = last grid row
+    assert m.grid[0, 0] == outputs.FREE
+    assert (m.grid == outputs.UNKNOWN).sum() == 10   # 205 reads as unknown
+    # the obstacle cell's centre: origin + (2.5, 2.5) cells of 0.5 m
+    assert m.cell_centres()[2, 2] == pytest.approx([0.25, 3.25])
+    assert m.cell_of(np.array([[0.25, 3.25]])) == (np.array([2]), np.array([2]))
+
+
+def test_contract_mismatches_name_the_file(tmp_path):
+    grid = np.zeros((3, 3), np.int8)
+    write_output(tmp_path, grid, 0.1, (0.0, 0.0))
+    np.save(tmp_path / "room_types.npy", np.zeros((3, 3, 60), np.float64))
+    with pytest.raises(outputs.ContractError, match="room_types.npy: expected float32"):
+        outputs.read_output(tmp_path)
+    np.save(tmp_path / "room_types.npy", np.zeros((3, 4, 60), np.float32))
+    with pytest.raises(outputs.ContractError, match="room_types.npy: shape"):
+        outputs.read_output(tmp_path)
+    np.save(tmp_path / "room_types.npy", np.zeros((3, 3, 60), np.float32))
+    np.save(tmp_path / "object_cells.npy", np.array([[0, 0, 0, 61, 0.5]], np.float32))
+    with pytest.raises(outputs.ContractError, match="class ids"):
+        outputs.read_output(tmp_path)
+    np.save(tmp_path / "object_cells.npy", np.zeros((0, 5), np.float32))
+    (tmp_path / "doorways.yaml").unlink()
+    with pytest.raises(outputs.ContractError, match="doorways.yaml is missing"):
+        outputs.read_output(tmp_path)
+
+
+# ------------------------------------------------------------------ table tops
+def test_table_footprint_half_covered_gives_recall_one_half(tmp_path, world):
+    # In the map frame (start (2, 1, 90 deg)) the table (world x 0.5..1.5, y 0.7..1.3)
+    # covers map x -0.3..0.3, y 0.5..1.5: on 0.1 m cells from origin (-1, -1) the
+    # centres x -0.25..0.25 (6 columns 7..12) and y 0.55..1.45 (10 rows 15..24), 60
+    # cells. The desk (world (1, 5), room b) lies at map x 3.8..4.2, y 0.6..1.4.
+    grid = np.zeros((30, 60), np.int8)
+    grid[15:20, 7:13] = 100          # 5 of the 10 rows: half the table top
+    grid[15:20, 13:16] = 100         # beside the table: does not count
+    write_output(tmp_path, grid, 0.1, (-1.0, -1.0), trajectory=[(1.0, 0.0, 0.0, 0.0),
+                                                                (2.0, 0.5, 0.2, 0.0)])
+    out = outputs.read_output(tmp_path)
+    assert score.rooms_driven(out.trajectory[:, 1:3], world, START) == ["a"]
+    foot = score.table_footprint(out.navigation, world, START, ["a"])
+    assert foot.sum() == 60 and foot[15:25, 7:13].all()
+    assert score.table_top_recall(out.navigation, foot) == pytest.approx(0.5)
+    # with room b driven too the desk's 4 x 8 cells, all free, join: 30 / 92
+    both = score.table_footprint(out.navigation, world, START, ["a", "b"])
+    assert both.sum() == 92
+    assert score.table_top_recall(out.navigation, both) == pytest.approx(30 / 92)
+    s = score.score(out, world, START)
+    assert s.table_top_recall == pytest.approx(0.5) and s.table_cells == 60
+
+
+# ------------------------------------------------------------------ objects
+def test_roc_auc_by_hand():
+    # positives 0.8, 0.3; negatives 0.3, 0.1, 0: 0.8 beats all three (3), 0.3 ties one
+    # (0.5) and beats two (2): 5.5 of 6 pairs
+    assert score.roc_auc([0.8, 0.3], [0.3, 0.1, 0.0]) == pytest.approx(5.5 / 6)
+    assert score.roc_auc([1.0], [0.0, 0.5]) == 1.0
+    assert score.roc_auc([0.2, 0.2], [0.2]) == 0.5
+    assert score.roc_auc([0.0], [0.4, 0.9]) == 0.0
+    assert math.isnan(score.roc_auc([], [0.1]))
+
+
+def test_object_auc_over_occupied_voxels(tmp_path, world):
+    # cup box: world x 1.15..1.25, y 0.95..1.05, z 0.75..0.85; voxels of 0.1 m given in
+    # the map frame (world = (2 - map y, 1 + map x)), positive when the centre lies in
+    # the box grown by half a voxel
+    voxels = np.array([
+        [0.05, 0.75, 0.85, 0.9],   # P1 -> world (1.25, 1.05, 0.85): cup
+        [0.05, 0.85, 0.85, 0.9],   # P2 -> world (1.15, 1.05, 0.85): cup
+        [0.05, 0.55, 0.75, 0.9],   # N1 -> world (1.45, 1.05): 0.25 m off the cup
+        [0.55, 0.55, 0.75, 0.9],   # N2
+        [1.05, 1.05, 0.25, 0.9],   # N3: never touched by the cup's map -> 0
+    ])
+    other = vocab.objects().object_id("bowl")
+    cells = np.array([
+        [0.05, 0.75, 0.85, CUP, 0.8],
+        [0.05, 0.85, 0.85, CUP, 0.3],
+        [0.05, 0.55, 0.75, CUP, 0.3],
+        [0.55, 0.55, 0.75, CUP, 0.1],
+        [1.55, 1.55, 0.25, CUP, 0.99],     # not an occupied voxel: not ranked
+        [1.05, 1.05, 0.25, other, 0.95],   # another class's map
+    ])
+    write_output(tmp_path, np.zeros((5, 5), np.int8), 0.1, (0.0, 0.0), object_cells=cells,
+                 voxels=voxels)
+    out = outputs.read_output(tmp_path)
+    assert score.voxel_resolution(out.occupied_voxels) == pytest.approx(0.1, abs=1e-6)
+    (cup,) = score.object_aucs(out, world, START, classes=[CUP])
+    assert (cup.positives, cup.negatives) == (2, 3)
+    assert cup.auc == pytest.approx(5.5 / 6)
+    # classes not placed in the world are not scored; unseen ones are left out
+    assert score.object_aucs(out, world, START, classes=[other]) == []
+    both = score.object_aucs(out, world, START)
+    assert [a.name for a in both] == sorted(["cup", "dining table"],
+                                            key=vocab.objects().object_id)
+
+
+# ------------------------------------------------------------------ room types
+def test_room_type_accuracy_on_a_3x3_grid(tmp_path, world):
+    # identity start: cells of 1 m from (1, 0): centres x 1.5 (kitchen), 2.5 and 3.5
+    # (the dining-room area), y 0.5..2.5, all in room a
+    rt = vocab.room_types()
+    kitchen, dining, bedroom = (rt.room_id(n) for n in ("kitchen", "dining_room", "bedroom"))
+    grid = np.zeros((3, 3), np.int8)
+    grid[1, 1] = 100                                 # occupied: not scored
+    seen = np.ones((3, 3), bool)
+    seen[2, 2] = False                               # never seen: not scored
+    probs = np.full((3, 3, 60), 0.01, np.float32)
+    best = np.array([[kitchen, dining, kitchen],     # row 0 (y 0.5): right, right, wrong
+                     [kitchen, bedroom, dining],     # row 1: right, (occupied), right
+                     [kitchen, bedroom, kitchen]])   # row 2: right, wrong, (unseen)
+    for r in range(3):
+        for c in range(3):
+            probs[r, c, best[r, c]] = 0.5
+    write_output(tmp_path, grid, 1.0, (1.0, 0.0), room_types=probs, seen=seen)
+    out = outputs.read_output(tmp_path)
+    labels = score.room_type_labels(out.navigation, world, Pose2D())
+    assert labels.tolist() == [[kitchen, dining, dining]] * 3
+    acc, n = score.room_type_accuracy(out, labels)
+    assert n == 7 and acc == pytest.approx(5 / 7)
+
+
+# ------------------------------------------------------------------ doorways
+def test_doorways_within_tolerance_of_the_true_centre(world):
+    # map (x, y) -> world (2 - y, 1 + x); the true doorway is at world (2, 3)
+    found, false = score.doorway_match(np.array([[2.0, 0.1]]), world, START)
+    assert found.tolist() == [True] and false == 0           # 0.1 m off
+    found, false = score.doorway_match(np.array([[2.0, -0.25], [0.5, -1.0]]), world, START)
+    assert found.tolist() == [True] and false == 1           # 0.25 m; world (3, 1.5)
+    found, false = score.doorway_match(np.array([[2.0, -0.35]]), world, START)
+    assert found.tolist() == [False] and false == 1          # 0.35 m > 0.3 m
+    found, false = score.doorway_match(np.zeros((0, 2)), world, START)
+    assert found.tolist() == [False] and false == 0
+
+
+def test_figures_are_written_per_room(tmp_path, world):
+    from active_object_search.mapping_eval import figures
+    grid = np.zeros((30, 60), np.int8)
+    grid[15:25, 7:13] = 100
+    seen = np.zeros((30, 60), bool)
+    seen[:, :20] = True
+    cells = np.array([[0.05, 0.75, 0.85, CUP, 0.8]])
+    write_output(tmp_path / "out", grid, 0.1, (-1.0, -1.0), seen=seen, object_cells=cells,
+                 voxels=np.array([[0.05, 0.75, 0.85, 0.9], [0.05, 0.85, 0.85, 0.9]]))
+    out = outputs.read_output(tmp_path / "out")
+    prob = figures.object_probability_grid(out, CUP)
+    # map (0.05, 0.75) lies in cell row 17, column 10
+    assert prob[17, 10] == pytest.approx(0.8) and np.isfinite(prob).sum() == 1
+    # room a holds the cup (its placed class with the highest value) and the table
+    assert figures.figure_class(world, "a", out) == CUP
+    written = figures.room_figures(out, world, START, ["a", "b"], tmp_path / "fig")
+    assert sorted(written) == ["a", "b"]
+    for p in written.values():
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -1,0 +1,152 @@
+"""The mapping benchmark's recorder: a short drive in ``home`` written as the bag of the
+contract (topics, types, frames, an organized cloud, increasing stamps)."""
+import math
+import pkgutil
+
+import numpy as np
+import pytest
+
+import active_object_search
+
+rosbag = pytest.importorskip("rosbag")
+# pytest puts src/ first on sys.path; the generated messages live in the catkin devel
+# space (on PYTHONPATH under scripts/ros_env): let the package span both, as catkin's
+# generated __init__ does
+active_object_search.__path__ = pkgutil.extend_path(active_object_search.__path__,
+                                                    "active_object_search")
+pytest.importorskip("active_object_search.msg")
+
+from active_object_search.mapping_eval import recorder  # noqa: E402
+from active_object_search.mapping_eval.benchmark import record_main  # noqa: E402
+from active_object_search.perception.msg_conversion import cloud_to_array  # noqa: E402
+from active_object_search.sim.world import load_world  # noqa: E402
+
+TYPES = {
+    "/tf": "tf2_msgs/TFMessage",
+    "/tf_static": "tf2_msgs/TFMessage",
+    "/scan_filtered": "sensor_msgs/LaserScan",
+    "/main_camera/depth_registered/points": "sensor_msgs/PointCloud2",
+    "/vision/result": "active_object_search/VisionResult",
+    "/door_detection/doorways": "geometry_msgs/PoseArray",
+}
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    path = tmp_path_factory.mktemp("bag") / "short.bag"
+    # 1 s standing at the start, then 2 s on the way to home1's point
+    summary = recorder.record_bag(load_world("home"), str(path),
+                                  recorder.RecorderOptions(max_time=3.0, spin_rate=0.0))
+    with rosbag.Bag(str(path)) as bag:
+        info = bag.get_type_and_topic_info().topics
+        messages = {}
+        for topic, msg, t in bag.read_messages():
+            messages.setdefault(topic, []).append((t, msg))
+    return summary, info, messages
+
+
+def test_every_contract_topic_with_its_type(recorded):
+    summary, info, messages = recorded
+    assert {t: i.msg_type for t, i in info.items()} == TYPES
+    assert {t: len(m) for t, m in messages.items()} == summary.messages
+    # 3 s: scans at 10 Hz, clouds at 5 Hz (the simulator's first step is at 0.01 s)
+    assert len(messages["/scan_filtered"]) == 30
+    assert len(messages["/main_camera/depth_registered/points"]) == 15
+    assert len(messages["/tf_static"]) == 1
+
+
+def test_frames_and_static_mounts(recorded):
+    _, _, messages = recorded
+    (_, static), = messages["/tf_static"]
+    tree = {t.child_frame_id: (t.header.frame_id, t.transform.translation)
+            for t in static.transforms}
+    assert {c: p for c, (p, _) in tree.items()} == {
+        "base_link": "base_footprint", "laser": "base_link",
+        "main_camera_link": "base_link", "main_camera_optical_frame": "main_camera_link",
+        "door_camera_link": "base_link", "door_camera_optical_frame": "door_camera_link"}
+    # base_link 0.0102 m up; the laser at 0.15 m above the floor
+    assert tree["base_link"][1].z == pytest.approx(0.0102)
+    assert tree["laser"][1].z + tree["base_link"][1].z == pytest.approx(0.15)
+    for _, m in messages["/tf"]:
+        assert [(t.header.frame_id, t.child_frame_id) for t in m.transforms] == \
+            [("odom", "base_footprint")]
+    assert {m.header.frame_id for _, m in messages["/scan_filtered"]} == {"laser"}
+    assert {m.header.frame_id for _, m in messages["/main_camera/depth_registered/points"]} \
+        == {"main_camera_optical_frame"}
+    assert {m.header.frame_id for _, m in messages["/door_detection/doorways"]} \
+        == {"base_footprint"}
+    for _, m in messages["/vision/result"]:
+        assert m.header.frame_id == "main_camera_optical_frame" and m.odom_frame == "odom"
+        assert m.camera_pose_stamp == m.header.stamp
+
+
+def test_map_frame_is_the_start_pose(recorded):
+    # the robot stands for the first second: the odometry is exactly (0, 0, 0) there,
+    # so the odom frame at the first scan is the start pose
+    _, _, messages = recorded
+    first_scan = messages["/scan_filtered"][0][1].header.stamp
+    for _, m in messages["/tf"]:
+        t = m.transforms[0]
+        if t.header.stamp <= first_scan:
+            assert (t.transform.translation.x, t.transform.translation.y) == (0.0, 0.0)
+            assert t.transform.rotation.w == pytest.approx(1.0)
+    # and it moves afterwards (turning toward the first room's point, then driving)
+    last = messages["/tf"][-1][1].transforms[0].transform
+    assert math.hypot(last.translation.x, last.translation.y) > 0.01
+    assert abs(last.rotation.z) > 0.05
+
+
+def test_organized_cloud_with_nan(recorded):
+    _, _, messages = recorded
+    _, msg = messages["/main_camera/depth_registered/points"][-1]
+    assert (msg.height, msg.width) == (120, 160)
+    assert [f.name for f in msg.fields] == ["x", "y", "z"]
+    pts = cloud_to_array(msg)
+    valid = np.isfinite(pts).all(axis=2)
+    assert 0 < valid.sum() < valid.size and not msg.is_dense
+    # depth (optical z) within the camera's 0.55-3.5 m where valid
+    z = pts[..., 2][valid]
+    assert z.min() >= 0.55 - 0.05 and z.max() <= 3.5 + 0.05
+
+
+def test_filtered_scan_is_trimmed(recorded):
+    # 667 beams of 0.36 deg from -119.88 deg; 10 deg cut at each end = floor(10 / 0.36)
+    # = 27 beams: 613 left from -119.88 + 27 * 0.36 = -110.16 deg
+    _, _, messages = recorded
+    _, scan = messages["/scan_filtered"][0]
+    assert len(scan.ranges) == 613
+    assert math.degrees(scan.angle_min) == pytest.approx(-110.16, abs=1e-4)
+    assert math.degrees(scan.angle_max) == pytest.approx(110.16, abs=1e-4)
+    # scan 0 is a "set to range_max" scan (every fifth, 6.2): no NaN beams in it
+    assert not np.isnan(scan.ranges).any()
+
+
+def test_stamps_increase_and_tf_covers_every_scan_and_cloud(recorded):
+    _, _, messages = recorded
+    for topic, msgs in messages.items():
+        if topic == "/tf_static":
+            continue
+        stamps = [(m.transforms[0].header.stamp if topic == "/tf" else m.header.stamp)
+                  for _, m in msgs]
+        assert all(b > a for a, b in zip(stamps, stamps[1:])), topic
+        assert all(t == s for (t, _), s in zip(msgs, stamps)), topic   # bag time = stamp
+    tf = {m.transforms[0].header.stamp for _, m in messages["/tf"]}
+    for topic in ("/scan_filtered", "/main_camera/depth_registered/points"):
+        assert {m.header.stamp for _, m in messages[topic]} <= tf
+
+
+def test_vision_results_have_the_vocabulary_sizes(recorded):
+    summary, _, messages = recorded
+    assert messages["/vision/result"]            # the first frame always passes the gate
+    for _, m in messages["/vision/result"]:
+        assert len(m.room_type_probabilities) == 60
+        assert sum(m.room_type_probabilities) == pytest.approx(1.0, abs=1e-4)
+        assert len(m.samples) == 1000
+        assert {len(s.probabilities) for s in m.samples} == {61}
+    assert summary.seen_classes()                # home1 shows labelled things at once
+
+
+def test_record_script_rejects_a_bad_world(tmp_path, capsys):
+    assert record_main(["--world", "nowhere", "--out", str(tmp_path / "x.bag")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("record_mapping_bag: bad world 'nowhere'")
