@@ -1,0 +1,71 @@
+// Options of the semantic room maps (thesis 5.5.1-5.5.4, 6.5.2), one struct per mapper,
+// filled by the node from rosparam / YAML and passed into the core.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace aos {
+namespace mapping {
+
+/// 3D map (5.5.1, 6.5.2): liboctomap parameters and the cloud preparation.
+struct OctoMapperOptions {
+  double resolution = 0.1;           ///< [m] voxel edge (mapping.resolution_3d)
+  double occupancy_threshold = 0.5;  ///< nodes above it are occupied / projected down
+  double ground_margin = 0.05;       ///< [m] points below are ground: clear, never occupy
+  double robot_height = 1.1;         ///< [m] points above it only clear; projection limit
+  double max_range = 3.5;            ///< [m] rays are cut here (camera range, 5.2)
+  double downsample_leaf = 0.1;      ///< [m] voxel grid of the cloud downsampling
+  int max_points = 2000;             ///< points kept per cloud after downsampling
+  double prob_hit = 0.7;             ///< liboctomap sensor model (octomap_server defaults)
+  double prob_miss = 0.4;
+  double clamp_min = 0.12;
+  double clamp_max = 0.97;
+};
+
+/// Object maps (5.5.2, Eq. 5.3-5.6).
+struct ObjectMapperOptions {
+  double resolution = 0.1;  ///< [m] voxel edge, the OctoMap's (mapping.resolution_3d)
+  double prior = 0.01;      ///< P(O_c^o | occ_c)
+  double v_hit = 0.7;       ///< Eq. 5.5
+  double v_miss = 0.005;    ///< Eq. 5.5
+};
+
+/// Room-type map (5.5.3, Eq. 5.7-5.9, 7.2.2).
+struct RoomTypeMapperOptions {
+  double resolution = 0.05;   ///< [m] cell edge (mapping.resolution_2d)
+  double view_range = 3.5;    ///< [m] cells in the view cone up to this range
+  double hfov = 1.0122909661567112;  ///< [rad] horizontal view cone (58 deg, 5.2)
+  double cap = 0.8;           ///< saturation of the most likely type (7.2.2)
+  double v_eq = 0.3;          ///< diagonal of P(R_c | R_I) (checked against the matrix)
+};
+
+/// Doorways (5.5.4, 6.5.2).
+struct DoorwayMapperOptions {
+  double association_distance = 0.5;  ///< [m] farther detections are new doorways
+  double orientation_weight = 0.5;    ///< [m/rad] angle difference counted as distance
+  int average_window = 10;            ///< poses in the running average
+};
+
+struct MappingOptions {
+  int particles = 10;
+  double resolution_2d = 0.05;
+  double occ_thresh_2d = 0.25;  ///< SLAM grid hits/visits above it -> occupied (slam_node's)
+  OctoMapperOptions octo;
+  ObjectMapperOptions object;
+  RoomTypeMapperOptions room_type;
+  DoorwayMapperOptions doorway;
+};
+
+/// Names accepted by setMappingOption (the keys of config/mapping.yaml's `mapping:` and
+/// `mapping_node:` sections that the C++ mapper uses).
+const std::vector<std::string>& mappingOptionNames();
+/// Sets one option by its YAML name; std::invalid_argument naming it for an unknown name,
+/// a non-finite value or a value outside its range.
+void setMappingOption(MappingOptions* options, const std::string& name, double value);
+/// Checks every field and the relations between them (e.g. clamp_min < clamp_max);
+/// std::invalid_argument naming the first bad one.
+void validate(const MappingOptions& options);
+
+}  // namespace mapping
+}  // namespace aos
