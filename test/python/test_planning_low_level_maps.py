@@ -232,3 +232,22 @@ def test_peek_turns_minus_then_plus_then_back_across_pi():
     assert wrap_angle(yaw - start) == pytest.approx(0.0, abs=0.02 + 0.3 * dt)
     # total rotation: 90 + 180 + 90 deg at 0.3 rad/s = 2 pi / 0.3 s
     assert turned == pytest.approx(0.0, abs=0.05)
+
+
+def test_exploration_keeps_its_goal_unless_a_better_one_beats_it_by_the_margin():
+    # the goal being driven to, (4, 13), costs 1.041 m against the best 1.0 m: kept with
+    # a 0.05 m margin, replaced with 0.01 m
+    g = corridor_map()
+    robot = cell_pose(5, 3)
+    acc = A.compute_accessibility(g, robot, 0.1)
+    kw = dict(robot_radius=0.1, goal_distance=0.2, border_band=0.1, border_penalty=0.5)
+    keep = cell_pose(4, 13)
+    kept = F.exploration_goal(g, acc, robot, keep=keep, keep_margin=0.05, **kw)
+    assert kept.cell == (4, 13)
+    assert kept.cost == pytest.approx(0.9 + 0.1 * math.sqrt(2))
+    assert F.exploration_goal(g, acc, robot, keep=keep, keep_margin=0.01, **kw).cell == \
+        (5, 13)
+    # a kept goal that is no possible goal any more (not near a frontier) is dropped
+    far = cell_pose(5, 5)
+    assert F.exploration_goal(g, acc, robot, keep=far, keep_margin=10.0, **kw).cell == \
+        (5, 13)

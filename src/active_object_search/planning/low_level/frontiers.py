@@ -67,9 +67,12 @@ def exploration_goal(grid: GridMap, acc: Accessibility, robot: Pose2D, *,
                      robot_radius: float, goal_distance: float, border_band: float,
                      border_penalty: float, min_cells: int = 1,
                      excluded: Sequence[Tuple[float, float]] = (),
-                     excluded_radius: float = 0.0) -> Optional[FrontierGoal]:
+                     excluded_radius: float = 0.0, keep: Optional[Pose2D] = None,
+                     keep_margin: float = 0.0) -> Optional[FrontierGoal]:
     """The nearest possible goal cell with the border penalty (6.7.3), or None when no
-    frontier is left (or none can be reached)."""
+    frontier is left (or none can be reached). ``keep``: the goal being driven to; it
+    stays the goal while it is still a possible goal costing at most ``keep_margin``
+    more than the best (a better frontier must be better by that much)."""
     if acc.start_cell is None:
         return None
     frontier = frontier_cells(acc, min_cells)
@@ -89,6 +92,11 @@ def exploration_goal(grid: GridMap, acc: Accessibility, robot: Pose2D, *,
         return None
     flat = int(np.argmin(cost))
     cell = (flat // cost.shape[1], flat % cost.shape[1])
+    if keep is not None:
+        kc = grid.world_to_cell(np.array([[keep.x, keep.y]]))[0]
+        if grid.inside(kc.reshape(1, 2))[0] and \
+                cost[kc[0], kc[1]] <= cost[cell] + keep_margin:
+            cell = (int(kc[0]), int(kc[1]))
     idx = ndimage.distance_transform_edt(frontier == 0, return_distances=False,
                                          return_indices=True)
     fcell = (int(idx[0][cell]), int(idx[1][cell]))

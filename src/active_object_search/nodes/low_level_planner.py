@@ -1,0 +1,726 @@
+"""low_level_planner node (thesis 5.7, 6.7): the ``HighLevelTask`` action server that
+turns each high-level task into ``move_base`` goals (and ``cmd_vel`` turns for the peek)
+and decides when the searched object is found. The algorithms are the ROS-free cores in
+``active_object_search.planning.low_level``; this node only converts messages, keeps the
+latest inputs and runs one task at a time in the action server's thread, on sim time.
+
+Parameters: ``~config`` (config/planning.yaml), ``~mapping_config``
+(config/mapping.yaml, for the Object-Map prior and sensor model), ``~strategy``
+(``informed`` | ``uninformed``, 7.3.1), ``~global_frame`` (map), ``~robot_base_frame``
+(base_footprint), ``~tf_timeout`` (0.2 s). See docs/low_level_planner.md for topics, the
+fault handling and what is counted on ``/diagnostics``.
+"""
+from __future__ import annotations
+
+import collections
+import copy
+import math
+import threading
+from typing import Callable, Deque, Dict, Optional, Tuple
+
+import actionlib
+import numpy as np
+import rospy
+import tf2_ros
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PointStamped, PoseArray, Quaternion, Twist
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import OccupancyGrid
+from std_msgs.msg import Int16, String
+
+from active_object_search import config_path
+from active_object_search.core.geometry import Pose2D, quaternion_from_yaw, wrap_angle
+from active_object_search.core.options import load_mapping, load_planning
+from active_object_search.msg import (HighConfidenceObjects, HighLevelTaskAction,
+                                      HighLevelTaskFeedback, HighLevelTaskGoal,
+                                      HighLevelTaskResult, RoomTransition, VisionResult)
+from active_object_search.navigation.grid import GridMap
+from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.perception.msg_conversion import apply, transform_to_matrix
+from active_object_search.planning.low_level import probability_2d as prob2d
+from active_object_search.planning.low_level.accessibility import compute_accessibility
+from active_object_search.planning.low_level.distances import path_distances
+from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
+                                                             goal_changed)
+from active_object_search.planning.low_level.frontiers import exploration_goal
+from active_object_search.planning.low_level.next_best_view import ViewModel, best_view
+from active_object_search.planning.low_level.object_found import (multi_image_found,
+                                                                  single_image_found)
+from active_object_search.planning.low_level.peek import PeekTask
+from active_object_search.planning.low_level.search_maps import border_map, direction_map
+from active_object_search.planning.low_level.search_object_map import SearchObjectMap
+from active_object_search.planning.low_level.seen_maps import PreviousPoses, SeenMaps
+from active_object_search.planning.low_level.view_value import search_finished
+
+N_OBJECTS = 61
+DROP_REASONS = ("nan_pose", "pose_tf", "vision_tf", "vision_malformed", "bad_doorway",
+                "bad_map", "bad_transition", "bad_detection", "bad_service_map",
+                "bad_task")
+_TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+              tf2_ros.ExtrapolationException)
+R = HighLevelTaskResult
+
+
+class Preempted(Exception):
+    pass
+
+
+class TaskAborted(Exception):
+    """The task cannot be executed; the message is the reason sent back."""
+
+
+def pose_to_2d(pose) -> Pose2D:
+    """geometry_msgs/Pose -> Pose2D; ValueError on NaN/inf or a non-unit quaternion."""
+    p, q = pose.position, pose.orientation
+    vals = (p.x, p.y, q.x, q.y, q.z, q.w)
+    if not all(math.isfinite(v) for v in vals):
+        raise ValueError("pose has NaN/inf values")
+    n = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w
+    if abs(n - 1.0) > 1e-2:
+        raise ValueError("orientation is not a unit quaternion")
+    yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+    return Pose2D(p.x, p.y, yaw)
+
+
+def transform_msg_to_2d(t) -> Pose2D:
+    q = t.rotation
+    vals = (t.translation.x, t.translation.y, q.x, q.y, q.z, q.w)
+    if not all(math.isfinite(v) for v in vals):
+        raise ValueError("transform has NaN/inf values")
+    yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+    return Pose2D(t.translation.x, t.translation.y, yaw)
+
+
+def grid_from_msg(msg: OccupancyGrid, default_frame: str) -> GridMap:
+    info = msg.info
+    return GridMap.from_flat(msg.data, info.width, info.height, info.resolution,
+                             pose_to_2d(info.origin),
+                             (msg.header.frame_id or default_frame).lstrip("/"))
+
+
+def doorways_from_msg(msg: PoseArray) -> Tuple[Dict[int, Pose2D], int]:
+    """``/mapping/doorways``: ``poses[i]`` is doorway id ``i`` in the current room frame;
+    a NaN pose marks a doorway not in this room. Returns (id -> pose, bad poses)."""
+    out, bad = {}, 0
+    for i, p in enumerate(msg.poses):
+        if all(math.isnan(v) for v in (p.position.x, p.position.y)):
+            continue
+        try:
+            out[i] = pose_to_2d(p)
+        except ValueError:
+            bad += 1
+    return out, bad
+
+
+class LowLevelPlanner:
+    def __init__(self) -> None:
+        path = rospy.get_param("~config", config_path("planning.yaml"))
+        self.robot_opts, _, self.opts, self.search_opts = load_planning(path)
+        self.map_opts = load_mapping(rospy.get_param("~mapping_config",
+                                                     config_path("mapping.yaml")))[0]
+        self.strategy = str(rospy.get_param("~strategy", "informed"))
+        if self.strategy not in ("informed", "uninformed"):
+            raise ValueError("~strategy: expected informed or uninformed, got %r"
+                             % self.strategy)
+        self.global_frame = rospy.get_param("~global_frame", "map")
+        self.base_frame = rospy.get_param("~robot_base_frame", "base_footprint")
+        self.tf_timeout = float(rospy.get_param("~tf_timeout", 0.2))
+        self.lock = threading.RLock()
+        self.grid: Optional[GridMap] = None
+        self.map_seq = 0
+        self.doorways: Dict[int, Pose2D] = {}
+        self.doorways_seen = False
+        self.doorways_at = rospy.Time(0)
+        self.transitions: Deque[Tuple[rospy.Time, Pose2D, int]] = collections.deque(
+            maxlen=10)
+        self.doorway_found_at: Optional[rospy.Time] = None
+        self.detections: Deque[Tuple[rospy.Time, HighConfidenceObjects]] = \
+            collections.deque(maxlen=20)
+        self.visions: Deque[VisionResult] = collections.deque(maxlen=10)
+        self.drops = DropCounter("low_level_planner", DROP_REASONS)
+
+        self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.explored_pub = rospy.Publisher("exploration_finished", Int16, queue_size=1,
+                                            latch=True)
+        self.status_pub = rospy.Publisher("~status", String, queue_size=1, latch=True)
+        self.move_base = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
+        rospy.Subscriber("mapping/doorways", PoseArray, self.on_doorways, queue_size=1)
+        rospy.Subscriber("mapping/room_transition", RoomTransition, self.on_transition,
+                         queue_size=5)
+        rospy.Subscriber("mapping/doorway_found", rospy.AnyMsg, self.on_doorway_found,
+                         queue_size=5)
+        rospy.Subscriber("vision/high_confidence_objects", HighConfidenceObjects,
+                         self.on_detections, queue_size=10)
+        rospy.Subscriber("vision/result", VisionResult, self.on_vision, queue_size=5)
+        self.server = actionlib.SimpleActionServer("high_level_task", HighLevelTaskAction,
+                                                   execute_cb=self.execute,
+                                                   auto_start=False)
+        self.server.start()
+        self._status("idle (strategy %s)" % self.strategy)
+        rospy.loginfo("low_level_planner: ready (%s, strategy %s)", path, self.strategy)
+
+    # ------------------------------------------------------------- callbacks
+    def on_map(self, msg: OccupancyGrid) -> None:
+        try:
+            grid = grid_from_msg(msg, self.global_frame)
+        except ValueError as err:
+            self.drops.drop("bad_map", err)
+            return
+        with self.lock:
+            self.grid = grid
+            self.map_seq += 1
+
+    def on_doorways(self, msg: PoseArray) -> None:
+        doors, bad = doorways_from_msg(msg)
+        if bad:
+            self.drops.drop("bad_doorway", "%d doorway poses with NaN/inf" % bad, n=bad)
+        with self.lock:
+            self.doorways = doors
+            self.doorways_seen = True
+            self.doorways_at = rospy.Time.now()
+
+    def on_transition(self, msg: RoomTransition) -> None:
+        try:
+            t = transform_msg_to_2d(msg.old_to_new)
+        except ValueError as err:
+            self.drops.drop("bad_transition", err)
+            return
+        with self.lock:
+            self.transitions.append((rospy.Time.now(), t, int(msg.new_room)))
+
+    def on_doorway_found(self, _msg) -> None:
+        with self.lock:
+            self.doorway_found_at = rospy.Time.now()
+
+    def on_detections(self, msg: HighConfidenceObjects) -> None:
+        with self.lock:
+            self.detections.append((rospy.Time.now(), msg))
+
+    def on_vision(self, msg: VisionResult) -> None:
+        with self.lock:
+            self.visions.append(msg)
+
+    # --------------------------------------------------------------- helpers
+    def _status(self, text: str) -> None:
+        self.status_pub.publish(String(data=text))
+
+    def robot_pose(self, stamp=None) -> Optional[Pose2D]:
+        frame = self.grid.frame_id if self.grid is not None else self.global_frame
+        try:
+            tf = self.tf_buffer.lookup_transform(frame, self.base_frame,
+                                                 stamp or rospy.Time(0),
+                                                 rospy.Duration(self.tf_timeout))
+        except _TF_ERRORS as err:
+            rospy.loginfo_throttle(10.0, "low_level_planner: no robot pose (%s)" % err)
+            return None
+        try:
+            return transform_msg_to_2d(tf.transform)
+        except ValueError as err:
+            self.drops.drop("nan_pose", err)
+            return None
+
+    def tick(self, rate: rospy.Rate) -> None:
+        """One control period on sim time; raises Preempted."""
+        if self.server.is_preempt_requested() or rospy.is_shutdown():
+            raise Preempted()
+        try:
+            rate.sleep()
+        except rospy.ROSInterruptException:
+            raise Preempted()
+        if self.server.is_preempt_requested():
+            raise Preempted()
+
+    def wait_for(self, what: str, get: Callable[[], object], rate: rospy.Rate):
+        """``get()`` until it returns something, at most ``wait_timeout`` sim seconds."""
+        start = rospy.Time.now()
+        while True:
+            value = get()
+            if value is not None:
+                return value
+            if (rospy.Time.now() - start).to_sec() > self.opts.wait_timeout:
+                raise TaskAborted("no %s within %.0f s" % (what, self.opts.wait_timeout))
+            self.tick(rate)
+
+    def stop_robot(self) -> None:
+        self.cmd_pub.publish(Twist())
+
+    def send_goal(self, pose: Pose2D) -> None:
+        goal = MoveBaseGoal()
+        goal.target_pose.header.frame_id = self.grid.frame_id
+        goal.target_pose.header.stamp = rospy.Time.now()
+        goal.target_pose.pose.position.x = pose.x
+        goal.target_pose.pose.position.y = pose.y
+        goal.target_pose.pose.orientation = Quaternion(*quaternion_from_yaw(pose.theta))
+        self.move_base.send_goal(goal)
+
+    def move_state(self) -> int:
+        return self.move_base.get_state()
+
+    def cancel_move(self) -> None:
+        if self.move_state() in (GoalStatus.ACTIVE, GoalStatus.PENDING):
+            self.move_base.cancel_goal()
+
+    def found_since(self, start: rospy.Time, target: int) -> Optional[PointStamped]:
+        """A high-confidence detection of ``target`` received since ``start``."""
+        with self.lock:
+            recent = [m for t, m in self.detections if t >= start]
+        for msg in recent:
+            pos = np.array([[p.x, p.y, p.z] for p in msg.positions]).reshape(-1, 3)
+            if len(msg.object_types) != len(msg.confidences) or \
+                    len(msg.object_types) != len(pos):
+                self.drops.drop("bad_detection", "array lengths differ")
+                continue
+            i = single_image_found(msg.object_types, msg.confidences, pos, target,
+                                   self.opts.high_confidence)
+            if i is not None:
+                return self.point_in_map(msg.header, msg.positions[i])
+        return None
+
+    def point_in_map(self, header, point) -> PointStamped:
+        """``point`` (in ``header.frame_id`` at its stamp) in the map frame; in its own
+        frame when the transform is missing (counted)."""
+        out = PointStamped(header=copy.deepcopy(header), point=copy.deepcopy(point))
+        frame = self.grid.frame_id if self.grid is not None else self.global_frame
+        try:
+            tf = self.tf_buffer.lookup_transform(frame, header.frame_id, header.stamp,
+                                                 rospy.Duration(self.tf_timeout))
+        except _TF_ERRORS as err:
+            self.drops.drop("vision_tf", "object position left in %s: %s"
+                            % (header.frame_id, err))
+            return out
+        xyz = apply(transform_to_matrix(tf), np.array([[point.x, point.y, point.z]]))[0]
+        out.header.frame_id = frame
+        out.point.x, out.point.y, out.point.z = (float(v) for v in xyz)
+        return out
+
+    def feedback(self, state: str, start: rospy.Time) -> None:
+        self.server.publish_feedback(HighLevelTaskFeedback(
+            state=state, elapsed=(rospy.Time.now() - start).to_sec()))
+        self._status(state)
+
+    # ----------------------------------------------------------------- tasks
+    def execute(self, goal: HighLevelTaskGoal) -> None:
+        start = rospy.Time.now()
+        result = HighLevelTaskResult()
+        names = {0: "MOVE_THROUGH_DOORWAY", 1: "PEEK", 2: "EXPLORE", 3: "SEARCH"}
+        name = names.get(goal.type, "type %d" % goal.type)
+        rospy.loginfo("low_level_planner: %s (room %d, object %d)", name, goal.target_room,
+                      goal.target_obj)
+        try:
+            handler = {0: self.move_through_doorway, 1: self.peek, 2: self.explore,
+                       3: self.search}.get(goal.type)
+            if handler is None:
+                raise TaskAborted("unknown task type %d (expected 0..3)" % goal.type)
+            if goal.target_room < 0:
+                raise TaskAborted("unknown room %d" % goal.target_room)
+            if goal.type in (1, 3) and not 0 <= goal.target_obj < N_OBJECTS:
+                raise TaskAborted("unknown object id %d (expected 0..%d)"
+                                  % (goal.target_obj, N_OBJECTS - 1))
+            number, text, position = handler(goal, start)
+        except Preempted:
+            self.cancel_move()
+            self.stop_robot()
+            self._status("%s preempted" % name)
+            self.server.set_preempted(HighLevelTaskResult(result_number=R.ABORTED),
+                                      "%s preempted" % name)
+            return
+        except TaskAborted as err:
+            self.cancel_move()
+            self.stop_robot()
+            if goal.type not in (0, 1, 2, 3):
+                self.drops.drop("bad_task", err)
+            rospy.logwarn("low_level_planner: %s aborted: %s", name, err)
+            self._status("%s aborted: %s" % (name, err))
+            result.result_number = R.ABORTED
+            self.server.set_succeeded(result, "ABORTED: %s" % err)
+            return
+        self.cancel_move()
+        self.stop_robot()
+        result.result_number = number
+        if position is not None:
+            result.object_position = position
+        labels = {R.SUCCEEDED: "SUCCEEDED", R.OBJECT_FOUND: "OBJECT_FOUND",
+                  R.NEW_DOORWAY_FOUND: "NEW_DOORWAY_FOUND"}
+        self._status("%s: %s %s" % (name, labels.get(number, number), text))
+        rospy.loginfo("low_level_planner: %s -> %s %s", name, labels.get(number, number),
+                      text)
+        self.server.set_succeeded(result, "%s: %s" % (labels.get(number, number), text))
+
+    def _need_map_and_pose(self, rate) -> Pose2D:
+        self.wait_for("map on /map", lambda: self.grid, rate)
+        return self.wait_for("robot pose (tf %s -> %s)" % (self.global_frame,
+                                                          self.base_frame),
+                             self.robot_pose, rate)
+
+    # ---- move through doorway (5.7.1, 6.7.1)
+    def move_through_doorway(self, goal, start):
+        rate = rospy.Rate(self.opts.control_rate)
+        try:
+            door = pose_to_2d(goal.pose)
+        except ValueError as err:
+            self.drops.drop("nan_pose", "task doorway pose: %s" % err)
+            raise TaskAborted("doorway pose unusable: %s" % err)
+        self._need_map_and_pose(rate)
+        with self.lock:
+            doors = dict(self.doorways) if self.doorways_seen else None
+        door_id = -1
+        if doors is not None:
+            near = [(math.hypot(p.x - door.x, p.y - door.y), i) for i, p in doors.items()]
+            near = [n for n in near if n[0] <= self.opts.doorway_match_distance]
+            if not near:
+                raise TaskAborted("unknown doorway: none of the %d doorways in "
+                                  "/mapping/doorways lies within %.2f m of the task pose"
+                                  % (len(doors), self.opts.doorway_match_distance))
+            door_id = min(near)[1]
+            door = doors[door_id]
+        task = DoorwayTask(door, door_id, self.opts.doorway_goal_distance,
+                           self.opts.doorway_shift_step, self.opts.doorway_max_shift)
+        failed: list = []
+        retries = 0
+        sent: Optional[Pose2D] = None
+        seq = -1
+        switched_at = start
+        with self.lock:
+            self.transitions.clear()
+        while True:
+            with self.lock:
+                switches = list(self.transitions)
+                self.transitions.clear()
+                doors, doors_at = dict(self.doorways), self.doorways_at
+                grid, map_seq = self.grid, self.map_seq
+            for at, t, new_room in switches:
+                task.room_switched(t)
+                failed, sent, switched_at = [], None, at
+                self.cancel_move()
+                rospy.loginfo("low_level_planner: room switch to %d, doorway followed",
+                              new_room)
+            # doorway estimates in the current room's frame only (none from before a
+            # switch)
+            if door_id >= 0 and door_id in doors and doors_at > switched_at:
+                task.update_doorway(doors[door_id])
+            state = self.move_state()
+            if sent is not None and state == GoalStatus.SUCCEEDED:
+                if task.goal_reached() == DoorwayState.FINISHED:
+                    return R.SUCCEEDED, "through doorway %d%s" % (
+                        door_id, "" if task.switched else " (no room switch seen)"), None
+                sent = None
+            elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
+                text = self.move_base.get_goal_status_text()
+                if retries >= self.opts.move_retries:
+                    raise TaskAborted("move_base aborted the %s goal: %s"
+                                      % (task.state.value, text))
+                retries += 1
+                failed.append(sent)
+                sent = None
+            if map_seq != seq or sent is None:
+                seq = map_seq
+                ok = self._goal_test(grid, failed)
+                target = task.goal(ok)
+                if target is None:
+                    raise TaskAborted("no accessible goal near doorway %d (%s)"
+                                      % (door_id, task.state.value))
+                if sent is None or goal_changed(sent, target, 0.1, 0.2):
+                    self.send_goal(target)
+                    sent = target
+            self.feedback("MOVE_THROUGH_DOORWAY %s" % task.state.value, start)
+            self.tick(rate)
+
+    def _goal_test(self, grid: GridMap, failed) -> Callable[[Pose2D], bool]:
+        acc = compute_accessibility(grid, Pose2D(), self.robot_opts.radius
+                                    + self.opts.clearance)
+        nf = acc.not_forbidden
+
+        def ok(p: Pose2D) -> bool:
+            if any(math.hypot(p.x - f.x, p.y - f.y) < 0.5 * self.opts.doorway_shift_step
+                   for f in failed):
+                return False
+            rc = grid.world_to_cell(np.array([[p.x, p.y]]))[0]
+            return bool(grid.inside(rc.reshape(1, 2))[0] and nf[rc[0], rc[1]])
+        return ok
+
+    # ---- peek (5.7.2, 6.7.2)
+    def peek(self, goal, start):
+        rate = rospy.Rate(self.opts.control_rate)
+        pose = self.wait_for("robot pose", self.robot_pose, rate)
+        task = PeekTask(pose.theta, math.radians(self.opts.peek_angle_deg),
+                        self.opts.peek_angular_velocity)
+        while True:
+            found = self.found_since(start, goal.target_obj)
+            if found is not None:
+                return R.OBJECT_FOUND, "high-confidence detection", found
+            pose = self.robot_pose()
+            if pose is None:
+                self.stop_robot()
+            else:
+                w = task.command(pose.theta)
+                if w is None:
+                    return R.SUCCEEDED, "turned -%g/+%g deg" % (
+                        self.opts.peek_angle_deg, self.opts.peek_angle_deg), None
+                cmd = Twist()
+                cmd.angular.z = w
+                self.cmd_pub.publish(cmd)
+            self.feedback("PEEK phase %d" % task.phase, start)
+            self.tick(rate)
+
+    # ---- explore (5.7.3, 6.7.3)
+    def _blocked_doorways(self):
+        with self.lock:
+            return list(self.doorways.values()) if self.strategy == "informed" else []
+
+    def explore(self, goal, start):
+        rate = rospy.Rate(self.opts.control_rate)
+        self._need_map_and_pose(rate)
+        radius = self.robot_opts.radius + self.opts.clearance
+        excluded: list = []
+        sent = None
+        seq = -1
+        failures = 0
+        last_move = (rospy.Time.now(), None)
+        while True:
+            found = self.found_since(start, goal.target_obj)
+            if found is not None:
+                return R.OBJECT_FOUND, "high-confidence detection", found
+            with self.lock:
+                new_door = self.doorway_found_at is not None and \
+                    self.doorway_found_at >= start
+                grid, map_seq = self.grid, self.map_seq
+            if new_door:
+                return R.NEW_DOORWAY_FOUND, "", None
+            pose = self.robot_pose()
+            if pose is None:
+                self.tick(rate)
+                continue
+            now = rospy.Time.now()
+            if last_move[1] is None or pose.distance_to(last_move[1]) > 0.1 or \
+                    abs(wrap_angle(pose.theta - last_move[1].theta)) > 0.2:
+                last_move = (now, pose)
+            replan = sent is None or map_seq != seq
+            state = self.move_state()
+            if sent is not None and state == GoalStatus.SUCCEEDED:
+                sent, replan, failures = None, True, 0
+            elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
+                failures += 1
+                excluded.append((sent.x, sent.y))
+                rospy.loginfo("low_level_planner: exploration goal failed (%s)",
+                              self.move_base.get_goal_status_text())
+                if failures > 5 * max(1, self.opts.move_retries):
+                    raise TaskAborted("move_base aborted %d exploration goals in a row: %s"
+                                      % (failures, self.move_base.get_goal_status_text()))
+                sent, replan = None, True
+            elif sent is not None and (now - last_move[0]).to_sec() > self.opts.stuck_timeout:
+                excluded.append((sent.x, sent.y))
+                last_move = (now, pose)
+                sent, replan = None, True
+            if replan:
+                seq = map_seq
+                acc = compute_accessibility(grid, pose, radius, self._blocked_doorways(),
+                                            self.opts.door_block_half_width)
+                target = exploration_goal(
+                    grid, acc, pose, robot_radius=self.robot_opts.radius,
+                    goal_distance=self.opts.frontier_goal_distance,
+                    border_band=self.robot_opts.radius,
+                    border_penalty=self.opts.border_penalty,
+                    min_cells=self.opts.min_frontier_cells, excluded=excluded,
+                    excluded_radius=self.opts.failed_goal_radius, keep=sent,
+                    keep_margin=self.opts.goal_change_distance)
+                if target is None:
+                    if sent is not None:
+                        self.cancel_move()
+                    self.explored_pub.publish(Int16(data=goal.target_room))
+                    return R.SUCCEEDED, "no frontier left", None
+                if sent is None or goal_changed(sent, target.pose,
+                                                self.opts.goal_change_distance, math.pi):
+                    self.send_goal(target.pose)
+                    sent = target.pose
+            self.feedback("EXPLORE", start)
+            self.tick(rate)
+
+    # ---- search (5.7.4, 6.7.4)
+    def _view_model(self) -> ViewModel:
+        r, s = self.robot_opts, self.search_opts
+        return ViewModel(sectors=s.sectors, sample_spacing=s.sample_spacing,
+                         half_fov=math.radians(r.camera_hfov_deg) / 2.0,
+                         min_range=r.camera_min_range, full_range=s.kernel_full_range,
+                         max_range=r.camera_max_range, edge=math.radians(s.kernel_edge_deg),
+                         seen_range=s.seen_range,
+                         visibility_sigma=math.radians(s.visibility_sigma_deg),
+                         v_b=s.v_b, omega=s.omega, v=s.v, t_const=s.t_const)
+
+    def _service_map(self, target: int, room: int) -> prob2d.ProbabilityGrid3D:
+        from active_object_search.srv import ObjectProbabilityMap, ObjectProbabilityMapRequest
+        proxy = rospy.ServiceProxy("mapping/object_probability_map", ObjectProbabilityMap)
+        resp = proxy(ObjectProbabilityMapRequest(room_id=-1, object_id=target))
+        if not resp.ok:
+            raise TaskAborted("object_probability_map refused: %s" % resp.message)
+        if resp.frame_id and self.grid is not None and \
+                resp.frame_id.lstrip("/") != self.grid.frame_id:
+            raise TaskAborted("object_probability_map in frame %r, map in %r"
+                              % (resp.frame_id, self.grid.frame_id))
+        try:
+            return prob2d.ProbabilityGrid3D(
+                resp.resolution, np.array([resp.origin.x, resp.origin.y, resp.origin.z]),
+                (resp.size_x, resp.size_y, resp.size_z), resp.data)
+        except ValueError as err:
+            self.drops.drop("bad_service_map", err)
+            raise TaskAborted(str(err))
+
+    def _integrate_vision(self, msg: VisionResult, target: int, own: SearchObjectMap,
+                          seen: SeenMaps, prev: PreviousPoses) -> Optional[rospy.Time]:
+        stamp = msg.camera_pose_stamp if msg.camera_pose_stamp != rospy.Time(0) \
+            else msg.header.stamp
+        try:
+            tf = self.tf_buffer.lookup_transform(self.grid.frame_id, msg.header.frame_id,
+                                                 stamp, rospy.Duration(self.tf_timeout))
+        except _TF_ERRORS as err:
+            self.drops.drop("vision_tf", err)
+            return None
+        pose = self.robot_pose(stamp)
+        if pose is None:
+            self.drops.drop("vision_tf", "no robot pose at the image stamp")
+            return None
+        n = len(msg.samples)
+        probs = np.array([s.probabilities[target] if len(s.probabilities) == N_OBJECTS
+                          else np.nan for s in msg.samples], dtype=float)
+        if n and np.isnan(probs).all():
+            self.drops.drop("vision_malformed", "samples without %d probabilities"
+                            % N_OBJECTS)
+            return None
+        pts = np.array([[s.position.x, s.position.y, s.position.z] for s in msg.samples],
+                       dtype=float).reshape(-1, 3)
+        pts = apply(transform_to_matrix(tf), pts) if n else pts
+        bad = own.integrate(pts, probs)
+        if bad:
+            self.drops.drop("vision_malformed", "%d NaN samples" % bad, n=bad)
+        seen.add_view(pose.x, pose.y, pose.theta)
+        prev.add(pose.x, pose.y, pose.theta)
+        return stamp
+
+    def search(self, goal, start):
+        rate = rospy.Rate(self.opts.control_rate)
+        s = self.search_opts
+        target = goal.target_obj
+        self._need_map_and_pose(rate)
+        grid3 = None
+        if self.strategy == "informed":
+            def fetch():
+                try:
+                    return self._service_map(target, goal.target_room)
+                except rospy.ServiceException as err:
+                    rospy.loginfo_throttle(5.0, "low_level_planner: waiting for "
+                                           "object_probability_map (%s)" % err)
+                    return None
+            grid3 = self.wait_for("object_probability_map service", fetch, rate)
+        own = SearchObjectMap(self.map_opts.resolution_3d, self.map_opts.object_prior,
+                              self.map_opts.v_hit, self.map_opts.v_miss)
+        seen = SeenMaps(self.grid, s.sectors, s.seen_range,
+                        math.radians(self.robot_opts.camera_hfov_deg) / 2.0)
+        prev = PreviousPoses(s.sectors)
+        model = self._view_model()
+        radius = self.robot_opts.radius + self.opts.clearance
+        with self.lock:
+            self.visions.clear()
+        sent = None
+        reached_at = None
+        failures, calcs = 0, 0
+        last_move = (rospy.Time.now(), None)
+        need_pose = True
+        view_wait = 2.0 / self.robot_opts.camera_rate * 5
+        while True:
+            found = self.found_since(start, target)
+            if found is not None:
+                return R.OBJECT_FOUND, "high-confidence detection", found
+            with self.lock:
+                visions = list(self.visions)
+                self.visions.clear()
+                grid = self.grid
+            seen.set_grid(grid)
+            for msg in visions:
+                stamp = self._integrate_vision(msg, target, own, seen, prev)
+                if stamp is not None and reached_at is not None and stamp >= reached_at:
+                    need_pose, reached_at = True, None
+            pos = multi_image_found(own, s.found_threshold)
+            if pos is not None:
+                out = PointStamped()
+                out.header.frame_id = grid.frame_id
+                out.header.stamp = rospy.Time.now()
+                out.point.x, out.point.y, out.point.z = (float(v) for v in pos)
+                return R.OBJECT_FOUND, "multi-image object map above %.2f" % \
+                    s.found_threshold, out
+            pose = self.robot_pose()
+            now = rospy.Time.now()
+            if pose is not None and (last_move[1] is None or pose.distance_to(last_move[1])
+                                     > 0.1 or abs(wrap_angle(pose.theta -
+                                                             last_move[1].theta)) > 0.2):
+                last_move = (now, pose)
+            state = self.move_state()
+            if sent is not None and state == GoalStatus.SUCCEEDED and reached_at is None:
+                reached_at, sent, failures = now, None, 0
+            elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
+                failures += 1
+                prev.add(sent.x, sent.y, sent.theta)      # never choose it again
+                if failures > 5 * max(1, self.opts.move_retries):
+                    raise TaskAborted("move_base aborted %d view poses in a row: %s"
+                                      % (failures, self.move_base.get_goal_status_text()))
+                sent, need_pose = None, True
+            elif sent is not None and (now - last_move[0]).to_sec() > self.opts.stuck_timeout:
+                prev.add(sent.x, sent.y, sent.theta)
+                sent, need_pose = None, True
+            if reached_at is not None and (now - reached_at).to_sec() > view_wait:
+                # no image came from the view pose (the vision gate lets none through
+                # while standing): count the pose as viewed and go on
+                rp = pose or Pose2D()
+                prev.add(rp.x, rp.y, rp.theta)
+                need_pose, reached_at = True, None
+            if need_pose and pose is not None and sent is None and reached_at is None:
+                need_pose = False
+                if grid3 is not None and calcs % s.service_every == 0 and calcs > 0:
+                    try:
+                        grid3 = self._service_map(target, goal.target_room)
+                    except rospy.ServiceException as err:
+                        rospy.logwarn_throttle(10.0, "low_level_planner: keeping the last "
+                                               "object_probability_map (%s)" % err)
+                calcs += 1
+                best = self._next_view(grid, pose, radius, grid3, own, seen, prev, model)
+                if best.pose is None or search_finished(best.p_find, best.coverage):
+                    return R.SUCCEEDED, "room searched (P*=%.3g, B*=%.3g, %d views)" % (
+                        best.p_find, best.coverage, len(prev.poses)), None
+                self.send_goal(best.pose)
+                sent = best.pose
+                last_move = (now, pose)
+            self.feedback("SEARCH (%d views, %d voxels)" % (len(prev.poses), len(own.keys)),
+                          start)
+            self.tick(rate)
+
+    def _next_view(self, grid, pose, radius, grid3, own, seen, prev, model):
+        s = self.search_opts
+        acc = compute_accessibility(grid, pose, radius, self._blocked_doorways(),
+                                    self.opts.door_block_half_width)
+        border = border_map(acc.accessible, s.border_dilation, grid.resolution)
+        direction = direction_map(acc.accessible, s.border_dilation, grid.resolution,
+                                  grid.origin.theta)
+        interest = seen.not_fully_viewed(border, direction, s.border_seen_threshold)
+        if grid3 is not None:
+            prob = prob2d.informed_probability(grid3, own, s.update_count_threshold, grid)
+        else:
+            prob = prob2d.uniform_probability(grid, own, s.uniform_probability,
+                                              s.update_count_threshold)
+        if acc.start_cell is None:
+            dist = np.full(grid.shape, np.inf)
+        else:
+            dist = path_distances(acc.accessible, acc.start_cell, grid.resolution)
+        step = max(1, int(round(s.sample_spacing / grid.resolution)))
+        return best_view(grid, acc.accessible, prob, direction, interest,
+                         prev.visited(grid, step), dist, pose, model)
+
+
+def main() -> None:
+    rospy.init_node("low_level_planner")
+    try:
+        LowLevelPlanner()
+    except ValueError as err:
+        rospy.logfatal("low_level_planner: %s" % err)
+        raise SystemExit(1)
+    rospy.spin()

@@ -1,0 +1,128 @@
+#!/usr/bin/env python3
+"""rostest of the low-level planner in the simulated home (SLAM map with unknown space,
+move_base server, perception): bad tasks are ABORTED at once with a reason, a missing
+service is waited for and then ABORTED, a preempted peek stops the robot, a peek turns
+-90 / +90 / back, and an EXPLORE ends with no frontier left and exploration_finished
+published. Without the mapping node there is no doorway blocking (one room: the whole
+flat is explored) and no /mapping/doorway_found (NEW_DOORWAY_FOUND is not exercised)."""
+import math
+import time
+import unittest
+
+import actionlib
+import numpy as np
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import OccupancyGrid, Odometry
+from std_msgs.msg import Int16
+
+from active_object_search.msg import HighLevelTaskAction, HighLevelTaskGoal, HighLevelTaskResult
+
+R = HighLevelTaskResult
+G = HighLevelTaskGoal
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+class LowLevelPlannerHome(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("low_level_planner_check")
+        cls.odom = []
+        cls.explored = []
+        cls.map = None
+        rospy.Subscriber("/odom", Odometry, cls.odom.append, queue_size=100)
+        rospy.Subscriber("/exploration_finished", Int16, cls.explored.append, queue_size=5)
+        rospy.Subscriber("/map", OccupancyGrid, lambda m: setattr(cls, "map", m),
+                         queue_size=1)
+        cls.client = actionlib.SimpleActionClient("high_level_task", HighLevelTaskAction)
+        assert cls.client.wait_for_server(rospy.Duration(120.0)), "no high_level_task server"
+        deadline = time.monotonic() + 120.0
+        while cls.map is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert cls.map is not None, "no /map"
+
+    def run_task(self, goal, timeout):
+        self.client.send_goal(goal)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)),
+                        "no result within %g s" % timeout)
+        return self.client.get_state(), self.client.get_result(), \
+            self.client.get_goal_status_text()
+
+    def test_1_bad_tasks_are_aborted_with_a_reason(self):
+        state, res, text = self.run_task(G(type=7, target_room=0), 20.0)
+        self.assertEqual((state, res.result_number), (GoalStatus.SUCCEEDED, R.ABORTED))
+        self.assertIn("unknown task type 7", text)
+        state, res, text = self.run_task(G(type=G.PEEK, target_room=-3), 20.0)
+        self.assertEqual(res.result_number, R.ABORTED)
+        self.assertIn("unknown room", text)
+        state, res, text = self.run_task(G(type=G.SEARCH, target_room=0, target_obj=99),
+                                         20.0)
+        self.assertEqual(res.result_number, R.ABORTED)
+        self.assertIn("unknown object id 99", text)
+        g = G(type=G.MOVE_THROUGH_DOORWAY, target_room=1)
+        g.pose.position.x = float("nan")
+        g.pose.orientation.w = 1.0
+        state, res, text = self.run_task(g, 20.0)
+        self.assertEqual(res.result_number, R.ABORTED)
+        self.assertIn("NaN", text)
+
+    def test_2_missing_service_is_waited_for_then_aborted(self):
+        t0 = rospy.Time.now()
+        state, res, text = self.run_task(G(type=G.SEARCH, target_room=0, target_obj=25),
+                                         120.0)
+        waited = (rospy.Time.now() - t0).to_sec()
+        self.assertEqual(res.result_number, R.ABORTED)
+        self.assertIn("object_probability_map", text)
+        self.assertGreaterEqual(waited, 9.5)        # wait_timeout 10 s of sim time
+
+    def yaw_track(self, since):
+        msgs = [m for m in list(self.odom) if m.header.stamp >= since]
+        yaws = np.unwrap([yaw_of(m.pose.pose.orientation) for m in msgs])
+        return yaws - yaws[0] if len(yaws) else yaws, msgs
+
+    def test_3_preempted_peek_stops_the_robot(self):
+        self.client.send_goal(G(type=G.PEEK, target_room=0, target_obj=25))
+        t0 = rospy.Time.now()
+        while (rospy.Time.now() - t0).to_sec() < 2.0:
+            time.sleep(0.05)
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(20.0)))
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        t1 = rospy.Time.now()
+        while (rospy.Time.now() - t1).to_sec() < 2.0:
+            time.sleep(0.05)
+        last = self.odom[-1]
+        self.assertLess(abs(last.twist.twist.angular.z), 0.02)
+
+    def test_4_peek_turns_left_and_right(self):
+        since = rospy.Time.now()
+        state, res, text = self.run_task(G(type=G.PEEK, target_room=0, target_obj=0), 120.0)
+        self.assertEqual(res.result_number, R.SUCCEEDED, text)
+        yaws, _ = self.yaw_track(since)
+        self.assertAlmostEqual(math.degrees(yaws.min()), -90.0, delta=8.0)
+        self.assertAlmostEqual(math.degrees(yaws.max()), 90.0, delta=8.0)
+        self.assertAlmostEqual(math.degrees(yaws[-1]), 0.0, delta=8.0)
+
+    def test_5_explore_ends_without_frontiers(self):
+        # object 0 (person): none in the home, so only the frontiers can end it
+        state, res, text = self.run_task(G(type=G.EXPLORE, target_room=0, target_obj=0),
+                                         900.0)
+        self.assertEqual(res.result_number, R.SUCCEEDED, text)
+        self.assertIn("no frontier left", text)
+        deadline = time.monotonic() + 10.0
+        while not self.explored and time.monotonic() < deadline:
+            time.sleep(0.1)
+        self.assertEqual([m.data for m in self.explored][-1:], [0])
+        # the map now covers the flat: 7 x 9 m less furniture and walls, > 40 m^2 known
+        info = self.map.info
+        known_free = np.count_nonzero(np.asarray(self.map.data) == 0)
+        self.assertGreater(known_free * info.resolution ** 2, 40.0)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("active_object_search", "low_level_planner_home", LowLevelPlannerHome)
