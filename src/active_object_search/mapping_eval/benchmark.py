@@ -118,8 +118,10 @@ def benchmark(args: argparse.Namespace) -> int:
     maps.mkdir()
     t0 = time.monotonic()
     try:
-        summary = record_bag(world, str(bag), RecorderOptions(seed=args.seed,
-                                                              start=args.start or ""))
+        opts = RecorderOptions(seed=args.seed, start=args.start or "")
+        if args.max_time is not None:
+            opts = dataclasses.replace(opts, max_time=args.max_time)
+        summary = record_bag(world, str(bag), opts)
     except KeyError as err:
         raise BenchmarkError(str(err).strip("'\"")) from None
     t_rec = time.monotonic() - t0
@@ -182,9 +184,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--runner", help="path of the mapping_offline executable")
     ap.add_argument("--params", help="YAML of mapping parameters passed to the runner")
     ap.add_argument("--keep-bag", action="store_true", help="keep OUT/mapping_input.bag")
+    ap.add_argument("--max-time", type=float, help="stop the drive after this many "
+                    "simulated seconds (a smoke test; the scores then cover less)")
     args = ap.parse_args(argv)
     if args.particles is not None and args.particles < 1:
         ap.error("--particles must be >= 1")
+    if args.max_time is not None and not args.max_time > 0:
+        ap.error("--max-time must be > 0")
     try:
         return benchmark(args)
     except BenchmarkError as err:

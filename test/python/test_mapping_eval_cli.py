@@ -1,0 +1,109 @@
+"""mapping_benchmark's command line: one-line errors for a missing runner, a bad world and
+a failing runner; a stand-in runner's figures reach the last line."""
+import os
+import pkgutil
+import stat
+import sys
+import textwrap
+
+import pytest
+
+import active_object_search
+
+pytest.importorskip("rosbag")
+active_object_search.__path__ = pkgutil.extend_path(active_object_search.__path__,
+                                                    "active_object_search")
+pytest.importorskip("active_object_search.msg")
+
+from active_object_search.mapping_eval.benchmark import main  # noqa: E402
+
+# A stand-in for mapping_offline: checks it got the bag, writes an output directory in
+# the contract's format (a free 10 m x 10 m map around the start, two mapped doorways:
+# the true home doorways at world (1.35, 5.0) and (3.4, 5.0) seen from start 1 at
+# (3.6, 3.05, 0 deg), i.e. at map (-2.25, 1.95) and (-0.2, 1.95)) and its summary line.
+FAKE_RUNNER = textwrap.dedent("""\
+    #!{python}
+    import os, sys
+    import numpy as np
+    args = dict(zip(sys.argv[1::2], sys.argv[2::2]))
+    if not os.path.getsize(args["--bag"]):
+        sys.exit("empty bag")
+    out = args["--out"]
+    h = w = 40
+    pix = np.full((h, w), 254, np.uint8)
+    for stem in ("navigation_map", "slam_map"):
+        open(os.path.join(out, stem + ".pgm"), "wb").write(
+            b"P5\\n%d %d\\n255\\n" % (w, h) + pix.tobytes())
+        open(os.path.join(out, stem + ".yaml"), "w").write(
+            "image: %s.pgm\\nresolution: 0.25\\norigin: [-5.0, -5.0, 0.0]\\nnegate: 0\\n"
+            "occupied_thresh: 0.65\\nfree_thresh: 0.196\\n" % stem)
+    np.save(os.path.join(out, "room_types.npy"), np.full((h, w, 60), 1 / 60, np.float32))
+    np.save(os.path.join(out, "room_types_seen.npy"), np.zeros((h, w), np.uint8))
+    np.save(os.path.join(out, "object_cells.npy"), np.zeros((0, 5), np.float32))
+    np.save(os.path.join(out, "occupied_voxels.npy"), np.zeros((0, 4), np.float32))
+    open(os.path.join(out, "doorways.yaml"), "w").write(
+        "doorways:\\n- {{id: 0, x: -2.25, y: 1.95, yaw: 0.0}}\\n"
+        "- {{id: 1, x: -0.2, y: 1.95, yaw: 0.0}}\\n")
+    open(os.path.join(out, "trajectory.csv"), "w").write("stamp,x,y,yaw\\n1.1,0,0,0\\n")
+    print("particles=%s scans=10 clouds=5 vision_results=2 doorway_msgs=3 sim_s=1.5 "
+          "wall_s=0.5 realtime_factor=3.0 peak_rss_mb=42.5" % args.get("--particles", "12"))
+""")
+
+
+def executable(path, text):
+    path.write_text(text)
+    path.chmod(path.stat().st_mode | stat.S_IXUSR)
+    return str(path)
+
+
+def one_error_line(capsys):
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    return err[0]
+
+
+def test_missing_runner(tmp_path, capsys, monkeypatch):
+    monkeypatch.delenv("AOS_MAPPING_OFFLINE", raising=False)
+    assert main(["--world", "home", "--runner", str(tmp_path / "none"),
+                 "--out", str(tmp_path / "o")]) == 1
+    assert one_error_line(capsys) == \
+        "mapping_benchmark: runner %s is not an executable file" % (tmp_path / "none")
+
+
+def test_bad_world(tmp_path, capsys):
+    runner = executable(tmp_path / "r", "#!/bin/sh\nexit 0\n")
+    assert main(["--world", "nowhere", "--runner", runner, "--out", str(tmp_path)]) == 1
+    assert one_error_line(capsys).startswith("mapping_benchmark: bad world 'nowhere'")
+
+
+def test_failing_runner(tmp_path, capsys):
+    runner = executable(tmp_path / "r", "#!/bin/sh\necho 'cannot open bag X' >&2\nexit 3\n")
+    assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+                 "--max-time", "1.2"]) == 1
+    assert one_error_line(capsys) == \
+        "mapping_benchmark: mapping_offline failed (exit 3): cannot open bag X"
+
+
+def test_runner_output_off_contract(tmp_path, capsys):
+    runner = executable(tmp_path / "r", "#!/bin/sh\necho 'particles=1 realtime_factor=1 "
+                        "peak_rss_mb=1'\n")
+    assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+                 "--max-time", "1.2"]) == 1
+    line = one_error_line(capsys)
+    assert line.startswith("mapping_benchmark: mapping_offline output does not match the "
+                           "contract: cannot read ") and "navigation_map.yaml" in line
+
+
+def test_summary_line_from_a_stand_in_runner(tmp_path, capsys):
+    runner = executable(tmp_path / "r", FAKE_RUNNER.format(python=sys.executable))
+    assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+                 "--max-time", "1.2", "--particles", "7",
+                 "--figures", str(tmp_path / "fig")]) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    # the stand-in's map is free everywhere, the camera saw nothing and no voxel is
+    # occupied: recall 0, no AUC, no room-type cell; both doorways found
+    assert last == ("table_top_recall=0.000 object_auc=nan room_type_accuracy=nan "
+                    "doorways=2/2 particles=7 realtime_factor=3.0 peak_rss_mb=42.5")
+    assert sorted(os.listdir(tmp_path / "fig")) == [
+        "mapping_home_home1.png", "mapping_home_home2.png", "mapping_home_home3.png"]
+    assert not (tmp_path / "o" / "mapping_input.bag").exists()
