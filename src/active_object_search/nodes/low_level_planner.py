@@ -7,8 +7,9 @@ latest inputs and runs one task at a time in the action server's thread, on sim 
 Parameters: ``~config`` (config/planning.yaml), ``~mapping_config``
 (config/mapping.yaml, for the Object-Map prior and sensor model), ``~strategy``
 (``informed`` | ``uninformed``, 7.3.1), ``~global_frame`` (map), ``~robot_base_frame``
-(base_footprint), ``~tf_timeout`` (0.2 s). See docs/low_level_planner.md for topics, the
-fault handling and what is counted on ``/diagnostics``.
+(base_footprint), ``~odom_frame`` (odom, the peek's frame), ``~tf_timeout`` (0.2 s).
+See docs/low_level_planner.md for topics, the fault handling and what is counted on
+``/diagnostics``.
 """
 from __future__ import annotations
 
@@ -124,6 +125,7 @@ class LowLevelPlanner:
                              % self.strategy)
         self.global_frame = rospy.get_param("~global_frame", "map")
         self.base_frame = rospy.get_param("~robot_base_frame", "base_footprint")
+        self.odom_frame = rospy.get_param("~odom_frame", "odom")
         self.tf_timeout = float(rospy.get_param("~tf_timeout", 0.2))
         self.lock = threading.RLock()
         self.grid: Optional[GridMap] = None
@@ -207,8 +209,9 @@ class LowLevelPlanner:
     def _status(self, text: str) -> None:
         self.status_pub.publish(String(data=text))
 
-    def robot_pose(self, stamp=None) -> Optional[Pose2D]:
-        frame = self.grid.frame_id if self.grid is not None else self.global_frame
+    def robot_pose(self, stamp=None, frame: Optional[str] = None) -> Optional[Pose2D]:
+        if frame is None:
+            frame = self.grid.frame_id if self.grid is not None else self.global_frame
         try:
             tf = self.tf_buffer.lookup_transform(frame, self.base_frame,
                                                  stamp or rospy.Time(0),
@@ -444,14 +447,17 @@ class LowLevelPlanner:
     # ---- peek (5.7.2, 6.7.2)
     def peek(self, goal, start):
         rate = rospy.Rate(self.opts.control_rate)
-        pose = self.wait_for("robot pose", self.robot_pose, rate)
+        # the turn is tracked in the odometry frame: smooth, no SLAM corrections
+        odom_pose = lambda: self.robot_pose(frame=self.odom_frame)  # noqa: E731
+        pose = self.wait_for("robot pose (tf %s -> %s)" % (self.odom_frame,
+                                                          self.base_frame), odom_pose, rate)
         task = PeekTask(pose.theta, math.radians(self.opts.peek_angle_deg),
                         self.opts.peek_angular_velocity)
         while True:
             found = self.found_since(start, goal.target_obj)
             if found is not None:
                 return R.OBJECT_FOUND, "high-confidence detection", found
-            pose = self.robot_pose()
+            pose = odom_pose()
             if pose is None:
                 self.stop_robot()
             else:
