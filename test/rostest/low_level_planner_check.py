@@ -14,11 +14,17 @@ import numpy as np
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseArray, PoseStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
 from std_msgs.msg import Int16
 
+import tf2_ros
+
+from active_object_search.core.geometry import Pose2D, quaternion_from_yaw
 from active_object_search.msg import HighLevelTaskAction, HighLevelTaskGoal, HighLevelTaskResult
+from active_object_search.perception.msg_conversion import apply, transform_to_matrix
+from active_object_search.planning.low_level.benchmark import matched
+from active_object_search.sim.world import load_world
 
 R = HighLevelTaskResult
 G = HighLevelTaskGoal
@@ -35,6 +41,16 @@ class LowLevelPlannerHome(unittest.TestCase):
         cls.odom = []
         cls.explored = []
         cls.map = None
+        cls.truth = None
+        cls.doors_seen = []
+        cls.world = load_world("home")
+        sp = cls.world.start("1")
+        cls.start = Pose2D(sp.x, sp.y, sp.yaw)       # world = start * map (SLAM frame)
+        cls.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(60.0))
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        rospy.Subscriber("/door_detection/doorways", PoseArray, cls.on_doors, queue_size=20)
+        rospy.Subscriber("/sim/robot_pose", PoseStamped,
+                         lambda m: setattr(cls, "truth", m), queue_size=5)
         rospy.Subscriber("/odom", Odometry, cls.odom.append, queue_size=100)
         rospy.Subscriber("/exploration_finished", Int16, cls.explored.append, queue_size=5)
         rospy.Subscriber("/map", OccupancyGrid, lambda m: setattr(cls, "map", m),
@@ -45,6 +61,19 @@ class LowLevelPlannerHome(unittest.TestCase):
         while cls.map is None and time.monotonic() < deadline:
             time.sleep(0.2)
         assert cls.map is not None, "no /map"
+
+    @classmethod
+    def on_doors(cls, msg):
+        try:
+            tf = cls.tf_buffer.lookup_transform("map", msg.header.frame_id, msg.header.stamp,
+                                                rospy.Duration(0.2))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                tf2_ros.ExtrapolationException):
+            return
+        m = transform_to_matrix(tf)
+        for p in msg.poses:
+            xy = apply(m, np.array([[p.position.x, p.position.y, 0.0]]))[0, :2]
+            cls.doors_seen.append(tuple(cls.start.transform_points(xy.reshape(1, 2))[0]))
 
     def run_task(self, goal, timeout):
         self.client.send_goal(goal)
@@ -122,6 +151,25 @@ class LowLevelPlannerHome(unittest.TestCase):
         info = self.map.info
         known_free = np.count_nonzero(np.asarray(self.map.data) == 0)
         self.assertGreater(known_free * info.resolution ** 2, 40.0)
+        # both doorways of home1 were seen on the way (in the world, within 0.5 m)
+        doors = [tuple(d.center) for d in self.world.doorways if "home1" in d.rooms]
+        self.assertEqual(matched(self.doors_seen, doors, 0.5), 2)
+
+    def test_6_move_through_doorway_into_home2(self):
+        # the doorway home1 -> home2 at (3.4, 5.0) facing +y (out of home1), given in the
+        # SLAM map frame; no mapping node: no room switch, the task ends behind it
+        door = self.start.inverse() * Pose2D(3.4, 5.0, math.pi / 2)
+        g = G(type=G.MOVE_THROUGH_DOORWAY, target_room=1)
+        g.pose.position.x, g.pose.position.y = door.x, door.y
+        q = quaternion_from_yaw(door.theta)
+        g.pose.orientation.x, g.pose.orientation.y = q[0], q[1]
+        g.pose.orientation.z, g.pose.orientation.w = q[2], q[3]
+        state, res, text = self.run_task(g, 600.0)
+        self.assertEqual(res.result_number, R.SUCCEEDED, text)
+        self.assertIn("no room switch seen", text)
+        p = self.truth.pose.position
+        self.assertGreater(p.y, 5.2)                 # inside home2
+        self.assertAlmostEqual(p.x, 3.4, delta=0.3)
 
 
 if __name__ == "__main__":

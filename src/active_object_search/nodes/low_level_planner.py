@@ -44,6 +44,9 @@ from active_object_search.planning.low_level.distances import path_distances
 from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
                                                              goal_changed)
 from active_object_search.planning.low_level.frontiers import exploration_goal
+from active_object_search.planning.low_level.msg_conversion import (doorways_from_msg,
+                                                                   pose_to_2d,
+                                                                   transform_msg_to_2d)
 from active_object_search.planning.low_level.next_best_view import ViewModel, best_view
 from active_object_search.planning.low_level.object_found import (multi_image_found,
                                                                   single_image_found)
@@ -70,47 +73,11 @@ class TaskAborted(Exception):
     """The task cannot be executed; the message is the reason sent back."""
 
 
-def pose_to_2d(pose) -> Pose2D:
-    """geometry_msgs/Pose -> Pose2D; ValueError on NaN/inf or a non-unit quaternion."""
-    p, q = pose.position, pose.orientation
-    vals = (p.x, p.y, q.x, q.y, q.z, q.w)
-    if not all(math.isfinite(v) for v in vals):
-        raise ValueError("pose has NaN/inf values")
-    n = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w
-    if abs(n - 1.0) > 1e-2:
-        raise ValueError("orientation is not a unit quaternion")
-    yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-    return Pose2D(p.x, p.y, yaw)
-
-
-def transform_msg_to_2d(t) -> Pose2D:
-    q = t.rotation
-    vals = (t.translation.x, t.translation.y, q.x, q.y, q.z, q.w)
-    if not all(math.isfinite(v) for v in vals):
-        raise ValueError("transform has NaN/inf values")
-    yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-    return Pose2D(t.translation.x, t.translation.y, yaw)
-
-
 def grid_from_msg(msg: OccupancyGrid, default_frame: str) -> GridMap:
     info = msg.info
     return GridMap.from_flat(msg.data, info.width, info.height, info.resolution,
                              pose_to_2d(info.origin),
                              (msg.header.frame_id or default_frame).lstrip("/"))
-
-
-def doorways_from_msg(msg: PoseArray) -> Tuple[Dict[int, Pose2D], int]:
-    """``/mapping/doorways``: ``poses[i]`` is doorway id ``i`` in the current room frame;
-    a NaN pose marks a doorway not in this room. Returns (id -> pose, bad poses)."""
-    out, bad = {}, 0
-    for i, p in enumerate(msg.poses):
-        if all(math.isnan(v) for v in (p.position.x, p.position.y)):
-            continue
-        try:
-            out[i] = pose_to_2d(p)
-        except ValueError:
-            bad += 1
-    return out, bad
 
 
 class LowLevelPlanner:
@@ -420,8 +387,10 @@ class LowLevelPlanner:
                 sent = None
             if map_seq != seq or sent is None:
                 seq = map_seq
-                ok = self._goal_test(grid, failed)
-                target = task.goal(ok)
+                strict, lenient = self._goal_tests(grid, failed)
+                # behind the doorway the map may still be unknown: then a goal off the
+                # obstacles in unknown space is the best there is (move_base decides)
+                target = task.goal(strict) or task.goal(lenient)
                 if target is None:
                     raise TaskAborted("no accessible goal near doorway %d (%s)"
                                       % (door_id, task.state.value))
@@ -431,18 +400,23 @@ class LowLevelPlanner:
             self.feedback("MOVE_THROUGH_DOORWAY %s" % task.state.value, start)
             self.tick(rate)
 
-    def _goal_test(self, grid: GridMap, failed) -> Callable[[Pose2D], bool]:
+    def _goal_tests(self, grid: GridMap, failed):
+        """(strict, lenient) goal tests: strict = a not-forbidden cell, lenient = no
+        obstacle within the accessibility radius (unknown cells allowed); both reject
+        goals next to failed ones."""
         acc = compute_accessibility(grid, Pose2D(), self.robot_opts.radius
                                     + self.opts.clearance)
-        nf = acc.not_forbidden
+        nf, blocked = acc.not_forbidden, acc.dilated_occupied
 
-        def ok(p: Pose2D) -> bool:
-            if any(math.hypot(p.x - f.x, p.y - f.y) < 0.5 * self.opts.doorway_shift_step
-                   for f in failed):
-                return False
-            rc = grid.world_to_cell(np.array([[p.x, p.y]]))[0]
-            return bool(grid.inside(rc.reshape(1, 2))[0] and nf[rc[0], rc[1]])
-        return ok
+        def test(image, want):
+            def ok(p: Pose2D) -> bool:
+                if any(math.hypot(p.x - f.x, p.y - f.y) < 0.5 * self.opts.doorway_shift_step
+                       for f in failed):
+                    return False
+                rc = grid.world_to_cell(np.array([[p.x, p.y]]))[0]
+                return bool(grid.inside(rc.reshape(1, 2))[0] and image[rc[0], rc[1]] == want)
+            return ok
+        return test(nf, 1), test(blocked, 0)
 
     # ---- peek (5.7.2, 6.7.2)
     def peek(self, goal, start):
