@@ -57,7 +57,7 @@ def write_map(folder: Path, stem: str, grid: np.ndarray, res: float, origin) -> 
     h, w = grid.shape
     (folder / (stem + ".pgm")).write_bytes(b"P5\n# test\n%d %d\n255\n" % (w, h) + pix.tobytes())
     (folder / (stem + ".yaml")).write_text(yaml.safe_dump({
-        "image": stem + ".pgm", "resolution": res, "origin": [origin[0], origin[1], 0.0],
+        "image": stem + ".pgm", "resolution": float(res), "origin": [float(origin[0]), float(origin[1]), 0.0],
         "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196}))
 
 

@@ -100,6 +100,21 @@ def _fmt(v: float) -> str:
     return "nan" if v != v else "%.3f" % v
 
 
+def camera_table_coverage(summary, world, rooms: Sequence[str]) -> float:
+    """Fraction of the table and desk footprint cells (world grid) where the main camera
+    saw a surface above the ground during the drive: the recall a perfect 3D map would
+    reach (the drive's share of a low table_top_recall)."""
+    import numpy as np
+    from active_object_search.core.geometry import Pose2D
+    from active_object_search.mapping_eval.outputs import GridMap
+    from active_object_search.mapping_eval.score import table_footprint
+    seen = summary.camera_surface
+    grid = GridMap(np.zeros(seen.shape, np.int8), summary.camera_surface_resolution,
+                   np.asarray(summary.camera_surface_origin))
+    foot = table_footprint(grid, world, Pose2D(), rooms)
+    return float(seen[foot].mean()) if foot.any() else float("nan")
+
+
 def benchmark(args: argparse.Namespace) -> int:
     from active_object_search.core.geometry import Pose2D
     from active_object_search.mapping_eval.figures import room_figures
@@ -125,7 +140,7 @@ def benchmark(args: argparse.Namespace) -> int:
     except KeyError as err:
         raise BenchmarkError(str(err).strip("'\"")) from None
     t_rec = time.monotonic() - t0
-    (out / "recording.json").write_text(json.dumps(dataclasses.asdict(summary)))
+    (out / "recording.json").write_text(json.dumps(summary.to_json_dict()))
     print("world %s: drove %.1f m in %.0f s simulated through %s (%d collisions), "
           "recorded in %.0f s wall: %s"
           % (world.name, summary.path_length_m, summary.sim_s, ", ".join(summary.rooms_visited),
@@ -143,8 +158,10 @@ def benchmark(args: argparse.Namespace) -> int:
     start = Pose2D(*summary.start)
     seen = summary.seen_classes()
     s = score(output, world, start, seen_classes=seen, rooms=summary.rooms_visited)
-    print("table and desk tops: %d footprint cells in %s, recall %s"
-          % (s.table_cells, ", ".join(s.rooms_driven), _fmt(s.table_top_recall)))
+    print("table and desk tops: %d footprint cells in %s, recall %s (the camera saw "
+          "%s of them at all)" % (s.table_cells, ", ".join(s.rooms_driven),
+                                  _fmt(s.table_top_recall), _fmt(camera_table_coverage(
+                                      summary, world, s.rooms_driven))))
     for a in s.class_aucs:
         print("  object %-14s positives %5d negatives %6d  AUC %s"
               % (a.name, a.positives, a.negatives, _fmt(a.auc)))

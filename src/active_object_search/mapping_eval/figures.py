@@ -120,7 +120,7 @@ def room_figure(out: MappingOutput, world: World, start: Pose2D, room_name: str,
               nav.origin[1] + rs.start * res, nav.origin[1] + rs.stop * res]
     occ = occupancy_rgb(out)[rs, cs]
     rooms_vocab = vocab.room_types()
-    fig, axes = plt.subplots(1, 3, figsize=(16, 5.6))
+    fig, axes = plt.subplots(1, 3, figsize=(16, 6.4))
 
     def frame(ax, title: str) -> None:
         ax.add_patch(Polygon(poly, closed=True, fill=False, ec=(0.1, 0.3, 0.9), lw=1.2,
@@ -145,7 +145,7 @@ def room_figure(out: MappingOutput, world: World, start: Pose2D, room_name: str,
                        Patch(color=C_PROJECTED, label="3D obstacle projected down"),
                        Patch(color=C_UNKNOWN, label="unknown"),
                        Patch(fc="none", ec=(0.1, 0.3, 0.9), label="true table / desk top")],
-              fontsize=7, loc="upper right")
+              fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
     frame(ax, "%s: navigation map" % room_name)
 
     # 2: most likely room type of the camera-seen cells
@@ -173,7 +173,8 @@ def room_figure(out: MappingOutput, world: World, start: Pose2D, room_name: str,
             for area in r.areas:
                 a = world_to_map(start, area.polygon)
                 ax.add_patch(Polygon(a, closed=True, fill=False, ec="k", lw=0.8, ls=":"))
-    ax.legend(handles=handles, fontsize=7, loc="upper right")
+    ax.legend(handles=handles, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13),
+              ncol=2)
     frame(ax, "most likely room type (unseen: grey; areas dotted)")
 
     # 3: object probability of one class

@@ -114,6 +114,17 @@ class RecordSummary:
     path_length_m: float = 0.0
     truth: List[Tuple[float, float, float, float]] = dataclasses.field(default_factory=list)
     odometry_final_error_m: float = 0.0
+    #: world cells (row 0 = smallest y) where the main camera saw a surface above the
+    #: ground margin, with the grid's origin and resolution: what the 3D map can know
+    camera_surface: Optional[np.ndarray] = None
+    camera_surface_origin: Tuple[float, float] = (0.0, 0.0)
+    camera_surface_resolution: float = 0.05
+
+    def to_json_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d.pop("camera_surface")
+        d["seen_pixels"] = {str(k): v for k, v in self.seen_pixels.items()}
+        return d
 
     def seen_classes(self, min_pixels: int = 1) -> List[int]:
         return sorted(c for c, n in self.seen_pixels.items() if n >= min_pixels)
@@ -238,6 +249,10 @@ class MappingRecorder:
         self.yaw_history: Deque[Tuple[float, float]] = collections.deque()
         self._last_truth_xy: Optional[Tuple[float, float]] = None
         self._visited: List[str] = []
+        gt, gt_origin = self.sim.ground_truth_map("slice")
+        self.summary.camera_surface = np.zeros(gt.shape, dtype=bool)
+        self.summary.camera_surface_origin = (float(gt_origin[0]), float(gt_origin[1]))
+        self.summary.camera_surface_resolution = float(sim_opts.map_resolution)
 
     # -------------------------------------------------------------- per step
     def _emit(self, topic: str, msg, stamp: rospy.Time) -> None:
@@ -304,6 +319,7 @@ class MappingRecorder:
     def _on_main(self, ev: SensorEvents, t: float, stamp: rospy.Time, odom: Pose2D) -> None:
         frame = ev.main_frame
         self._emit(TOPIC_CLOUD, cloud_msg(frame.points, None, stamp, MAIN_OPTICAL), stamp)
+        self._mark_surface(frame.points)
         turn = self._turn_rate(t, odom.theta)
         if not self.vision_gate.check(odom.as_tuple(), turn):
             return
@@ -314,6 +330,20 @@ class MappingRecorder:
                           self.rng)
         self._emit(TOPIC_VISION, vision_result_msg(res, stamp, MAIN_OPTICAL), stamp)
         self._count_seen(frame)
+
+    def _mark_surface(self, points: np.ndarray, ground_margin: float = 0.05) -> None:
+        """Cells where this cloud (at the true pose) shows a surface above the ground."""
+        q = self.sim.pose
+        tf = self.sim.main_camera.pose_in_world(q.x, q.y, q.yaw)
+        p = points.reshape(-1, 3)
+        p = p[np.isfinite(p).all(axis=1)].astype(np.float64) @ tf[:3, :3].T + tf[:3, 3]
+        p = p[p[:, 2] > ground_margin]
+        s = self.summary
+        grid = s.camera_surface
+        c = np.floor((p[:, 0] - s.camera_surface_origin[0]) / s.camera_surface_resolution)
+        r = np.floor((p[:, 1] - s.camera_surface_origin[1]) / s.camera_surface_resolution)
+        ok = (r >= 0) & (c >= 0) & (r < grid.shape[0]) & (c < grid.shape[1])
+        grid[r[ok].astype(int), c[ok].astype(int)] = True
 
     def _count_seen(self, frame) -> None:
         """Which labelled things this processed frame showed with valid depth."""
