@@ -64,32 +64,51 @@ def sample_cells(shape, step: int) -> np.ndarray:
     return cells[inside], blocks[inside]
 
 
-def _gather(img: np.ndarray, cells: np.ndarray, fill) -> np.ndarray:
-    """img at (..., 2) cells, ``fill`` outside."""
-    r, c = cells[..., 0], cells[..., 1]
-    ok = (r >= 0) & (r < img.shape[0]) & (c >= 0) & (c < img.shape[1])
-    out = np.full(r.shape, fill, dtype=float)
-    out[ok] = img[r[ok], c[ok]]
-    return out
+class PaddedMaps:
+    """The maps a view evaluation reads, padded by the kernel radius so every kernel
+    cell of every candidate is one flat index (no bounds checks on the hot path)."""
+
+    def __init__(self, prob: np.ndarray, direction: np.ndarray, interest: np.ndarray,
+                 border_sector: np.ndarray, pad: int) -> None:
+        self.pad = pad
+        self.cols = prob.shape[1] + 2 * pad
+        self.prob = np.pad(prob.astype(float), pad).ravel()
+        self.direction = np.pad(direction.astype(float), pad,
+                                constant_values=np.nan).ravel()
+        self.interest = np.pad(interest > 0, pad).ravel()
+        self.border_sector = np.pad(border_sector.astype(int), pad,
+                                    constant_values=-1).ravel()
+
+    def flat(self, cells: np.ndarray) -> np.ndarray:
+        return (cells[:, 0] + self.pad) * self.cols + cells[:, 1] + self.pad
+
+    def offsets(self, offsets: np.ndarray) -> np.ndarray:
+        return offsets[:, 0] * self.cols + offsets[:, 1]
 
 
 def evaluate_views(cells: np.ndarray, sector: int, kernel: Kernel, cone: Kernel,
-                   prob: np.ndarray, direction: np.ndarray, interest: np.ndarray,
-                   border_sector: np.ndarray, model: ViewModel):
+                   maps: PaddedMaps, model: ViewModel):
     """(P(o|p), |C_B_interest|) of Eq. 5.33 and 5.35 for candidate ``cells`` viewing
-    along ``sector``. ``interest`` marks not-fully-viewed border cells and
-    ``border_sector`` their outward sector (-1 elsewhere)."""
-    kc = cells[:, None, :] + kernel.offsets[None, :, :]
-    p = _gather(prob, kc, 0.0)
-    best = _gather(direction, kc, np.nan)
-    vis = visibility_probability(kernel.bearings[None, :], best, model.visibility_sigma)
-    p_find = finding_probability(p, vis, kernel.values[None, :], axis=1)
-    cc = cells[:, None, :] + cone.offsets[None, :, :]
-    ks = _gather(border_sector, cc, -1)
-    near = np.zeros(ks.shape, dtype=bool)
-    for k in {(sector - 1) % model.sectors, sector, (sector + 1) % model.sectors}:
-        near |= ks == k
-    n_interest = np.sum((_gather(interest, cc, 0) > 0) & near, axis=1)
+    along ``sector``; only kernel cells with a non-zero probability enter the product,
+    only not-fully-viewed border cells the count."""
+    base = maps.flat(cells)
+    cidx = base[:, None] + maps.offsets(cone.offsets)[None, :]
+    rows, cols = np.nonzero(maps.interest[cidx])
+    ks = maps.border_sector[cidx[rows, cols]]
+    near = (ks == sector) | (ks == (sector - 1) % model.sectors) | \
+        (ks == (sector + 1) % model.sectors)
+    n_interest = np.bincount(rows[near], minlength=len(cells))
+    # B = -inf makes the objective -inf whatever P is: P only where B > 0
+    live = np.nonzero(n_interest > 0)[0]
+    p_find = np.zeros(len(cells))
+    if len(live):
+        idx = base[live, None] + maps.offsets(kernel.offsets)[None, :]
+        p = maps.prob[idx]
+        rows, cols = np.nonzero(p > 0.0)
+        vis = visibility_probability(kernel.bearings[cols], maps.direction[idx[rows, cols]],
+                                     model.visibility_sigma)
+        terms = np.log1p(-p[rows, cols] * vis * kernel.values[cols])
+        p_find[live] = 1.0 - np.exp(np.bincount(rows, weights=terms, minlength=len(live)))
     return p_find, n_interest
 
 
@@ -108,6 +127,9 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
     border_sector = np.where((interest > 0) & np.isfinite(direction),
                              sector_of(np.nan_to_num(direction), model.sectors), -1)
     yaw0 = grid.origin.theta
+    maps = PaddedMaps(prob, direction, interest, border_sector,
+                      int(math.ceil(max(model.max_range, model.seen_range)
+                                    / grid.resolution)) + 2)
     best = BestView(None, -math.inf, 0.0, -math.inf, math.inf, 0)
     centres = grid.cell_to_world(cells) if len(cells) else np.zeros((0, 2))
     for s in range(model.sectors):
@@ -124,8 +146,7 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
                            half_fov=model.half_fov, edge=1e-9, map_yaw=yaw0)
         for i in range(0, len(cs), chunk):
             part = cs[i:i + chunk]
-            p_find, n_int = evaluate_views(part, s, kernel, cone, prob, direction,
-                                           interest, border_sector, model)
+            p_find, n_int = evaluate_views(part, s, kernel, cone, maps, model)
             b = coverage_term(n_int, model.v_b)
             t = travel_times(robot, xy[i:i + chunk, 0], xy[i:i + chunk, 1],
                              np.full(len(part), heading), model.omega, model.v,
