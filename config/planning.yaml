@@ -22,8 +22,14 @@ robot:
   camera_rate: 5.0                  # 6.1: [Hz] cameras throttled to 5 fps
 
 high_level:
-  method: branch_and_bound          # 6.6.2: greedy, then depth-first branch and bound
-  exact_method_above: 10            # DESIGN 10: past this many rooms use the exact method
+  method: exact                     # DESIGN 10: subset DP, the optimum of Eq. 5.29 (beyond
+                                    # the thesis); greedy (listing 6.17) or branch_and_bound
+                                    # (6.6.2, listing 6.18) are the thesis' methods
+  exact_max_rooms: 20               # (choice): more rooms to search -> greedy (20: seconds)
+  branch_and_bound_max_rooms: 10    # (choice): more rooms -> greedy (B&B is exponential)
+  max_task_aborts: 2                # 6.6.2 (choice): ABORTED results before a task is given up
+  wait_timeout: 30.0                # (choice): [s] sim time to wait for the mapping service
+                                    # and the low-level planner's action server
 
 low_level:
   doorway_goal_distance: 0.5        # 6.7.1: [m] goals before / behind the doorway

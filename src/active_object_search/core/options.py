@@ -115,11 +115,19 @@ class RoomAttributeOptions:
 
 @dataclasses.dataclass(frozen=True)
 class HighLevelPlannerOptions:
-    """Room ordering, thesis 5.6 and 6.6."""
-    method: str = param("branch_and_bound", section="6.6.2",
-                        doc="greedy | branch_and_bound | exact")
-    exact_method_above: int = param(10, "rooms", lo=1, section="DESIGN 10",
-                                    doc="rooms past which the exact DP replaces DFS")
+    """Room ordering and task generation, thesis 5.6 and 6.6."""
+    method: str = param("exact", section="DESIGN 10 (beyond the thesis)",
+                        doc="exact (subset DP), branch_and_bound (6.6.2) or greedy (6.6.2)")
+    exact_max_rooms: int = param(20, "rooms", lo=1, hi=26, section="DESIGN 10 (choice)",
+                                 doc="more rooms to search: exact falls back to greedy")
+    branch_and_bound_max_rooms: int = param(10, "rooms", lo=1, section="(choice)",
+                                            doc="more rooms: branch_and_bound falls back "
+                                                "to greedy")
+    max_task_aborts: int = param(2, "", lo=1, section="6.6.2 (choice)",
+                                 doc="ABORTED results before a task is given up")
+    wait_timeout: float = param(30.0, "s", lo=0.0, lo_open=True, section="(choice)",
+                                doc="sim time to wait for the mapping service and the "
+                                    "low-level server")
 
     def __post_init__(self):
         if self.method not in ("greedy", "branch_and_bound", "exact"):

@@ -1,0 +1,235 @@
+"""High-level planner: movement matrix and doorway paths (listing 6.13), task generation
+for every branch of figure 5.14 / listing 6.19, the result handling of 6.6.2 and a
+session of searches."""
+import numpy as np
+import pytest
+
+from active_object_search.core.options import HighLevelPlannerOptions
+from active_object_search.planning.high_level.movement import movement
+from active_object_search.planning.high_level.session import Finished, SearchSession
+from active_object_search.planning.high_level.state import SearchState, TaskResult
+from active_object_search.planning.high_level.tasks import Task, TaskType, next_task
+from active_object_search.planning.high_level.topological_map import (
+    Doorway, TopologicalMap, TopologicalMapError, make_room)
+
+INF = np.inf
+
+
+def pose(x):
+    return (float(x), 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+
+
+def chain_map(current=0, p=(0.1, 0.2, 0.6, 0.05), explored=(False,) * 4):
+    """Rooms 0 - 1 - 2 in a row and 3 off room 1:
+    d0: 0|1, d1: 1|2, d2: 1|3. Centre-to-doorway times: room 0: d0 4; room 1: d0 3,
+    d1 5, d2 6; room 2: d1 2; room 3: d2 7. Traversing room 1: d0->d1 8, d1->d0 9,
+    d0->d2 1, d2->d0 1, d1->d2 2, d2->d1 2."""
+    nd = 3
+    tt = [[-1.0] * nd for _ in range(nd)]
+    tt[0][1], tt[1][0], tt[0][2], tt[2][0], tt[1][2], tt[2][1] = 8, 9, 1, 1, 2, 2
+    rooms = (make_room(0, p[0], 100, 80, [0], [4], explored[0]),
+             make_room(1, p[1], 200, 150, [0, 1, 2], [3, 5, 6], explored[1]),
+             make_room(2, p[2], 300, 200, [1], [2], explored[2]),
+             make_room(3, p[3], 50, 45, [2], [7], explored[3]))
+    doors = (Doorway(0, 1, pose(10), pose(11), tuple(tt[0])),
+             Doorway(1, 2, pose(12), pose(13), tuple(tt[1])),
+             Doorway(1, 3, pose(14), pose(15), tuple(tt[2])))
+    return TopologicalMap(current, rooms, doors)
+
+
+def test_movement_matrix_by_hand():
+    mv = movement(chain_map())
+    # from 0: leave by d0 (4) into 1; on to 2: + traverse 1 d0->d1 (8) = 12; to 3: 4 + 1
+    # from 1: to 0 by d0 3, to 2 by d1 5, to 3 by d2 6
+    # from 2: leave by d1 (2); to 0: + traverse d1->d0 9 = 11; to 3: + d1->d2 2 = 4
+    # from 3: leave by d2 (7); to 0: + d2->d0 1 = 8; to 2: + d2->d1 2 = 9
+    expected = [[0, 4, 12, 5],
+                [3, 0, 5, 6],
+                [11, 2, 0, 4],
+                [8, 7, 9, 0]]
+    np.testing.assert_allclose(mv.times, expected)
+    assert mv.doorways[0][2] == (0, 1) and mv.rooms[0][2] == (1, 2)
+    assert mv.doorways[2][3] == (1, 2) and mv.rooms[2][3] == (1, 3)
+    assert mv.doorways[1][1] == () and mv.rooms[3][1] == (1,)
+
+
+def test_blocked_doorway_cuts_rooms_off():
+    mv = movement(chain_map(), blocked={1})
+    assert not mv.reachable(0, 2) and mv.times[2, 0] == INF
+    assert mv.times[0, 3] == 5.0
+
+
+def test_traversal_crosses_the_room_entered():
+    # rooms 0, 1, 2; d0: 0|1, d1: 0|2. Traversing room 0 from d0 to d1 is cheap (1), but
+    # after leaving room 0 through d0 the robot is in room 1, which d1 is not part of:
+    # one graph node per doorway would give 0 -> 2 as 3 + 1 = 4 instead of 100
+    tt0, tt1 = (-1.0, 1.0), (1.0, -1.0)
+    rooms = (make_room(0, 0.1, 10, 10, [0, 1], [3, 100]),
+             make_room(1, 0.1, 10, 10, [0], [2]),
+             make_room(2, 0.1, 10, 10, [1], [2]))
+    doors = (Doorway(0, 1, pose(0), pose(0), tt0), Doorway(0, 2, pose(0), pose(0), tt1))
+    mv = movement(TopologicalMap(0, rooms, doors))
+    assert mv.times[0, 2] == 100.0
+    assert mv.times[1, 2] == 2 + 1  # into room 0 through d0, across it to d1
+
+
+def test_doorway_to_an_unknown_room_leads_nowhere():
+    rooms = (make_room(0, 0.1, 10, 10, [0], [3]),)
+    topo = TopologicalMap(0, rooms, (Doorway(0, -1, pose(0), pose(0), (-1.0,)),))
+    assert movement(topo).times.tolist() == [[0.0]]
+
+
+@pytest.mark.parametrize("field, rooms, doors, match", [
+    ("current", None, None, "current_room"),
+    ("prob", (make_room(0, 1.5, 1, 1),), (), "object_probability"),
+    ("nan", (make_room(0, 0.5, float("nan"), 1),), (), "search_time"),
+    ("door", (make_room(0, 0.5, 1, 1, [3], [1.0]),), (), "doorway index"),
+    ("lens", (make_room(0, 0.5, 1, 1, [0], []),), (), "to_doorway_times"),
+])
+def test_invalid_maps_are_rejected(field, rooms, doors, match):
+    with pytest.raises(TopologicalMapError, match=match):
+        if field == "current":
+            TopologicalMap(5, (make_room(0, 0.5, 1, 1),), ())
+        else:
+            TopologicalMap(0, rooms, doors)
+
+
+# --- figure 5.14 / listing 6.19 ---------------------------------------------------
+
+def state_for(topo, visited, explored, searched=None):
+    st = SearchState()
+    st.update_from_map(topo)
+    st.visited = list(visited)
+    st.explored = list(explored)
+    st.searched = list(searched or [False] * topo.n_rooms)
+    return st
+
+
+def test_task_move_through_first_doorway():
+    topo = chain_map(current=0)
+    mv = movement(topo)
+    st = state_for(topo, [True] * 4, [True] * 4)
+    task = next_task([2, 1, 0, 3], topo, mv, st, 25)
+    # the way to room 2 is d0 then d1: first doorway d0, into room 1, pose in room 0
+    assert (task.type, task.doorway, task.target_room, task.target_object) == \
+        (TaskType.MOVE_THROUGH_DOORWAY, 0, 1, 25)
+    assert task.pose == pose(10)
+    # from room 1 the same doorway is seen in room 1's frame (door2_pose)
+    st.current_room = 2
+    task = next_task([0], topo, mv, st, 25)
+    assert (task.doorway, task.target_room, task.pose) == (1, 1, pose(13))
+
+
+@pytest.mark.parametrize("visited, explored, expected", [
+    (False, False, TaskType.PEEK),
+    (False, True, TaskType.PEEK),
+    (True, False, TaskType.EXPLORE),
+    (True, True, TaskType.SEARCH),
+])
+def test_task_in_the_current_room(visited, explored, expected):
+    topo = chain_map(current=1)
+    st = state_for(topo, [True, visited, True, True], [True, explored, True, True])
+    task = next_task([1, 2], topo, movement(topo), st, 7)
+    assert (task.type, task.target_room, task.doorway) == (expected, 1, -1)
+
+
+def test_empty_plan_is_not_a_task():
+    topo = chain_map()
+    with pytest.raises(ValueError):
+        next_task([], topo, movement(topo), state_for(topo, [True] * 4, [True] * 4), 0)
+
+
+# --- 6.6.2 result handling ---------------------------------------------------------
+
+def test_results_update_the_state():
+    topo = chain_map()
+    st = SearchState()
+    st.update_from_map(topo)
+    # first room of a session: visited (the robot stands in it), others not
+    assert st.visited == [True, False, False, False] and st.searched == [False] * 4
+    move = Task(TaskType.MOVE_THROUGH_DOORWAY, 1, 0, pose(10), 0)
+    st.apply_result(move, TaskResult.SUCCEEDED, 2)
+    assert st.current_room == 1 and st.visited[1] is False  # peeked next
+    st.apply_result(Task(TaskType.PEEK, 1, 0), TaskResult.SUCCEEDED, 2)
+    assert st.visited[1]
+    st.apply_result(Task(TaskType.EXPLORE, 1, 0), TaskResult.SUCCEEDED, 2)
+    assert st.explored[1] and not st.searched[1]
+    st.apply_result(Task(TaskType.SEARCH, 1, 0), TaskResult.SUCCEEDED, 2)
+    assert st.searched[1]
+    before = st.summary()
+    for result in (TaskResult.OBJECT_FOUND, TaskResult.NEW_DOORWAY_FOUND):
+        st.apply_result(Task(TaskType.EXPLORE, 2, 0), result, 2)
+        assert st.summary() == before
+    with pytest.raises(ValueError):
+        st.apply_result(Task(TaskType.EXPLORE, 2, 0), 9, 2)
+
+
+def test_aborted_tasks_change_nothing_until_given_up():
+    topo = chain_map()
+    st = SearchState()
+    st.update_from_map(topo)
+    move = Task(TaskType.MOVE_THROUGH_DOORWAY, 1, 0, pose(10), 0)
+    st.apply_result(move, TaskResult.ABORTED, 2)
+    assert st.blocked == set() and st.current_room == 0
+    st.apply_result(move, TaskResult.ABORTED, 2)
+    assert st.blocked == {0} and st.given_up == ["doorway 0 into room 1"]
+    search = Task(TaskType.SEARCH, 0, 0)
+    st.apply_result(search, TaskResult.ABORTED, 2)
+    assert not st.searched[0]
+    st.apply_result(search, TaskResult.ABORTED, 2)
+    assert st.searched[0]
+
+
+def test_new_rooms_join_and_a_new_search_keeps_visits():
+    small = TopologicalMap(0, (make_room(0, 0.3, 100, 80),), ())
+    st = SearchState()
+    st.update_from_map(small)
+    st.explored[0] = st.searched[0] = True
+    st.update_from_map(chain_map(explored=(False, False, True, False)))
+    assert st.visited == [True, False, False, False]
+    assert st.explored == [True, False, True, False]  # the map's explored flag counts
+    st.new_search()
+    assert st.searched == [False] * 4 and st.explored[0]
+
+
+def test_session_runs_the_figure_5_14_flow_to_the_end():
+    # robot in room 1 of the chain; room 2 has by far the highest probability
+    session = SearchSession(HighLevelPlannerOptions())
+    session.start(25)
+    topo = chain_map(current=1)
+    done = []
+    for _ in range(40):
+        step = session.step(topo)
+        if isinstance(step, Finished):
+            break
+        done.append((step.name, step.target_room))
+        if step.type == TaskType.MOVE_THROUGH_DOORWAY:
+            topo = chain_map(current=step.target_room)
+        session.report(step, TaskResult.SUCCEEDED)
+    assert isinstance(step, Finished) and not step.found and step.complete
+    # start room: explored then searched only when it comes up in the plan; room 2
+    # (P 0.6, 5 s away) is planned first: move, peek, explore, search
+    assert done[:4] == [("MOVE_THROUGH_DOORWAY", 2), ("PEEK", 2), ("EXPLORE", 2),
+                        ("SEARCH", 2)]
+    searched = [room for name, room in done if name == "SEARCH"]
+    assert sorted(searched) == [0, 1, 2, 3]
+    assert session.state.searched == [True] * 4
+
+
+def test_session_object_found_and_unreachable_rooms():
+    session = SearchSession(HighLevelPlannerOptions(max_task_aborts=1))
+    session.start(25)
+    topo = chain_map(current=1)
+    step = session.step(topo)
+    assert step.type == TaskType.MOVE_THROUGH_DOORWAY and step.doorway == 1
+    assert session.report(step, TaskResult.ABORTED) is None
+    # doorway 1 is given up: room 2 cannot be reached, the plan goes on without it
+    step = session.step(topo)
+    assert step.target_room != 2
+    finished = session.report(step, TaskResult.OBJECT_FOUND)
+    assert finished.found and "found during" in finished.message
+    # with everything reachable searched, the end names what was left out
+    session.state.searched = [True, True, False, True]
+    end = session.step(topo)
+    assert isinstance(end, Finished) and not end.found and not end.complete
+    assert "cannot reach room(s) 2" in end.message and "doorway 1" in end.message
