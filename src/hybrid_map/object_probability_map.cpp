@@ -195,6 +195,7 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
       nav_cell[col] = static_cast<std::int64_t>(c);
       out.explored_columns[col] = 1;
       ++out.num_explored_columns;
+      if (nav.data[c] == 100) ++out.num_occupied_columns;
       if (any_camera && room.camera_seen[c]) {
         cam_col[col] = 1;
         std::copy_n(&room.room_types[c * kNumRoomTypes], kNumRoomTypes,

@@ -54,6 +54,8 @@ struct ObjectProbabilityMap {
   /// or the camera.
   std::vector<std::uint8_t> explored_columns;
   std::size_t num_explored_columns = 0;
+  /// |C_occ2d| of Eq. 5.22: explored columns over an occupied navigation cell.
+  std::size_t num_occupied_columns = 0;
   RoomTypeDistribution average_room_type{};  ///< Eq. 5.10 over the room's camera cells
   std::size_t camera_cells = 0;              ///< cells that average used (0: uniform)
 };
