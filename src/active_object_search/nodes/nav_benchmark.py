@@ -38,6 +38,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     help="sim seconds allowed per goal")
     ap.add_argument("--start", default="1")
     args = ap.parse_args(argv)
+    if args.goals < 1:
+        ap.error("--goals must be at least 1, got %d" % args.goals)
+    from active_object_search.sim.world import load_world
+    try:  # before anything is launched: a bad world or start is one line, exit 1
+        load_world(args.world).start(args.start)
+    except (ValueError, KeyError, OSError) as err:
+        msg = str(err.args[0] if isinstance(err, KeyError) and err.args else err)
+        print("nav_benchmark: %s" % msg.strip().splitlines()[0], file=sys.stderr)
+        return 1
 
     port = free_port()
     os.environ["ROS_MASTER_URI"] = "http://localhost:%d" % port

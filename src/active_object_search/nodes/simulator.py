@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import threading
 import time
 from typing import Any, Dict, List, Optional, Sequence
@@ -478,7 +479,9 @@ def offline_run(sim: Simulator, seconds: float, v: float = 0.15, w: float = 0.5
 
 def benchmark_main(argv: Optional[Sequence[str]] = None) -> int:
     """``sim_benchmark``: the simulator's own real-time factor with all sensors on, on
-    one core; the last line is ``key=value`` pairs ending in ``real_time_factor=X``."""
+    one core; the last line is ``key=value`` pairs ending in ``real_time_factor=X``
+    (``scans_per_s`` and ``clouds_per_s``: messages built per wall second). A bad world,
+    start or config file is a one-line error and exit status 1."""
     import argparse
     import os
 
@@ -490,12 +493,20 @@ def benchmark_main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--all-cores", action="store_true",
                         help="do not pin the process to one CPU core")
     args = parser.parse_args(argv)
+    if not args.seconds > 0:
+        parser.error("--seconds must be positive, got %g" % args.seconds)
+    try:
+        opts = options_from_params(load_yaml(args.config).get("simulator", {}), {}, True)
+        world = load_world(args.world)
+        start = world.start(args.start)
+    except (ValueError, KeyError, OSError) as err:
+        msg = str(err.args[0] if isinstance(err, KeyError) and err.args else err)
+        print("sim_benchmark: %s" % msg.strip().splitlines()[0], file=sys.stderr)
+        return 1
     if not args.all_cores and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
-    opts = options_from_params(load_yaml(args.config).get("simulator", {}), {}, True)
-    world = load_world(args.world)
     t0 = time.perf_counter()
-    sim = Simulator(world, opts, world.start(args.start))
+    sim = Simulator(world, opts, start)
     setup = time.perf_counter() - t0
     res = offline_run(sim, args.seconds)
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else -1
@@ -512,6 +523,6 @@ def benchmark_main(argv: Optional[Sequence[str]] = None) -> int:
     print("world=%s cores=%d sim_seconds=%.1f wall_seconds=%.3f scans_per_s=%.2f "
           "clouds_per_s=%.2f real_time_factor=%.2f"
           % (world.name, cores, res["sim_seconds"], res["wall_seconds"],
-             res["scan"] / res["sim_seconds"], res["cloud"] / res["sim_seconds"],
+             res["scan"] / res["wall_seconds"], res["cloud"] / res["wall_seconds"],
              res["real_time_factor"]))
     return 0

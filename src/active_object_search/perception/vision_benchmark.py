@@ -11,23 +11,22 @@ not depend on the values (no weights ship with the package). Last line: ``key=va
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
-from typing import Callable, Optional, Sequence
+from typing import TYPE_CHECKING, Callable, Optional, Sequence
 
 import numpy as np
-import torch
-import torch.nn.functional as F
 
 from active_object_search import config_path
 from active_object_search.core import vocab
-from active_object_search.perception.cnn.darknet import Darknet, parse_cfg_text, yolov3_cfg_text
-from active_object_search.perception.cnn.places import ResNet18, VGG16
-from active_object_search.perception.cnn.yolo import detections_from_heads
 from active_object_search.perception.options import options_from
 from active_object_search.perception.vision_postprocess import (BackendOutput,
                                                                 PostprocessOptions,
                                                                 postprocess)
+
+if TYPE_CHECKING:
+    import torch
 
 
 def timed(fn: Callable[[], object], repeats: int) -> float:
@@ -42,6 +41,11 @@ def timed(fn: Callable[[], object], repeats: int) -> float:
 
 
 def yolo_ms(width: int, height: int, repeats: int, rng: np.random.Generator) -> float:
+    import torch
+    import torch.nn.functional as F
+    from active_object_search.perception.cnn.darknet import (Darknet, parse_cfg_text,
+                                                             yolov3_cfg_text)
+    from active_object_search.perception.cnn.yolo import detections_from_heads
     model = Darknet(parse_cfg_text(yolov3_cfg_text(width, height)), width, height).eval()
     # a trained YOLOv3 finds few objects: bias the random heads' objectness down
     # (sigmoid(-7) ~ 1e-3, below the 0.005 threshold) so that decoding and NMS see a
@@ -65,6 +69,7 @@ def yolo_ms(width: int, height: int, repeats: int, rng: np.random.Generator) -> 
 
 
 def places_ms(model: torch.nn.Module, repeats: int) -> float:
+    import torch
     model.eval()
     x = torch.rand(1, 3, 224, 224)
 
@@ -96,7 +101,9 @@ def sim_ms(repeats: int, rng: np.random.Generator) -> float:
     return timed(once, max(repeats, 8))
 
 
-def post_ms(repeats: int, rng: np.random.Generator) -> float:
+def post_ms(repeats: int, rng: np.random.Generator, opts: PostprocessOptions) -> float:
+    """Median post-processing time [ms] of one image's output (30 boxes, opts.samples
+    depth samples)."""
     rt = vocab.room_types()
     v, u = np.mgrid[0:120, 0:160] + 0.5
     z = rng.uniform(0.6, 3.5, (120, 160))
@@ -109,7 +116,6 @@ def post_ms(repeats: int, rng: np.random.Generator) -> float:
     probs = rng.uniform(0, 1, (n, 80)) ** 8
     out = BackendOutput(boxes, probs, rng.dirichlet(np.ones(205)),
                         np.array(rt.places205_indices), (640, 480))
-    opts = options_from(PostprocessOptions, config_path("perception.yaml"), "postprocess", {})
     return timed(lambda: postprocess(out, cloud, vocab.objects().darknet_to_object_id,
                                      opts, rng), max(repeats, 8))
 
@@ -119,17 +125,36 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--threads", type=int, default=0, help="torch threads (0: default)")
     parser.add_argument("--skip-vgg", action="store_true", help="VGG16 needs ~0.6 GB")
+    parser.add_argument("--skip-yolo", action="store_true",
+                        help="leave out the two YOLOv3 timings (the slowest part)")
+    parser.add_argument("--config", default=config_path("perception.yaml"),
+                        help="perception YAML whose postprocess section is timed")
     args = parser.parse_args(argv)
+    if args.repeats < 1:
+        parser.error("--repeats must be at least 1, got %d" % args.repeats)
+    if not os.path.isfile(args.config):
+        print("vision_benchmark: --config %s: no such file" % args.config, file=sys.stderr)
+        return 1
+    try:
+        post_opts = options_from(PostprocessOptions, args.config, "postprocess", {})
+    except (OSError, ValueError, TypeError, KeyError) as err:
+        print("vision_benchmark: --config %s: %s" % (args.config,
+                                                     str(err).strip().splitlines()[0]),
+              file=sys.stderr)
+        return 1
+    import torch  # after the argument checks: a bad option fails fast
+    from active_object_search.perception.cnn.places import ResNet18, VGG16
     if args.threads > 0:
         torch.set_num_threads(args.threads)
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
     print("torch %s, %d threads" % (torch.__version__, torch.get_num_threads()), flush=True)
     res = {}
-    res["yolov3_416_ms"] = yolo_ms(416, 416, args.repeats, rng)
-    print("YOLOv3 416x416 + decode + NMS: %.0f ms" % res["yolov3_416_ms"], flush=True)
-    res["yolov3_640x480_ms"] = yolo_ms(640, 480, args.repeats, rng)
-    print("YOLOv3 640x480 + decode + NMS: %.0f ms" % res["yolov3_640x480_ms"], flush=True)
+    if not args.skip_yolo:
+        res["yolov3_416_ms"] = yolo_ms(416, 416, args.repeats, rng)
+        print("YOLOv3 416x416 + decode + NMS: %.0f ms" % res["yolov3_416_ms"], flush=True)
+        res["yolov3_640x480_ms"] = yolo_ms(640, 480, args.repeats, rng)
+        print("YOLOv3 640x480 + decode + NMS: %.0f ms" % res["yolov3_640x480_ms"], flush=True)
     res["resnet18_places365_ms"] = places_ms(ResNet18(365), args.repeats)
     print("ResNet-18 Places365 224x224: %.0f ms" % res["resnet18_places365_ms"], flush=True)
     if not args.skip_vgg:
@@ -138,9 +163,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     res["sim_detector_ms"] = sim_ms(args.repeats, rng)
     print("sim detector (160x120 render + detection + places): %.1f ms"
           % res["sim_detector_ms"])
-    res["postprocess_ms"] = post_ms(args.repeats, rng)
-    print("post-processing (1000 samples, 30 boxes): %.1f ms" % res["postprocess_ms"], flush=True)
-    print(" ".join("%s=%.1f" % kv for kv in res.items()))
+    res["postprocess_ms"] = post_ms(args.repeats, rng, post_opts)
+    print("post-processing (%d samples, 30 boxes): %.1f ms"
+          % (post_opts.samples, res["postprocess_ms"]), flush=True)
+    print(" ".join("%s=%.1f" % kv for kv in res.items())
+          + " postprocess_samples=%d" % post_opts.samples)
     return 0
 
 

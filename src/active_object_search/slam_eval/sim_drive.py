@@ -86,9 +86,10 @@ def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.n
                  max_snap: float = 0.5) -> Tour:
     """The tour of :func:`plan_tour` with what it could and could not reach.
 
-    The first waypoint is the start: the cell it snaps to (the nearest usable one) decides
-    which cells are reachable. Every later waypoint is stood in for by a reachable cell:
-    with ``regions[i]`` (a polygon, e.g. a room's outline) the reachable cell inside it
+    The first waypoint is the start: the cell it snaps to (the nearest usable one, within
+    ``max_snap``, else nothing is reachable) decides which cells are reachable. Every
+    later waypoint is stood in for by a reachable cell: with ``regions[i]`` (a polygon,
+    e.g. a room's outline) the reachable cell inside it
     nearest to the waypoint, among those at least ``clearance`` clear when there are any
     (so a room is visited at a point the robot can stand on, not at a label point on a
     table); without a region, the nearest reachable cell if it lies within ``max_snap``
@@ -111,6 +112,8 @@ def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.n
     flat_usable = usable.ravel()
     fidx = np.flatnonzero(flat_usable)
     d0 = np.sum((centres[fidx] - waypoints[0]) ** 2, axis=1)
+    if d0.min() > max_snap ** 2:  # the start itself is boxed in: nothing is reachable
+        return Tour(waypoints[:0], waypoints[:0], [], list(names), 0.0)
     start = int(fidx[int(np.argmin(d0))])
     cost, pred = dijkstra(graph, indices=start, return_predecessors=True)
     reach = np.isfinite(cost)
@@ -188,8 +191,8 @@ def room_tour(gt: np.ndarray, origin: np.ndarray, res: float, start: np.ndarray,
                         regions=regions, min_clearance=min_clearance, narrow_cost=narrow_cost)
     tour.unreachable = [n for n in tour.unreachable if n != "start"]
     # an unreachable room leaves two returns to the start in a row: keep one
-    keep = [0] + [i for i in range(1, len(tour.visited))
-                  if not (tour.visited[i] == tour.visited[i - 1] == "start")]
+    keep = [i for i in range(len(tour.visited))
+            if i == 0 or not (tour.visited[i] == tour.visited[i - 1] == "start")]
     tour.visited = [tour.visited[i] for i in keep]
     tour.points = tour.points[keep]
     return tour

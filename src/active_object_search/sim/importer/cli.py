@@ -189,7 +189,17 @@ def main(argv: Optional[List[str]] = None) -> int:
         check_options(opts)
     except (TypeError, ValueError) as err:
         parser.error("options: %s" % err)
+    if args.limit is not None and args.limit < 1:
+        parser.error("--limit must be at least 1, got %d" % args.limit)
     if not os.path.exists(args.r2v):
-        parser.error("no such file or folder: %s" % args.r2v)
-    run(args.r2v, args.out, args.seed, opts, args.limit, figures=args.figures)
+        print("import_floorplans: --r2v %s: no such file or folder" % args.r2v, file=sys.stderr)
+        return 1
+    try:
+        run(args.r2v, args.out, args.seed, opts, args.limit, figures=args.figures)
+    except (OSError, tarfile.TarError, EOFError, zlib.error) as err:
+        # an unwritable --out (OSError names the path), a truncated or corrupt archive
+        where = "" if isinstance(err, OSError) and err.filename else "--r2v %s: " % args.r2v
+        print("import_floorplans: %s%s"
+              % (where, (str(err).strip().splitlines() or [repr(err)])[0]), file=sys.stderr)
+        return 1
     return 0
