@@ -66,6 +66,7 @@ def print_sim_figures(f: dict, seed: int, wall: float) -> None:
     done = "" if f["drive_completed"] else " (stopped before the end: stalled or out of time)"
     print(f"world {f['world']}: scripted drive of {f['path_length_m']:.1f} m in "
           f"{f['drive_s']:.0f} s simulated ({int(f['scans'])} scans){done}, {rooms}, "
+          f"{int(f['collisions'])} collisions, "
           f"{f['narrow_m']:.1f} m of the plan closer than the preferred clearance, "
           f"seed {seed}, {wall:.1f} s wall")
     print(f"map vs ground truth: free IoU {f['iou_free']:.3f}, occupied IoU {f['iou_occupied']:.3f} "

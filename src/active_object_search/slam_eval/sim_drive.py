@@ -413,6 +413,7 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
     figures["rooms"] = float(len(world.rooms))
     figures["rooms_visited"] = float(len(set(tour.visited) - {"start"}))
     figures["drive_completed"] = float(log.completed)
+    figures["collisions"] = float(sim.drive.collisions)
     figures["unreachable"] = list(tour.unreachable)
     figures["world"] = world.name
     return figures
