@@ -1,0 +1,254 @@
+#!/usr/bin/env python3
+"""rostest for high_level_planner (see high_level_planner.test and
+high_level_planner_no_mapping.test). The script offers a fake /mapping/topological_map
+service and a fake /high_level_task server and publishes /clock and /odom itself.
+
+The fake map has two rooms joined by doorway 0: room 0 (the robot's, P 0.1, E 90 s) and
+room 1 (P 0.6, E 80 s), 5 s from each centre to the doorway. Eq. 5.30: searching room 0
+first gives 90 + 0.9 (5 + 80) = 166.5 s, room 1 first 5 + 80 + 0.4 (5 + 90) = 123 s, so
+the planner must move to room 1 first, then peek, explore and search it there."""
+import sys
+import threading
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+
+from active_object_search.msg import (DoorwayMsg, HighLevelTaskAction, HighLevelTaskGoal,
+                                      HighLevelTaskResult, RoomMsg, SearchObjectAction,
+                                      SearchObjectGoal)
+from active_object_search.srv import TopologicalMap, TopologicalMapResponse
+
+MOVE, PEEK, EXPLORE, SEARCH = 0, 1, 2, 3
+
+
+class Fakes:
+    def __init__(self, mapping: bool, low_level: bool = True):
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.t = 100.0
+        self.running = True
+        threading.Thread(target=self._clock, daemon=True).start()
+        self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=50)
+        self.current = 0
+        self.mode = "normal"
+        self.tasks = []
+        self.preempt_seen = False
+        self.map_requests = []
+        if mapping:
+            rospy.Service("/mapping/topological_map", TopologicalMap, self._map)
+        if low_level:
+            self.server = actionlib.SimpleActionServer(
+                "/high_level_task", HighLevelTaskAction, execute_cb=self._task,
+                auto_start=False)
+            self.server.start()
+
+    def _clock(self):
+        while self.running and not rospy.is_shutdown():
+            self.t += 0.05   # 10x real time
+            try:
+                self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(self.t)))
+            except rospy.ROSException:   # shutting down
+                return
+            time.sleep(0.005)
+
+    def _map(self, req):
+        self.map_requests.append(req.object_id)
+        resp = TopologicalMapResponse(ok=True, current_room=self.current)
+        for rid, (p, t, e) in enumerate([(0.1, 100.0, 90.0), (0.6, 100.0, 80.0)]):
+            resp.rooms.append(RoomMsg(id=rid, object_probability=p, doorways=[0],
+                                      to_doorway_times=[5.0], search_time=t,
+                                      expected_search_time=e, explored=False,
+                                      visited=rid == self.current,
+                                      dominant_room_type=-1))
+        door = DoorwayMsg(room1=0, room2=1, traverse_times=[-1.0])
+        door.door1_pose.position.x = 2.5
+        door.door1_pose.orientation.w = door.door2_pose.orientation.w = 1.0
+        resp.doorways.append(door)
+        return resp
+
+    def _odom(self, x):
+        msg = Odometry()
+        msg.header.stamp = rospy.Time.from_sec(self.t)
+        msg.pose.pose.position.x = x
+        msg.pose.pose.orientation.w = 1.0
+        self.odom_pub.publish(msg)
+
+    def _task(self, goal):
+        self.tasks.append((goal.type, goal.target_room, goal.target_obj,
+                           goal.pose.position.x))
+        result = HighLevelTaskResult()
+        if self.mode == "hang":
+            deadline = time.time() + 30.0
+            while time.time() < deadline and not self.server.is_preempt_requested():
+                time.sleep(0.01)
+            self.preempt_seen = self.server.is_preempt_requested()
+            self.server.set_preempted(result)
+            return
+        if self.mode == "abort":
+            result.result_number = HighLevelTaskResult.ABORTED
+        elif goal.type == MOVE:
+            for i in range(5):   # drive 2 m
+                self._odom(0.5 * i)
+                time.sleep(0.02)
+            self.current = goal.target_room
+            result.result_number = HighLevelTaskResult.SUCCEEDED
+        elif goal.type == SEARCH and goal.target_room == 1:
+            result.result_number = HighLevelTaskResult.OBJECT_FOUND
+            result.object_position.header.frame_id = "map"
+            result.object_position.point.x, result.object_position.point.y = 1.0, 2.0
+        else:
+            result.result_number = HighLevelTaskResult.SUCCEEDED
+        self.server.set_succeeded(result)
+
+
+class HighLevelPlannerTest(unittest.TestCase):
+    fakes = None
+    mapping = True
+    low_level = True
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("high_level_planner_check")
+        cls.fakes = Fakes(cls.mapping, cls.low_level)
+        cls.status = []
+        cls.current_tasks = []
+        rospy.Subscriber("/search/status", String, lambda m: cls.status.append(m.data))
+        rospy.Subscriber("/current_high_level_task", HighLevelTaskGoal,
+                         lambda m: cls.current_tasks.append(m.type))
+        cls.client = actionlib.SimpleActionClient("/search_object", SearchObjectAction)
+        assert cls.client.wait_for_server(rospy.Duration(60.0)), "no search_object server"
+        deadline = time.time() + 10.0
+        while time.time() < deadline and cls.fakes.odom_pub.get_num_connections() == 0:
+            time.sleep(0.05)
+
+    def setUp(self):
+        self.fakes.current = 0
+        self.fakes.tasks = []
+        self.fakes.preempt_seen = False
+        self.feedback = []
+
+    def search(self, name, time_limit=0.0, timeout=300.0):
+        self.client.send_goal(SearchObjectGoal(object_class=name, time_limit=time_limit),
+                              feedback_cb=self.feedback.append)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)),
+                        "no result for %s" % name)
+        return self.client.get_state(), self.client.get_result()
+
+
+class WithMapping(HighLevelPlannerTest):
+    def test_1_unknown_class(self):
+        state, result = self.search("spooon")
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertIn("unknown object class 'spooon'", result.message)
+        self.assertIn("spoon", self.client.get_goal_status_text())
+        self.assertIn("wine glass", result.message)
+        self.assertEqual(self.fakes.tasks, [])
+
+    def test_2_goal_finds_the_object(self):
+        state, result = self.search("spoon")
+        self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+        self.assertTrue(result.found)
+        self.assertEqual((result.position.point.x, result.position.point.y), (1.0, 2.0))
+        self.assertEqual(result.position.header.frame_id, "map")
+        # move to room 1 through doorway 0 (its pose in room 0: x = 2.5), then peek,
+        # explore and search room 1; spoon is object id 25
+        self.assertEqual(self.fakes.tasks, [(MOVE, 1, 25, 2.5), (PEEK, 1, 25, 0.0),
+                                            (EXPLORE, 1, 25, 0.0), (SEARCH, 1, 25, 0.0)])
+        self.assertAlmostEqual(result.path_length, 2.0, places=5)
+        self.assertGreater(result.search_time, 0.0)
+        self.assertIn(25, self.fakes.map_requests)
+        self.assertTrue(self.feedback, "no feedback")
+        probs = list(self.feedback[0].room_probabilities)
+        self.assertEqual(len(probs), 2)
+        self.assertAlmostEqual(probs[0], 0.1, places=6)
+        self.assertAlmostEqual(probs[1], 0.6, places=6)
+        self.assertEqual(self.feedback[0].current_task, "MOVE_THROUGH_DOORWAY 0 into room 1")
+        time.sleep(0.5)
+        self.assertIn(MOVE, self.current_tasks)
+        self.assertEqual(self.current_tasks[-1], -1)   # idle after the search
+        self.assertIn("FOUND", self.status[-1])
+
+    def test_3_low_level_aborts_every_task(self):
+        self.fakes.mode = "abort"
+        try:
+            state, result = self.search("spoon")
+        finally:
+            self.fakes.mode = "normal"
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertFalse(result.found)
+        # each task is tried max_task_aborts = 2 times, then given up: the doorway into
+        # room 1 (so room 1 cannot be reached), then room 0's exploration and search
+        self.assertEqual([t[0] for t in self.fakes.tasks],
+                         [MOVE, MOVE, EXPLORE, EXPLORE, SEARCH, SEARCH])
+        self.assertIn("gave up: doorway 0 into room 1", result.message)
+        self.assertIn("cannot reach room(s) 1", result.message)
+
+    def test_4_preemption_cancels_the_running_task(self):
+        self.fakes.mode = "hang"
+        try:
+            self.client.send_goal(SearchObjectGoal(object_class="spoon"))
+            deadline = time.time() + 20.0
+            while time.time() < deadline and not self.fakes.tasks:
+                time.sleep(0.02)
+            self.assertTrue(self.fakes.tasks, "no task reached the low-level planner")
+            self.client.cancel_goal()
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(100.0)))
+            deadline = time.time() + 5.0
+            while time.time() < deadline and not self.fakes.preempt_seen:
+                time.sleep(0.02)
+        finally:
+            self.fakes.mode = "normal"
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        self.assertTrue(self.fakes.preempt_seen, "HighLevelTask was not cancelled")
+        self.assertIn("preempted", self.client.get_result().message)
+
+    def test_5_time_limit(self):
+        self.fakes.mode = "hang"
+        try:
+            state, result = self.search("spoon", time_limit=3.0)
+        finally:
+            self.fakes.mode = "normal"
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertIn("time limit of 3.0 s", result.message)
+        self.assertGreaterEqual(result.search_time, 3.0)
+        self.assertLess(result.search_time, 10.0)
+
+
+class WithoutMapping(HighLevelPlannerTest):
+    mapping = False
+
+    def test_mapping_service_missing(self):
+        state, result = self.search("spoon")
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertIn("topological map service /mapping/topological_map not available "
+                      "after 2.0 s sim time", result.message)
+        self.assertGreaterEqual(result.search_time, 2.0)
+        self.assertEqual(self.fakes.tasks, [])
+
+
+class WithoutLowLevel(HighLevelPlannerTest):
+    low_level = False
+
+    def test_low_level_server_missing(self):
+        state, result = self.search("spoon")
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertIn("low-level planner action /high_level_task not available after "
+                      "2.0 s sim time", result.message)
+        self.assertEqual(self.fakes.tasks, [])
+
+
+if __name__ == "__main__":
+    if "--no-low-level" in sys.argv:
+        rostest.rosrun("active_object_search", "high_level_planner_no_low_level_check",
+                       WithoutLowLevel)
+    elif "--no-mapping" in sys.argv:
+        rostest.rosrun("active_object_search", "high_level_planner_no_mapping_check",
+                       WithoutMapping)
+    else:
+        rostest.rosrun("active_object_search", "high_level_planner_check", WithMapping)
