@@ -58,6 +58,15 @@ def _set_bits(masks: np.ndarray, count: int) -> np.ndarray:
     return out
 
 
+def _elements(masks: np.ndarray, s: int, n: int):
+    """(elements of each mask, (s, c)), (the others, (n - s, c)) for masks of s bits."""
+    if masks.size * n <= _CHUNK_ELEMENTS:
+        bits = ((masks[:, None] >> np.arange(n)) & 1).astype(bool)   # (c, n)
+        return (np.nonzero(bits)[1].reshape(-1, s).T,
+                np.nonzero(~bits)[1].reshape(-1, n - s).T)
+    return _set_bits(masks, s), _set_bits(~masks & ((1 << n) - 1), n - s)
+
+
 def exact_plan(problem: OrderingProblem) -> Plan:
     """Eq. 5.29 solved exactly (see the module docstring)."""
     rooms = problem.rooms
@@ -90,7 +99,6 @@ def exact_plan(problem: OrderingProblem) -> Plan:
     # long axis of masks, not along the few rooms of one mask
     choices: List[np.ndarray] = [np.empty((0, 0), np.int8)] * (n + 1)
     g_next = np.zeros((n, 1))                          # layer n: g(all, l) = 0
-    full = (1 << n) - 1
     for s in range(n - 1, 0, -1):
         masks = order[starts[s]:starts[s + 1]]
         rows = masks.size
@@ -100,8 +108,7 @@ def exact_plan(problem: OrderingProblem) -> Plan:
         for lo in range(0, rows, chunk):
             sub = masks[lo:lo + chunk]
             c = sub.size
-            cols = _set_bits(sub, s)                                # l: elements of S
-            comp = _set_bits(~sub & full, n - s)                    # k: not in S
+            cols, comp = _elements(sub, s, n)                       # l in S, k not in S
             q = keep[cols].prod(axis=0)                             # Q(S)
             # the column of k = comp[j] in S+{k} is the number of elements of S below k,
             # which is k - j
@@ -117,14 +124,23 @@ def exact_plan(problem: OrderingProblem) -> Plan:
             # their float64 bit patterns order like the values as int64, and the lowest
             # 5 mantissa bits (2^-47 relative) are replaced by k; equal values then keep
             # the smallest k
-            best = np.full((s, c), _NO_CANDIDATE)
-            for j in range(n - s):
-                cand = m_flat[row_base + comp[j]]                   # M[l, k]
-                cand += h[j]
+            if c * s * (n - s) <= _CHUNK_ELEMENTS:
+                # small layers: all k at once, fewer numpy calls
+                cand = m_flat[row_base[None, :, :] + comp[:, None, :]]  # (n-s, s, c)
+                cand += h[:, None, :]
                 code = cand.view(np.int64)
                 code &= _VALUE_BITS
-                code |= comp[j]
-                np.minimum(best, code, out=best)
+                code |= comp[:, None, :]
+                best = code.min(axis=0)
+            else:
+                best = np.full((s, c), _NO_CANDIDATE)
+                for j in range(n - s):
+                    cand = m_flat[row_base + comp[j]]               # M[l, k]
+                    cand += h[j]
+                    code = cand.view(np.int64)
+                    code &= _VALUE_BITS
+                    code |= comp[j]
+                    np.minimum(best, code, out=best)
             choice[:, lo:lo + c] = best & _CHOICE_BITS
             best &= _VALUE_BITS
             g_layer[:, lo:lo + c] = best.view(np.float64) * q
