@@ -46,45 +46,56 @@ std::vector<double> estimateRoomTypes(int width, int height, const std::vector<f
     sum += v;
   }
   for (double& v : g) v /= sum;
-  // Rows that hold a wanted cell, and the rows within the kernel of them.
-  std::vector<std::uint8_t> row_wanted(static_cast<std::size_t>(height), 0),
-      row_needed(static_cast<std::size_t>(height), 0);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      if (want[static_cast<std::size_t>(y) * width + x]) row_wanted[static_cast<std::size_t>(y)] = 1;
-  for (int y = 0; y < height; ++y)
-    if (row_wanted[static_cast<std::size_t>(y)])
-      for (int k = std::max(0, y - radius); k <= std::min(height - 1, y + radius); ++k)
-        row_needed[static_cast<std::size_t>(k)] = 1;
-  // Horizontal pass of D = (P - P_avg) on camera cells.
-  std::vector<double> h(n * R, 0.0);
-  for (int y = 0; y < height; ++y) {
-    if (!row_needed[static_cast<std::size_t>(y)]) continue;
-    for (int x = 0; x < width; ++x) {
-      const std::size_t c = static_cast<std::size_t>(y) * width + x;
-      if (!camera_seen[c]) continue;
-      const float* p = &room_types[c * R];
-      for (int k = std::max(0, x - radius); k <= std::min(width - 1, x + radius); ++k) {
-        const double wk = g[static_cast<std::size_t>(k - x + radius)];
-        double* dst = &h[(static_cast<std::size_t>(y) * width + k) * R];
-        for (int r = 0; r < R; ++r) dst[r] += wk * (p[r] - p_avg[static_cast<std::size_t>(r)]);
-      }
+  // Cells whose horizontal pass is needed: within the kernel's reach above or below a
+  // wanted cell of the same column.
+  std::vector<std::uint8_t> needed(n, 0);
+  for (int x = 0; x < width; ++x) {
+    int last_want = -1000000;
+    for (int y = 0; y < height; ++y) {
+      if (want[static_cast<std::size_t>(y) * width + x]) last_want = y;
+      if (y - last_want <= radius) needed[static_cast<std::size_t>(y) * width + x] = 1;
+    }
+    last_want = 1000000;
+    for (int y = height - 1; y >= 0; --y) {
+      if (want[static_cast<std::size_t>(y) * width + x]) last_want = y;
+      if (last_want - y <= radius) needed[static_cast<std::size_t>(y) * width + x] = 1;
     }
   }
+  // Differences D = P - P_avg on camera cells (float, contiguous over the 60 types so that
+  // the inner loops vectorise).
+  std::vector<float> g32(g.begin(), g.end());
+  float avg32[R];
+  for (int r = 0; r < R; ++r) avg32[r] = static_cast<float>(p_avg[static_cast<std::size_t>(r)]);
+  // Horizontal pass (gathered at the needed cells).
+  std::vector<float> hpass(n * R, 0.0f);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::size_t c = static_cast<std::size_t>(y) * width + x;
+      if (!needed[c]) continue;
+      float* dst = &hpass[c * R];
+      for (int k = std::max(0, x - radius); k <= std::min(width - 1, x + radius); ++k) {
+        const std::size_t src_cell = static_cast<std::size_t>(y) * width + k;
+        if (!camera_seen[src_cell]) continue;
+        const float wk = g32[static_cast<std::size_t>(k - x + radius)];
+        const float* p = &room_types[src_cell * R];
+        for (int r = 0; r < R; ++r) dst[r] += wk * (p[r] - avg32[r]);
+      }
+    }
   // Vertical pass, only where wanted.
+  float acc[R];
   for (int y = 0; y < height; ++y) {
-    if (!row_wanted[static_cast<std::size_t>(y)]) continue;
     for (int x = 0; x < width; ++x) {
       const std::size_t c = static_cast<std::size_t>(y) * width + x;
       if (!want[c]) continue;
-      double* dst = &out[c * R];
-      for (int r = 0; r < R; ++r) dst[r] = p_avg[static_cast<std::size_t>(r)];
+      for (int r = 0; r < R; ++r) acc[r] = 0.0f;
       for (int k = std::max(0, y - radius); k <= std::min(height - 1, y + radius); ++k) {
-        const double wk = g[static_cast<std::size_t>(k - y + radius)];
-        const double* src = &h[(static_cast<std::size_t>(k) * width + x) * R];
-        for (int r = 0; r < R; ++r) dst[r] += wk * src[r];
+        const float wk = g32[static_cast<std::size_t>(k - y + radius)];
+        const float* src = &hpass[(static_cast<std::size_t>(k) * width + x) * R];
+        for (int r = 0; r < R; ++r) acc[r] += wk * src[r];
       }
-      for (int r = 0; r < R; ++r) dst[r] = std::max(0.0, dst[r]);
+      double* dst = &out[c * R];
+      for (int r = 0; r < R; ++r)
+        dst[r] = std::max(0.0, p_avg[static_cast<std::size_t>(r)] + static_cast<double>(acc[r]));
     }
   }
   return out;

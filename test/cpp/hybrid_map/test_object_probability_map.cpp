@@ -69,11 +69,12 @@ TEST(ObjectProbability, Eq511GaussianEstimate) {
   const double weight = std::exp(-0.5) / (s * s);
   EXPECT_NEAR(weight, 0.0965848, 1e-6);
   const double* p = &est[static_cast<std::size_t>((3 * w + 3) * 60)];
-  EXPECT_NEAR(p[0], 1.0 / 60 + weight * (1.0 - 1.0 / 60), 1e-12);
-  EXPECT_NEAR(p[5], 1.0 / 60 - weight / 60, 1e-12);
+  // (accumulated in single precision)
+  EXPECT_NEAR(p[0], 1.0 / 60 + weight * (1.0 - 1.0 / 60), 1e-7);
+  EXPECT_NEAR(p[5], 1.0 / 60 - weight / 60, 1e-8);
   double sum = 0.0;
   for (int r = 0; r < 60; ++r) sum += p[r];
-  EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_NEAR(sum, 1.0, 1e-7);
   EXPECT_EQ(est[0], 0.0);  // not wanted: not computed
 }
 
