@@ -150,3 +150,25 @@ def test_record_script_rejects_a_bad_world(tmp_path, capsys):
     assert record_main(["--world", "nowhere", "--out", str(tmp_path / "x.bag")]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("record_mapping_bag: bad world 'nowhere'")
+
+
+def test_table_viewpoints_by_hand():
+    # main camera at 1.0 m, pitched 7.5 deg down, 45 deg vertical field: the lowest ray
+    # is 30 deg down, 25 deg with the margin. Dining table 1.4 x 0.9, top at 0.75 m:
+    # gap = max(0.55 + 0.05, 0.25 / tan 25 deg = 0.536) = 0.6 m from its edge
+    world = load_world("home")
+    rec = recorder.MappingRecorder(world, recorder.RecorderOptions(), lambda *a: None)
+    table = world.furniture_named("dining_table")
+    v = rec.table_viewpoints(table)
+    assert v[0] == pytest.approx([3.3 + 0.7 + 0.6, 1.6])          # east side
+    assert v[2] == pytest.approx([3.3, 1.6 + 0.45 + 0.6])         # north side
+    half = (math.cos(math.pi / 4) * 1.4 + math.sin(math.pi / 4) * 0.9) / 2
+    assert v[1] == pytest.approx(np.array([3.3, 1.6]) + (half + 0.6) / math.sqrt(2))
+    # coffee table, top at 0.45 m: 0.55 / tan 25 deg = 1.179 m beyond its 0.55 m half
+    coffee = world.furniture_named("coffee_table")
+    gap = 0.55 / math.tan(math.radians(25.0))
+    assert rec.table_viewpoints(coffee)[0] == pytest.approx([5.8 + 0.55 + gap, 1.75])
+    # the tables of each room, nearest the robot (at the start, 3.6, 3.05) first
+    assert [f.name for f in rec.room_tables("home1")] == ["dining_table", "coffee_table"]
+    assert [f.name for f in rec.room_tables("home2")] == ["desk"]
+    assert rec.room_tables("home3") == []

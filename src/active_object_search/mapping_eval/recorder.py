@@ -4,9 +4,11 @@
 The robot stands still for a second (so that the map frame, the odom frame at the first
 scan, is the start pose), then visits every room of the world, nearest first: the tour
 planning and the pure-pursuit driving are ``slam_eval.sim_drive``'s (``plan_tour``,
-``drive``), and at each room's label point it turns once on the spot, slowly enough for
-the vision gate (6.4), so that the camera sees the room around it. It ends back at the
-start. The simulator runs with its configured sensor and odometry noise
+``drive``), and at each room's point it turns once on the spot, slowly enough for the
+vision gate (6.4), so that the camera sees the room around it; then it looks at each
+table and desk of the room from its nearest reachable side (close enough for the small
+things on it, far enough for the top to be in view) and sweeps the camera across it. It
+ends back at the start. The simulator runs with its configured sensor and odometry noise
 (config/simulator.yaml) and every sensor on; every step's output goes through the same
 cores and message conversions as the live nodes:
 
@@ -94,6 +96,13 @@ class RecorderOptions:
                            doc="standing still at the start and at the end")
     max_time: float = param(1500.0, "s", lo=0.0, lo_open=True, section="",
                             doc="the recording stops at this sim time")
+    view_tables: bool = param(True, "", section="",
+                              doc="after the turn, look at each table and desk of the room "
+                                  "from its nearest reachable side")
+    table_views: int = param(2, "", lo=1, hi=2, section="",
+                             doc="viewpoints per table: the nearest, then the opposite")
+    table_sweep: float = param(0.5, "rad", lo=0.0, hi=1.5, section="",
+                               doc="the camera sweeps this far to each side of a table")
     max_scan_offset: float = param(0.2, "s", lo=0.0, section="",
                                    doc="door detection: the scan must be this close")
 
@@ -108,6 +117,7 @@ class RecordSummary:
     rooms_planned: List[str] = dataclasses.field(default_factory=list)
     rooms_unreachable: List[str] = dataclasses.field(default_factory=list)
     rooms_visited: List[str] = dataclasses.field(default_factory=list)
+    tables_unreachable: List[str] = dataclasses.field(default_factory=list)
     #: object id -> most valid-depth pixels of it in one processed vision frame
     seen_pixels: Dict[int, int] = dataclasses.field(default_factory=dict)
     collisions: int = 0
@@ -346,13 +356,14 @@ class MappingRecorder:
         grid[r[ok].astype(int), c[ok].astype(int)] = True
 
     def _count_seen(self, frame) -> None:
-        """Which labelled things this processed frame showed with valid depth."""
+        """Which labelled things this processed frame showed with valid depth (at least
+        the detector's ``min_pixels``)."""
         valid = np.isfinite(frame.points).all(axis=2)
         owners, counts = np.unique(frame.owner[valid], return_counts=True)
         for owner, n in zip(owners.tolist(), counts.tolist()):
             item = self.detector.labelled.get(owner)
-            if item is None:
-                continue
+            if item is None or n < self.detector.options.min_pixels:
+                continue    # the sim detector needs min_pixels of a thing to consider it
             cls = int(item.object_id)
             self.summary.seen_pixels[cls] = max(self.summary.seen_pixels.get(cls, 0), int(n))
 
@@ -386,6 +397,16 @@ class MappingRecorder:
             pos = order[-1][1]
         return order
 
+    def room_tables(self, room_name: str) -> list:
+        """Tables and desks (furniture of kind ``table``) standing in a room, nearest the
+        room's point first."""
+        items = [f for f in self.world.furniture if f.kind == "table"]
+        room = self.world.room(room_name)
+        items = [f for f in items
+                 if self.world.room_at(float(f.center[0]), float(f.center[1])) is room]
+        p = self.sim.pose
+        return sorted(items, key=lambda f: math.hypot(f.center[0] - p.x, f.center[1] - p.y))
+
     def _stand(self, seconds: float) -> None:
         end = self.sim.time + seconds
         while self.sim.time < end - 1e-9 and self.sim.time < self.options.max_time:
@@ -401,6 +422,69 @@ class MappingRecorder:
             self.sim.command(0.0, rate)
             self.tap.step()
         self._stand(0.5)
+
+    def _turn_to(self, heading: float, tolerance: float = 0.05) -> None:
+        """Turn on the spot (at spin_rate) to a world heading."""
+        rate = max(self.options.spin_rate, 0.2)
+        end = self.sim.time + 2.0 * math.pi / rate + 2.0
+        while self.sim.time < min(end, self.options.max_time):
+            err = math.atan2(math.sin(heading - self.sim.pose.yaw),
+                             math.cos(heading - self.sim.pose.yaw))
+            if abs(err) < tolerance:
+                break
+            self.sim.command(0.0, math.copysign(min(rate, 2.0 * abs(err) + 0.05), err))
+            self.tap.step()
+        self._stand(0.3)
+
+    def table_viewpoints(self, item) -> np.ndarray:
+        """Eight points around a table or desk, on its sides and corners, from which the
+        main camera sees its top whole: the near edge far enough that the top lies above
+        the camera's lowest ray (5 deg margin) and beyond its minimum range."""
+        cam = self.sim.options.main_camera
+        low = math.radians(cam.pitch_down_deg + cam.vfov_deg / 2.0 - 5.0)
+        gap = max(cam.range_min + 0.05, (cam.mount_xyz[2] - item.top) / math.tan(low))
+        pts = []
+        for k in range(8):
+            a = item.yaw + k * math.pi / 4.0
+            half = (abs(math.cos(a - item.yaw)) * item.size[0]
+                    + abs(math.sin(a - item.yaw)) * item.size[1]) / 2.0
+            pts.append(np.asarray(item.center, float) + (half + gap) * np.array(
+                [math.cos(a), math.sin(a)]))
+        return np.asarray(pts)
+
+    def _view_table(self, item, body: np.ndarray, origin: np.ndarray, res: float,
+                    min_clearance: float) -> bool:
+        """Drive to the reachable viewpoint of a table nearest the robot, face the table
+        and sweep the camera across it; with ``table_views`` 2 then the same from the
+        reachable viewpoint most nearly opposite (what stands on the top hides part of
+        it from one side). False when no viewpoint is reachable."""
+        p = self.sim.pose
+        here = np.array([p.x, p.y])
+        cands = self.table_viewpoints(item)
+        tour = tour_through(body, origin, res, np.vstack([here, cands]),
+                            self.options.clearance,
+                            names=["here"] + [str(k) for k in range(len(cands))],
+                            min_clearance=min_clearance, max_snap=0.3)
+        if len(tour.points) < 2:
+            return False
+        ks = [int(n) for n in tour.visited[1:]]
+        pts = tour.points[1:]
+        first = int(np.argmin(np.hypot(*(pts - here).T)))
+        order = [first]
+        if self.options.table_views > 1 and len(ks) > 1:
+            # the one whose side differs most from the first's (8 sides: 4 = opposite)
+            apart = [min((k - ks[first]) % 8, (ks[first] - k) % 8) for k in ks]
+            order.append(int(np.argmax(apart)))
+        for i in order:
+            if self.sim.time >= self.options.max_time:
+                break
+            self._go(pts[i], body, origin, res, min_clearance)
+            q = self.sim.pose
+            face = math.atan2(item.center[1] - q.y, item.center[0] - q.x)
+            sweep = self.options.table_sweep
+            for heading in (face, face + sweep, face - sweep, face):
+                self._turn_to(heading)
+        return True
 
     def _go(self, goal: np.ndarray, body: np.ndarray, origin: np.ndarray, res: float,
             min_clearance: float) -> bool:
@@ -435,6 +519,12 @@ class MappingRecorder:
             self.summary.rooms_planned.append(name)
             self._go(point, body, origin, res, min_clearance)
             self._spin()
+            if self.options.view_tables:
+                for item in self.room_tables(name):
+                    if self.sim.time >= self.options.max_time:
+                        break
+                    if not self._view_table(item, body, origin, res, min_clearance):
+                        self.summary.tables_unreachable.append(item.name)
         if self.sim.time < self.options.max_time:
             self._go(tour.points[0], body, origin, res, min_clearance)
             self._stand(self.options.stand_s)
