@@ -7,6 +7,7 @@ The fake map has two rooms joined by doorway 0: room 0 (the robot's, P 0.1, E 90
 room 1 (P 0.6, E 80 s), 5 s from each centre to the doorway. Eq. 5.30: searching room 0
 first gives 90 + 0.9 (5 + 80) = 166.5 s, room 1 first 5 + 80 + 0.4 (5 + 90) = 123 s, so
 the planner must move to room 1 first, then peek, explore and search it there."""
+import subprocess
 import sys
 import threading
 import time
@@ -218,6 +219,23 @@ class WithMapping(HighLevelPlannerTest):
         self.assertIn("time limit of 3.0 s", result.message)
         self.assertGreaterEqual(result.search_time, 3.0)
         self.assertLess(result.search_time, 10.0)
+
+
+    def test_6_cli_prints_progress_and_result(self):
+        proc = subprocess.run(["rosrun", "active_object_search", "search_object", "spoon"],
+                              capture_output=True, text=True, timeout=60)
+        lines = proc.stdout.strip().splitlines()
+        self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+        self.assertEqual(lines[0], "searching for spoon")
+        self.assertIn("room 0  MOVE_THROUGH_DOORWAY 0 into room 1", lines[1])
+        self.assertTrue(any("room 1  SEARCH room 1" in ln for ln in lines[2:-1]), lines)
+        self.assertTrue(lines[-1].startswith(
+            "result: FOUND spoon at (1.00, 2.00, 0.00) in frame map after"), lines[-1])
+        self.assertIn("path 2.0 m: found during SEARCH room 1", lines[-1])
+        unknown = subprocess.run(["rosrun", "active_object_search", "search_object",
+                                  "spooon"], capture_output=True, text=True, timeout=60)
+        self.assertEqual(unknown.returncode, 2)
+        self.assertIn("valid classes", unknown.stderr)
 
 
 class WithoutMapping(HighLevelPlannerTest):

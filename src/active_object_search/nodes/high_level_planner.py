@@ -43,6 +43,7 @@ from active_object_search.srv import TopologicalMap as TopologicalMapSrv
 
 NO_TASK = -1          # HighLevelTaskGoal.type on /current_high_level_task while idle
 POLL = 0.1            # [s] sim time between checks while waiting
+CANCEL_WAIT = 5.0     # [s] sim time for a cancelled HighLevelTask to end
 STATUS_NAMES = {getattr(GoalStatus, n): n for n in (
     "PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED", "REJECTED", "PREEMPTING",
     "RECALLING", "RECALLED", "LOST")}
@@ -233,6 +234,11 @@ class HighLevelPlannerNode:
             state = self.client.get_state()
         except (Preempted, Aborted):
             self.client.cancel_goal()
+            # let the low-level planner confirm (bounded) before the next goal is sent
+            start = rospy.Time.now()
+            while (self.client.simple_state != actionlib.SimpleGoalState.DONE
+                   and (rospy.Time.now() - start).to_sec() < CANCEL_WAIT):
+                rospy.sleep(POLL)
             raise
         finally:
             self.publish_idle()
@@ -296,6 +302,9 @@ class HighLevelPlannerNode:
             result.message = str(err)
         except rospy.ROSInterruptException:
             result.message = "node shut down"
+        except Exception as err:  # a bug must end the goal with its reason, not hang it
+            rospy.logerr("high_level_planner: search failed: %r", err, exc_info=True)
+            result.message = "internal error: %r" % err
         result.search_time = self.elapsed()
         result.path_length = self.path.stop()
         self.status("[%7.1f s] %s: %s %s (path %.1f m)" % (
