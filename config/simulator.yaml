@@ -39,7 +39,7 @@ simulator:
     range_max: 3.5               # m, 5.2
     rate: 5.0                    # Hz, 6.1
     depth_noise: 0.0015          # 1/m (choice)
-    mount_xyz: [-0.05, 0.0, 1.05] # m (choice: beside the main camera)
+    mount_xyz: [-0.05, 0.0, 0.45] # m (choice: Turtlebot 2 top plate, 0.42 m: wide at 2 m)
     pitch_down_deg: -90.0        # deg, looking straight up (5.2)
   drive:                         # Kobuki base (thesis 5.2)
     max_linear: 0.7              # m/s, 5.2

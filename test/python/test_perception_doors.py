@@ -183,11 +183,53 @@ def test_benchmark_evaluation_hand_case():
 
 def test_every_doorway_of_home_found_along_the_scripted_route(capsys):
     """The simulator's own door camera and laser (ray cast, with noise) through both
-    doorways of `home` and back: each found within 10 cm, no false doorway."""
+    doorways of `home` and back, straight and 35 deg off the normals: each found within
+    10 cm, no false doorway."""
     from active_object_search.perception.door_benchmark import run
     assert run("home", None, 0.10, seed=0, noise=True, verbose=False) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
-    assert last.startswith("doorways_found=2/2 false_doorways=0")
+    assert last.startswith("doorways_found=4/4 false_doorways=0")
+    assert "found_at_0deg=2/2 found_at_35deg=2/2" in last
+
+
+def _one_door_world():
+    from active_object_search.sim.world import world_from_dict
+    return world_from_dict({
+        "name": "door", "rooms": [
+            {"name": "a", "room_type": "kitchen", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]},
+            {"name": "b", "room_type": "office", "polygon": [[0, 4], [4, 4], [4, 8], [0, 8]]}],
+        "doorways": [{"name": "d", "rooms": ["a", "b"], "center": [2.0, 4.0], "width": 0.8}],
+        "start_poses": {"1": [2.0, 2.0, 90]}})
+
+
+def test_benchmark_route_crosses_at_the_angle_from_the_robots_side():
+    from active_object_search.perception.door_benchmark import route
+    world = _one_door_world()
+    # doorway yaw 0 (wall along x), normal +y; 35 deg off it from below: the first point
+    # 0.8 m back along (cos 125, sin 125) deg, i.e. at (2 + 0.8 sin 35, 4 - 0.8 cos 35)
+    a, b, back = route(world, (2.0, 2.0), 0.8, angle_deg=35.0)
+    s, c = math.sin(math.radians(35)), math.cos(math.radians(35))
+    assert a == pytest.approx((2.0 + 0.8 * s, 4.0 - 0.8 * c))
+    assert b == pytest.approx((2.0 - 0.8 * s, 4.0 + 0.8 * c))
+    assert back == a
+    # from the other room the first point is on that side, although the far point is
+    # nearer to a start 1 m to the left (the nearer point used to be taken: through walls)
+    a, b, _ = route(world, (1.0, 6.0), 0.8, angle_deg=35.0)
+    assert a == pytest.approx((2.0 - 0.8 * s, 4.0 + 0.8 * c))
+
+
+def test_benchmark_no_noise_turns_odometry_drift_off():
+    # --no-noise used to drop only the simulator's generator; the odometry kept its own
+    from active_object_search.perception.door_benchmark import run_case
+    world = _one_door_world()
+    start = world.start("1")
+    found, false, err, _, drift, _ = run_case(world, start, 0.0, 0.10, seed=0, noise=False,
+                                              verbose=False)
+    assert drift < 1e-9          # exact up to rounding (the same increments)
+    assert found.tolist() == [True] and false == 0 and err < 0.05
+    *_, noisy_drift, _ = run_case(world, start, 0.0, 0.10, seed=0, noise=True,
+                                  verbose=False)
+    assert noisy_drift > 0.0
 
 
 def _sim_views(robot_x):
@@ -220,12 +262,20 @@ def test_simulated_doorway_found_when_whole_and_skipped_when_clipped():
     assert len(res.doorways) == 1
     d = res.doorways[0]
     assert math.hypot(d.x - 0.25, d.y) < 0.03 and abs(d.yaw) < math.radians(3)
-    # 0.3 m to the side the lintel runs out of the 58 deg view at the band height
-    # (+-0.53 m): 0.63 m of it would still pass the size rule, with its centre 0.08 m off
+    # 0.3 m to the side the whole lintel is still in view: the camera 1.55 m below it
+    # sees +-1.55 tan 29 deg = +-0.86 m across (it saw +-0.53 m from a 1.05 m mount)
     cloud, laser = _sim_views(2.3)
+    res = detect_doorways(cloud, laser, OPTS)
+    assert len(res.doorways) == 1 and res.rejected_clipped == 0
+    assert math.hypot(res.doorways[0].x - 0.25, res.doorways[0].y - 0.3) < 0.03
+    # 0.6 m to the side the lintel (robot y 0.2 .. 1.0 m) runs out of the view at about
+    # 0.83 m (band bottom 1.5 m above the camera): the 0.62 m seen would still pass the
+    # size rule, with its centre 0.05 m off
+    cloud, laser = _sim_views(2.6)
     res = detect_doorways(cloud, laser, OPTS)
     assert res.doorways == [] and res.rejected_clipped == 1
     import dataclasses
     loose = detect_doorways(cloud, laser, dataclasses.replace(OPTS, reject_clipped=False))
     assert len(loose.doorways) == 1
-    assert math.hypot(loose.doorways[0].x - 0.25, loose.doorways[0].y - 0.3) > 0.05
+    assert loose.doorways[0].width < 0.7
+    assert math.hypot(loose.doorways[0].x - 0.25, loose.doorways[0].y - 0.6) > 0.04

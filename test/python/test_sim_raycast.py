@@ -94,7 +94,8 @@ def test_doorway_lintel_seen_by_the_door_camera():
     lidar = Lidar(LidarOptions(range_noise=0.0))
     mid = len(lidar.angles) // 2
     assert lidar.scan(scene, 3.0, 2.0, math.pi / 2)[mid] == pytest.approx(3.95, abs=1e-4)
-    opt = DoorCameraOptions(depth_noise=0.0)
+    # mounted at 1.05 m (the hand-worked depths below; the default mount is lower)
+    opt = DoorCameraOptions(depth_noise=0.0, mount_xyz=[-0.05, 0.0, 1.05])
     cam = DepthCamera(opt)
     # robot standing in the doorway: straight up is the lintel's bottom at 2.0 m, i.e.
     # 2.0 - 1.05 = 0.95 m above the camera; off the door the ceiling at 2.5 m (1.45 m)

@@ -42,7 +42,8 @@ def test_render_views_one_row_per_start_pose_plus_a_doorway():
     world = load_world("home")
     fig = render_views(world)
     assert len(fig.axes) == 3 * (len(world.start_poses) + 1)
-    # the door camera under the doorway shows the lintel: its image has two depths
+    # the door camera under the doorway shows the lintel: its image has two depths, the
+    # 2.0 m lintel and the 2.5 m ceiling above the camera's 0.45 m mount
     img = fig.axes[-1].images[0].get_array()
     values = np.unique(np.round(np.asarray(img[np.isfinite(img)]), 2))
-    assert 0.95 in values and 1.45 in values
+    assert 1.55 in values and 2.05 in values

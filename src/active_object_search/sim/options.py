@@ -47,10 +47,13 @@ class CameraOptions:
 @dataclasses.dataclass(frozen=True)
 class DoorCameraOptions(CameraOptions):
     """The upward-looking camera: the same sensor model as the main camera (all fields
-    inherited), with its own resolution and mount."""
+    inherited), with its own resolution and mount. The mount is low, where a Turtlebot 2
+    carries an extra sensor (on its top plate, 0.42 m): 1.55 m below a 2 m lintel it sees
+    1.72 x 1.28 m of it (mounted at 1.05 m: 1.05 x 0.79 m, and a doorway crossed 35 deg
+    off its normal was never seen whole)."""
     width: int = param(80, "px", lo=4, hi=1280, section="")
     height: int = param(60, "px", lo=4, hi=960, section="")
-    mount_xyz: List[float] = param([-0.05, 0.0, 1.05], "m", section="5.2")
+    mount_xyz: List[float] = param([-0.05, 0.0, 0.45], "m", section="5.2 (choice)")
     pitch_down_deg: float = param(-90.0, "deg", lo=-90.0, hi=90.0, section="5.2")
 
 
