@@ -271,3 +271,14 @@ def test_table_7_4(run):
         assert task.pose[0] == 1  # doorway 0's pose in home1's frame
     else:            # run (b): home1, explored, is searched where the robot is
         assert (task.type, task.target_room) == (TaskType.SEARCH, 0)
+
+
+def test_one_way_pair_between_rooms_to_search():
+    # room 2 cannot be reached from room 1 (a one-way map), only 1 from 2: the only
+    # finite order is (2, 1): (10 + 50) + 0.7 (5 + 100) = 133.5
+    p, t, e = [0.0, 0.4, 0.3], [0.0, 150.0, 60.0], [0.0, 100.0, 50.0]
+    m = [[0, 10, 10], [10, 0, np.inf], [10, 5, 0]]
+    pr = OrderingProblem.build([1, 2], 0, p, t, e, m)
+    for method in (branch_and_bound_plan, exact_plan):
+        plan = method(pr)
+        assert plan.order == (2, 1) and plan.expected_search_time == pytest.approx(133.5)

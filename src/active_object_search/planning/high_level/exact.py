@@ -35,6 +35,7 @@ _CHUNK_ELEMENTS = 1 << 15  # (S, l) pairs per chunk: temporaries stay in cache
 _CHOICE_BITS = np.int64(31)          # low mantissa bits that carry the next room
 _VALUE_BITS = ~_CHOICE_BITS
 _NO_CANDIDATE = np.iinfo(np.int64).max
+_NO_PATH = 1e15                      # [s] stands in for an infinite movement time
 
 
 def _popcount(values: np.ndarray) -> np.ndarray:
@@ -79,7 +80,10 @@ def exact_plan(problem: OrderingProblem) -> Plan:
     idx = np.asarray(rooms, dtype=np.intp)
     p = problem.p[idx]
     e = problem.e[idx]
-    m = problem.m[np.ix_(idx, idx)]
+    # a pair with no path (possible in a directed map) costs more than any real plan,
+    # so inf * Q(S) = 0 * inf cannot turn into NaN
+    m = np.where(np.isfinite(problem.m[np.ix_(idx, idx)]), problem.m[np.ix_(idx, idx)],
+                 _NO_PATH)
     m0 = problem.m[problem.start, idx]
     m_flat = np.ascontiguousarray(m).ravel()
     if not (np.all(np.isfinite(m0)) and np.all(np.isfinite(e))):
