@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test suite of the package and prints one summary line per suite plus an
 # overall "N passed, N failed" line. Exit status is non-zero when any test failed or
-# errored, or when a suite ran no test at all. Called by `make test` after `make setup`.
+# errored, when a suite ran no test at all, or when a suite the sources declare (see
+# test/summarize_results.py) left no result or ran zero tests. Called by `make test`.
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -24,4 +25,7 @@ if [ -d "$root/.ws/build/test_results/active_object_search" ]; then
   cp "$root/.ws/build/test_results/active_object_search/"*.xml "$results/" 2>/dev/null
 fi
 
-scripts/ros_env python test/summarize_results.py "$results" --log "$root/.ws/run_tests.log"
+# the verdict expects, by name, every suite the sources declare (pytest, each gtest
+# target, the launch check, each rostest file and each of its test nodes)
+scripts/ros_env python test/summarize_results.py "$results" --log "$root/.ws/run_tests.log" \
+  --expect-from "$root"
