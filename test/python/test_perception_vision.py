@@ -89,15 +89,17 @@ def test_high_confidence_object_at_median_depth_along_box_centre_ray():
     cloud[10:20, 40:50, :] = pinhole_cloud(depth=1.5)[10:20, 40:50, :]   # the object
     cloud[10, 40:50] = np.nan
     k = Intrinsics(50.0, 50.0, 32.0, 24.0)
-    boxes = np.array([[40, 10, 50, 20], [0, 0, 10, 10]], float)
+    # the box reaches 2 columns past the object: 90 valid object pixels at 1.5 m and 20
+    # of the wall behind at 3.0 m; the median is 1.5 m, the mean would be 1.77 m
+    boxes = np.array([[40, 10, 52, 20], [0, 0, 10, 10]], float)
     probs = np.zeros((2, 61), np.float32)
     probs[0, 7] = 0.95
     probs[1, 3] = 0.89                          # below 0.9: not reported
     pos, types, conf = high_confidence_objects(boxes, probs, cloud, k, PostprocessOptions())
     assert types.tolist() == [7]
     assert conf[0] == pytest.approx(0.95)
-    # centre pixel (45, 15): direction ((45 - 32) / 50, (15 - 24) / 50, 1) * 1.5
-    np.testing.assert_allclose(pos[0], [13 / 50 * 1.5, -9 / 50 * 1.5, 1.5], rtol=1e-5)
+    # box centre (46, 15): direction ((46 - 32) / 50, (15 - 24) / 50, 1) * 1.5
+    np.testing.assert_allclose(pos[0], [14 / 50 * 1.5, -9 / 50 * 1.5, 1.5], rtol=1e-5)
 
 
 def test_postprocess_end_to_end_with_scaled_boxes():

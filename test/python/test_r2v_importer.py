@@ -112,9 +112,10 @@ def test_thor_types_map_onto_coco():
 
 # ------------------------------------------------------------------ geometry
 def test_scale_from_median_hinged_door():
-    plan = parse_plan("\n".join([door(0, 0, 30, 0), door(0, 0, 40, 0), door(0, 0, 0, 50),
+    plan = parse_plan("\n".join([door(0, 0, 30, 0), door(0, 0, 40, 0), door(0, 0, 0, 80),
                                  door(0, 0, 200, 0, kind=3)]) + "\n")
-    # hinged (types 1, 2) lengths 30, 40, 50 px -> median 40 px is 0.8 m
+    # hinged (types 1, 2) lengths 30, 40, 80 px -> median 40 px is 0.8 m (the mean, 50 px,
+    # would give 0.016 m/px; with the type-3 door 200 px, the median would be 60 px)
     assert plan_scale(plan, ImportOptions(door_width=0.8)) == pytest.approx(0.02)
     assert plan_scale(plan, FIXED) == 0.025
 
