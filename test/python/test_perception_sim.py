@@ -130,14 +130,17 @@ def test_false_positives_use_the_configured_classes():
     allowed = {vocab.objects().lookup(n).darknet_index
                for n in det.options.false_positive_classes}
     n = 0
-    for _ in range(30):
+    images = 400
+    for _ in range(images):
         boxes, probs, sources = det.detect_objects(frame.owner, frame.depth, pose, 0.0)
         assert sources == [-1] * len(sources)
         for p in probs:
             assert int(np.argmax(p)) in allowed
             assert p.max() <= det.options.false_positive_max_confidence
         n += len(probs)
-    assert 45 <= n <= 135         # Poisson(3) x 30 images: 90 +- 5 sigma
+    # Poisson(3) x 400 images: 1200, sigma sqrt(1200) = 34.6; +-4 sigma is +-11.5 %, so a
+    # rate 0.85x or 1.15x the configured one fails (30 images at +-50 % passed 0.6x)
+    assert abs(n - 3.0 * images) <= 4.0 * math.sqrt(3.0 * images), n
 
 
 def test_places_kitchen_shares_with_kitchenette_and_wall_reads_as_closet():
