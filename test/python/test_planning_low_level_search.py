@@ -241,3 +241,20 @@ def test_bad_service_grid_is_an_error():
         P2.ProbabilityGrid3D(0.1, np.zeros(3), (2, 2, 2), [0.1] * 7)
     with pytest.raises(ValueError, match="non-finite"):
         P2.ProbabilityGrid3D(0.1, np.zeros(3), (1, 1, 1), [float("nan")])
+
+
+def test_uninformed_map_adds_surfaces_seen_above_the_floor():
+    # a table top at z = 0.75 over free cell (2, 2) and a floor sample at z = 0.02 over
+    # (2, 1): only the table top counts with min_z 0.1 m; it is dropped again once its
+    # column was seen threshold times
+    grid = GridMap(np.zeros((4, 4), np.int16), 0.1)
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    own.integrate(np.array([[0.25, 0.25, 0.75], [0.15, 0.25, 0.02]]), np.zeros(2))
+    u = P2.uniform_probability(grid, own, 0.01, threshold=3, min_z=0.1)
+    expected = np.zeros((4, 4))
+    expected[2, 2] = 0.01
+    assert u == pytest.approx(expected)
+    assert not P2.uniform_probability(grid, own, 0.01, threshold=3).any()
+    for _ in range(2):
+        own.integrate(np.array([[0.25, 0.25, 0.75]]), np.zeros(1))
+    assert not P2.uniform_probability(grid, own, 0.01, threshold=3, min_z=0.1).any()

@@ -685,8 +685,11 @@ class LowLevelPlanner:
         if grid3 is not None:
             prob = prob2d.informed_probability(grid3, own, s.update_count_threshold, grid)
         else:
-            prob = prob2d.uniform_probability(grid, own, s.uniform_probability,
-                                              s.update_count_threshold)
+            # surfaces above the floor (voxel centres above the ground margin + half a
+            # voxel) count as occupied too: table tops the LIDAR slice misses
+            prob = prob2d.uniform_probability(
+                grid, own, s.uniform_probability, s.update_count_threshold,
+                min_z=self.map_opts.ground_margin + 0.5 * self.map_opts.resolution_3d)
         if acc.start_cell is None:
             dist = np.full(grid.shape, np.inf)
         else:

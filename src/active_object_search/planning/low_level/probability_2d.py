@@ -9,8 +9,9 @@ the navigation map's cells. A service column of edge ``r`` covers ``(r / res)^2`
 navigation cells; each gets ``1 - (1 - P)^((res / r)^2)``, so the product of Eq. 5.33 over
 the cells of one column gives the column's probability back.
 
-Uninformed: every occupied cell of the navigation map gets the same probability, except
-columns the search's own map has seen ``threshold`` times.
+Uninformed: every occupied cell of the navigation map, and every cell under a surface
+the search's own map saw above the floor, gets the same probability, except columns the
+search's own map has seen ``threshold`` times.
 """
 from __future__ import annotations
 
@@ -85,15 +86,17 @@ def informed_probability(grid3: ProbabilityGrid3D, own: SearchObjectMap, thresho
     return to_navigation_grid(collapse(grid3, own, threshold), grid3, grid)
 
 
-def column_max_counts(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
-    """(rows, cols) the highest own update count in the voxel column over each cell."""
+def _column_lookup(own: SearchObjectMap, grid: GridMap, select: np.ndarray,
+                   values: np.ndarray) -> np.ndarray:
+    """(rows, cols): the maximum of ``values`` over the selected own voxels in the
+    column over each cell (0 where none)."""
     out = np.zeros(grid.shape, dtype=np.int64)
-    if not len(own.keys):
+    if not np.any(select):
         return out
-    col_keys = own.keys >> 21          # drop the z bits: one key per (x, y) column
+    col_keys = own.keys[select] >> 21          # drop the z bits: one key per column
     cols, inv = np.unique(col_keys, return_inverse=True)
     col_max = np.zeros(len(cols), dtype=np.int64)
-    np.maximum.at(col_max, inv, own.counts)
+    np.maximum.at(col_max, inv, values[select])
     xy = cell_centres(grid)
     cell_keys = voxel_keys(np.column_stack([xy, np.zeros(len(xy))]), own.resolution) >> 21
     at = np.clip(np.searchsorted(cols, cell_keys), 0, len(cols) - 1)
@@ -102,10 +105,26 @@ def column_max_counts(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
     return out
 
 
+def column_max_counts(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
+    """(rows, cols) the highest own update count in the voxel column over each cell."""
+    return _column_lookup(own, grid, np.ones(len(own.keys), dtype=bool), own.counts)
+
+
+def surface_columns(own: SearchObjectMap, grid: GridMap, min_z: float) -> np.ndarray:
+    """bool (rows, cols): cells under an own voxel (a surface the camera's samples hit)
+    whose centre lies above ``min_z`` (the floor excluded)."""
+    above = own.centres()[:, 2] > min_z if len(own.keys) else np.zeros(0, dtype=bool)
+    return _column_lookup(own, grid, above, np.ones(len(own.keys), np.int64)) > 0
+
+
 def uniform_probability(grid: GridMap, own: SearchObjectMap, value: float,
-                        threshold: int, occupied_value: int = 50) -> np.ndarray:
-    """7.3.1: ``value`` on every occupied cell whose column was seen fewer than
-    ``threshold`` times by the search's own map, 0 elsewhere."""
+                        threshold: int, occupied_value: int = 50,
+                        min_z: float = np.inf) -> np.ndarray:
+    """7.3.1: ``value`` on every occupied cell (of the navigation map, or under a surface
+    the search's own map saw above ``min_z``: table tops the LIDAR misses) whose column
+    was seen fewer than ``threshold`` times by the search's own map, 0 elsewhere."""
     occupied = grid.data >= occupied_value
+    if np.isfinite(min_z):
+        occupied = occupied | surface_columns(own, grid, min_z)
     seen = column_max_counts(own, grid) >= threshold
     return np.where(occupied & ~seen, value, 0.0)
