@@ -100,10 +100,30 @@ def test_summary_line_from_a_stand_in_runner(tmp_path, capsys):
                  "--max-time", "1.2", "--particles", "7",
                  "--figures", str(tmp_path / "fig")]) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
+    assert not (tmp_path / "o" / "mapping_input.bag").exists()
+    assert (tmp_path / "o" / "mapping_input.bag.json").exists()
     # the stand-in's map is free everywhere, the camera saw nothing and no voxel is
     # occupied: recall 0, no AUC, no room-type cell; both doorways found
     assert last == ("table_top_recall=0.000 object_auc=nan room_type_accuracy=nan "
                     "doorways=2/2 particles=7 realtime_factor=3.0 peak_rss_mb=42.5")
     assert sorted(os.listdir(tmp_path / "fig")) == [
         "mapping_home_home1.png", "mapping_home_home2.png", "mapping_home_home3.png"]
-    assert not (tmp_path / "o" / "mapping_input.bag").exists()
+
+
+def test_bag_is_recorded_once_then_reused(tmp_path, capsys):
+    runner = executable(tmp_path / "r", FAKE_RUNNER.format(python=sys.executable))
+    args = ["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+            "--max-time", "1.2", "--bag", str(tmp_path / "b.bag")]
+    assert main(args) == 0
+    first = capsys.readouterr().out
+    assert "recorded in" in first and (tmp_path / "b.bag").exists()
+    assert main(args) == 0
+    second = capsys.readouterr().out
+    assert "reusing the recording %s" % (tmp_path / "b.bag") in second
+    # the same drive (from the summary) and the same scores
+    assert first.strip().splitlines()[-1] == second.strip().splitlines()[-1]
+    drive = [ln for ln in first.splitlines() if ln.startswith("world home: drove")]
+    assert drive and drive[0] in second
+    # a recording of another world is refused
+    assert main(["--world", "lab"] + args[2:]) == 1
+    assert "was recorded in world home, not lab" in capsys.readouterr().err

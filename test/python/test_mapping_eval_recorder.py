@@ -146,6 +146,16 @@ def test_vision_results_have_the_vocabulary_sizes(recorded):
     assert summary.seen_classes()                # home1 shows labelled things at once
 
 
+def test_summary_round_trips_through_json(recorded):
+    import json
+    summary, _, _ = recorded
+    back = recorder.RecordSummary.from_json_dict(json.loads(json.dumps(summary.to_json_dict())))
+    assert back.seen_pixels == summary.seen_pixels and back.start == summary.start
+    assert back.messages == summary.messages and back.truth == summary.truth
+    assert summary.camera_surface.any()
+    assert np.array_equal(back.camera_surface, summary.camera_surface)
+
+
 def test_record_script_rejects_a_bad_world(tmp_path, capsys):
     assert record_main(["--world", "nowhere", "--out", str(tmp_path / "x.bag")]) == 1
     err = capsys.readouterr().err.strip().splitlines()

@@ -119,32 +119,44 @@ def benchmark(args: argparse.Namespace) -> int:
     from active_object_search.core.geometry import Pose2D
     from active_object_search.mapping_eval.figures import room_figures
     from active_object_search.mapping_eval.outputs import ContractError, read_output
-    from active_object_search.mapping_eval.recorder import RecorderOptions, record_bag
+    from active_object_search.mapping_eval.recorder import (RecordSummary, RecorderOptions,
+                                                            record_bag)
     from active_object_search.mapping_eval.score import score
 
     world = _load_world(args.world)
     runner = find_runner(args.runner)
     out = Path(args.out or os.path.join(tempfile.gettempdir(), "mapping_benchmark"))
     out.mkdir(parents=True, exist_ok=True)
-    bag = out / "mapping_input.bag"
+    bag = Path(args.bag) if args.bag else out / "mapping_input.bag"
+    side = Path(str(bag) + ".json")
     maps = out / "maps"
     if maps.exists():
         shutil.rmtree(maps)
     maps.mkdir()
-    t0 = time.monotonic()
-    try:
-        opts = RecorderOptions(seed=args.seed, start=args.start or "")
-        if args.max_time is not None:
-            opts = dataclasses.replace(opts, max_time=args.max_time)
-        summary = record_bag(world, str(bag), opts)
-    except KeyError as err:
-        raise BenchmarkError(str(err).strip("'\"")) from None
-    t_rec = time.monotonic() - t0
-    (out / "recording.json").write_text(json.dumps(summary.to_json_dict()))
-    print("world %s: drove %.1f m in %.0f s simulated through %s (%d collisions), "
-          "recorded in %.0f s wall: %s"
+    if args.bag and bag.is_file() and side.is_file():
+        try:
+            summary = RecordSummary.from_json_dict(json.loads(side.read_text()))
+        except (ValueError, KeyError, TypeError) as err:
+            raise BenchmarkError("%s: not a recording summary: %s" % (side, err)) from None
+        if summary.world != world.name:
+            raise BenchmarkError("%s was recorded in world %s, not %s"
+                                 % (bag, summary.world, world.name))
+        print("reusing the recording %s" % bag)
+    else:
+        t0 = time.monotonic()
+        try:
+            opts = RecorderOptions(seed=args.seed, start=args.start or "")
+            if args.max_time is not None:
+                opts = dataclasses.replace(opts, max_time=args.max_time)
+            summary = record_bag(world, str(bag), opts)
+        except KeyError as err:
+            raise BenchmarkError(str(err).strip("'\"")) from None
+        t_rec = time.monotonic() - t0
+        side.write_text(json.dumps(summary.to_json_dict()))
+        print("recorded in %.0f s wall" % t_rec)
+    print("world %s: drove %.1f m in %.0f s simulated through %s (%d collisions): %s"
           % (world.name, summary.path_length_m, summary.sim_s, ", ".join(summary.rooms_visited),
-             summary.collisions, t_rec,
+             summary.collisions,
              ", ".join("%s %d" % (k, v) for k, v in summary.messages.items())))
     if summary.rooms_unreachable:
         print("rooms not reachable on the planned tour: %s" % ", ".join(summary.rooms_unreachable))
@@ -177,7 +189,7 @@ def benchmark(args: argparse.Namespace) -> int:
                            args.figure_class)
     for name, p in written.items():
         print("figure %s: %s" % (name, p))
-    if not args.keep_bag:
+    if not args.keep_bag and not args.bag:
         bag.unlink()
     print("table_top_recall=%s object_auc=%s room_type_accuracy=%s doorways=%d/%d "
           "particles=%s realtime_factor=%s peak_rss_mb=%s"
@@ -194,13 +206,17 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--start", help="named start pose (default: the first)")
     ap.add_argument("--particles", type=int, help="particles (default: the runner's)")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--out", help="working directory (bag, maps/, recording.json)")
+    ap.add_argument("--out", help="working directory (the bag and its summary "
+                    "mapping_input.bag.json, maps/, figures/)")
     ap.add_argument("--figures", help="folder of the PNGs (default: OUT/figures)")
     ap.add_argument("--figure-class", help="object class of the third panel "
                     "(default: per room, see docs/mapping_benchmark.md)")
     ap.add_argument("--runner", help="path of the mapping_offline executable")
     ap.add_argument("--params", help="YAML of mapping parameters passed to the runner")
     ap.add_argument("--keep-bag", action="store_true", help="keep OUT/mapping_input.bag")
+    ap.add_argument("--bag", help="the recording to use: reused when it and its summary "
+                    "BAG.json exist (from an earlier --bag run or record_mapping_bag), "
+                    "else recorded there and kept")
     ap.add_argument("--max-time", type=float, help="stop the drive after this many "
                     "simulated seconds (a smoke test; the scores then cover less)")
     args = ap.parse_args(argv)
@@ -238,6 +254,7 @@ def record_main(argv: Optional[Sequence[str]] = None) -> int:
             opts = dataclasses.replace(opts, spin_rate=0.0)
         try:
             summary = record_bag(world, args.out, opts)
+            Path(args.out + ".json").write_text(json.dumps(summary.to_json_dict()))
         except KeyError as err:
             raise BenchmarkError(str(err).strip("'\"")) from None
         except OSError as err:
@@ -249,5 +266,5 @@ def record_main(argv: Optional[Sequence[str]] = None) -> int:
           % (world.name, summary.sim_s, summary.path_length_m,
              ", ".join(summary.rooms_visited),
              ", ".join("%s %d" % (k, v) for k, v in summary.messages.items())))
-    print("wrote %s" % args.out)
+    print("wrote %s and its summary %s.json" % (args.out, args.out))
     return 0

@@ -131,10 +131,35 @@ class RecordSummary:
     camera_surface_resolution: float = 0.05
 
     def to_json_dict(self) -> dict:
+        """Everything as JSON types (the camera-surface grid as its shape and the flat
+        indices of its set cells)."""
         d = dataclasses.asdict(self)
-        d.pop("camera_surface")
+        grid = d.pop("camera_surface")
         d["seen_pixels"] = {str(k): v for k, v in self.seen_pixels.items()}
+        if grid is not None:
+            d["camera_surface_shape"] = list(grid.shape)
+            d["camera_surface_cells"] = np.flatnonzero(grid).tolist()
         return d
+
+    @staticmethod
+    def from_json_dict(d: dict) -> "RecordSummary":
+        d = dict(d)
+        shape = d.pop("camera_surface_shape", None)
+        cells = d.pop("camera_surface_cells", [])
+        d["seen_pixels"] = {int(k): int(v) for k, v in d.get("seen_pixels", {}).items()}
+        d["start"] = tuple(d["start"])
+        d["camera_surface_origin"] = tuple(d["camera_surface_origin"])
+        d["truth"] = [tuple(t) for t in d.get("truth", [])]
+        names = {f.name for f in dataclasses.fields(RecordSummary)}
+        unknown = set(d) - names
+        if unknown:
+            raise ValueError("recording summary: unknown keys %s" % sorted(unknown))
+        s = RecordSummary(**d)
+        if shape is not None:
+            grid = np.zeros(int(np.prod(shape)), dtype=bool)
+            grid[np.asarray(cells, dtype=int)] = True
+            s.camera_surface = grid.reshape(shape)
+        return s
 
     def seen_classes(self, min_pixels: int = 1) -> List[int]:
         return sorted(c for c, n in self.seen_pixels.items() if n >= min_pixels)
