@@ -114,17 +114,48 @@ def test_unreadable_image_is_dropped(dataset):
     np.testing.assert_allclose(sums.denominator[BEDROOM], 0.6)
 
 
-def test_places205_output_is_cut_to_indoor_types():
+def test_places205_output_is_cut_to_indoor_types_not_renormalised():
     raw = np.zeros(len(ROOMS.places205))
     raw[ROOMS.places205_indices[KITCHEN]] = 0.3
     raw[ROOMS.places205_indices[OFFICE]] = 0.1
     raw[[i for i in range(raw.size) if i not in ROOMS.places205_indices][0]] = 0.6
     p = room_type_probabilities(raw)
     assert p.shape == (60,)
-    np.testing.assert_allclose(p[[KITCHEN, OFFICE]], [0.75, 0.25])
+    # Eq. 5.1 takes P_i(r) as the CNN gives it: 0.6 went to an outdoor place
+    np.testing.assert_allclose(p[[KITCHEN, OFFICE]], [0.3, 0.1])
+    assert p.sum() == pytest.approx(0.4)
 
 
-@pytest.mark.parametrize("bad", [np.ones(7), np.full(60, np.nan), np.zeros(60)])
+def test_mostly_outdoor_image_weighs_little_in_eq_5_1():
+    # image 1: kitchen 0.9 with a spoon; image 2: kitchen 0.1, outdoor 0.9, with a spoon
+    # and a cup. Eq. 5.1: KB[kitchen, cup] = (0.1 * 1) / (0.9 + 0.1) = 0.1,
+    # KB[kitchen, spoon] = 1. Renormalising image 2 to kitchen 1.0 gave 1 / 1.9 = 0.53.
+    from active_object_search.kb.coco import CocoAnnotations
+    outdoor = [i for i in range(len(ROOMS.places205)) if i not in ROOMS.places205_indices][0]
+    raw = np.zeros((2, len(ROOMS.places205)))
+    raw[0, ROOMS.places205_indices[KITCHEN]] = 0.9
+    raw[0, outdoor] = 0.1
+    raw[1, ROOMS.places205_indices[KITCHEN]] = 0.1
+    raw[1, outdoor] = 0.9
+    o = objects().object_id
+    presence = np.zeros((2, len(objects())))
+    presence[[0, 1], o("spoon")] = 1.0
+    presence[1, o("cup")] = 1.0
+    sums = kb_sums_from_coco(CocoAnnotations(("x.jpg", "y.jpg"), presence), "",
+                             place_probabilities={"x.jpg": raw[0], "y.jpg": raw[1]})
+    assert sums.denominator[KITCHEN] == pytest.approx(1.0)
+    kb = sums.numerator[KITCHEN] / sums.denominator[KITCHEN]
+    assert kb[o("cup")] == pytest.approx(0.1)
+    assert kb[o("spoon")] == pytest.approx(1.0)
+
+
+def test_all_outdoor_image_adds_nothing():
+    p = room_type_probabilities(np.zeros(60))
+    assert p.sum() == 0.0
+
+
+@pytest.mark.parametrize("bad", [np.ones(7), np.full(60, np.nan), np.full(60, -0.01),
+                                 np.full(60, 0.02)])   # the last sums to 1.2
 def test_bad_classifier_output_is_an_error(bad):
     with pytest.raises(ValueError):
         room_type_probabilities(bad)
@@ -184,8 +215,19 @@ def test_vision_backend_places_cnn_plugs_in(dataset, tmp_path):
     path, images_dir = dataset
     sums = kb_sums_from_coco(read_coco_annotations(str(path)), str(images_dir),
                              classifier=classify)
-    # every image adds a full distribution over the 60 types: weights sum to 4 images
-    np.testing.assert_allclose(sums.denominator.sum(), 4.0, rtol=1e-9)
-    # cup is in images a and b: its column sums to their total weight, 2
-    np.testing.assert_allclose(sums.numerator[:, objects().object_id("cup")].sum(), 2.0,
-                               rtol=1e-9)
+    # each image adds the softmax mass of the Places365 categories among the 60 types
+    # (55 of them; not renormalised): worked out from the network's own softmax
+    from active_object_search.perception.cnn.places import read_categories, room_type_indices
+    from active_object_search.perception.cnn_backend import default_categories
+    idx = room_type_indices(read_categories(default_categories("resnet18")), ROOMS.names)
+    assert (idx < 0).sum() == 5            # dinette, game_room, kitchenette, parlor, veranda
+    shares = []
+    for name in ("a.png", "b.png", "c.png", "d.png"):
+        p = classify(cv2.cvtColor(cv2.imread(str(images_dir / name)), cv2.COLOR_BGR2RGB))
+        shares.append(p.sum())
+        assert p[idx < 0].tolist() == [0.0] * 5
+    assert all(0.0 < s < 1.0 for s in shares)
+    np.testing.assert_allclose(sums.denominator.sum(), sum(shares), rtol=1e-9)
+    # cup is in images a and b: its column sums to their indoor weight
+    np.testing.assert_allclose(sums.numerator[:, objects().object_id("cup")].sum(),
+                               shares[0] + shares[1], rtol=1e-9)

@@ -3,9 +3,12 @@ COCO-style object annotations and apply Eq. 5.1 with P_i(r) from the classifier 
 P_i(o) from the annotations (Eq. 5.2).
 
 The place classifier is any callable ``image -> probabilities``: ``image`` an RGB uint8
-array (H, W, 3), the result 60 probabilities over the room types in room-type id order
-(the vision backend's CNN after its indoor renormalisation), or 205 Places205 outputs,
-which are cut to the 60 indoor types and renormalised here as in thesis 5.4.2.
+array (H, W, 3), the result 60 probabilities over the room types in room-type id order,
+or 205 Places205 outputs, which are cut to the 60 indoor types. Either way P_i(r) is the
+CNN's distribution over all its places as it comes (Eq. 5.1): it is *not* renormalised to
+the indoor types (the vision node does that for a robot image, 5.4.2, where only indoor
+types can be true), so an image the CNN takes for an outdoor place weighs little in
+Eq. 5.1, and the 60 values of one image sum to at most 1.
 """
 from __future__ import annotations
 
@@ -72,8 +75,10 @@ def read_coco_annotations(path: str) -> CocoAnnotations:
 
 
 def room_type_probabilities(output: np.ndarray) -> np.ndarray:
-    """A classifier output as 60 room-type probabilities summing to 1 (60 values as they
-    are, or 205 Places205 outputs cut to the indoor types); a clear error otherwise."""
+    """P_i(r) of Eq. 5.1 over the 60 room types from a classifier output (60 values as
+    they are, or 205 Places205 outputs cut to the indoor types), not renormalised: what
+    the CNN gives outdoor places is weight the image does not have. A clear error for
+    non-finite or negative values or a sum above 1."""
     out = np.asarray(output, dtype=float).reshape(-1)
     rooms = room_types()
     if out.size == len(rooms.places205):
@@ -82,10 +87,12 @@ def room_type_probabilities(output: np.ndarray) -> np.ndarray:
         raise ValueError("place classifier returned %d values; expected %d room-type "
                          "probabilities (or %d Places205 outputs)"
                          % (out.size, len(rooms), len(rooms.places205)))
-    if not np.all(np.isfinite(out)) or np.any(out < 0) or out.sum() <= 0:
-        raise ValueError("place classifier returned non-finite, negative or all-zero "
-                         "probabilities")
-    return out / out.sum()
+    if not np.all(np.isfinite(out)) or np.any(out < 0):
+        raise ValueError("place classifier returned non-finite or negative probabilities")
+    if out.sum() > 1.0 + 1e-6:
+        raise ValueError("place classifier returned room-type probabilities summing to "
+                         "%.6g; a distribution over places sums to at most 1" % out.sum())
+    return out
 
 
 def classify_images(paths: Sequence[str], classifier: PlaceClassifier
@@ -162,8 +169,10 @@ def places_cnn_classifier(checkpoint: str, config: Optional[str] = None) -> Plac
     """The vision backend's Places CNN (``perception.cnn.places``) as a place classifier
     for this pipeline: architecture, category list and preprocessing from the ``cnn``
     section of ``config`` (default ``config/perception.yaml``), weights from
-    ``checkpoint``; outputs cut to the 60 room types and renormalised as the vision node
-    does (6.4.3). For ``scripts/kb build-coco --classifier
+    ``checkpoint``; its softmax over all its places (205 or 365) cut to the 60 room types
+    (0 for a type the category list lacks), not renormalised (Eq. 5.1 takes the CNN's
+    distribution as it comes; the vision node renormalises for robot images, 5.4.2). For
+    ``scripts/kb build-coco --classifier
     active_object_search.kb.coco:places_cnn_classifier --classifier-arg CHECKPOINT``."""
     from active_object_search import config_path
     from active_object_search.core.params import load_options
@@ -171,8 +180,6 @@ def places_cnn_classifier(checkpoint: str, config: Optional[str] = None) -> Plac
                                                             PlacesPreprocess,
                                                             room_type_indices)
     from active_object_search.perception.cnn_backend import CnnOptions, default_categories
-    from active_object_search.perception.vision_postprocess import (
-        room_type_probabilities as indoor_probabilities)
 
     options = load_options(CnnOptions, config or config_path("perception.yaml"), "cnn")
     places = PlacesClassifier(
@@ -181,8 +188,12 @@ def places_cnn_classifier(checkpoint: str, config: Optional[str] = None) -> Plac
         PlacesPreprocess(options.places_input, options.places_scale, options.places_mean,
                          options.places_std, options.places_bgr))
     indices = room_type_indices(places.categories, room_types().names)
+    known = indices >= 0
 
     def classify(rgb: np.ndarray) -> np.ndarray:
-        return indoor_probabilities(places.classify(rgb), indices).astype(float)
+        softmax = np.asarray(places.classify(rgb), dtype=float)
+        out = np.zeros(len(indices))
+        out[known] = softmax[indices[known]]
+        return out
 
     return classify
