@@ -44,6 +44,7 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 include(cmake/slam.cmake OPTIONAL)
 include(cmake/mapping.cmake OPTIONAL)
 include(cmake/hybrid_map.cmake OPTIONAL)
+include(cmake/hybrid_mapper.cmake OPTIONAL)
 
 # ---- Python executables ---------------------------------------------------------------
 # Installed with install(PROGRAMS) rather than catkin_install_python(): the latter puts
