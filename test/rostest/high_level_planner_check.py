@@ -217,12 +217,16 @@ class WithMapping(HighLevelPlannerTest):
             self.fakes.mode = "normal"
         self.assertEqual(state, GoalStatus.ABORTED)
         self.assertIn("time limit of 3.0 s", result.message)
+        # feedback goes on while a task runs (every second of sim time)
+        self.assertGreaterEqual(len(self.feedback), 2)
+        self.assertLess(self.feedback[0].elapsed, self.feedback[-1].elapsed)
         self.assertGreaterEqual(result.search_time, 3.0)
         self.assertLess(result.search_time, 10.0)
 
 
     def test_6_cli_prints_progress_and_result(self):
-        proc = subprocess.run(["rosrun", "active_object_search", "search_object", "spoon"],
+        proc = subprocess.run(["rosrun", "active_object_search", "search_object", "spoon",
+                               "--wait", "600"],  # sim s: the clock runs 10x
                               capture_output=True, text=True, timeout=60)
         lines = proc.stdout.strip().splitlines()
         self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)

@@ -44,6 +44,7 @@ from active_object_search.srv import TopologicalMap as TopologicalMapSrv
 NO_TASK = -1          # HighLevelTaskGoal.type on /current_high_level_task while idle
 POLL = 0.1            # [s] sim time between checks while waiting
 CANCEL_WAIT = 5.0     # [s] sim time for a cancelled HighLevelTask to end
+FEEDBACK_PERIOD = 1.0  # [s] sim time between feedback / status updates during a task
 STATUS_NAMES = {getattr(GoalStatus, n): n for n in (
     "PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED", "REJECTED", "PREEMPTING",
     "RECALLING", "RECALLED", "LOST")}
@@ -225,12 +226,17 @@ class HighLevelPlannerNode:
         self.wait_for(lambda: self.client.wait_for_server(rospy.Duration(0.01)),
                       "low-level planner action %s" % self.task_action)
         self.task_pub.publish(task_goal(task))
+        self.task_state = ""
         self.client.send_goal(task_goal(task), feedback_cb=self.on_task_feedback)
         try:
             # DONE only once the result arrived (the status topic can say SUCCEEDED first)
+            last_feedback = rospy.Time.now()
             while self.client.simple_state != actionlib.SimpleGoalState.DONE:
                 self.check_goal()
                 rospy.sleep(POLL)
+                if (rospy.Time.now() - last_feedback).to_sec() >= FEEDBACK_PERIOD:
+                    last_feedback = rospy.Time.now()
+                    self.feedback(task)
             state = self.client.get_state()
         except (Preempted, Aborted):
             self.client.cancel_goal()
@@ -264,9 +270,10 @@ class HighLevelPlannerNode:
         fb.room_probabilities = [r.object_probability for r in self.topo.rooms]
         self.server.publish_feedback(fb)
         order, value, method = self.session.plan_summary()
-        self.status("[%7.1f s] %s: %s | plan %s (E %.0f s, %s) | rooms %s" % (
-            fb.elapsed, self.name, task.describe(), ",".join(map(str, order)) or "-",
-            value, method, self.session.state.summary()))
+        self.status("[%7.1f s] %s: %s%s | plan %s (E %.0f s, %s) | rooms %s" % (
+            fb.elapsed, self.name, task.describe(),
+            " (%s)" % self.task_state if self.task_state else "",
+            ",".join(map(str, order)) or "-", value, method, self.session.state.summary()))
 
     # -- the action ------------------------------------------------------------------
     def execute(self, goal) -> None:
