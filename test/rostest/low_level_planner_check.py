@@ -100,6 +100,27 @@ class LowLevelPlannerHome(unittest.TestCase):
         self.assertEqual(res.result_number, R.ABORTED)
         self.assertIn("NaN", text)
 
+    def test_1b_move_base_abort_is_retried_then_aborted_with_its_reason(self):
+        # a "doorway" in unknown space of the map, more than 1 m from any known cell:
+        # both goals (the preferred and one shifted retry) are refused by move_base
+        # ("unknown space"), the task ends ABORTED with move_base's text
+        from scipy import ndimage
+        info = self.map.info
+        data = np.asarray(self.map.data).reshape(info.height, info.width)
+        far = ndimage.distance_transform_edt(data < 0) * info.resolution
+        m = int(1.0 / info.resolution)            # keep the goals 1 m inside the map
+        far[:m, :] = far[-m:, :] = far[:, :m] = far[:, -m:] = 0.0
+        r, c = np.unravel_index(int(np.argmax(far)), far.shape)
+        self.assertGreater(far[r, c], 1.0)
+        g = G(type=G.MOVE_THROUGH_DOORWAY, target_room=1)
+        g.pose.position.x = info.origin.position.x + (c + 0.5) * info.resolution
+        g.pose.position.y = info.origin.position.y + (r + 0.5) * info.resolution
+        g.pose.orientation.w = 1.0
+        state, res, text = self.run_task(g, 60.0)
+        self.assertEqual(res.result_number, R.ABORTED)
+        self.assertIn("move_base aborted the STARTED goal", text)
+        self.assertIn("unknown space", text)
+
     def test_2_missing_service_is_waited_for_then_aborted(self):
         t0 = rospy.Time.now()
         state, res, text = self.run_task(G(type=G.SEARCH, target_room=0, target_obj=25),
