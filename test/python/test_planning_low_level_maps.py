@@ -251,3 +251,16 @@ def test_exploration_keeps_its_goal_unless_a_better_one_beats_it_by_the_margin()
     far = cell_pose(5, 5)
     assert F.exploration_goal(g, acc, robot, keep=far, keep_margin=10.0, **kw).cell == \
         (5, 13)
+
+
+def test_doorway_matching_by_pose():
+    from active_object_search.planning.low_level.doorway import match_doorway
+    doors = {0: Pose2D(0.0, 0.0, 0.0), 1: Pose2D(2.0, 0.0, 0.0), 4: Pose2D(2.3, 0.1, 0.0)}
+    assert match_doorway(doors, Pose2D(2.25, 0.0, 1.0), 0.5) == 4
+    assert match_doorway(doors, Pose2D(1.2, 0.0, 0.0), 0.5) is None
+    # after the switch of the doorway test above, the followed doorway (5, -3) is found
+    # among the new room's doorways, whatever their ids
+    task = DoorwayTask(DOOR_OLD, 3, 0.5, 0.1, 0.4)
+    task.room_switched(T_OLD_NEW)
+    new_room = {0: Pose2D(0.0, 0.0, 0.0), 1: Pose2D(5.05, -2.95, math.pi / 2)}
+    assert match_doorway(new_room, task.door, 0.5) == 1

@@ -42,7 +42,7 @@ from active_object_search.planning.low_level import probability_2d as prob2d
 from active_object_search.planning.low_level.accessibility import compute_accessibility
 from active_object_search.planning.low_level.distances import path_distances
 from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
-                                                             goal_changed)
+                                                             goal_changed, match_doorway)
 from active_object_search.planning.low_level.frontiers import exploration_goal
 from active_object_search.planning.low_level.msg_conversion import (doorways_from_msg,
                                                                    pose_to_2d,
@@ -338,13 +338,12 @@ class LowLevelPlanner:
             doors = dict(self.doorways) if self.doorways_seen else None
         door_id = -1
         if doors is not None:
-            near = [(math.hypot(p.x - door.x, p.y - door.y), i) for i, p in doors.items()]
-            near = [n for n in near if n[0] <= self.opts.doorway_match_distance]
-            if not near:
+            found = match_doorway(doors, door, self.opts.doorway_match_distance)
+            if found is None:
                 raise TaskAborted("unknown doorway: none of the %d doorways in "
                                   "/mapping/doorways lies within %.2f m of the task pose"
                                   % (len(doors), self.opts.doorway_match_distance))
-            door_id = min(near)[1]
+            door_id = found
             door = doors[door_id]
         task = DoorwayTask(door, door_id, self.opts.doorway_goal_distance,
                            self.opts.doorway_shift_step, self.opts.doorway_max_shift)
@@ -353,6 +352,7 @@ class LowLevelPlanner:
         sent: Optional[Pose2D] = None
         seq = -1
         switched_at = start
+        rematch = False
         with self.lock:
             self.transitions.clear()
         while True:
@@ -365,10 +365,15 @@ class LowLevelPlanner:
                 task.room_switched(t)
                 failed, sent, switched_at = [], None, at
                 self.cancel_move()
+                rematch = door_id >= 0     # ids are per room: find it again by pose
                 rospy.loginfo("low_level_planner: room switch to %d, doorway followed",
                               new_room)
             # doorway estimates in the current room's frame only (none from before a
-            # switch)
+            # switch); after a switch the doorway is matched again by its re-expressed pose
+            if rematch and doors_at > switched_at:
+                found = match_doorway(doors, task.door, self.opts.doorway_match_distance)
+                door_id = -1 if found is None else found
+                rematch = False
             if door_id >= 0 and door_id in doors and doors_at > switched_at:
                 task.update_doorway(doors[door_id])
             state = self.move_state()

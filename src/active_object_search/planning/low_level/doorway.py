@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import enum
 import math
-from typing import Callable, Iterable, Optional
+from typing import Callable, Dict, Iterable, Optional
 
 from active_object_search.core.geometry import T_FLIP, Pose2D, compose, wrap_angle
 
@@ -115,3 +115,16 @@ def goal_changed(a: Optional[Pose2D], b: Optional[Pose2D], distance: float,
         return a is not b
     return (math.hypot(a.x - b.x, a.y - b.y) > distance
             or abs(wrap_angle(a.theta - b.theta)) > angle)
+
+
+def match_doorway(doorways: Dict[int, Pose2D], pose: Pose2D,
+                  max_distance: float) -> Optional[int]:
+    """Id of the doorway nearest to ``pose`` within ``max_distance``, None when none is
+    (the task's doorway at the start; the followed doorway again after a room switch,
+    since doorway ids are per room)."""
+    best = None
+    for i, d in doorways.items():
+        dist = math.hypot(d.x - pose.x, d.y - pose.y)
+        if dist <= max_distance and (best is None or dist < best[0]):
+            best = (dist, i)
+    return None if best is None else best[1]
