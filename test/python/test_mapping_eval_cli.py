@@ -76,6 +76,12 @@ def test_bad_world(tmp_path, capsys):
     assert one_error_line(capsys).startswith("mapping_benchmark: bad world 'nowhere'")
 
 
+def test_unknown_figure_class(tmp_path, capsys):
+    runner = executable(tmp_path / "r", "#!/bin/sh\nexit 0\n")
+    assert main(["--figure-class", "unicorn", "--runner", runner, "--out", str(tmp_path)]) == 1
+    assert one_error_line(capsys) == "mapping_benchmark: --figure-class: unknown class 'unicorn'"
+
+
 def test_failing_runner(tmp_path, capsys):
     runner = executable(tmp_path / "r", "#!/bin/sh\necho 'cannot open bag X' >&2\nexit 3\n")
     assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),

@@ -124,6 +124,15 @@ def benchmark(args: argparse.Namespace) -> int:
     from active_object_search.mapping_eval.score import score
 
     world = _load_world(args.world)
+    if args.figure_class:
+        from active_object_search.core import vocab
+        try:
+            if vocab.objects().lookup(args.figure_class).object_id is None:
+                raise BenchmarkError("--figure-class %s is not one of the 61 used classes"
+                                     % args.figure_class)
+        except vocab.UnknownNameError:
+            raise BenchmarkError("--figure-class: unknown class %r" % args.figure_class) \
+                from None
     runner = find_runner(args.runner)
     out = Path(args.out or os.path.join(tempfile.gettempdir(), "mapping_benchmark"))
     out.mkdir(parents=True, exist_ok=True)
@@ -227,6 +236,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         return benchmark(args)
     except BenchmarkError as err:
+        print("mapping_benchmark: %s" % err, file=sys.stderr)
+        return 1
+    except OSError as err:
         print("mapping_benchmark: %s" % err, file=sys.stderr)
         return 1
 
