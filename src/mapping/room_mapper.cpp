@@ -125,5 +125,12 @@ slam::TernaryMap RoomMapper::navigationMap(std::size_t i) const {
   return projectDown(slamMap(i), maps_.at(i).octo, options_.octo.robot_height);
 }
 
+bool RoomMapper::reenter(const slam::Pose2& pose, const slam::RangeScan& scan,
+                         const slam::Pose2& odometry, double stamp, std::int64_t scan_index) {
+  duplicateParticle(bestParticleIndex());
+  slam_.relocate(pose, odometry);
+  return addScan(scan, odometry, stamp, scan_index);
+}
+
 }  // namespace mapping
 }  // namespace aos

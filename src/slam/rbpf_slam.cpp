@@ -183,5 +183,13 @@ TiledGrid RbpfSlam::renderTrajectoryMap(std::size_t i) const {
   return grid;
 }
 
+void RbpfSlam::relocate(const Pose2& pose, const Pose2& odometry) {
+  if (!finitePose(pose) || !finitePose(odometry))
+    throw std::invalid_argument("RbpfSlam::relocate: pose and odometry must be finite");
+  for (Particle& p : particles_) p.pose = pose;
+  odometry_ = odometry;
+  linear_distance_ = std::max(options_.linear_update, linear_distance_);
+}
+
 }  // namespace slam
 }  // namespace aos

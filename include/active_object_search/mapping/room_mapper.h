@@ -93,6 +93,14 @@ class RoomMapper {
   int room_id_;
   std::vector<ParticleMaps> maps_;
   std::map<double, slam::Pose2> odometry_at_processed_;  // stamp -> odometry of processed scans
+
+ public:
+  /// Map switch back into this known room (6.5.2): every particle becomes a copy of the
+  /// best one (with its maps), moves to `pose` (Eq. 5.16 of the pose in the room left) with
+  /// `odometry` as the odometry there, and `scan` is processed at once (matched against
+  /// this room's map). Returns addScan's result.
+  bool reenter(const slam::Pose2& pose, const slam::RangeScan& scan,
+               const slam::Pose2& odometry, double stamp, std::int64_t scan_index = -1);
 };
 
 }  // namespace mapping

@@ -114,6 +114,12 @@ class RbpfSlam {
   double linear_distance_ = 0.0, angular_distance_ = 0.0;
   double last_update_stamp_ = 0.0;
   std::size_t processed_ = 0, resamplings_ = 0;
+
+ public:
+  /// Map switch into a known room (6.5.2): moves every particle to `pose` and takes
+  /// `odometry` as the odometry there, so the next scan's motion update starts from it
+  /// (no motion noise for the time spent in other rooms), and makes that scan due.
+  void relocate(const Pose2& pose, const Pose2& odometry);
 };
 
 }  // namespace slam
