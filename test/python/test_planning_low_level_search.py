@@ -258,3 +258,12 @@ def test_uninformed_map_adds_surfaces_seen_above_the_floor():
     for _ in range(2):
         own.integrate(np.array([[0.25, 0.25, 0.75]]), np.zeros(1))
     assert not P2.uniform_probability(grid, own, 0.01, threshold=3, min_z=0.1).any()
+
+
+def test_finding_probability_eq_5_33_per_pose():
+    from active_object_search.planning.low_level.view_value import finding_probability
+    # pose 0 sees cells (0.5, vis 1, det 1) and (0.2, vis 0.5, det 0.5); pose 2 one cell
+    # (0.4, 1, 0.25); pose 1 sees none
+    p = finding_probability(np.array([0.5, 0.2, 0.4]), np.array([1.0, 0.5, 1.0]),
+                            np.array([1.0, 0.5, 0.25]), np.array([0, 0, 2]), 3)
+    assert p == pytest.approx([1 - 0.5 * (1 - 0.05), 0.0, 0.1])

@@ -107,8 +107,8 @@ def evaluate_views(cells: np.ndarray, sector: int, kernel: Kernel, cone: Kernel,
         rows, cols = np.nonzero(p > 0.0)
         vis = visibility_probability(kernel.bearings[cols], maps.direction[idx[rows, cols]],
                                      model.visibility_sigma)
-        terms = np.log1p(-p[rows, cols] * vis * kernel.values[cols])
-        p_find[live] = 1.0 - np.exp(np.bincount(rows, weights=terms, minlength=len(live)))
+        p_find[live] = finding_probability(p[rows, cols], vis, kernel.values[cols], rows,
+                                           len(live))
     return p_find, n_interest
 
 

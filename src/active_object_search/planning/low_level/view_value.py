@@ -43,10 +43,12 @@ def travel_times(p0: Pose2D, x: np.ndarray, y: np.ndarray, theta: np.ndarray,
 
 
 def finding_probability(prob: np.ndarray, vis: np.ndarray, det: np.ndarray,
-                        axis: int = -1) -> np.ndarray:
-    """Eq. 5.33: P(o|p) = 1 - prod_c (1 - P(Obj_c) P(vis_c|p) P(det_c|p))."""
-    return 1.0 - np.prod(1.0 - np.asarray(prob) * np.asarray(vis) * np.asarray(det),
-                         axis=axis)
+                        pose: np.ndarray, n_poses: int) -> np.ndarray:
+    """Eq. 5.33: P(o|p) = 1 - prod_c (1 - P(Obj_c) P(vis_c|p) P(det_c|p)) for each of
+    ``n_poses`` poses; the flat arrays list (cell, pose) pairs, ``pose`` the pose index of
+    each (pairs left out contribute a factor 1). Summed in log space."""
+    terms = np.log1p(-np.asarray(prob) * np.asarray(vis) * np.asarray(det))
+    return 1.0 - np.exp(np.bincount(np.asarray(pose), weights=terms, minlength=n_poses))
 
 
 def coverage_term(n_interest: np.ndarray, v_b: float) -> np.ndarray:
