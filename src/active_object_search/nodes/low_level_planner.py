@@ -664,7 +664,7 @@ class LowLevelPlanner:
                 if grid3 is not None and calcs % s.service_every == 0 and calcs > 0:
                     try:
                         grid3 = self._service_map(target, goal.target_room)
-                    except rospy.ServiceException as err:
+                    except (rospy.ServiceException, TaskAborted) as err:
                         rospy.logwarn_throttle(10.0, "low_level_planner: keeping the last "
                                                "object_probability_map (%s)" % err)
                 calcs += 1
