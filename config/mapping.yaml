@@ -27,10 +27,12 @@ map_switch:
 
 room_attributes:
   n_room: 2000                      # 5.5.7 (choice): cells of an unexplored room, Eq. 5.18
+                                    # (2D columns of resolution_3d, the unit of n_v)
   n_min: 200                        # 5.5.7 (choice): minimum unexplored cells, Eq. 5.18
   n_adj_corridor: 6.0               # 5.5.7: adjacent rooms of a corridor, Eq. 5.20
   n_adj_other: 1.2                  # 5.5.7: adjacent rooms of any other type, Eq. 5.20
   t_c: 0.5                          # 5.5.7 (choice): [s] search time per occupied cell, Eq. 5.22
+                                    # (occupied 2D columns of resolution_3d)
   t_room: 120.0                     # 5.5.7 (choice): [s] search time of an unexplored room
   t_min: 30.0                       # 5.5.7 (choice): [s] minimum for unexplored areas
   time_step: 10.0                   # 5.5.7 (choice): [s] time discretisation of Eq. 5.27
