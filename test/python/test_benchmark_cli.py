@@ -241,7 +241,13 @@ def test_slam_benchmark_sim_world_names_the_unreachable_room(tmp_path, capsys):
     assert set(s) == {"iou_free", "iou_occupied", "iou_occupied_tol1",
                       "occupied_precision_tol1", "free_precision", "coverage",
                       "final_pose_err_m", "final_yaw_err_deg", "odom_final_err_m",
-                      "path_length_m", "rooms_visited", "drive_completed", "particles"}
+                      "path_length_m", "path_err_mean_m", "path_err_aligned_mean_m",
+                      "scan_precision_aligned_tol1", "rooms_visited", "drive_completed",
+                      "particles"}
+    # the rigid alignment can only lower the mean path error
+    assert float(s["path_err_aligned_mean_m"]) <= float(s["path_err_mean_m"]) + 1e-4
+    # from the true poses every endpoint lies within a cell of a true obstacle
+    assert "100.0 % from the true poses" in text
     # den and nook are visited; the closed room has no doorway and is named
     assert s["rooms_visited"] == "2/3" and s["drive_completed"] == "1"
     assert "unreachable: closed" in text

@@ -262,3 +262,31 @@ def test_tour_squeezes_through_a_narrow_doorway_only_with_min_clearance():
     # column 25): |dx| <= 1 (sqrt(1 + 9) < 3.5 < sqrt(4 + 9)), columns 24-26; the steps
     # touching them are 23-24, 24-25, 25-26, 26-27: 0.4 m
     assert tour.narrow_m == pytest.approx(0.4)
+
+
+def test_align_rigid_recovers_a_known_transform():
+    from active_object_search.slam_eval.sim_drive import align_rigid
+    src = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 3.0]])
+    th = math.radians(30.0)
+    rot = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+    dst = src @ rot.T + np.array([0.5, -0.2])
+    theta, shift = align_rigid(src, dst)
+    assert theta == pytest.approx(th)
+    np.testing.assert_allclose(shift, [0.5, -0.2], atol=1e-12)
+
+
+def test_endpoint_precision_counts_endpoints_near_obstacles():
+    from active_object_search.slam_eval.sim_drive import endpoint_precision
+    gt = np.zeros((20, 20), dtype=np.int8)
+    gt[:, 15] = 100  # a wall at x = 1.5-1.6 m (cells of 0.1 m, origin 0)
+    angles = np.array([0.0, 0.0, math.pi / 2])
+    ranges = np.array([[1.25, 1.05, 0.5]])  # along x to 1.55 (wall) and 1.35; up to y 0.8
+    valid = np.array([[True, True, True]])
+    # endpoints (1.55, 0.3) in the wall cell, (1.35, 0.3) two cells off, (0.3, 0.8) far
+    p = endpoint_precision(np.array([[0.3, 0.3, 0.0]]), ranges, angles, valid, gt,
+                           np.zeros(2), 0.1)
+    assert p == pytest.approx(1 / 3)
+    # shifted 0.1 m to the right the second endpoint (1.45) is one cell off: counted
+    p = endpoint_precision(np.array([[0.4, 0.3, 0.0]]), ranges, angles, valid, gt,
+                           np.zeros(2), 0.1)
+    assert p == pytest.approx(2 / 3)

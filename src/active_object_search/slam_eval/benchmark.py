@@ -56,7 +56,8 @@ def parse_runner_output(text: str) -> dict[str, str]:
 
 SIM_KEYS = ("iou_free", "iou_occupied", "iou_occupied_tol1", "occupied_precision_tol1",
             "free_precision", "coverage", "final_pose_err_m", "final_yaw_err_deg",
-            "odom_final_err_m", "path_length_m")
+            "odom_final_err_m", "path_length_m", "path_err_mean_m", "path_err_aligned_mean_m",
+            "scan_precision_aligned_tol1")
 
 
 def print_sim_figures(f: dict, seed: int, wall: float) -> None:
@@ -74,7 +75,14 @@ def print_sim_figures(f: dict, seed: int, wall: float) -> None:
           f"of mapped walls within one cell of a true obstacle, {100 * f['free_precision']:.1f} % of "
           f"mapped free cells truly free; {100 * f['coverage']:.1f} % of the known truth mapped")
     print(f"final pose error: SLAM {f['final_pose_err_m']:.3f} m / {f['final_yaw_err_deg']:.2f} deg, "
-          f"odometry {f['odom_final_err_m']:.3f} m / {f['odom_final_yaw_err_deg']:.2f} deg", flush=True)
+          f"odometry {f['odom_final_err_m']:.3f} m / {f['odom_final_yaw_err_deg']:.2f} deg")
+    print(f"smoothed path vs truth: mean {f['path_err_mean_m']:.3f} m, max "
+          f"{f['path_err_max_m']:.3f} m; after the best rigid alignment (rotation "
+          f"{f['align_rot_deg']:.2f} deg, shift {f['align_shift_m']:.3f} m) mean "
+          f"{f['path_err_aligned_mean_m']:.3f} m; scan endpoints within one cell of a true "
+          f"obstacle: {100 * f['scan_precision_true_tol1']:.1f} % from the true poses, "
+          f"{100 * f['scan_precision_tol1']:.1f} % from the SLAM poses, "
+          f"{100 * f['scan_precision_aligned_tol1']:.1f} % aligned", flush=True)
 
 
 def world_files(folder: str, limit: int | None) -> list[Path]:

@@ -302,6 +302,34 @@ def map_iou(slam: np.ndarray, slam_origin: np.ndarray, gt: np.ndarray, gt_origin
     return out
 
 
+def align_rigid(src: np.ndarray, dst: np.ndarray) -> Tuple[float, np.ndarray]:
+    """The rotation (rad) and translation (2,) that best map the points ``src`` (N, 2)
+    onto ``dst`` (N, 2) in the least-squares sense (Kabsch / Umeyama without scale):
+    dst ~ R(theta) src + t."""
+    ca, cb = src.mean(axis=0), dst.mean(axis=0)
+    h = (src - ca).T @ (dst - cb)
+    theta = math.atan2(h[0, 1] - h[1, 0], h[0, 0] + h[1, 1])
+    c, s_ = math.cos(theta), math.sin(theta)
+    rot = np.array([[c, -s_], [s_, c]])
+    return theta, cb - rot @ ca
+
+
+def endpoint_precision(poses: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
+                       valid: np.ndarray, gt: np.ndarray, origin: np.ndarray,
+                       res: float) -> float:
+    """Share of the scan endpoints (beams ``valid``) placed from ``poses`` (N, 3) that fall
+    within one cell (3 x 3) of an obstacle of the ternary map ``gt``; endpoints outside
+    the map count as misses."""
+    near = ndi.binary_dilation(gt == 100, np.ones((3, 3), dtype=bool))
+    a = poses[:, 2:3] + angles[None, :]
+    ex = poses[:, 0:1] + ranges * np.cos(a)
+    ey = poses[:, 1:2] + ranges * np.sin(a)
+    cx = np.floor((ex[valid] - origin[0]) / res).astype(int)
+    cy = np.floor((ey[valid] - origin[1]) / res).astype(int)
+    inb = (cx >= 0) & (cy >= 0) & (cx < gt.shape[1]) & (cy < gt.shape[0])
+    return float(near[cy[inb], cx[inb]].sum() / max(1, len(cx)))
+
+
 def overlay_png(slam: np.ndarray, slam_origin: np.ndarray, gt: np.ndarray,
                 gt_origin: np.ndarray, res: float, truth: np.ndarray, out_png: Path,
                 scale: int = 3) -> None:
@@ -396,6 +424,27 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
     figures = map_iou(slam, np.array([mox, moy]), gt, gt_origin, res)
     out_dir.mkdir(parents=True, exist_ok=True)
     overlay_png(slam, np.array([mox, moy]), gt, gt_origin, res, log.truth, out_dir / png_name)
+    # the smoothed path against the truth, as it is and after the best rigid alignment
+    # (the map frame is fixed by the first scan only: an offset the filter settles on in
+    # the first metres moves the whole map, which the world-frame figures count)
+    idx = traj[:, 0].astype(int)
+    slam_p, true_p = traj[:, 2:5], log.truth[idx]
+    figures["path_err_mean_m"] = float(np.mean(np.hypot(*(slam_p[:, :2] - true_p[:, :2]).T)))
+    figures["path_err_max_m"] = float(np.max(np.hypot(*(slam_p[:, :2] - true_p[:, :2]).T)))
+    theta, shift = align_rigid(slam_p[:, :2], true_p[:, :2])
+    c, s_ = math.cos(theta), math.sin(theta)
+    aligned = np.column_stack([slam_p[:, :2] @ np.array([[c, s_], [-s_, c]]) + shift,
+                               slam_p[:, 2] + theta])
+    figures["align_rot_deg"] = math.degrees(theta)
+    figures["align_shift_m"] = float(np.hypot(*shift))
+    figures["path_err_aligned_mean_m"] = float(
+        np.mean(np.hypot(*(aligned[:, :2] - true_p[:, :2]).T)))
+    angles = np.radians(lid.angle_min_deg + lid.increment_deg * np.arange(log.ranges.shape[1]))
+    rng_ = log.ranges[idx]
+    valid = (rng_ > lid.range_min) & (rng_ < lid.range_max - 0.01)
+    for key, poses in (("scan_precision_true_tol1", true_p), ("scan_precision_tol1", slam_p),
+                       ("scan_precision_aligned_tol1", aligned)):
+        figures[key] = endpoint_precision(poses, rng_, angles, valid, gt, gt_origin, res)
     last = traj[-1]
     i_last = int(last[0])
     # final pose: last processed pose + odometry since (the forward fill-in)
