@@ -1,5 +1,7 @@
 #include "active_object_search/hybrid_map/grid_paths.h"
 
+#include "active_object_search/hybrid_map/room_snapshot.h"
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -44,8 +46,11 @@ PathGrid inflatedFreeSpace(const slam::TernaryMap& nav, double robot_radius) {
 
 long nearestPassable(const PathGrid& g, double x, double y, double max_radius) {
   if (g.passable.empty()) return -1;
-  const int cx = static_cast<int>(std::floor((x - g.origin_x) / g.resolution));
-  const int cy = static_cast<int>(std::floor((y - g.origin_y) / g.resolution));
+  int cx = 0, cy = 0;
+  if (!cellCoordinate(x, g.origin_x, g.resolution, &cx) ||
+      !cellCoordinate(y, g.origin_y, g.resolution, &cy) || !(max_radius >= 0.0) ||
+      !std::isfinite(max_radius))
+    return -1;
   const int r = static_cast<int>(std::ceil(max_radius / g.resolution));
   long best = -1;
   double best_d2 = max_radius * max_radius;

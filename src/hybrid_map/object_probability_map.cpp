@@ -139,8 +139,11 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
                                 std::to_string(room.room_types.size()) + " values, expected " +
                                 std::to_string(ncells * kNumRoomTypes));
   const VoxelGridGeometry& geo = room.voxels;
-  if (geo.numVoxels() > 0 && !(geo.resolution > 0.0))
-    throw std::invalid_argument(who + ": voxel resolution must be > 0");
+  if (geo.numVoxels() > 0 && !(geo.resolution > 0.0 && std::isfinite(geo.resolution)))
+    throw std::invalid_argument(who + ": voxel resolution must be finite and > 0");
+  if (!std::isfinite(geo.origin_x) || !std::isfinite(geo.origin_y) ||
+      !std::isfinite(geo.origin_z))
+    throw std::invalid_argument(who + ": voxel grid origin is not finite");
   if (geo.numVoxels() > std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument(who + ": voxel grid too large for 32-bit indexes");
 
@@ -198,8 +201,10 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
       if (ncells == 0 || !(nav.resolution > 0.0)) continue;
       const double cx = geo.origin_x + (x + 0.5) * geo.resolution;
       const double cy = geo.origin_y + (y + 0.5) * geo.resolution;
-      const int ix = static_cast<int>(std::floor((cx - nav.origin_x) / nav.resolution));
-      const int iy = static_cast<int>(std::floor((cy - nav.origin_y) / nav.resolution));
+      int ix = -1, iy = -1;
+      if (!cellCoordinate(cx, nav.origin_x, nav.resolution, &ix) ||
+          !cellCoordinate(cy, nav.origin_y, nav.resolution, &iy))
+        continue;
       if (ix < 0 || iy < 0 || ix >= nav.width || iy >= nav.height) continue;
       const std::size_t c = static_cast<std::size_t>(iy) * nav.width + ix;
       if (!region.in_room[c]) continue;

@@ -171,7 +171,8 @@ RoomAttributes computeRoomAttributes(const RoomSnapshot& room, const RoomRegion&
       if (cell >= 0 && !dist.empty() && std::isfinite(dist[static_cast<std::size_t>(cell)]))
         return dist[static_cast<std::size_t>(cell)];
       ++a.unreachable_paths;
-      return std::hypot(x - doorways[i].pose.x, y - doorways[i].pose.y);
+      const double straight = std::hypot(x - doorways[i].pose.x, y - doorways[i].pose.y);
+      return std::isfinite(straight) ? straight : 0.0;
     };
     a.to_doorway_times[i] = length(centre, cx, cy) / options.average_velocity;
     for (std::size_t j = i + 1; j < k; ++j) {

@@ -44,18 +44,21 @@ RoomRegion computeRoomRegion(const RoomSnapshot& room, const ObjectProbabilityOp
   const std::size_t n = seen.size();
   region.in_room.assign(n, 0);
   if (n == 0) return region;
-  if (!(nav.resolution > 0.0))
+  if (!(nav.resolution > 0.0) || !std::isfinite(nav.resolution) ||
+      !std::isfinite(nav.origin_x) || !std::isfinite(nav.origin_y))
     throw std::invalid_argument("room " + std::to_string(room.room_id) +
-                                ": navigation resolution must be > 0");
+                                ": navigation resolution must be finite and > 0, origin finite");
   const double res = nav.resolution;
   auto centre = [&](int ix, int iy) {
     return std::pair<double, double>{nav.origin_x + (ix + 0.5) * res,
                                      nav.origin_y + (iy + 0.5) * res};
   };
+  // false for a non-finite or absurdly distant position (cell untouched)
   auto cellOf = [&](double x, double y, int* ix, int* iy) {
-    *ix = static_cast<int>(std::floor((x - nav.origin_x) / res));
-    *iy = static_cast<int>(std::floor((y - nav.origin_y) / res));
-    return *ix >= 0 && *iy >= 0 && *ix < w && *iy < h;
+    return cellCoordinate(x, nav.origin_x, res, ix) && cellCoordinate(y, nav.origin_y, res, iy);
+  };
+  auto finitePose = [](const Pose2& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
   };
 
   // Virtual walls across the doorways (two cells thick, so 4-connected fills stop).
@@ -64,8 +67,9 @@ RoomRegion computeRoomRegion(const RoomSnapshot& room, const ObjectProbabilityOp
   for (const SnapshotDoorway& d : room.doorways) {
     const double reach = hw + 2.0 * res;
     int x0, y0, x1, y1;
-    cellOf(d.pose.x - reach, d.pose.y - reach, &x0, &y0);
-    cellOf(d.pose.x + reach, d.pose.y + reach, &x1, &y1);
+    if (!finitePose(d.pose) || !cellOf(d.pose.x - reach, d.pose.y - reach, &x0, &y0) ||
+        !cellOf(d.pose.x + reach, d.pose.y + reach, &x1, &y1))
+      continue;
     for (int iy = std::max(0, y0); iy <= std::min(h - 1, y1); ++iy)
       for (int ix = std::max(0, x0); ix <= std::min(w - 1, x1); ++ix) {
         const auto c = centre(ix, iy);
@@ -81,9 +85,11 @@ RoomRegion computeRoomRegion(const RoomSnapshot& room, const ObjectProbabilityOp
   // Seeds inside the room.
   std::vector<Pose2> seeds;
   for (const SnapshotDoorway& d : room.doorways)
-    seeds.push_back(slam::compose(d.pose, Pose2{-options.doorway_seed_offset, 0.0, 0.0}));
-  bool robot_inside = true;
+    if (finitePose(d.pose))
+      seeds.push_back(slam::compose(d.pose, Pose2{-options.doorway_seed_offset, 0.0, 0.0}));
+  bool robot_inside = finitePose(room.robot_pose);
   for (const SnapshotDoorway& d : room.doorways) {
+    if (!finitePose(d.pose)) continue;
     const Pose2 r = slam::relative(d.pose, room.robot_pose);
     if (r.x > 0.0 && std::hypot(r.x, r.y) < 1.5) robot_inside = false;
   }
@@ -93,7 +99,7 @@ RoomRegion computeRoomRegion(const RoomSnapshot& room, const ObjectProbabilityOp
   const int search = static_cast<int>(std::ceil(0.5 / res));
   for (const Pose2& s : seeds) {
     int sx, sy;
-    cellOf(s.x, s.y, &sx, &sy);
+    if (!cellOf(s.x, s.y, &sx, &sy)) continue;
     // The nearest passable cell within 0.5 m (square rings).
     bool found = false;
     for (int ring = 0; ring <= search && !found; ++ring)

@@ -12,6 +12,16 @@ namespace hybrid_map {
 
 using slam::Pose2;
 
+namespace {
+
+void requireFinite(const Pose2& p, const char* what) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta))
+    throw std::invalid_argument(std::string("TopologicalMap: ") + what +
+                                " pose is not finite");
+}
+
+}  // namespace
+
 TopologicalMap::TopologicalMap(const TopologyOptions& options) : options_(options) {
   options_.validate();
   Room start;
@@ -83,6 +93,7 @@ std::optional<Pose2> TopologicalMap::roomTransform(int from, int to) const {
 
 AddDoorwayResult TopologicalMap::addDoorway(int room_id, const Pose2& pose) {
   room(room_id);
+  requireFinite(pose, "new doorway");
   AddDoorwayResult result;
   // Beyond the thesis: does the doorway close a loop? Its flipped pose, carried through
   // the chain of room transforms into another room B, must match a doorway of B that still
@@ -162,6 +173,7 @@ void TopologicalMap::removeRoom(int id) {
 }
 
 void TopologicalMap::updateDoorwayPose(int doorway_id, int room_id, const Pose2& pose) {
+  requireFinite(pose, "refined doorway");
   const int other = otherRoom(doorway_id, room_id);
   Doorway& d = doorways_[static_cast<std::size_t>(doorway_id)];
   (d.room1 == room_id ? d.pose1 : d.pose2) = pose;

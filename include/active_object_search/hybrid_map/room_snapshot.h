@@ -4,6 +4,7 @@
 // mapping goes on. Plain data only (no ROS, no OctoMap types): the owner converts.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -18,6 +19,16 @@ namespace hybrid_map {
 /// (data/coco_classes.txt rows flagged 1).
 constexpr int kNumRoomTypes = 60;
 constexpr int kNumObjects = 61;
+
+/// The cell coordinate floor((v - origin) / resolution) of a position on one grid axis;
+/// false (and *cell untouched) for a non-finite position or one more than 1e8 cells away,
+/// so NaN or absurd poses never reach an int conversion.
+inline bool cellCoordinate(double v, double origin, double resolution, int* cell) {
+  const double c = std::floor((v - origin) / resolution);
+  if (!std::isfinite(c) || std::fabs(c) > 1e8) return false;
+  *cell = static_cast<int>(c);
+  return true;
+}
 
 /// Geometry of a 3D voxel grid (the OctoMap / Object-Map resolution, thesis 5.5.2).
 /// Voxel (x, y, z) has flat index x + size_x * (y + size_y * z) (the layout of

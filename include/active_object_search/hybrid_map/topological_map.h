@@ -49,7 +49,7 @@ class TopologicalMap {
   /// facing out of it. Creates the unvisited room behind it whose frame coincides with
   /// `room`'s (the doorway there is the flipped pose, so Eq. 5.16 is the identity until
   /// the doorway pose is refined), or closes a loop (see AddDoorwayResult). Throws
-  /// std::out_of_range for an unknown room.
+  /// std::out_of_range for an unknown room, std::invalid_argument for a non-finite pose.
   AddDoorwayResult addDoorway(int room, const slam::Pose2& pose);
 
   /// The doorway map of `room` refined the pose of `doorway` (running average, 6.5.2).

@@ -193,6 +193,14 @@ TEST(RoomRegion, DoorwayBoundsTheRoom) {
   const hm::RoomRegion r2 = hm::computeRoomRegion(s, hm::ObjectProbabilityOptions());
   EXPECT_TRUE(in(r2, 3, 10));
   EXPECT_FALSE(in(r2, 15, 10));
+  // A NaN robot pose is no seed (the doorway seeds the room); a NaN doorway is skipped.
+  s.robot_pose = Pose2{std::nan(""), 1.0, 0.0};
+  s.doorways.push_back({1, Pose2{std::nan(""), 0.0, 0.0}});
+  const hm::RoomRegion rn = hm::computeRoomRegion(s, hm::ObjectProbabilityOptions());
+  EXPECT_TRUE(in(rn, 3, 10));
+  EXPECT_FALSE(in(rn, 15, 10));
+  s.robot_pose = Pose2{1.4, 1.0, 0.0};
+  s.doorways.pop_back();
   // Without doorways the robot seeds, and the opening lets the fill through.
   s.doorways.clear();
   const hm::RoomRegion r3 = hm::computeRoomRegion(s, hm::ObjectProbabilityOptions());

@@ -46,6 +46,9 @@ TEST(Topology, NewDoorwayMakesUnvisitedRoomBehindItAtOnce) {
   expectPose(map.doorway(0).pose2, 2.1, 1.0, 0.25 + M_PI);
   EXPECT_EQ(map.numAdjacentRooms(0), 1);
   EXPECT_THROW(map.addDoorway(5, Pose2{}), std::out_of_range);
+  EXPECT_THROW(map.addDoorway(0, Pose2{std::nan(""), 0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(map.updateDoorwayPose(0, 0, Pose2{0.0, 0.0, INFINITY}), std::invalid_argument);
+  EXPECT_EQ(map.numDoorways(), 1);
 }
 
 TEST(RoomTransform, Eq516HandComputedAndRoundTrip) {
