@@ -36,3 +36,42 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_mapping_core aos_mapping)
   endif()
 endif()
+
+# ---- ROS side: the pipeline shared by the node and the offline runner ----------------------
+# librosbag straight from its library (its CMake config pulls in packages that are not
+# there): the C++ API is header + librosbag / librosbag_storage
+find_library(AOS_ROSBAG_LIBRARY rosbag)
+find_library(AOS_ROSBAG_STORAGE_LIBRARY rosbag_storage)
+find_path(AOS_ROSBAG_INCLUDE_DIR rosbag/bag.h)
+# Debian's rosbag/bag.h includes pluginlib/class_loader.hpp, which Debian ships in the
+# ROS 2 layout (/usr/include/<pkg>/<pkg>/...) together with the headers it needs
+set(AOS_ROSBAG_EXTRA_INCLUDES)
+foreach(pkg pluginlib class_loader rcpputils ament_index_cpp rcutils)
+  if(IS_DIRECTORY /usr/include/${pkg}/${pkg})
+    list(APPEND AOS_ROSBAG_EXTRA_INCLUDES /usr/include/${pkg})
+  endif()
+endforeach()
+add_library(aos_mapping_ros
+  src/mapping/mapping_pipeline.cpp
+  src/slam/ros_conversion.cpp)
+target_include_directories(aos_mapping_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/slam
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mapping ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(aos_mapping_ros aos_mapping ${catkin_LIBRARIES})
+add_dependencies(aos_mapping_ros ${PROJECT_NAME}_generate_messages_cpp)
+
+add_executable(mapping_node
+  src/mapping/mapping_node_main.cpp
+  src/mapping/mapping_node.cpp)
+target_link_libraries(mapping_node aos_mapping_ros ${catkin_LIBRARIES})
+target_compile_definitions(mapping_node PRIVATE AOS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(AOS_ROSBAG_LIBRARY AND AOS_ROSBAG_STORAGE_LIBRARY AND AOS_ROSBAG_INCLUDE_DIR)
+  add_executable(mapping_offline src/mapping/mapping_offline_main.cpp)
+  target_include_directories(mapping_offline PRIVATE ${AOS_ROSBAG_INCLUDE_DIR}
+    ${AOS_ROSBAG_EXTRA_INCLUDES})
+  target_link_libraries(mapping_offline aos_mapping_ros ${AOS_ROSBAG_LIBRARY}
+    ${AOS_ROSBAG_STORAGE_LIBRARY} ${catkin_LIBRARIES})
+  target_compile_definitions(mapping_offline PRIVATE AOS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+else()
+  message(WARNING "rosbag (librosbag-dev) not found: mapping_offline is not built")
+endif()

@@ -21,6 +21,27 @@ mapping:
   doorway_block_half_width: 0.6     # 6.5.2 (choice): [m] virtual wall across a doorway
   samples_per_image: 1000           # 5.4.1 (choice): depth samples per VisionResult
 
+# The C++ mapping node's own values (mapping_node, mapping_offline; docs/mapping.md):
+# keys the Python side does not read. Costs behind the choices are in docs/mapping.md.
+mapping_node:
+  particles: 10                     # 4.3 (choice, measured): overrides mapping.particles for the node
+  cloud_interval: 0.4               # 6.5.2 (choice, measured): [s] clouds closer in time are skipped
+  vision_interval: 0.4              # 6.5.2 (choice, measured): [s] vision results closer in time are skipped
+  downsample_leaf: 0.1              # 6.5.2 (choice): [m] voxel grid of the cloud downsampling
+  max_points: 500                   # 6.5.2 (choice, measured): points per cloud after downsampling
+  robot_height: 1.1                 # 5.5.1 (choice, figure 5.4): [m] obstacles below are projected down
+  cloud_max_range: 3.5              # 5.2: [m] rays cut at the camera range
+  room_type_hfov: 1.0122909661567112  # 5.2: [rad] view cone of Eq. 5.9, the camera's 58 deg
+  room_type_cap: 0.8                # 7.2.2: saturation of the most likely room type
+  doorway_orientation_weight: 0.5   # 5.5.4 (choice): [m/rad] angle difference in the association cost
+  occ_thresh_2d: 0.25               # 5.5.1: SLAM grid hits/visits above it are obstacles (slam_gmapping)
+  map_update_interval: 1.0          # 6.5.2 (choice): [s] between /map publications
+
+# slam_gmapping parameters of the node's RBPF (as launch/slam.launch sets them for slam_node).
+mapping_slam:
+  maxRange: 4.0                     # 5.2: URG-04LX range
+  maxUrange: 3.9                    # beams at full range only clear space
+
 map_switch:
   beyond_threshold: 0.2             # 6.5.2: [m] robot x in the doorway frame must exceed it
   max_distance: 1.0                 # 6.5.2: [m] and its distance to the doorway stay below

@@ -7,7 +7,6 @@
 //   mapping_benchmark_core [--particles N] [--seconds S] [--leaf M] [--max-points N]
 //                          [--kb FILE] [--seed S]
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include <string>
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include "active_object_search/mapping/cloud_preparation.h"
 #include "active_object_search/mapping/room_mapper.h"
@@ -143,14 +143,20 @@ int main(int argc, char** argv) {
   so.seed = static_cast<std::uint64_t>(seed);
   RoomMapper mapper(o, so, std::make_shared<RoomTypeSensorModel>(loadRoomTypeSensorModel(kb)));
   const Rigid3 base_from_camera = baseFromCamera();
+  ParticleMaps probe = mapper.maps(0);
   std::mt19937 rng(static_cast<unsigned>(seed));
-  using clock = std::chrono::steady_clock;
-  double t_scan = 0, t_prep = 0, t_cloud = 0, t_vision = 0, t_nav = 0;
+  // CPU time of this thread: the figures say what one core needs, whatever else runs
+  struct clock {
+    static double now() {
+      timespec ts;
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return ts.tv_sec + 1e-9 * ts.tv_nsec;
+    }
+  };
+  double t_scan = 0, t_prep = 0, t_cloud = 0, t_vision = 0, t_nav = 0, t_obj = 0, t_rt = 0;
   std::size_t scans = 0, processed = 0, clouds = 0, visions = 0, input_pts = 0, kept = 0,
               occ_cells = 0, free_cells = 0, vision_cells = 0, copies = 0;
-  auto secs = [](clock::time_point a, clock::time_point b) {
-    return std::chrono::duration<double>(b - a).count();
-  };
+  auto secs = [](double a, double b) { return b - a; };
   // a loop around the table: 0.2 m/s, turning 0.15 rad/s
   slam::Pose2 pose{0.0, -1.2, 0.0};
   const double dt = 0.1;
@@ -199,6 +205,19 @@ int main(int argc, char** argv) {
     vision_cells += mapper.processVision(vi, stamp, odom);
     b = clock::now();
     t_vision += secs(a, b);
+    {  // the two halves of a vision update, on a probe map of its own (never shared)
+      ParticleMaps& copy = probe;
+      ObjectSamples os;
+      os.probabilities = vi.probabilities;
+      for (const Point3& q : vi.positions) os.positions.push_back(fromPose2(pose).apply(q));
+      const double c0 = clock::now();
+      copy.objects.updateMaps(os);
+      const double c1 = clock::now();
+      copy.room_types.updateMaps(vi.room_type_probabilities, {pose.x, pose.y, pose.theta});
+      const double c2 = clock::now();
+      t_obj += c1 - c0;
+      t_rt += c2 - c1;
+    }
     ++visions;
     if (k % 10 == 0) {  // the navigation map of the best particle, 1 Hz
       a = clock::now();
@@ -220,8 +239,10 @@ int main(int argc, char** argv) {
               double(free_cells) / clouds / particles, copies);
   std::printf("best particle: %zu octree leaves, %.1f MB octree, %zu object-map cells\n",
               best.octo.leafCount(), best.octo.memoryUsage() / 1e6, best.objects.touchedCells());
-  std::printf("time: scans %.2f s, cloud preparation %.2f s, 3D update %.2f s, vision %.2f s, "
+  std::printf("CPU time (one thread): scans %.2f s, cloud preparation %.2f s, 3D update %.2f s, vision %.2f s, "
               "navigation map %.2f s\n", t_scan, t_prep, t_cloud, t_vision, t_nav);
+  std::printf("vision parts (an unshared map): object maps %.3f ms, room-type map %.3f ms\n",
+              1e3 * t_obj / visions, 1e3 * t_rt / visions);
   std::printf("particles=%d cloud_ms_per_particle=%.3f vision_ms_per_particle=%.3f "
               "scan_ms=%.2f points_per_cloud=%.0f realtime_factor=%.2f peak_rss_mb=%.0f\n",
               particles, 1e3 * t_cloud / clouds / particles, 1e3 * t_vision / visions / particles,

@@ -1,5 +1,6 @@
 #include "active_object_search/mapping/object_map.h"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -37,16 +38,20 @@ bool ObjectMap::touched(const VoxelKey& k) const {
 }
 
 void ObjectMap::set(const VoxelKey& k, double v) {
-  std::shared_ptr<Block>& b = blocks_[blockKey(k)];
+  float& cell = writableBlock(blockKey(k))->v[cellIndex(k)];
+  if (std::isnan(cell)) ++touched_;
+  cell = static_cast<float>(v);
+}
+
+ObjectMap::Block* ObjectMap::writableBlock(std::uint64_t key) {
+  std::shared_ptr<Block>& b = blocks_[key];
   if (!b) {
     b = std::make_shared<Block>();
     b->v.fill(std::numeric_limits<float>::quiet_NaN());
   } else if (b.use_count() > 1) {
     b = std::make_shared<Block>(*b);
   }
-  float& cell = b->v[cellIndex(k)];
-  if (std::isnan(cell)) ++touched_;
-  cell = static_cast<float>(v);
+  return b.get();
 }
 
 void ObjectMap::forEach(const std::function<void(const VoxelKey&, double)>& f) const {
@@ -117,11 +122,22 @@ std::size_t ObjectMapper::updateMaps(const ObjectSamples& s) {
     }
   }
   if (cells.empty()) return 0;
+  // cells of one block next to each other: one block lookup per block and class
+  std::sort(cells.begin(), cells.end(), [](const CellModel& a, const CellModel& b) {
+    const int ax = a.key.x >> 2, ay = a.key.y >> 2, az = a.key.z >> 2;
+    const int bx = b.key.x >> 2, by = b.key.y >> 2, bz = b.key.z >> 2;
+    return ax != bx ? ax < bx : (ay != by ? ay < by : az < bz);
+  });
+  std::vector<VoxelKey> keys;
+  keys.reserve(cells.size());
+  for (const CellModel& c : cells) keys.push_back(c.key);
   for (int o = 0; o < kObjectClasses; ++o) {
     std::shared_ptr<ObjectMap>& m = maps_[o];
     if (m.use_count() > 1) m = std::make_shared<ObjectMap>(*m);  // shares the blocks
-    for (const CellModel& c : cells)
-      m->set(c.key, objectMapUpdate(m->value(c.key), c.ism[o], options_.prior));  // Eq. 5.3
+    const double prior = options_.prior;
+    m->update(keys, [&](std::size_t i, double prev) {
+      return objectMapUpdate(prev, cells[i].ism[o], prior);  // Eq. 5.3
+    });
   }
   return cells.size();
 }

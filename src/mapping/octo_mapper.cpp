@@ -41,10 +41,9 @@ OctoUpdateStats OctoMapper::processCloud(const PreparedCloud& cloud, const Rigid
   free_cells.insert(ground_end.begin(), ground_end.end());  // ground ends clear, never occupy
   for (const octomap::OcTreeKey& k : occupied_cells) {
     free_cells.erase(k);  // a voxel holding an obstacle point is occupied (octomap_server)
-    tree_->updateNode(k, true, true);
+    tree_->updateNode(k, true);  // inner nodes updated on the way (no full-tree pass)
   }
-  for (const octomap::OcTreeKey& k : free_cells) tree_->updateNode(k, false, true);
-  tree_->updateInnerOccupancy();
+  for (const octomap::OcTreeKey& k : free_cells) tree_->updateNode(k, false);
   stats.occupied_cells = occupied_cells.size();
   stats.free_cells = free_cells.size();
   return stats;

@@ -78,17 +78,17 @@ std::vector<double> roomTypeInverseSensorModel(const std::vector<double>& img,
 
 void roomTypeUpdate(float* p, const double* ism, int n, double prior) {  // Eq. 5.7, 5.8
   double z = 0.0;
-  std::vector<double> post(static_cast<std::size_t>(n));
-  for (int r = 0; r < n; ++r) {
-    post[r] = ism[r] * p[r] / prior;
-    z += post[r];
-  }
+  const double inv_prior = 1.0 / prior;
+  for (int r = 0; r < n; ++r) z += ism[r] * p[r] * inv_prior;
   if (!(z > 0.0)) return;  // no type supported at all: keep the old distribution
-  for (int r = 0; r < n; ++r) p[r] = static_cast<float>(post[r] / z);
+  const double k = inv_prior / z;
+  for (int r = 0; r < n; ++r) p[r] = static_cast<float>(ism[r] * p[r] * k);
 }
 
 void applySaturationCap(float* p, int n, double cap) {  // 7.2.2
-  const int best = static_cast<int>(std::max_element(p, p + n) - p);
+  int best = 0;
+  for (int r = 1; r < n; ++r)
+    if (p[r] > p[best]) best = r;
   if (!(p[best] > cap)) return;
   double rest = 0.0;
   for (int r = 0; r < n; ++r)
@@ -108,12 +108,15 @@ std::vector<std::pair<int, int>> viewConeCells(double x, double y, double yaw, d
   const int x1 = static_cast<int>(std::floor((x + range) / res));
   const int y0 = static_cast<int>(std::floor((y - range) / res));
   const int y1 = static_cast<int>(std::floor((y + range) / res));
-  const double half = 0.5 * hfov, r2 = range * range;
+  // |angle(d) - yaw| <= hfov / 2  <=>  d . h >= |d| cos(hfov / 2)  (hfov <= 2 pi)
+  const double r2 = range * range, cos_half = std::cos(0.5 * hfov);
+  const double hx = std::cos(yaw), hy = std::sin(yaw);
   for (int iy = y0; iy <= y1; ++iy)
     for (int ix = x0; ix <= x1; ++ix) {
       const double dx = (ix + 0.5) * res - x, dy = (iy + 0.5) * res - y;
-      if (dx * dx + dy * dy > r2) continue;
-      if (std::fabs(slam::wrapAngle(std::atan2(dy, dx) - yaw)) > half) continue;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 > r2) continue;
+      if (dx * hx + dy * hy < std::sqrt(d2) * cos_half) continue;
       cells.emplace_back(ix, iy);
     }
   return cells;

@@ -16,7 +16,7 @@ struct OctoMapperOptions {
   double robot_height = 1.1;         ///< [m] points above it only clear; projection limit
   double max_range = 3.5;            ///< [m] rays are cut here (camera range, 5.2)
   double downsample_leaf = 0.1;      ///< [m] voxel grid of the cloud downsampling
-  int max_points = 2000;             ///< points kept per cloud after downsampling
+  int max_points = 500;              ///< points kept per cloud after downsampling
   double prob_hit = 0.7;             ///< liboctomap sensor model (octomap_server defaults)
   double prob_miss = 0.4;
   double clamp_min = 0.12;

@@ -61,6 +61,24 @@ class ObjectMap {
   bool touched(const VoxelKey& k) const;
   /// Writes one cell (copies a shared block first).
   void set(const VoxelKey& k, double v);
+  /// f(value) -> new value for each of `keys` (prior where untouched); one block lookup per
+  /// run of keys in the same block (keys sorted by block make that one per block).
+  template <typename F>
+  void update(const std::vector<VoxelKey>& keys, F f) {
+    std::uint64_t last = ~0ull;
+    Block* block = nullptr;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::uint64_t bk = blockKey(keys[i]);
+      if (bk != last || block == nullptr) {
+        block = writableBlock(bk);
+        last = bk;
+      }
+      float& cell = block->v[cellIndex(keys[i])];
+      const bool fresh = std::isnan(cell);
+      cell = static_cast<float>(f(i, fresh ? prior_ : static_cast<double>(cell)));
+      touched_ += fresh;
+    }
+  }
   /// Every touched cell.
   void forEach(const std::function<void(const VoxelKey&, double)>& f) const;
   std::size_t touchedCells() const { return touched_; }
@@ -74,6 +92,7 @@ class ObjectMap {
     std::array<float, kSize * kSize * kSize> v;
   };
   static std::uint64_t blockKey(const VoxelKey& k);
+  Block* writableBlock(std::uint64_t key);  // creates, or copies a shared block
   static int cellIndex(const VoxelKey& k) {
     return ((k.z & kMask) << (2 * kBits)) | ((k.y & kMask) << kBits) | (k.x & kMask);
   }

@@ -1,0 +1,188 @@
+#include "mapping_node.h"
+
+#include <stdexcept>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/TransformStamped.h>
+
+#include "active_object_search/slam/slam_options.h"
+#include "ros_conversion.h"
+
+namespace aos {
+namespace mapping {
+namespace {
+
+std::string xmlToString(XmlRpc::XmlRpcValue& v, const std::string& name) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeInt: return std::to_string(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      char b[64];
+      std::snprintf(b, sizeof b, "%.17g", static_cast<double>(v));
+      return b;
+    }
+    case XmlRpc::XmlRpcValue::TypeBoolean: return static_cast<bool>(v) ? "1" : "0";
+    case XmlRpc::XmlRpcValue::TypeString: return static_cast<std::string>(v);
+    default: throw std::invalid_argument("parameter " + name + " must be a number or a string");
+  }
+}
+
+}  // namespace
+
+MappingNodeOptions readMappingNodeOptions(const ros::NodeHandle& pnh) {
+  MappingNodeOptions o;
+  o.room_type_model = std::string(AOS_SOURCE_DIR) + "/data/kb/room_type_sensor_model.csv";
+  o.slam.matcher.max_urange = 80.0;  // slam_gmapping's default, cut to maxRange at the first scan
+  std::map<std::string, std::map<std::string, std::string>> yaml;
+  for (const char* section : {"mapping", "mapping_node", "mapping_slam"}) {
+    XmlRpc::XmlRpcValue v;
+    if (!pnh.getParam(section, v)) continue;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+      throw std::invalid_argument(std::string("parameter ~") + section + " must be a dictionary");
+    for (auto& kv : v) yaml[section][kv.first] = xmlToString(kv.second, std::string(section) + "/" + kv.first);
+  }
+  applyYaml(yaml, &o);
+  // single private parameters override the sections
+  for (const char* name : {"base_frame", "odom_frame", "map_frame", "room_type_model",
+                           "cloud_interval", "vision_interval", "map_update_interval",
+                           "transform_publish_period", "tf_delay"}) {
+    XmlRpc::XmlRpcValue v;
+    if (pnh.getParam(name, v)) setNodeOption(&o, name, xmlToString(v, name));
+  }
+  int particles;
+  if (pnh.getParam("particles", particles)) setMappingOption(&o.mapping, "particles", particles);
+  int seed;
+  if (pnh.getParam("seed", seed)) o.slam.seed = static_cast<std::uint64_t>(seed);
+  for (const std::string& name : slam::slamOptionNames()) {
+    if (name == "particles") continue;
+    double v;
+    if (!pnh.getParam(name, v)) continue;
+    slam::setSlamOption(&o.slam, name, v);
+    if (name == "maxRange") o.max_range_set = true;
+  }
+  return o;
+}
+
+template <typename M, typename F>
+void MappingNode::subscribe(Input<M>* in, const std::string& topic, F callback) {
+  in->sub = std::make_unique<message_filters::Subscriber<M>>(nh_, topic, 5);
+  in->filter = std::make_unique<tf2_ros::MessageFilter<M>>(*in->sub, tf_buffer_,
+                                                           options_.odom_frame, 10, nh_);
+  in->filter->registerCallback(callback);
+  in->filter->registerFailureCallback(
+      [this, topic](const typename M::ConstPtr& m, tf2_ros::filter_failure_reasons::FilterFailureReason) {
+        const std::size_t n = pipeline_.drop("no_tf");
+        ROS_WARN_THROTTLE(5.0, "mapping_node: no tf %s -> %s at a %s message's stamp %.3f, dropped "
+                          "(%zu so far)", options_.odom_frame.c_str(), m->header.frame_id.c_str(),
+                          topic.c_str(), m->header.stamp.toSec(), n);
+      });
+}
+
+MappingNode::MappingNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh), private_nh_(private_nh), options_(readMappingNodeOptions(private_nh)),
+      pipeline_(options_), tf_listener_(tf_buffer_) {
+  map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  slam_map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("mapping/slam_map", 1, true);
+  doorways_pub_ = nh_.advertise<geometry_msgs::PoseArray>("mapping/doorways", 1, true);
+  diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  subscribe(&scan_in_, "scan_filtered", [this](const sensor_msgs::LaserScan::ConstPtr& m) {
+    pipeline_.handleScan(*m, tf_buffer_);
+  });
+  subscribe(&cloud_in_, "main_camera/depth_registered/points",
+            [this](const sensor_msgs::PointCloud2::ConstPtr& m) { cloudCallback(m); });
+  subscribe(&vision_in_, "vision/result",
+            [this](const active_object_search::VisionResult::ConstPtr& m) {
+              pipeline_.handleVision(*m, tf_buffer_);
+            });
+  subscribe(&doorway_in_, "door_detection/doorways",
+            [this](const geometry_msgs::PoseArray::ConstPtr& m) {
+              pipeline_.handleDoorways(*m, tf_buffer_);
+            });
+  cloud_thread_ = std::thread([this] { cloudThread(); });
+  map_timer_ = nh_.createTimer(ros::Duration(std::max(options_.map_update_interval, 0.05)),
+                               &MappingNode::publishMaps, this);
+  // map -> odom and /diagnostics from their own queue and thread (slam_gmapping #86)
+  if (options_.transform_publish_period > 0.0) {
+    ros::TimerOptions to(ros::Duration(options_.transform_publish_period),
+                         [this](const ros::TimerEvent& e) { publishTransform(e); }, &tf_queue_);
+    tf_timer_ = nh_.createTimer(to);
+  }
+  ros::TimerOptions dopt(ros::Duration(1.0),
+                         [this](const ros::TimerEvent& e) { publishDiagnostics(e); }, &tf_queue_);
+  diagnostics_timer_ = nh_.createTimer(dopt);
+  tf_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &tf_queue_);
+  tf_spinner_->start();
+  ROS_INFO("mapping_node: %d particles, 3D %.2f m voxels, clouds every %.2f s, vision every %.2f s",
+           options_.mapping.particles, options_.mapping.octo.resolution, options_.cloud_interval,
+           options_.vision_interval);
+}
+
+MappingNode::~MappingNode() {
+  {
+    std::lock_guard<std::mutex> lock(slot_mutex_);
+    stop_ = true;
+  }
+  slot_cv_.notify_all();
+  if (cloud_thread_.joinable()) cloud_thread_.join();
+}
+
+void MappingNode::spin() { ros::spin(); }
+
+void MappingNode::cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& cloud) {
+  {
+    std::lock_guard<std::mutex> lock(slot_mutex_);
+    slot_ = cloud;  // a cloud still waiting is replaced: the 3D mapping is busy (6.5.2)
+  }
+  slot_cv_.notify_one();
+}
+
+void MappingNode::cloudThread() {
+  while (true) {
+    sensor_msgs::PointCloud2::ConstPtr cloud;
+    {
+      std::unique_lock<std::mutex> lock(slot_mutex_);
+      slot_cv_.wait(lock, [this] { return stop_ || slot_; });
+      if (stop_) return;
+      cloud.swap(slot_);
+    }
+    if (auto job = pipeline_.prepareCloud(*cloud, tf_buffer_)) pipeline_.integrateCloud(*job);
+  }
+}
+
+void MappingNode::publishMaps(const ros::TimerEvent&) {
+  if (!pipeline_.initialized() || pipeline_.scans() == published_scans_) return;
+  published_scans_ = pipeline_.scans();
+  const ros::Time stamp = ros::Time::now();
+  map_pub_.publish(pipeline_.navigationMap(stamp));
+  slam_map_pub_.publish(pipeline_.slamMap(stamp));
+  doorways_pub_.publish(pipeline_.doorways(stamp));
+}
+
+void MappingNode::publishTransform(const ros::TimerEvent&) {
+  if (ros::Time::now().isZero() || !pipeline_.initialized()) return;  // before /clock
+  geometry_msgs::TransformStamped t;
+  t.transform = slam::toTransform(pipeline_.mapToOdom());
+  t.header.frame_id = options_.map_frame;
+  t.child_frame_id = options_.odom_frame;
+  t.header.stamp = ros::Time::now() + ros::Duration(options_.tf_delay);
+  if (t.header.stamp <= last_tf_stamp_) return;  // sim time: the timer can fire twice a tick
+  last_tf_stamp_ = t.header.stamp;
+  tf_broadcaster_.sendTransform(t);
+}
+
+void MappingNode::publishDiagnostics(const ros::TimerEvent&) {
+  diagnostic_msgs::DiagnosticArray msg;
+  msg.header.stamp = ros::Time::now();
+  const std::map<std::string, std::size_t> drops = pipeline_.drops();
+  msg.status.push_back(slam::dropStatus(ros::this_node::getName(), drops, reported_drops_));
+  reported_drops_ = drops;
+  for (const auto& kv : pipeline_.infoCounts()) {  // normal, reported without a WARN
+    diagnostic_msgs::KeyValue k;
+    k.key = kv.first;
+    k.value = std::to_string(kv.second);
+    msg.status.back().values.push_back(k);
+  }
+  diagnostics_pub_.publish(msg);
+}
+
+}  // namespace mapping
+}  // namespace aos

@@ -1,0 +1,195 @@
+// mapping_offline: the mapping node's pipeline driven from a bag as fast as it can run
+// (cartographer's offline_node), writing the best particle's maps into a directory
+// (docs/mapping.md). Messages wait, as behind the node's tf2_ros::MessageFilter, until
+// odom -> base is known at their stamp; one thread processes everything in bag order.
+//
+//   mapping_offline --bag FILE --out DIR [--particles N] [--seed S] [--params YAML]
+#include <sys/resource.h>
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <string>
+
+#include <geometry_msgs/PoseArray.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "active_object_search/VisionResult.h"
+#include "mapping_pipeline.h"
+
+using namespace aos::mapping;
+
+namespace {
+
+double cpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+double peakRssMb() {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss / 1024.0;
+}
+
+int usage(const std::string& why) {
+  std::cerr << "mapping_offline: " << why
+            << "\nusage: mapping_offline --bag FILE --out DIR [--particles N] [--seed S] "
+               "[--params YAML]\n";
+  return 2;
+}
+
+struct Pending {
+  rosbag::MessageInstance msg;
+  ros::Time stamp;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string bag_path, out, params;
+  int particles = -1;
+  long seed = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) return usage("option " + a + " needs a value");
+    const std::string v = argv[++i];
+    try {
+      if (a == "--bag") bag_path = v;
+      else if (a == "--out") out = v;
+      else if (a == "--params") params = v;
+      else if (a == "--particles") particles = std::stoi(v);
+      else if (a == "--seed") seed = std::stol(v);
+      else return usage("unknown option " + a);
+    } catch (const std::exception&) {
+      return usage("bad value for " + a + ": " + v);
+    }
+  }
+  if (bag_path.empty() || out.empty()) return usage("--bag and --out are required");
+  MappingNodeOptions options;
+  options.room_type_model = std::string(AOS_SOURCE_DIR) + "/data/kb/room_type_sensor_model.csv";
+  std::unique_ptr<MappingPipeline> pipeline;
+  try {
+    applyYaml(readFlatYaml(std::string(AOS_SOURCE_DIR) + "/config/mapping.yaml"), &options);
+    if (!params.empty()) applyYaml(readFlatYaml(params), &options);
+    if (particles != -1) setMappingOption(&options.mapping, "particles", particles);
+    options.slam.seed = static_cast<std::uint64_t>(seed);
+    pipeline = std::make_unique<MappingPipeline>(options);
+  } catch (const std::exception& e) {
+    std::cerr << "mapping_offline: bad parameters: " << e.what() << "\n";
+    return 2;
+  }
+  rosbag::Bag bag;
+  try {
+    bag.open(bag_path, rosbag::bagmode::Read);
+  } catch (const std::exception& e) {
+    std::cerr << "mapping_offline: cannot read bag " << bag_path << ": " << e.what() << "\n";
+    return 1;
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = cpuSeconds();
+  tf2::BufferCore tf(ros::Duration(24 * 3600.0));
+  std::deque<Pending> pending;
+  double first = -1.0, last = -1.0;
+  std::size_t skipped_topics = 0;
+  const std::string odom = options.odom_frame, base = options.base_frame;
+  auto process = [&](const Pending& p) {
+    if (auto m = p.msg.instantiate<sensor_msgs::LaserScan>()) {
+      pipeline->handleScan(*m, tf);
+    } else if (auto m = p.msg.instantiate<sensor_msgs::PointCloud2>()) {
+      if (auto job = pipeline->prepareCloud(*m, tf)) pipeline->integrateCloud(*job);
+    } else if (auto m = p.msg.instantiate<active_object_search::VisionResult>()) {
+      pipeline->handleVision(*m, tf);
+    } else if (auto m = p.msg.instantiate<geometry_msgs::PoseArray>()) {
+      pipeline->handleDoorways(*m, tf);
+    }
+  };
+  // ready: odom -> base known at the stamp, or tf has moved on by a second (the message
+  // filter would have given up: the lookup fails and counts no_tf)
+  auto flush = [&](bool all) {
+    while (!pending.empty()) {
+      const Pending& p = pending.front();
+      bool ready = all;
+      if (!ready) {
+        std::string err;
+        ready = tf.canTransform(odom, base, p.stamp, &err);
+        if (!ready) {
+          try {
+            const ros::Time latest = tf.lookupTransform(odom, base, ros::Time(0)).header.stamp;
+            ready = latest > p.stamp + ros::Duration(1.0);
+          } catch (const tf2::TransformException&) {
+          }
+        }
+      }
+      if (!ready) break;
+      process(p);
+      pending.pop_front();
+    }
+  };
+  try {
+    rosbag::View view(bag);
+    for (const rosbag::MessageInstance& m : view) {
+      const std::string& topic = m.getTopic();
+      if (topic == "/tf" || topic == "/tf_static") {
+        auto t = m.instantiate<tf2_msgs::TFMessage>();
+        if (!t) continue;
+        for (const auto& tr : t->transforms) {
+          try {
+            tf.setTransform(tr, "bag", topic == "/tf_static");
+          } catch (const std::exception&) {
+            pipeline->drop("bad_tf");
+          }
+        }
+        flush(false);
+        continue;
+      }
+      ros::Time stamp;
+      if (auto s = m.instantiate<sensor_msgs::LaserScan>()) stamp = s->header.stamp;
+      else if (auto c = m.instantiate<sensor_msgs::PointCloud2>()) stamp = c->header.stamp;
+      else if (auto v = m.instantiate<active_object_search::VisionResult>()) stamp = v->camera_pose_stamp;
+      else if (auto d = m.instantiate<geometry_msgs::PoseArray>()) stamp = d->header.stamp;
+      else {
+        ++skipped_topics;
+        continue;
+      }
+      if (first < 0.0) first = stamp.toSec();
+      last = std::max(last, stamp.toSec());
+      pending.push_back({m, stamp});
+      flush(false);
+    }
+    flush(true);
+  } catch (const std::exception& e) {
+    std::cerr << "mapping_offline: cannot read bag " << bag_path << ": " << e.what() << "\n";
+    return 1;
+  }
+  try {
+    pipeline->writeOutputDirectory(out);
+  } catch (const std::exception& e) {
+    std::cerr << "mapping_offline: " << e.what() << "\n";
+    return 1;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = cpuSeconds() - cpu0;
+  const double sim = last > first ? last - first : 0.0;
+  std::string d = "drops:";
+  for (const auto& kv : pipeline->drops()) d += " " + kv.first + "=" + std::to_string(kv.second);
+  std::printf("%s\n", d.c_str());
+  std::string i = "counts:";
+  for (const auto& kv : pipeline->infoCounts()) i += " " + kv.first + "=" + std::to_string(kv.second);
+  std::printf("%s other_messages=%zu\n", i.c_str(), skipped_topics);
+  std::printf("cpu_s=%.2f cpu_realtime_factor=%.2f\n", cpu, cpu > 0 ? sim / cpu : 0.0);
+  std::printf("particles=%d scans=%zu clouds=%zu vision_results=%zu doorway_msgs=%zu sim_s=%.2f "
+              "wall_s=%.2f realtime_factor=%.2f peak_rss_mb=%.0f\n",
+              options.mapping.particles, pipeline->scans(), pipeline->clouds(),
+              pipeline->visionResults(), pipeline->doorwayMessages(), sim, wall,
+              wall > 0 ? sim / wall : 0.0, peakRssMb());
+  return 0;
+}

@@ -1,0 +1,566 @@
+#include "mapping_pipeline.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <ros/console.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2/exceptions.h>
+
+#include "active_object_search/mapping/map_export.h"
+#include "active_object_search/slam/slam_options.h"
+#include "ros_conversion.h"
+
+namespace aos {
+namespace mapping {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+double toDouble(const std::string& name, const std::string& v) {
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || end == v.c_str() || *end != '\0')
+    throw std::invalid_argument("parameter " + name + ": '" + v + "' is not a number");
+  return d;
+}
+
+Rigid3 toRigid3(const geometry_msgs::Transform& t) {
+  return fromQuaternion(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w, t.translation.x,
+                        t.translation.y, t.translation.z);
+}
+
+bool finiteTransform(const geometry_msgs::Transform& t) {
+  return std::isfinite(t.translation.x) && std::isfinite(t.translation.y) &&
+         std::isfinite(t.translation.z) && std::isfinite(t.rotation.x) &&
+         std::isfinite(t.rotation.y) && std::isfinite(t.rotation.z) && std::isfinite(t.rotation.w);
+}
+
+double yawOf(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+}  // namespace
+
+std::map<std::string, std::map<std::string, std::string>> readFlatYaml(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read parameter file " + path);
+  std::map<std::string, std::map<std::string, std::string>> out;
+  std::string line, section;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    if (trim(line).empty()) continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos)
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 'key: value'");
+    const std::string key = trim(line.substr(0, colon)), value = trim(line.substr(colon + 1));
+    const bool indented = line[0] == ' ' || line[0] == '\t';
+    if (!indented) {
+      if (!value.empty())
+        throw std::runtime_error(path + ":" + std::to_string(n) + ": top-level key " + key +
+                                 " must open a section");
+      section = key;
+      out[section];
+      continue;
+    }
+    if (section.empty())
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": key outside a section");
+    out[section][key] = value;
+  }
+  return out;
+}
+
+const std::vector<std::string>& ignoredMappingKeys() {
+  static const std::vector<std::string> k = {"gaussian_sigma", "n_v", "min_probability_factor",
+                                             "doorway_block_half_width", "samples_per_image"};
+  return k;
+}
+
+bool setNodeOption(MappingNodeOptions* o, const std::string& name, const std::string& value) {
+  if (name == "base_frame") o->base_frame = value;
+  else if (name == "odom_frame") o->odom_frame = value;
+  else if (name == "map_frame") o->map_frame = value;
+  else if (name == "room_type_model") o->room_type_model = value;
+  else if (name == "cloud_interval" || name == "vision_interval" ||
+           name == "map_update_interval" || name == "transform_publish_period" ||
+           name == "tf_delay") {
+    const double v = toDouble(name, value);
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument("parameter " + name + " must be a finite value >= 0");
+    if (name == "cloud_interval") o->cloud_interval = v;
+    else if (name == "vision_interval") o->vision_interval = v;
+    else if (name == "map_update_interval") o->map_update_interval = v;
+    else if (name == "transform_publish_period") o->transform_publish_period = v;
+    else o->tf_delay = v;
+  } else {
+    const auto& names = mappingOptionNames();
+    if (std::find(names.begin(), names.end(), name) == names.end()) return false;
+    setMappingOption(&o->mapping, name, toDouble(name, value));
+  }
+  return true;
+}
+
+void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& yaml,
+               MappingNodeOptions* o) {
+  const auto& ignored = ignoredMappingKeys();
+  if (yaml.count("mapping"))
+    for (const auto& kv : yaml.at("mapping")) {
+      if (std::find(ignored.begin(), ignored.end(), kv.first) != ignored.end()) continue;
+      if (!setNodeOption(o, kv.first, kv.second))
+        throw std::invalid_argument("unknown mapping parameter " + kv.first);
+    }
+  if (yaml.count("mapping_node"))
+    for (const auto& kv : yaml.at("mapping_node"))
+      if (!setNodeOption(o, kv.first, kv.second))
+        throw std::invalid_argument("unknown mapping_node parameter " + kv.first);
+  if (yaml.count("mapping_slam"))
+    for (const auto& kv : yaml.at("mapping_slam")) {
+      if (kv.first == "particles")
+        throw std::invalid_argument("mapping_slam: particles is set in mapping_node");
+      slam::setSlamOption(&o->slam, kv.first, toDouble(kv.first, kv.second));
+      if (kv.first == "maxRange") o->max_range_set = true;
+    }
+}
+
+MappingPipeline::MappingPipeline(const MappingNodeOptions& options) : options_(options) {
+  validate(options_.mapping);
+  model_ = std::make_shared<RoomTypeSensorModel>(loadRoomTypeSensorModel(options_.room_type_model));
+  // checks the room-type options against the matrix and the SLAM options before any data
+  RoomTypeMapper check(options_.mapping.room_type, model_);
+  slam::SlamOptions so = options_.slam;
+  so.particles = options_.mapping.particles;
+  slam::RbpfSlam check_slam(so);
+  for (const char* r : {"no_tf", "wrong_beam_geometry", "unusable_first_scan", "invalid_odometry",
+                        "empty_cloud", "unorganized_cloud", "bad_cloud_fields", "nan_cloud",
+                        "wrong_probability_count", "wrong_room_type_count",
+                        "bad_room_type_probabilities", "bad_samples", "nan_doorway_pose",
+                        "before_first_scan"})
+    drops_[r] = 0;
+}
+
+std::size_t MappingPipeline::drop(const std::string& reason, std::size_t n) {
+  std::lock_guard<std::mutex> lock(drops_mutex_);
+  return drops_[reason] += n;
+}
+
+void MappingPipeline::info(const std::string& key, std::size_t n) {
+  std::lock_guard<std::mutex> lock(drops_mutex_);
+  info_[key] += n;
+}
+
+std::map<std::string, std::size_t> MappingPipeline::drops() const {
+  std::lock_guard<std::mutex> lock(drops_mutex_);
+  return drops_;
+}
+
+std::map<std::string, std::size_t> MappingPipeline::infoCounts() const {
+  std::lock_guard<std::mutex> lock(drops_mutex_);
+  return info_;
+}
+
+bool MappingPipeline::lookup(const tf2::BufferCore& tf, const std::string& target,
+                             const std::string& source, const ros::Time& stamp,
+                             geometry_msgs::TransformStamped* out) {
+  try {
+    *out = tf.lookupTransform(target, source, stamp);
+  } catch (const tf2::TransformException& e) {
+    const std::size_t n = drop("no_tf");
+    ROS_WARN_THROTTLE(5.0, "mapping: no tf %s -> %s at %.3f (%zu drops so far): %s",
+                      target.c_str(), source.c_str(), stamp.toSec(), n, e.what());
+    return false;
+  }
+  if (!finiteTransform(out->transform)) {
+    drop("invalid_odometry");
+    ROS_WARN_THROTTLE(5.0, "mapping: non-finite tf %s -> %s at %.3f", target.c_str(),
+                      source.c_str(), stamp.toSec());
+    return false;
+  }
+  return true;
+}
+
+bool MappingPipeline::odometryAt(const tf2::BufferCore& tf, const ros::Time& stamp,
+                                 slam::Pose2* odom) {
+  geometry_msgs::TransformStamped t;
+  if (!lookup(tf, options_.odom_frame, options_.base_frame, stamp, &t)) return false;
+  *odom = slam::toPose2(t.transform);
+  return true;
+}
+
+bool MappingPipeline::initialize(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf) {
+  geometry_msgs::TransformStamped laser;
+  slam::Pose2 odom;
+  if (!lookup(tf, options_.base_frame, scan.header.frame_id, scan.header.stamp, &laser) ||
+      !odometryAt(tf, scan.header.stamp, &odom))
+    return false;
+  if (scan.ranges.empty() || !(scan.angle_increment != 0.0) || !std::isfinite(scan.range_max)) {
+    drop("unusable_first_scan");
+    ROS_ERROR_THROTTLE(5.0, "mapping: unusable first scan (%zu beams, increment %f, range_max %f)",
+                       scan.ranges.size(), scan.angle_increment, scan.range_max);
+    return false;
+  }
+  slam::SlamOptions so = options_.slam;
+  so.particles = options_.mapping.particles;
+  if (!options_.max_range_set) so.matcher.max_range = scan.range_max - 0.01;
+  so.matcher.max_urange = std::min(so.matcher.max_urange, so.matcher.max_range);
+  so.matcher.laser_pose = slam::toPose2(laser.transform);
+  try {
+    // the map frame is the odometry frame at the first scan (as slam_node's)
+    mapper_ = std::make_unique<RoomMapper>(options_.mapping, so, model_, odom);
+  } catch (const std::invalid_argument& e) {
+    drop("unusable_first_scan");
+    ROS_ERROR_THROTTLE(5.0, "mapping: cannot set the filter up from the first scan: %s", e.what());
+    return false;
+  }
+  upside_down_ = slam::isUpsideDown(laser.transform);
+  no_return_range_ = so.matcher.max_urange;
+  beams_ = scan.ranges.size();
+  angle_min_ = scan.angle_min;
+  angle_increment_ = scan.angle_increment;
+  range_max_ = scan.range_max;
+  return true;
+}
+
+bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!mapper_ && !initialize(scan, tf)) return false;
+  if (scan.ranges.size() != beams_ || std::fabs(scan.angle_min - angle_min_) > 1e-6 ||
+      std::fabs(scan.angle_increment - angle_increment_) > 1e-9 ||
+      !(std::fabs(scan.range_max - range_max_) <= 1e-6)) {
+    const std::size_t n = drop("wrong_beam_geometry");
+    ROS_ERROR_THROTTLE(5.0, "mapping: scan with %zu beams rejected, the filter was set up for "
+                       "%zu (%zu rejected)", scan.ranges.size(), beams_, n);
+    return false;
+  }
+  slam::Pose2 odom;
+  if (!odometryAt(tf, scan.header.stamp, &odom)) return false;
+  slam::BeamCounts counts;
+  const slam::RangeScan rs = slam::toRangeScan(scan, no_return_range_, upside_down_, &counts);
+  if (counts.dropped > 0) info("ignored_beams", counts.dropped);
+  try {
+    mapper_->addScan(rs, odom, scan.header.stamp.toSec(), static_cast<std::int64_t>(scans_));
+  } catch (const std::invalid_argument& e) {
+    drop("invalid_odometry");
+    ROS_ERROR_THROTTLE(5.0, "mapping: scan dropped: %s", e.what());
+    return false;
+  }
+  ++scans_;
+  return true;
+}
+
+std::optional<CloudJob> MappingPipeline::prepareCloud(const sensor_msgs::PointCloud2& msg,
+                                                      const tf2::BufferCore& tf) {
+  const double stamp = msg.header.stamp.toSec();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!mapper_) {
+      drop("before_first_scan");
+      return std::nullopt;
+    }
+    if (stamp - last_cloud_stamp_ < options_.cloud_interval && stamp >= last_cloud_stamp_) {
+      info("clouds_skipped_by_interval");
+      return std::nullopt;
+    }
+  }
+  if (msg.width == 0 || msg.height == 0 || msg.data.empty()) {
+    drop("empty_cloud");
+    ROS_WARN_THROTTLE(5.0, "mapping: empty cloud dropped");
+    return std::nullopt;
+  }
+  if (msg.height == 1) {
+    drop("unorganized_cloud");
+    ROS_WARN_THROTTLE(5.0, "mapping: cloud with height 1 (not organized, %u points) dropped",
+                      msg.width);
+    return std::nullopt;
+  }
+  bool has_x = false, has_y = false, has_z = false;
+  for (const auto& f : msg.fields) {
+    const bool f32 = f.datatype == sensor_msgs::PointField::FLOAT32 && f.count >= 1;
+    has_x |= f.name == "x" && f32;
+    has_y |= f.name == "y" && f32;
+    has_z |= f.name == "z" && f32;
+  }
+  if (!has_x || !has_y || !has_z ||
+      msg.data.size() < static_cast<std::size_t>(msg.row_step) * msg.height ||
+      msg.row_step < static_cast<std::size_t>(msg.point_step) * msg.width) {
+    drop("bad_cloud_fields");
+    ROS_WARN_THROTTLE(5.0, "mapping: cloud without float32 x, y, z or with inconsistent sizes dropped");
+    return std::nullopt;
+  }
+  geometry_msgs::TransformStamped mount;
+  CloudJob job;
+  job.stamp = stamp;
+  if (!lookup(tf, options_.base_frame, msg.header.frame_id, msg.header.stamp, &mount) ||
+      !odometryAt(tf, msg.header.stamp, &job.odometry))
+    return std::nullopt;
+  std::vector<Point3> points;
+  points.reserve(static_cast<std::size_t>(msg.width) * msg.height);
+  sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z");
+  for (; x != x.end(); ++x, ++y, ++z) points.push_back({*x, *y, *z});
+  job.cloud = mapping::prepareCloud(points, toRigid3(mount.transform), options_.mapping.octo);
+  if (job.cloud.invalid_points == job.cloud.input_points) {
+    drop("nan_cloud");
+    ROS_WARN_THROTTLE(5.0, "mapping: cloud without a single valid point dropped");
+    return std::nullopt;
+  }
+  info("nan_points", job.cloud.invalid_points);
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_cloud_stamp_ = stamp;
+  return job;
+}
+
+void MappingPipeline::integrateCloud(const CloudJob& job) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!mapper_) return;
+  mapper_->processCloud(job.cloud, job.stamp, job.odometry);
+  ++clouds_;
+}
+
+bool MappingPipeline::handleVision(const active_object_search::VisionResult& v,
+                                   const tf2::BufferCore& tf) {
+  const double stamp = v.camera_pose_stamp.toSec();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!mapper_) {
+      drop("before_first_scan");
+      return false;
+    }
+    if (stamp - last_vision_stamp_ < options_.vision_interval && stamp >= last_vision_stamp_) {
+      info("vision_skipped_by_interval");
+      return false;
+    }
+  }
+  if (v.room_type_probabilities.size() != static_cast<std::size_t>(kRoomTypes)) {
+    const std::size_t n = drop("wrong_room_type_count");
+    ROS_WARN_THROTTLE(5.0, "mapping: VisionResult with %zu room-type probabilities (expected %d) "
+                      "dropped (%zu so far)", v.room_type_probabilities.size(), kRoomTypes, n);
+    return false;
+  }
+  VisionInput in;
+  double sum = 0.0;
+  for (float p : v.room_type_probabilities) {
+    if (!(p >= 0.0f && p <= 1.0f)) {
+      drop("bad_room_type_probabilities");
+      ROS_WARN_THROTTLE(5.0, "mapping: VisionResult with a room-type probability outside [0, 1] dropped");
+      return false;
+    }
+    in.room_type_probabilities.push_back(p);
+    sum += p;
+  }
+  if (!(sum > 0.0)) {
+    drop("bad_room_type_probabilities");
+    ROS_WARN_THROTTLE(5.0, "mapping: VisionResult with all room-type probabilities 0 dropped");
+    return false;
+  }
+  for (double& p : in.room_type_probabilities) p /= sum;
+  for (const auto& s : v.samples)
+    if (s.probabilities.size() != static_cast<std::size_t>(kObjectClasses)) {
+      const std::size_t n = drop("wrong_probability_count");
+      ROS_WARN_THROTTLE(5.0, "mapping: VisionResult sample with %zu object probabilities "
+                        "(expected %d) dropped the message (%zu so far)", s.probabilities.size(),
+                        kObjectClasses, n);
+      return false;
+    }
+  const std::string odom_frame = v.odom_frame.empty() ? options_.odom_frame : v.odom_frame;
+  if (odom_frame != options_.odom_frame) {
+    drop("no_tf");
+    ROS_WARN_THROTTLE(5.0, "mapping: VisionResult in odom frame %s, the mapper uses %s",
+                      odom_frame.c_str(), options_.odom_frame.c_str());
+    return false;
+  }
+  geometry_msgs::TransformStamped mount;
+  slam::Pose2 odom;
+  if (!lookup(tf, options_.base_frame, v.header.frame_id, v.camera_pose_stamp, &mount) ||
+      !odometryAt(tf, v.camera_pose_stamp, &odom))
+    return false;
+  in.base_from_camera = toRigid3(mount.transform);
+  std::size_t bad = 0;
+  for (const auto& s : v.samples) {
+    const Point3 p{s.position.x, s.position.y, s.position.z};
+    bool ok = finite(p);
+    for (float q : s.probabilities) ok = ok && q >= 0.0f && q <= 1.0f;
+    if (!ok) {
+      ++bad;
+      continue;
+    }
+    in.positions.push_back(in.base_from_camera.apply(p));
+    in.probabilities.insert(in.probabilities.end(), s.probabilities.begin(), s.probabilities.end());
+  }
+  if (bad > 0) {
+    const std::size_t n = drop("bad_samples", bad);
+    ROS_WARN_THROTTLE(5.0, "mapping: %zu VisionResult samples with NaN or out-of-range values "
+                      "skipped (%zu so far)", bad, n);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  mapper_->processVision(in, stamp, odom);
+  last_vision_stamp_ = stamp;
+  ++visions_;
+  return true;
+}
+
+bool MappingPipeline::handleDoorways(const geometry_msgs::PoseArray& msg, const tf2::BufferCore& tf) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!mapper_) {
+      drop("before_first_scan");
+      return false;
+    }
+  }
+  geometry_msgs::TransformStamped frame;
+  slam::Pose2 odom;
+  if (!lookup(tf, options_.base_frame, msg.header.frame_id, msg.header.stamp, &frame) ||
+      !odometryAt(tf, msg.header.stamp, &odom))
+    return false;
+  const slam::Pose2 base_from_frame = slam::toPose2(frame.transform);
+  std::vector<slam::Pose2> detections;
+  std::size_t bad = 0;
+  for (const auto& p : msg.poses) {
+    const double yaw = yawOf(p.orientation);
+    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(yaw)) {
+      ++bad;
+      continue;
+    }
+    detections.push_back(slam::compose(base_from_frame, {p.position.x, p.position.y, yaw}));
+  }
+  if (bad > 0) {
+    const std::size_t n = drop("nan_doorway_pose", bad);
+    ROS_WARN_THROTTLE(5.0, "mapping: %zu doorway poses with NaN skipped (%zu so far)", bad, n);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  mapper_->processDoorways(detections, msg.header.stamp.toSec(), odom);
+  ++doorway_msgs_;
+  return true;
+}
+
+bool MappingPipeline::initialized() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return mapper_ != nullptr;
+}
+
+slam::Pose2 MappingPipeline::mapToOdom() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!mapper_) return {};
+  return mapper_->slam().mapToOdom(mapper_->bestParticleIndex());
+}
+
+nav_msgs::OccupancyGrid MappingPipeline::navigationMap(const ros::Time& stamp) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!mapper_) return {};
+  return slam::toOccupancyGrid(mapper_->navigationMap(mapper_->bestParticleIndex()),
+                               options_.map_frame, stamp);
+}
+
+nav_msgs::OccupancyGrid MappingPipeline::slamMap(const ros::Time& stamp) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!mapper_) return {};
+  return slam::toOccupancyGrid(mapper_->slamMap(mapper_->bestParticleIndex()), options_.map_frame,
+                               stamp);
+}
+
+geometry_msgs::PoseArray MappingPipeline::doorways(const ros::Time& stamp) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  geometry_msgs::PoseArray out;
+  out.header.frame_id = options_.map_frame;
+  out.header.stamp = stamp;
+  if (!mapper_) return out;
+  for (const Doorway& d : mapper_->maps(mapper_->bestParticleIndex()).doorways.doorways()) {
+    geometry_msgs::Pose p;  // poses[i] is doorway id i
+    p.position.x = d.pose.x;
+    p.position.y = d.pose.y;
+    p.orientation.z = std::sin(0.5 * d.pose.theta);
+    p.orientation.w = std::cos(0.5 * d.pose.theta);
+    out.poses.push_back(p);
+  }
+  return out;
+}
+
+void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ::mkdir(dir.c_str(), 0755);
+  struct stat st;
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw std::runtime_error("cannot create output directory " + dir);
+  if (!mapper_) throw std::runtime_error("no scan was processed: nothing to write");
+  const std::size_t best = mapper_->bestParticleIndex();
+  const ParticleMaps& maps = mapper_->maps(best);
+  const slam::TernaryMap nav = mapper_->navigationMap(best);
+  const slam::TernaryMap slam_map = mapper_->slamMap(best);
+  writePgm(dir + "/navigation_map.pgm", nav);
+  writeMapYaml(dir + "/navigation_map.yaml", "navigation_map.pgm", nav);
+  writePgm(dir + "/slam_map.pgm", slam_map);
+  writeMapYaml(dir + "/slam_map.yaml", "slam_map.pgm", slam_map);
+  // room-type map in the navigation map's geometry (row 0 = smallest y)
+  const std::size_t H = static_cast<std::size_t>(nav.height), W = static_cast<std::size_t>(nav.width);
+  std::vector<float> rt(H * W * kRoomTypes, 1.0f / kRoomTypes);
+  std::vector<std::uint8_t> seen(H * W, 0);
+  const double res = nav.resolution;
+  for (std::size_t r = 0; r < H; ++r)
+    for (std::size_t c = 0; c < W; ++c) {
+      const double x = nav.origin_x + (c + 0.5) * res, y = nav.origin_y + (r + 0.5) * res;
+      const int ix = static_cast<int>(std::floor(x / maps.room_types.resolution()));
+      const int iy = static_cast<int>(std::floor(y / maps.room_types.resolution()));
+      if (maps.room_types.seenCount(ix, iy) == 0) continue;
+      seen[r * W + c] = 1;
+      const std::vector<float> d = maps.room_types.distribution(ix, iy);
+      std::copy(d.begin(), d.end(), rt.begin() + (r * W + c) * kRoomTypes);
+    }
+  writeNpy(dir + "/room_types.npy", rt, {H, W, static_cast<std::size_t>(kRoomTypes)});
+  writeNpy(dir + "/room_types_seen.npy", seen, {H, W});
+  // object cells: Eq. 5.6, object map value times the OctoMap's P(occ) (0.5, the OctoMap
+  // prior, where the tree knows nothing)
+  std::vector<float> objects;
+  const double res3 = options_.mapping.octo.resolution;
+  for (int o = 0; o < kObjectClasses; ++o)
+    maps.objects.map(o).forEach([&](const VoxelKey& k, double v) {
+      const Point3 c = voxelCentre(k, res3);
+      double p_occ = maps.octo.occupancy(c.x, c.y, c.z);
+      if (p_occ < 0.0) p_occ = 0.5;
+      objects.insert(objects.end(), {static_cast<float>(c.x), static_cast<float>(c.y),
+                                     static_cast<float>(c.z), static_cast<float>(o),
+                                     static_cast<float>(objectProbability(v, p_occ))});
+    });
+  writeNpy(dir + "/object_cells.npy", objects, {objects.size() / 5, 5});
+  // occupied leaves, expanded to the OctoMap resolution
+  std::vector<float> voxels;
+  maps.octo.forEachOccupiedLeaf(1e9, [&](double x, double y, double z, double size, double p) {
+    const int n = std::max(1, static_cast<int>(std::lround(size / res3)));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k)
+          voxels.insert(voxels.end(),
+                        {static_cast<float>(x - 0.5 * size + (i + 0.5) * res3),
+                         static_cast<float>(y - 0.5 * size + (j + 0.5) * res3),
+                         static_cast<float>(z - 0.5 * size + (k + 0.5) * res3), static_cast<float>(p)});
+  });
+  writeNpy(dir + "/occupied_voxels.npy", voxels, {voxels.size() / 4, 4});
+  std::ostringstream dy;
+  dy.precision(9);
+  dy << "doorways:";
+  if (maps.doorways.doorways().empty()) dy << " []";
+  dy << "\n";
+  for (const Doorway& d : maps.doorways.doorways())
+    dy << "  - {id: " << d.id << ", x: " << d.pose.x << ", y: " << d.pose.y << ", yaw: " << d.pose.theta
+       << ", detections: " << d.detections << "}\n";
+  writeFileAtomic(dir + "/doorways.yaml", dy.str());
+  std::ostringstream tr;
+  tr.precision(9);
+  tr << "stamp,x,y,yaw\n";
+  for (const slam::TrajectoryNode* n : mapper_->slam().trajectory(best))
+    tr << n->stamp << "," << n->pose.x << "," << n->pose.y << "," << n->pose.theta << "\n";
+  writeFileAtomic(dir + "/trajectory.csv", tr.str());
+}
+
+}  // namespace mapping
+}  // namespace aos
