@@ -116,10 +116,16 @@ bool SlamNode::initialize(const sensor_msgs::LaserScan& scan) {
                       e.what());
     return false;
   }
-  if (scan.ranges.empty() || !(scan.angle_increment != 0.0) || !std::isfinite(scan.range_max)) {
+  // every geometry field the filter is set up from must be finite: a NaN angle_min or
+  // angle_increment passed before, made every later geometry comparison pass (NaN compares
+  // false) and surfaced only as invalid_odometry drops
+  if (scan.ranges.empty() || !std::isfinite(scan.angle_min) ||
+      !std::isfinite(scan.angle_increment) || scan.angle_increment == 0.0 ||
+      !std::isfinite(scan.range_max)) {
     drop("unusable_first_scan");
-    ROS_ERROR_THROTTLE(5.0, "slam_node: unusable first scan (%zu beams, increment %f, range_max %f)",
-                       scan.ranges.size(), scan.angle_increment, scan.range_max);
+    ROS_ERROR_THROTTLE(5.0, "slam_node: unusable first scan (%zu beams, angle_min %f, "
+                       "increment %f, range_max %f)", scan.ranges.size(), scan.angle_min,
+                       scan.angle_increment, scan.range_max);
     return false;
   }
   SlamOptions so = options_.slam;
@@ -159,8 +165,9 @@ void SlamNode::scanCallback(const sensor_msgs::LaserScan::ConstPtr& scan) {
   if (!slam_ && !initialize(*scan)) return;
   // range_max too: the no-return and maximum ranges were fixed from the first scan, and a
   // later scan with another range_max would clear or mark space with the wrong ranges
-  if (scan->ranges.size() != beams_ || std::fabs(scan->angle_min - angle_min_) > 1e-6 ||
-      std::fabs(scan->angle_increment - angle_increment_) > 1e-9 ||
+  // written as !(|d| <= tol) so that a NaN field is rejected too
+  if (scan->ranges.size() != beams_ || !(std::fabs(scan->angle_min - angle_min_) <= 1e-6) ||
+      !(std::fabs(scan->angle_increment - angle_increment_) <= 1e-9) ||
       !(std::fabs(scan->range_max - range_max_) <= 1e-6)) {
     const std::size_t n = drop("wrong_beam_geometry");
     ROS_ERROR_THROTTLE(5.0, "slam_node: scan with %zu beams (angle_min %f, increment %f, "
