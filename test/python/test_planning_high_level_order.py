@@ -7,13 +7,14 @@ import pytest
 
 from active_object_search.core.options import HighLevelPlannerOptions
 from active_object_search.planning.high_level.branch_and_bound import (
-    SearchBudgetExceeded, branch_and_bound_plan)
+    SearchBudgetExceeded, branch_and_bound_plan, completion_bound)
 from active_object_search.planning.high_level.exact import exact_plan
 from active_object_search.planning.high_level.expected_time import expected_search_time
 from active_object_search.planning.high_level.greedy import greedy_plan
 from active_object_search.planning.high_level.instances import random_problem
 from active_object_search.planning.high_level.movement import movement
-from active_object_search.planning.high_level.planner import choose_method, plan_rooms
+from active_object_search.planning.high_level.planner import (choose_method, plan_problem,
+                                                             plan_rooms)
 from active_object_search.planning.high_level.problem import OrderingProblem
 from active_object_search.planning.high_level.state import SearchState
 from active_object_search.planning.high_level.tasks import TaskType, next_task
@@ -282,3 +283,75 @@ def test_one_way_pair_between_rooms_to_search():
     for method in (branch_and_bound_plan, exact_plan):
         plan = method(pr)
         assert plan.order == (2, 1) and plan.expected_search_time == pytest.approx(133.5)
+
+
+def test_greedy_choice_rule_by_hand():
+    # listing 6.17 step by step (speed = P / (M_{current,k} + T_k)):
+    #  from room 0: room 1 0.3 / (100 + 100) = 0.00150, room 2 0.3 / (10 + 140) = 0.00200,
+    #  room 3 0.2 / (50 + 200) = 0.00080 -> room 2;
+    #  from room 2: room 1 0.3 / (400 + 100) = 0.00060, room 3 0.2 / (10 + 200) = 0.00095
+    #  -> room 3; then room 1.
+    # Dividing by E instead of T (room 1: 0.3 / 120 = 0.0025 > room 2: 0.3 / 140) or
+    # leaving M out (room 1: 0.3 / 100) puts room 1 first; keeping M from the start room
+    # at step two (room 1: 0.00150 > room 3: 0.00080) gives (2, 1, 3).
+    p, t, e = [0.0, 0.3, 0.3, 0.2], [0.0, 100.0, 140.0, 200.0], [0.0, 20.0, 130.0, 180.0]
+    m = [[0, 100, 10, 50],
+         [100, 0, 400, 60],
+         [10, 400, 0, 10],
+         [50, 60, 10, 0]]
+    plan = greedy_plan(OrderingProblem.build([1, 2, 3], 0, p, t, e, m))
+    assert plan.order == (2, 3, 1)
+    # Eq. 5.30: (10 + 130) + 0.7 (10 + 180) + 0.7 * 0.8 (60 + 20) = 140 + 133 + 44.8
+    assert plan.expected_search_time == pytest.approx(317.8)
+
+
+def test_completion_bound_by_hand():
+    # remaining rooms 1 and 2 (P 0.5 and 0.2), cheapest ways in plus E: 10 and 20 s,
+    # Q(S) = 0.5: room 1 comes at the latest after room 2, adding at least
+    # 0.5 * 0.8 * 10 = 4, room 2 at least 0.5 * 0.5 * 20 = 5
+    p = [0.0, 0.5, 0.2]
+    entry = {1: 10.0, 2: 20.0}
+    assert completion_bound(0.5, [1, 2], p, entry) == pytest.approx(9.0)
+    # a certain room (P = 1): only it can add something (0.5 * 0.5 * 20)
+    assert completion_bound(0.5, [1, 2], [0.0, 0.5, 1.0], entry) == pytest.approx(5.0)
+    assert completion_bound(0.5, [1, 2], [0.0, 1.0, 1.0], entry) == 0.0
+    assert completion_bound(0.5, [2], p, entry) == pytest.approx(10.0)
+
+
+def test_certain_room_before_a_one_way_pair():
+    # room 1 (P = 1) has no path to room 2 (a one-way map); after room 1 the search has
+    # ended, so the term behind it weighs 0 (not 0 * inf = NaN):
+    # (1, 2): (5 + 10) + 0 = 15; (2, 1): (5 + 10) + 0.5 (5 + 10) = 22.5
+    p, t, e = [0.0, 1.0, 0.5], [0.0, 10.0, 10.0], [0.0, 10.0, 10.0]
+    m = [[0, 5, 5], [5, 0, np.inf], [5, 5, 0]]
+    pr = OrderingProblem.build([1, 2], 0, p, t, e, m)
+    assert expected_search_time([1, 2], 0, p, e, np.asarray(m)) == 15.0
+    assert expected_search_time([2, 1], 0, p, e, np.asarray(m)) == pytest.approx(22.5)
+    for method in METHODS:
+        plan = method(pr)
+        assert plan.order == (1, 2) and plan.expected_search_time == 15.0, method.__name__
+
+
+def test_plan_rooms_uses_the_configured_method_from_the_robots_room():
+    # two rooms joined by doorway 0; the robot is in room 1, which is searched; room 0
+    # is 6 s from room 1's centre: Eq. 5.30 of (0,) from room 1 is 6 + 150 = 156
+    rooms = (make_room(0, 0.25, 200, 150, [0], [4]), make_room(1, 0.5, 120, 100, [0], [6]))
+    topo = TopologicalMap(1, rooms, (Doorway(0, 1, traverse_times=(-1.0,)),))
+    state = SearchState()
+    state.update_from_map(topo)
+    state.searched[1] = True
+    choice = plan_rooms(topo, movement(topo), state, HighLevelPlannerOptions())
+    assert choice.plan.order == (0,) and choice.plan.expected_search_time == 156.0
+    # the method option is what runs: on the two-room example greedy takes room 2 first
+    # (161 s), the exact DP and branch and bound room 1 (158 s)
+    pr = OrderingProblem.build([1, 2], 0, [0.0, 0.4, 0.3], [0.0, 150.0, 60.0],
+                               [0.0, 100.0, 50.0], np.asarray(figure_5_13_problem().m)[:3, :3])
+    for method, order in (("exact", (1, 2)), ("branch_and_bound", (1, 2)),
+                          ("greedy", (2, 1))):
+        plan = plan_problem(pr, HighLevelPlannerOptions(method=method))
+        assert (plan.method, plan.order) == (method, order)
+    # the node's branch and bound prunes with the completion bound (fewer nodes)
+    pr = random_problem(np.random.default_rng(1), 7)
+    node_bnb = plan_problem(pr, HighLevelPlannerOptions(method="branch_and_bound"))
+    assert node_bnb.nodes == branch_and_bound_plan(pr, lower_bound=True).nodes
+    assert node_bnb.nodes < branch_and_bound_plan(pr).nodes

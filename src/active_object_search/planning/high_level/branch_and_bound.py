@@ -2,7 +2,7 @@
 greedy plan as first cutoff, listing 6.18 (thesis 6.6.2)."""
 from __future__ import annotations
 
-from typing import List, Optional, Tuple
+from typing import List, Mapping, Optional, Sequence, Tuple
 
 from active_object_search.planning.high_level.greedy import greedy_plan
 from active_object_search.planning.high_level.problem import OrderingProblem, Plan
@@ -14,6 +14,25 @@ class SearchBudgetExceeded(RuntimeError):
     def __init__(self, max_nodes: int):
         super().__init__("branch and bound expanded more than %d nodes" % max_nodes)
         self.max_nodes = max_nodes
+
+
+def completion_bound(still: float, rest: Sequence[int], p: Sequence[float],
+                     entry: Mapping[int, float]) -> float:
+    """A lower bound on what the rooms ``rest`` still add to Eq. 5.30 after a partial
+    plan with prod (1 - P) = ``still``: room k is searched at the latest after all the
+    others of ``rest``, so it adds at least still * prod_{j in rest, j != k} (1 - P_j) *
+    entry[k], entry[k] being the cheapest way into k plus E_k."""
+    keep = [1.0 - p[k] for k in rest]
+    zeros = keep.count(0.0)
+    if zeros > 1:
+        return 0.0
+    whole = 1.0
+    for x in keep:
+        if x != 0.0:
+            whole *= x
+    if zeros == 1:   # only the certain room has other rooms' factors != 0 before it
+        return still * whole * entry[rest[keep.index(0.0)]]
+    return still * sum(whole / x * entry[k] for k, x in zip(rest, keep))
 
 
 def branch_and_bound_plan(problem: OrderingProblem, max_nodes: Optional[int] = None,
@@ -45,24 +64,12 @@ def branch_and_bound_plan(problem: OrderingProblem, max_nodes: Optional[int] = N
     entry = {k: e[k] + min([m[problem.start][k]] + [m[j][k] for j in rooms if j != k])
              for k in rooms}
 
-    def completion(still: float, rest: List[int]) -> float:
-        keep = [1.0 - p[k] for k in rest]
-        zeros = keep.count(0.0)
-        if zeros > 1:
-            return 0.0
-        whole = 1.0
-        for x in keep:
-            if x != 0.0:
-                whole *= x
-        if zeros == 1:   # only the certain room has other rooms' factors != 0 before it
-            return still * whole * entry[rest[keep.index(0.0)]]
-        return still * sum(whole / x * entry[k] for k, x in zip(rest, keep))
-
     def expand(last: int, value: float, still: float, remaining: List[int],
                prefix: Tuple[int, ...]) -> None:
         # value: Eq. 5.30 of prefix; still: prod (1 - P) over prefix
         for i, room in enumerate(remaining):
-            new_value = value + still * (m[last][room] + e[room])
+            # still = 0: a room with P = 1 ended the search, nothing is added
+            new_value = value + still * (m[last][room] + e[room]) if still > 0.0 else value
             nodes[0] += 1
             if max_nodes is not None and nodes[0] > max_nodes:
                 raise SearchBudgetExceeded(max_nodes)
@@ -74,7 +81,8 @@ def branch_and_bound_plan(problem: OrderingProblem, max_nodes: Optional[int] = N
                 continue
             rest = remaining[:i] + remaining[i + 1:]
             new_still = still * (1.0 - p[room])
-            if lower_bound and new_value + completion(new_still, rest) >= cutoff[0]:
+            if lower_bound and (new_value + completion_bound(new_still, rest, p, entry)
+                                >= cutoff[0]):
                 continue
             expand(room, new_value, new_still, rest, prefix + (room,))
 

@@ -14,6 +14,8 @@ def expected_search_time(path: Sequence[int], start_room: int, p: Sequence[float
     ``e`` the rooms' P_r(o) and E_r(o) (index = room id), ``m`` the movement matrix."""
     total, still_searching, previous = 0.0, 1.0, start_room
     for room in path:
+        if still_searching == 0.0:
+            break   # a room with P = 1 ended the search: the rest weighs 0 (no 0 * inf)
         total += still_searching * (float(m[previous, room]) + float(e[room]))
         still_searching *= 1.0 - float(p[room])
         previous = room
