@@ -130,7 +130,8 @@ def test_task_in_the_current_room(visited, explored, expected):
     topo = chain_map(current=1)
     st = state_for(topo, [True, visited, True, True], [True, explored, True, True])
     task = next_task([1, 2], topo, movement(topo), st, 7)
-    assert (task.type, task.target_room, task.doorway) == (expected, 1, -1)
+    assert (task.type, task.target_room, task.doorway, task.target_object) == \
+        (expected, 1, -1, 7)
 
 
 def test_empty_plan_is_not_a_task():
@@ -188,8 +189,14 @@ def test_new_rooms_join_and_a_new_search_keeps_visits():
     st.update_from_map(chain_map(explored=(False, False, True, False)))
     assert st.visited == [True, False, False, False]
     assert st.explored == [True, False, True, False]  # the map's explored flag counts
+    # a room already known that the mapping node now reports explored
+    st.update_from_map(chain_map(explored=(False, True, False, False)))
+    assert st.explored == [True, True, True, False]
+    st.blocked, st.aborts, st.given_up = {1}, {(0, 2, 1): 1}, ["doorway 1 into room 2"]
     st.new_search()
     assert st.searched == [False] * 4 and st.explored[0]
+    # failures belong to one search: a doorway that failed is tried again in the next
+    assert (st.blocked, st.aborts, st.given_up) == (set(), {}, [])
 
 
 def test_session_runs_the_figure_5_14_flow_to_the_end():
@@ -233,3 +240,123 @@ def test_session_object_found_and_unreachable_rooms():
     end = session.step(topo)
     assert isinstance(end, Finished) and not end.found and not end.complete
     assert "cannot reach room(s) 2" in end.message and "doorway 1" in end.message
+
+
+# --- rooms removed by a loop closure (docs/interfaces.md: ids above shift down) -------
+
+def plain_map(current, visited):
+    """Rooms without doorways whose RoomMsg.visited flags are ``visited``."""
+    return TopologicalMap(current, tuple(make_room(i, 0.1, 10, 10, visited=v)
+                                         for i, v in enumerate(visited)), ())
+
+
+def test_loop_closure_shifts_the_room_state_with_the_ids():
+    # old map: 0 (robot), 1 unvisited, 2 visited and searched, 3 unvisited; the loop
+    # closure removes room 1 (never entered), old 2 and 3 become 1 and 2
+    st = SearchState()
+    st.update_from_map(plain_map(0, [True, False, True, False]))
+    st.visited[2] = st.explored[2] = st.searched[2] = True
+    st.blocked, st.aborts = {5}, {(0, 1, 5): 1}
+    st.update_from_map(plain_map(0, [True, True, False]))
+    assert st.n_rooms == 3
+    assert st.visited == [True, True, False] and st.searched == [False, True, False]
+    assert st.explored == [False, True, False]
+    # doorway indexes may have shifted too: failures are forgotten, not misapplied
+    assert st.blocked == set() and st.aborts == {}
+    assert st.realigned == 1
+
+
+def test_loop_closure_and_a_new_room_between_two_answers():
+    # the same number of rooms, but room 1 was removed and a new room appended: old
+    # room 2 (visited) cannot be the new, unvisited room 2, so it moved to id 1
+    st = SearchState()
+    st.update_from_map(plain_map(0, [True, False, True]))
+    st.visited[2] = st.explored[2] = st.searched[2] = True
+    st.update_from_map(plain_map(0, [True, True, False]))
+    assert st.searched == [False, True, False] and st.visited == [True, True, False]
+
+
+def test_a_room_entered_between_two_answers_keeps_its_id():
+    st = SearchState()
+    st.update_from_map(plain_map(0, [True, False]))
+    st.update_from_map(plain_map(1, [True, True]))
+    assert st.realigned == 0 and st.visited == [True, False]  # peeked next
+
+
+def test_a_map_that_lost_visited_rooms_restarts_the_state():
+    # a restarted mapping node: the old visited rooms cannot be found again; the state
+    # starts over from the answer instead of indexing rooms that are gone
+    st = SearchState()
+    st.update_from_map(plain_map(0, [True, True, False]))
+    st.searched = [True, True, False]
+    st.update_from_map(plain_map(0, [True]))
+    assert (st.visited, st.explored, st.searched) == ([True], [False], [False])
+    assert st.realigned == 1
+
+
+def test_session_steps_on_after_a_room_is_removed():
+    session = SearchSession(HighLevelPlannerOptions())
+    session.start(25)
+    assert session.step(chain_map(current=1)).type == TaskType.MOVE_THROUGH_DOORWAY
+    # room 3 (never entered) is gone: the map has rooms 0..2 and doorways 0..1
+    rooms = tuple(make_room(i, 0.1 * (i + 1), 100, 80, [0] if i == 0 else
+                            ([0, 1] if i == 1 else [1]), [4] if i != 1 else [3, 5])
+                  for i in range(3))
+    tt = ((-1.0, 8.0), (9.0, -1.0))
+    topo = TopologicalMap(1, rooms, (Doorway(0, 1, pose(10), pose(11), tt[0]),
+                                     Doorway(1, 2, pose(12), pose(13), tt[1])))
+    step = session.step(topo)
+    assert session.state.n_rooms == 3 and step.type == TaskType.MOVE_THROUGH_DOORWAY
+
+
+def test_rooms_first_seen_already_visited_are_not_peeked_again():
+    # a planner (re)started while the mapping node has mapped several rooms: a room the
+    # robot has been inside (RoomMsg.visited) counts as visited
+    st = SearchState()
+    st.update_from_map(plain_map(1, [True, True, False]))
+    assert st.visited == [True, True, False]
+
+
+@pytest.mark.parametrize("door, match", [
+    (Doorway(0, 1, (float("nan"),) + pose(0)[1:], pose(0), ()), "door1_pose"),
+    (Doorway(0, 1, pose(0), pose(0)[:6] + (float("inf"),), ()), "door2_pose"),
+    (Doorway(1, 1, pose(0), pose(0), ()), "joins room 1 to itself"),
+])
+def test_invalid_doorways_are_rejected(door, match):
+    rooms = (make_room(0, 0.5, 1, 1, [0] if door.room1 == 0 else [], [1.0] if
+                       door.room1 == 0 else []), make_room(1, 0.5, 1, 1, [0], [1.0]))
+    with pytest.raises(TopologicalMapError, match=match):
+        TopologicalMap(0, rooms, (door,))
+
+
+def test_a_room_listing_a_doorway_of_other_rooms_is_rejected():
+    rooms = (make_room(0, 0.5, 1, 1, [0], [1.0]), make_room(1, 0.5, 1, 1, [0], [1.0]),
+             make_room(2, 0.5, 1, 1, [0], [1.0]))
+    with pytest.raises(TopologicalMapError, match="room 2 lists doorway 0"):
+        TopologicalMap(0, rooms, (Doorway(0, 1, pose(0), pose(0), ()),))
+
+
+def test_movement_times_are_directed():
+    # the chain map with traversing room 1 from d1 to d0 made slow (50 instead of 9):
+    # 2 -> 0 is 2 (to d1) + 50 = 52; following edges backwards (an undirected graph)
+    # would give 2 + 2 (d1 -> d2) + 6 (room 1's centre to d2, backwards) + 3 = 13
+    import dataclasses
+    topo = chain_map()
+    slow = list(topo.doorways[1].traverse_times)
+    slow[0] = 50.0
+    doors = (topo.doorways[0], dataclasses.replace(topo.doorways[1],
+                                                   traverse_times=tuple(slow)),
+             topo.doorways[2])
+    mv = movement(TopologicalMap(0, topo.rooms, doors))
+    assert mv.times[2, 0] == 52.0
+    assert mv.times[0, 2] == 12.0   # the other way is unchanged: 4 + 8
+
+
+@pytest.mark.parametrize("rooms, doors, match", [
+    ((make_room(1, 0.5, 1, 1),), (), r"rooms\[0\] has id 1"),
+    ((make_room(0, 0.5, 1, 1, [0], [1.0]), make_room(1, 0.5, 1, 1, [0], [1.0])),
+     (Doorway(0, 1, pose(0), pose(0), (float("nan"),)),), "NaN traverse time"),
+])
+def test_ids_and_traverse_times_are_checked(rooms, doors, match):
+    with pytest.raises(TopologicalMapError, match=match):
+        TopologicalMap(0, rooms, doors)

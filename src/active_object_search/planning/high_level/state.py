@@ -3,7 +3,8 @@ the handling of the low-level planner's results (thesis 6.6.2)."""
 from __future__ import annotations
 
 import dataclasses
-from typing import Dict, List, Optional, Set, Tuple
+import itertools
+from typing import Dict, List, Optional, Sequence, Set, Tuple
 
 from active_object_search.planning.high_level.tasks import Task, TaskType
 from active_object_search.planning.high_level.topological_map import TopologicalMap
@@ -26,7 +27,11 @@ class SearchState:
     a search there, or it started there). ``explored[r]``, ``searched[r]``: as in the
     thesis. ``blocked``: doorways the low-level planner failed to pass
     ``max_task_aborts`` times in this search; ``aborts`` counts failures per task;
-    ``given_up``: what was given up, for the result message."""
+    ``given_up``: what was given up, for the result message. ``map_visited``: the
+    mapping node's ``RoomMsg.visited`` of the last answer (the robot has been inside),
+    used to follow room ids that a loop closure shifted (:meth:`update_from_map`);
+    ``realigned`` counts the answers after which the ids had to be followed or the state
+    restarted."""
     current_room: int = 0
     visited: List[bool] = dataclasses.field(default_factory=list)
     explored: List[bool] = dataclasses.field(default_factory=list)
@@ -34,6 +39,8 @@ class SearchState:
     blocked: Set[int] = dataclasses.field(default_factory=set)
     aborts: Dict[Tuple[int, int, int], int] = dataclasses.field(default_factory=dict)
     given_up: List[str] = dataclasses.field(default_factory=list)
+    map_visited: List[bool] = dataclasses.field(default_factory=list)
+    realigned: int = 0
 
     @property
     def n_rooms(self) -> int:
@@ -48,17 +55,42 @@ class SearchState:
         self.given_up = []
 
     def update_from_map(self, topo: TopologicalMap) -> None:
-        """Add rooms that are new in ``topo`` (not visited, explored as the map says, not
-        searched) and take the robot's room from it. The first room of a session is the
-        one the robot starts in: it counts as visited (it is explored next, not peeked)."""
+        """Add rooms that are new in ``topo`` and take the robot's room from it. A new
+        room joins not searched, explored as the map says, and visited when it is the
+        room a session starts in (it is explored next, not peeked) or when the map says
+        the robot has been inside (a planner started while the mapping node had mapped
+        more rooms than one).
+
+        Room ids are not stable: a doorway that closes a loop removes the unvisited room
+        that stood behind it and shifts the ids above it down (docs/interfaces.md). When
+        the answer cannot continue the previous one (fewer rooms, or a room the robot had
+        been inside now unvisited), the state follows the ids (:func:`follow_room_ids`);
+        when no removal of unvisited rooms explains the answer (a restarted mapping
+        node), the state starts over from the answer. Either way doorway failures are
+        forgotten: doorway indexes may have shifted as well."""
         first = self.n_rooms == 0
+        flags = [bool(room.visited) for room in topo.rooms]
+        if not first and not _continues(self.map_visited, flags):
+            self.realigned += 1
+            kept = follow_room_ids(self.map_visited, flags, self.current_room,
+                                   topo.current_room)
+            self.blocked, self.aborts = set(), {}
+            if kept is None:
+                self.visited, self.explored, self.searched = [], [], []
+                first = True
+            else:
+                self.visited = [self.visited[i] for i in kept]
+                self.explored = [self.explored[i] for i in kept]
+                self.searched = [self.searched[i] for i in kept]
         for room in topo.rooms[self.n_rooms:]:
-            self.visited.append(first and room.id == topo.current_room)
+            self.visited.append(bool(room.visited)
+                                or (first and room.id == topo.current_room))
             self.explored.append(bool(room.explored))
             self.searched.append(False)
         for room in topo.rooms:
             if room.explored:
                 self.explored[room.id] = True  # the mapping node saw exploration finish
+        self.map_visited = flags
         self.current_room = topo.current_room
 
     def apply_result(self, task: Task, result: int, max_task_aborts: int) -> None:
@@ -106,3 +138,44 @@ class SearchState:
         return ", ".join("%d:%s%s%s" % (r, "v" if self.visited[r] else "-",
                                         "e" if self.explored[r] else "-",
                                         "s" if self.searched[r] else "-") for r in rooms)
+
+
+def _continues(old: Sequence[bool], new: Sequence[bool]) -> bool:
+    """Whether room i of the previous answer can be room i of the new one for every i:
+    no fewer rooms, and no room the robot had been inside unvisited again."""
+    return len(new) >= len(old) and not any(o and not n for o, n in zip(old, new))
+
+
+def follow_room_ids(old: Sequence[bool], new: Sequence[bool], old_current: int,
+                    new_current: int, max_tries: int = 100000) -> Optional[List[int]]:
+    """The old ids of the rooms that keep their place in the new answer, in new-id order
+    (rooms above them in ``new`` are new), or None when no removal explains it.
+
+    ``old`` and ``new`` are the answers' ``RoomMsg.visited`` flags. Only rooms the robot
+    was never inside are removed (a loop closure drops the unvisited room behind the
+    matched doorway), the others keep their order, and a room once visited stays
+    visited. Among the removals that fit, the fewest are taken, preferring those that
+    put the robot's old room at its new id, then the lowest ids. Rooms never visited
+    have no state but "not visited, not explored, not searched", so which of two such
+    rooms was removed changes nothing."""
+    removable = [i for i, v in enumerate(old) if not v]
+    tries = 0
+    for count in range(max(0, len(old) - len(new)), len(removable) + 1):
+        fits: List[List[int]] = []
+        for removed in itertools.combinations(removable, count):
+            tries += 1
+            if tries > max_tries:
+                return fits[0] if fits else None
+            gone = set(removed)
+            kept = [i for i in range(len(old)) if i not in gone]
+            if len(kept) > len(new) or any(old[i] and not new[j]
+                                           for j, i in enumerate(kept)):
+                continue
+            if old_current in gone:
+                continue  # the robot's room cannot be the one removed
+            if old_current in kept and kept.index(old_current) == new_current:
+                return kept
+            fits.append(kept)
+        if fits:
+            return fits[0]
+    return None

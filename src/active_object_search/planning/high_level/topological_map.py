@@ -83,7 +83,9 @@ def _finite_nonneg(value: float) -> bool:
 def validate(topo: TopologicalMap) -> None:
     """Raise :class:`TopologicalMapError` naming the first field that is inconsistent:
     ids not equal to indexes, probabilities outside [0, 1], NaN or negative times,
-    doorway indexes out of range, times lists of the wrong length."""
+    doorway indexes out of range, a room listing a doorway that is not one of its own,
+    a doorway joining a room to itself, NaN or infinite doorway poses, times lists of
+    the wrong length."""
     n, nd = len(topo.rooms), len(topo.doorways)
     if n == 0:
         raise TopologicalMapError("topological map without rooms")
@@ -113,6 +115,10 @@ def validate(topo: TopologicalMap) -> None:
             if not _finite_nonneg(t):
                 raise TopologicalMapError("room %d: to_doorway_time %r to doorway %d is "
                                           "not a finite time >= 0" % (index, t, d))
+            if index not in (topo.doorways[d].room1, topo.doorways[d].room2):
+                raise TopologicalMapError("room %d lists doorway %d, which joins rooms %d "
+                                          "and %d" % (index, d, topo.doorways[d].room1,
+                                                      topo.doorways[d].room2))
     for index, door in enumerate(topo.doorways):
         for side in (door.room1, door.room2):
             if not -1 <= side < n:
@@ -120,6 +126,13 @@ def validate(topo: TopologicalMap) -> None:
                                           % (index, side, n - 1))
         if door.room1 < 0:
             raise TopologicalMapError("doorway %d: room1 must be a known room" % index)
+        if door.room1 == door.room2:
+            raise TopologicalMapError("doorway %d joins room %d to itself"
+                                      % (index, door.room1))
+        for name in ("door1_pose", "door2_pose"):
+            if not all(math.isfinite(v) for v in getattr(door, name)):
+                raise TopologicalMapError("doorway %d: %s %r is not finite"
+                                          % (index, name, getattr(door, name)))
         if door.traverse_times and len(door.traverse_times) != nd:
             raise TopologicalMapError("doorway %d: %d traverse_times for %d doorways"
                                       % (index, len(door.traverse_times), nd))
