@@ -37,7 +37,9 @@ class Fakes:
         threading.Thread(target=self._clock, daemon=True).start()
         self.odom_pub = rospy.Publisher("/odom", Odometry, queue_size=50)
         self.current = 0
+        self.entered = {0}   # RoomMsg.visited stays true once the robot was inside
         self.mode = "normal"
+        self.map_mode = "normal"
         self.tasks = []
         self.preempt_seen = False
         self.map_requests = []
@@ -60,12 +62,15 @@ class Fakes:
 
     def _map(self, req):
         self.map_requests.append(req.object_id)
+        deadline = time.time() + 30.0
+        while self.map_mode == "hang" and time.time() < deadline:
+            time.sleep(0.01)   # accepted, never answered (until the test ends)
         resp = TopologicalMapResponse(ok=True, current_room=self.current)
         for rid, (p, t, e) in enumerate([(0.1, 100.0, 90.0), (0.6, 100.0, 80.0)]):
             resp.rooms.append(RoomMsg(id=rid, object_probability=p, doorways=[0],
                                       to_doorway_times=[5.0], search_time=t,
                                       expected_search_time=e, explored=False,
-                                      visited=rid == self.current,
+                                      visited=rid in self.entered,
                                       dominant_room_type=-1))
         door = DoorwayMsg(room1=0, room2=1, traverse_times=[-1.0])
         door.door1_pose.position.x = 2.5
@@ -84,6 +89,16 @@ class Fakes:
         self.tasks.append((goal.type, goal.target_room, goal.target_obj,
                            goal.pose.position.x))
         result = HighLevelTaskResult()
+        if self.mode == "die":
+            # the server goes silent: no status heartbeat any more, no result
+            self.server.action_server.status_timer.shutdown()
+            deadline = time.time() + 30.0
+            while time.time() < deadline and not self.server.is_preempt_requested():
+                time.sleep(0.01)
+            self.server.action_server.status_timer = rospy.Timer(
+                rospy.Duration(0.2), self.server.action_server.publish_status_async)
+            self.server.set_preempted(result)
+            return
         if self.mode == "hang":
             deadline = time.time() + 30.0
             while time.time() < deadline and not self.server.is_preempt_requested():
@@ -98,6 +113,7 @@ class Fakes:
                 self._odom(0.5 * i)
                 time.sleep(0.02)
             self.current = goal.target_room
+            self.entered.add(goal.target_room)
             result.result_number = HighLevelTaskResult.SUCCEEDED
         elif goal.type == SEARCH and goal.target_room == 1:
             result.result_number = HighLevelTaskResult.OBJECT_FOUND
@@ -130,6 +146,7 @@ class HighLevelPlannerTest(unittest.TestCase):
 
     def setUp(self):
         self.fakes.current = 0
+        self.fakes.entered = {0}
         self.fakes.tasks = []
         self.fakes.preempt_seen = False
         self.feedback = []
@@ -240,6 +257,45 @@ class WithMapping(HighLevelPlannerTest):
                                   "spooon"], capture_output=True, text=True, timeout=60)
         self.assertEqual(unknown.returncode, 2)
         self.assertIn("valid classes", unknown.stderr)
+
+    def test_7_low_level_planner_dies_during_a_task(self):
+        self.fakes.mode = "die"
+        try:
+            start = time.time()
+            state, result = self.search("spoon")
+        finally:
+            self.fakes.mode = "normal"
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertIn("low-level planner action /high_level_task lost during "
+                      "MOVE_THROUGH_DOORWAY 0 into room 1: no status for", result.message)
+        self.assertLess(time.time() - start, 30.0)   # not the fake's own 30 s wall limit
+
+    def test_8_mapping_service_never_answers(self):
+        self.fakes.map_mode = "hang"
+        try:
+            start = time.time()
+            state, result = self.search("spoon")
+        finally:
+            self.fakes.map_mode = "normal"
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertIn("not available after 5.0 s sim time (last: no answer within 5.0 s "
+                      "sim time)", result.message)
+        self.assertLess(time.time() - start, 30.0)
+        self.assertEqual(self.fakes.tasks, [])
+
+    def test_9_preemption_while_the_mapping_service_hangs(self):
+        self.fakes.map_mode = "hang"
+        try:
+            self.client.send_goal(SearchObjectGoal(object_class="spoon"))
+            time.sleep(0.2)   # 2 s of sim time: the call is made and hangs
+            start = time.time()
+            self.client.cancel_goal()
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(100.0)))
+            waited = time.time() - start
+        finally:
+            self.fakes.map_mode = "normal"
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        self.assertLess(waited, 10.0)
 
 
 class WithoutMapping(HighLevelPlannerTest):

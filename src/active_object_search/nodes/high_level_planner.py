@@ -22,7 +22,7 @@ from typing import Callable, List, Optional
 import actionlib
 import rosgraph
 import rospy
-from actionlib_msgs.msg import GoalStatus
+from actionlib_msgs.msg import GoalStatus, GoalStatusArray
 from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
@@ -48,7 +48,8 @@ FEEDBACK_PERIOD = 1.0  # [s] sim time between feedback / status updates during a
 STATUS_NAMES = {getattr(GoalStatus, n): n for n in (
     "PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED", "REJECTED", "PREEMPTING",
     "RECALLING", "RECALLED", "LOST")}
-DROP_REASONS = ("bad_topological_map", "map_service_error", "bad_odom", "task_failed")
+DROP_REASONS = ("bad_topological_map", "map_service_error", "bad_odom", "task_failed",
+                "room_state_realigned")
 
 
 def _pose_tuple(p) -> tuple:
@@ -133,6 +134,11 @@ class HighLevelPlannerNode:
         self.task_pub = rospy.Publisher("/current_high_level_task", HighLevelTaskGoal,
                                         queue_size=1, latch=True)
         rospy.Subscriber("odom", Odometry, self.on_odom, queue_size=50)
+        # the low-level server's status heartbeat (actionlib publishes it at 5 Hz of sim
+        # time): a server that died during a task stops it
+        self.last_task_status: Optional[rospy.Time] = None
+        rospy.Subscriber(self.task_action + "/status", GoalStatusArray,
+                         self.on_task_status, queue_size=1)
         self.map_proxy = rospy.ServiceProxy(self.map_service, TopologicalMapSrv)
         self.client = actionlib.SimpleActionClient(self.task_action, HighLevelTaskAction)
         self.server = actionlib.SimpleActionServer("search_object", SearchObjectAction,
@@ -150,6 +156,9 @@ class HighLevelPlannerNode:
             self.drops.drop("bad_odom", "NaN/inf position")
             return
         self.path.add(x, y)
+
+    def on_task_status(self, _msg: GoalStatusArray) -> None:
+        self.last_task_status = rospy.Time.now()
 
     def status(self, text: str) -> None:
         self.status_pub.publish(String(data=text))
@@ -200,7 +209,7 @@ class HighLevelPlannerNode:
                 last_error[0] = "service not advertised"
                 return False
             try:
-                resp = self.map_proxy(object_id=self.session.object_id)
+                resp = self.call_map_service()
             except (rospy.ServiceException, rospy.ROSException) as err:
                 self.drops.drop("map_service_error", err)
                 last_error[0] = str(err)
@@ -221,6 +230,33 @@ class HighLevelPlannerNode:
             raise Aborted("%s (last: %s)" % (err, last_error[0])) from None
         return self.topo
 
+    def call_map_service(self):
+        """One TopologicalMap call, made in a worker thread so that a mapping node that
+        accepted the call but never answers cannot hang the search: the goal's
+        cancellation and time limit are checked every POLL s of sim time, and after
+        wait_timeout s without an answer the call counts as failed (rospy service calls
+        have no timeout of their own; the worker ends with the connection)."""
+        box: dict = {}
+
+        def call() -> None:
+            try:
+                box["resp"] = self.map_proxy(object_id=self.session.object_id)
+            except Exception as err:  # handed to the waiting thread below
+                box["err"] = err
+
+        worker = threading.Thread(target=call, daemon=True)
+        worker.start()
+        start = rospy.Time.now()
+        while worker.is_alive():
+            self.check_goal()
+            if (rospy.Time.now() - start).to_sec() > self.options.wait_timeout:
+                raise rospy.ServiceException("no answer within %.1f s sim time"
+                                             % self.options.wait_timeout)
+            rospy.sleep(POLL)
+        if "err" in box:
+            raise box["err"]
+        return box["resp"]
+
     def run_task(self, task: Task) -> tuple:
         """Send ``task`` and wait for its end; (result number, result or None)."""
         self.wait_for(lambda: self.client.wait_for_server(rospy.Duration(0.01)),
@@ -230,10 +266,15 @@ class HighLevelPlannerNode:
         self.client.send_goal(task_goal(task), feedback_cb=self.on_task_feedback)
         try:
             # DONE only once the result arrived (the status topic can say SUCCEEDED first)
-            last_feedback = rospy.Time.now()
+            last_feedback = self.last_task_status = rospy.Time.now()
             while self.client.simple_state != actionlib.SimpleGoalState.DONE:
                 self.check_goal()
                 rospy.sleep(POLL)
+                silent = (rospy.Time.now() - self.last_task_status).to_sec()
+                if silent > self.options.wait_timeout:
+                    raise Aborted("low-level planner action %s lost during %s: no status "
+                                  "for %.1f s sim time" % (self.task_action,
+                                                           task.describe(), silent))
                 if (rospy.Time.now() - last_feedback).to_sec() >= FEEDBACK_PERIOD:
                     last_feedback = rospy.Time.now()
                     self.feedback(task)
@@ -325,7 +366,12 @@ class HighLevelPlannerNode:
         while True:
             self.check_goal()
             self.topo = self.get_map()
+            realigned = self.session.state.realigned
             step = self.session.step(self.topo)
+            if self.session.state.realigned != realigned:
+                self.drops.drop("room_state_realigned", "room ids changed (a loop closure "
+                                "removed a room, or the mapping node restarted); rooms "
+                                "now %s" % self.session.state.summary())
             if isinstance(step, Finished):
                 return step
             self.feedback(step)
