@@ -29,7 +29,8 @@ high_level:
   branch_and_bound_max_rooms: 10    # (choice): more rooms -> greedy (B&B is exponential)
   max_task_aborts: 2                # 6.6.2 (choice): ABORTED results before a task is given up
   wait_timeout: 30.0                # (choice): [s] sim time to wait for the mapping service
-                                    # and the low-level planner's action server
+                                    # (and for one answer of it) and the low-level planner's
+                                    # action server; a server silent this long in a task is lost
 
 low_level:
   doorway_goal_distance: 0.5        # 6.7.1: [m] goals before / behind the doorway

@@ -126,8 +126,10 @@ class HighLevelPlannerOptions:
     max_task_aborts: int = param(2, "", lo=1, section="6.6.2 (choice)",
                                  doc="ABORTED results before a task is given up")
     wait_timeout: float = param(30.0, "s", lo=0.0, lo_open=True, section="(choice)",
-                                doc="sim time to wait for the mapping service and the "
-                                    "low-level server")
+                                doc="sim time to wait for the mapping service (and for "
+                                    "one answer of it) and the low-level server; a "
+                                    "low-level server silent this long during a task "
+                                    "is lost")
 
     def __post_init__(self):
         if self.method not in ("greedy", "branch_and_bound", "exact"):
