@@ -1,0 +1,366 @@
+#include "active_object_search/hybrid_mapper/hybrid_mapper.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "active_object_search/hybrid_map/room_switch.h"
+
+namespace aos {
+namespace hybrid_mapper {
+
+using slam::Pose2;
+
+void HybridMapperOptions::validate() const {
+  mapping::validate(mapping);
+  topology.validate();
+  map_switch.validate();
+  probability.validate();
+  attributes.validate();
+  if (std::fabs(probability.object_prior - mapping.object.prior) > 1e-12)
+    throw std::invalid_argument(
+        "HybridMapperOptions: probability.object_prior (" + std::to_string(probability.object_prior) +
+        ") must equal mapping.object.prior (" + std::to_string(mapping.object.prior) +
+        "): untouched Object-Map voxels hold the prior");
+}
+
+std::size_t drawDoorwayBlocks(slam::TernaryMap* map, const std::vector<DoorwayBlock>& blocks) {
+  if (map == nullptr || !(map->resolution > 0.0)) return 0;
+  std::size_t changed = 0;
+  for (const DoorwayBlock& b : blocks) {
+    // sample the segment at a quarter cell so no cell under it is skipped
+    const double step = 0.25 * map->resolution;
+    const int n = static_cast<int>(std::ceil(2.0 * b.half_width / step));
+    const double c = std::cos(b.pose.theta), s = std::sin(b.pose.theta);
+    for (int i = 0; i <= n; ++i) {
+      const double v = -b.half_width + std::min(2.0 * b.half_width, i * step);
+      const double wx = b.pose.x - s * v, wy = b.pose.y + c * v;  // pose (+) (0, v)
+      const int x = static_cast<int>(std::floor((wx - map->origin_x) / map->resolution));
+      const int y = static_cast<int>(std::floor((wy - map->origin_y) / map->resolution));
+      if (x < 0 || y < 0 || x >= map->width || y >= map->height) continue;
+      std::int8_t& cell = map->data[static_cast<std::size_t>(y) * map->width + x];
+      if (cell != 100) {
+        cell = 100;
+        ++changed;
+      }
+    }
+  }
+  return changed;
+}
+
+HybridMapper::HybridMapper(const HybridMapperOptions& options,
+                           std::shared_ptr<const mapping::RoomTypeSensorModel> room_type_model,
+                           const hybrid_map::RoomObjectMatrix& kb)
+    : options_(options),
+      model_(std::move(room_type_model)),
+      topology_(options.topology),
+      queries_(hybrid_map::kbStar(kb, options.probability.n_v), options.probability,
+               options.attributes) {
+  options_.validate();
+  if (!model_) throw std::invalid_argument("HybridMapper: no room-type sensor model");
+}
+
+const mapping::RoomMapper* HybridMapper::roomMapper(int room) const {
+  const auto it = mappers_.find(room);
+  return it == mappers_.end() ? nullptr : it->second.get();
+}
+
+mapping::RoomMapper& HybridMapper::mutableMapper(int room) {
+  const auto it = mappers_.find(room);
+  if (it == mappers_.end())
+    throw std::logic_error("HybridMapper: room " + std::to_string(room) + " has no mapper");
+  return *it->second;
+}
+
+const mapping::RoomMapper& HybridMapper::currentMapper() const {
+  const mapping::RoomMapper* m = roomMapper(currentRoom());
+  if (m == nullptr) throw std::logic_error("HybridMapper: no scan processed yet");
+  return *m;
+}
+
+void HybridMapper::bump(int room) { revisions_[room] = next_revision_++; }
+
+std::uint64_t HybridMapper::revision(int room) const {
+  const auto it = revisions_.find(room);
+  return it == revisions_.end() ? 0 : it->second;
+}
+
+bool HybridMapper::stale(double stamp) {
+  if (!initialized() || stamp < entered_stamp_) {
+    ++stale_drops_;
+    return true;
+  }
+  return false;
+}
+
+bool HybridMapper::addScan(const slam::RangeScan& scan, const Pose2& odometry, double stamp,
+                           std::int64_t scan_index) {
+  if (!initialized()) {
+    // room 0's map frame is the odometry frame at the first scan (as slam_node's)
+    auto first = std::make_unique<mapping::RoomMapper>(options_.mapping, options_.slam, model_,
+                                                       odometry, 0);
+    mappers_[0] = std::move(first);
+    entered_stamp_ = stamp;
+  }
+  const int room = currentRoom();
+  const bool processed = mutableMapper(room).addScan(scan, odometry, stamp, scan_index);
+  if (processed) bump(room);
+  checkRoomSwitch(scan, odometry, stamp, scan_index);
+  return processed;
+}
+
+void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odometry,
+                                   double stamp, std::int64_t scan_index) {
+  const int old_room = currentRoom();
+  mapping::RoomMapper& old_mapper = mutableMapper(old_room);
+  const std::size_t best = old_mapper.bestParticleIndex();
+  const std::optional<hybrid_map::SwitchPlan> plan =
+      hybrid_map::planRoomSwitch(topology_, old_mapper.slam().particle(best).pose,
+                                 old_mapper.slam().mapToOdom(best), options_.map_switch);
+  if (!plan) return;
+  const bool known = mappers_.count(plan->new_room) > 0;
+  if (known == plan->fresh_filter)
+    throw std::logic_error("HybridMapper: room " + std::to_string(plan->new_room) +
+                           (known ? " has a mapper but is unvisited in the topology"
+                                  : " is visited in the topology but has no mapper"));
+  // 6.5.2: the old room keeps only its best particle (and that particle's maps)
+  old_mapper.duplicateParticle(best);
+  bump(old_room);
+  if (plan->fresh_filter) {
+    // a fresh filter: every particle at Eq. 5.16 of the old best pose; this scan is its
+    // first, so the new filter's odometry reference is the current odometry and
+    // map -> odom = old_to_new (+) the old map -> odom
+    slam::SlamOptions so = options_.slam;
+    so.seed += static_cast<std::uint64_t>(plan->new_room);
+    auto fresh = std::make_unique<mapping::RoomMapper>(options_.mapping, so, model_,
+                                                       plan->new_pose, plan->new_room);
+    fresh->addScan(scan, odometry, stamp, scan_index);
+    mappers_[plan->new_room] = std::move(fresh);
+  } else {
+    // a known room: its best particle duplicated and moved to the Eq. 5.16 pose
+    mutableMapper(plan->new_room).reenter(plan->new_pose, scan, odometry, stamp, scan_index);
+  }
+  hybrid_map::applyRoomSwitch(topology_, *plan);
+  bump(plan->new_room);
+  entered_stamp_ = stamp;
+  RoomTransition t;
+  t.old_room = plan->old_room;
+  t.new_room = plan->new_room;
+  t.doorway = plan->doorway;
+  t.old_to_new = plan->old_to_new;
+  t.stamp = stamp;
+  t.fresh_room = plan->fresh_filter;
+  transitions_.push_back(t);
+}
+
+bool HybridMapper::processCloud(const mapping::PreparedCloud& cloud, double stamp,
+                                const Pose2& odometry, mapping::CloudUpdateStats* stats) {
+  if (stale(stamp)) return false;
+  const int room = currentRoom();
+  const mapping::CloudUpdateStats s = mutableMapper(room).processCloud(cloud, stamp, odometry);
+  if (s.particles > 0) bump(room);
+  if (stats) *stats = s;
+  return true;
+}
+
+bool HybridMapper::processVision(const mapping::VisionInput& vision, double stamp,
+                                 const Pose2& odometry, std::size_t* cells) {
+  if (stale(stamp)) return false;
+  const int room = currentRoom();
+  const std::size_t n = mutableMapper(room).processVision(vision, stamp, odometry);
+  if (n > 0) bump(room);
+  if (cells) *cells = n;
+  return true;
+}
+
+bool HybridMapper::processDoorways(const std::vector<Pose2>& detections, double stamp,
+                                   const Pose2& odometry) {
+  if (stale(stamp)) return false;
+  if (detections.empty()) return true;
+  const int room = currentRoom();
+  mutableMapper(room).processDoorways(detections, stamp, odometry);
+  bump(room);
+  associateDoorways(stamp);
+  return true;
+}
+
+void HybridMapper::associateDoorways(double stamp) {
+  const int room = currentRoom();
+  const mapping::RoomMapper& mapper = mutableMapper(room);
+  const std::vector<mapping::Doorway>& mapped =
+      mapper.maps(mapper.bestParticleIndex()).doorways.doorways();
+  const double radius = options_.mapping.doorway.association_distance;
+  // the mapped doorway nearest each topology doorway (for its pose update)
+  std::map<int, std::pair<double, Pose2>> updates;
+  for (const mapping::Doorway& d : mapped) {
+    const int here = currentRoom();  // a loop may have shifted the current room's id
+    int nearest = -1;
+    double nearest_distance = std::numeric_limits<double>::infinity();
+    for (int t : topology_.room(here).doorways) {
+      const Pose2 p = topology_.poseIn(t, here);
+      const double dist = std::hypot(p.x - d.pose.x, p.y - d.pose.y);
+      if (dist <= radius && dist < nearest_distance) {
+        nearest = t;
+        nearest_distance = dist;
+      }
+    }
+    if (nearest >= 0) {
+      // the same doorway; seen from the far side (just after passing it) it faces the
+      // other way: that does not move the pose of the doorway facing out of this room
+      const Pose2 p = topology_.poseIn(nearest, here);
+      if (std::fabs(slam::wrapAngle(p.theta - d.pose.theta)) >= M_PI / 2) continue;
+      auto it = updates.find(nearest);
+      if (it == updates.end() || nearest_distance < it->second.first)
+        updates[nearest] = {nearest_distance, d.pose};
+      continue;
+    }
+    const hybrid_map::AddDoorwayResult r = topology_.addDoorway(here, d.pose);
+    if (r.removed_room >= 0) reindexAfterRemoval(r.removed_room);
+    DoorwayFound e;
+    e.doorway = r.doorway;
+    e.room = currentRoom();
+    e.other_room = r.loop_closed ? r.loop_room : r.new_room;
+    e.pose = d.pose;
+    e.stamp = stamp;
+    e.loop_closed = r.loop_closed;
+    e.removed_room = r.removed_room;
+    // earlier events name rooms by the ids of their time: shift them as the topology did
+    if (r.removed_room >= 0)
+      for (DoorwayFound& old : doorway_events_) {
+        if (old.room > r.removed_room) --old.room;
+        if (old.other_room > r.removed_room) --old.other_room;
+        else if (old.other_room == r.removed_room) old.other_room = e.room;
+      }
+    doorway_events_.push_back(e);
+    if (r.loop_closed) bump(r.loop_room);
+  }
+  const int here = currentRoom();
+  for (const auto& [doorway, u] : updates) {
+    const Pose2 p = topology_.poseIn(doorway, here);
+    const Pose2& q = u.second;
+    if (p.x == q.x && p.y == q.y && p.theta == q.theta) continue;
+    topology_.updateDoorwayPose(doorway, here, q);
+  }
+}
+
+void HybridMapper::reindexAfterRemoval(int removed) {
+  // the removed room was an unvisited placeholder: no mapper; ids above it shift down
+  std::map<int, std::unique_ptr<mapping::RoomMapper>> mappers;
+  for (auto& [id, m] : mappers_) mappers[id > removed ? id - 1 : id] = std::move(m);
+  mappers_.swap(mappers);
+  std::map<int, std::uint64_t> revisions;
+  for (const auto& [id, r] : revisions_)
+    if (id != removed) revisions[id > removed ? id - 1 : id] = r;
+  revisions_.swap(revisions);
+  snapshots_.clear();
+  queries_.clearCache();
+  for (RoomTransition& t : transitions_) {
+    if (t.old_room > removed) --t.old_room;
+    if (t.new_room > removed) --t.new_room;
+  }
+}
+
+std::vector<DoorwayFound> HybridMapper::takeDoorwayEvents() {
+  std::vector<DoorwayFound> out;
+  out.swap(doorway_events_);
+  return out;
+}
+
+std::vector<RoomTransition> HybridMapper::takeRoomTransitions() {
+  std::vector<RoomTransition> out;
+  out.swap(transitions_);
+  return out;
+}
+
+Pose2 HybridMapper::mapToOdom() const {
+  if (!initialized()) return {};
+  const mapping::RoomMapper& m = currentMapper();
+  return m.slam().mapToOdom(m.bestParticleIndex());
+}
+
+Pose2 HybridMapper::robotPose() const {
+  if (!initialized()) return {};
+  const mapping::RoomMapper& m = currentMapper();
+  return m.slam().particle(m.bestParticleIndex()).pose;
+}
+
+slam::TernaryMap HybridMapper::navigationMap() const {
+  if (!initialized()) return {};
+  const mapping::RoomMapper& m = currentMapper();
+  return m.navigationMap(m.bestParticleIndex());
+}
+
+void HybridMapper::setExplored(int room, bool explored) {
+  topology_.setExplored(room, explored);
+}
+
+std::vector<DoorwayBlock> HybridMapper::doorwaysToBlock() const {
+  std::vector<DoorwayBlock> out;
+  const int room = currentRoom();
+  for (int d : topology_.room(room).doorways)
+    out.push_back({d, topology_.poseIn(d, room), options_.probability.doorway_block_half_width});
+  return out;
+}
+
+std::shared_ptr<const hybrid_map::RoomSnapshot> HybridMapper::snapshot(int room,
+                                                                       int object_id) const {
+  const hybrid_map::Room& r = topology_.room(room);  // std::out_of_range for unknown rooms
+  if (object_id < 0 || object_id >= hybrid_map::kNumObjects)
+    throw std::out_of_range("HybridMapper::snapshot: object id " + std::to_string(object_id) +
+                            " outside [0, " + std::to_string(hybrid_map::kNumObjects) + ")");
+  const mapping::RoomMapper* m = roomMapper(room);
+  if (m == nullptr)
+    throw std::invalid_argument("HybridMapper::snapshot: room " + std::to_string(room) +
+                                " was never visited (no maps)");
+  const std::uint64_t rev = revision(room);
+  CachedSnapshot& cached = snapshots_[{room, object_id}];
+  // the topology's doorway poses can change without the room's maps (a neighbour's
+  // refinement of a shared doorway never does, see updateDoorwayPose): compare them too
+  auto sameDoorways = [&](const hybrid_map::RoomSnapshot& s) {
+    if (s.doorways.size() != r.doorways.size()) return false;
+    for (std::size_t i = 0; i < r.doorways.size(); ++i) {
+      const Pose2 p = topology_.poseIn(r.doorways[i], room);
+      const hybrid_map::SnapshotDoorway& d = s.doorways[i];
+      if (d.id != r.doorways[i] || d.pose.x != p.x || d.pose.y != p.y || d.pose.theta != p.theta)
+        return false;
+    }
+    return true;
+  };
+  if (cached.snapshot && cached.revision == rev && sameDoorways(*cached.snapshot))
+    return cached.snapshot;
+  auto s = std::make_shared<hybrid_map::RoomSnapshot>(
+      makeRoomSnapshot(*m, m->bestParticleIndex(), object_id));
+  s->room_id = room;
+  s->revision = rev;
+  for (int d : r.doorways) s->doorways.push_back({d, topology_.poseIn(d, room)});
+  cached.revision = rev;
+  cached.snapshot = s;
+  return s;
+}
+
+MapCapture HybridMapper::capture(int object_id) const {
+  MapCapture c{topology_, {}, object_id};
+  for (const hybrid_map::Room& r : topology_.rooms())
+    c.snapshots.push_back(r.visited ? snapshot(r.id, object_id) : nullptr);
+  return c;
+}
+
+hybrid_map::TopologicalMapAnswer HybridMapper::topologicalMapAnswer(int object_id) {
+  return queries_.topologicalMap(capture(object_id));
+}
+
+hybrid_map::ObjectProbabilityMap HybridMapper::objectProbabilityMap(int room, int object_id) {
+  topology_.room(room);
+  if (!topology_.room(room).visited)
+    throw std::invalid_argument("HybridMapper: room " + std::to_string(room) +
+                                " was never visited (no maps)");
+  MapCapture c{topology_, {}, object_id};
+  c.snapshots.assign(static_cast<std::size_t>(topology_.numRooms()), nullptr);
+  c.snapshots[static_cast<std::size_t>(room)] = snapshot(room, object_id);
+  return queries_.objectProbabilityMap(c, room);
+}
+
+}  // namespace hybrid_mapper
+}  // namespace aos
