@@ -2,6 +2,8 @@
 #   make setup   Debian ROS 1 packages (only the missing ones), the venv, the catkin build
 #   make test    setup if needed, then every suite (pytest, gtest, rostest) + summary
 #   make build   (re)build the catkin workspace .ws/ (serialised with a lock)
+#   make demo    setup if needed, then one whole search for the spoon in the simulated home
+#                (setting 7, start 1): progress lines, a result line, demo_output/trajectory.png
 # Everything is idempotent; a second `make setup` with nothing changed takes seconds.
 
 SHELL := /bin/bash
@@ -20,7 +22,7 @@ APT_PACKAGES := ros-base-dev python3-rospy python3-actionlib libactionlib-dev \
   python3-diagnostic-msgs libdiagnostic-msgs-dev zlib1g-dev \
   python3-venv python3-dev g++ cmake
 
-.PHONY: setup apt venv build test clean distclean
+.PHONY: setup apt venv build test demo clean distclean
 
 setup: apt venv build
 
@@ -63,6 +65,11 @@ build: | $(VENV)/bin/python
 
 test: setup
 	@bash test/run_all.sh
+
+# Exits non-zero when the spoon is not found (search_episode's exit status).
+demo: setup
+	@$(ROOT)/scripts/ros_env rosrun active_object_search search_episode --world home \
+	  --setting 7 --out $(ROOT)/demo_output
 
 clean:
 	rm -rf $(WS)/build $(WS)/devel
