@@ -225,7 +225,8 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
       estimateRoomTypes(sx, sy, rt_col, cam_col, out.average_room_type,
                         options.gaussian_sigma / geo.resolution, want);
 
-  const std::size_t stride = ncol;
+  // Eq. 5.13 per explored column.
+  std::vector<double> a_col(ncol, 0.0);
   std::vector<double> p_room(kNumRoomTypes);
   for (std::size_t col = 0; col < ncol; ++col) {
     if (!out.explored_columns[col]) continue;
@@ -237,35 +238,42 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
     } else {
       pr = &estimated[col * kNumRoomTypes];
     }
-    const double a_col = roomTypeObjectProbability(pr, kb_star, object);  // Eq. 5.13
-    const bool nav_free = nav.data[static_cast<std::size_t>(nav_cell[col])] == 0;
-    // Candidate voxels of the column (post-processing of 5.5.5).
-    int candidates = 0;
-    for (std::uint32_t z = 0; z < geo.size_z; ++z) {
-      const std::size_t i = col + stride * z;
-      const double zc = geo.origin_z + (z + 0.5) * geo.resolution;
+    a_col[col] = roomTypeObjectProbability(pr, kb_star, object);
+  }
+  // Candidate voxels (post-processing of 5.5.5), layer by layer for memory locality.
+  std::vector<int> candidates(ncol, 0);
+  for (std::uint32_t z = 0; z < geo.size_z; ++z) {
+    const double zc = geo.origin_z + (z + 0.5) * geo.resolution;
+    const bool below_robot = zc < options.robot_height;
+    for (std::size_t col = 0; col < ncol; ++col) {
+      if (!out.explored_columns[col]) continue;
+      const std::size_t i = col + ncol * z;
       const bool known = p_occ[i] >= 0.0f;
       const bool is_free = known && p_occ[i] < options.occupancy_threshold;
-      const bool drivable = nav_free && zc < options.robot_height;
+      const bool drivable =
+          below_robot && nav.data[static_cast<std::size_t>(nav_cell[col])] == 0;
       if ((known && ground[i]) || is_free || drivable) continue;
       out.data[i] = -1.0f;  // mark as candidate
-      ++candidates;
+      ++candidates[col];
     }
-    if (candidates == 0) continue;
-    const double a_v = 1.0 - std::pow(1.0 - a_col, 1.0 / candidates);
-    double log_none = 0.0;
-    for (std::uint32_t z = 0; z < geo.size_z; ++z) {
-      const std::size_t i = col + stride * z;
+  }
+  // a_c spread over the candidates, fused with the Object-Map (Eq. 5.14), floored.
+  std::vector<double> a_v(ncol, 0.0), log_none(ncol, 0.0);
+  for (std::size_t col = 0; col < ncol; ++col)
+    if (candidates[col] > 0) a_v[col] = 1.0 - std::pow(1.0 - a_col[col], 1.0 / candidates[col]);
+  for (std::uint32_t z = 0; z < geo.size_z; ++z)
+    for (std::size_t col = 0; col < ncol; ++col) {
+      const std::size_t i = col + ncol * z;
       if (out.data[i] != -1.0f) continue;
       const double occ = p_occ[i] >= 0.0f ? p_occ[i] : options.unknown_occupancy;
       const double b = unconditionalObjectProbability(p_obj[i], occ);  // Eq. 5.6
-      const double p = std::max(fuseObjectProbability(a_v, b),          // Eq. 5.14
-                                options.min_probability_factor * a_v);
+      const double p = std::max(fuseObjectProbability(a_v[col], b),    // Eq. 5.14
+                                options.min_probability_factor * a_v[col]);
       out.data[i] = static_cast<float>(p);
-      log_none += std::log1p(-std::min(p, 1.0 - 1e-12));
+      log_none[col] += std::log1p(-std::min(p, 1.0 - 1e-12));
     }
-    out.data_2d[col] = static_cast<float>(-std::expm1(log_none));
-  }
+  for (std::size_t col = 0; col < ncol; ++col)
+    if (candidates[col] > 0) out.data_2d[col] = static_cast<float>(-std::expm1(log_none[col]));
   return out;
 }
 
