@@ -150,21 +150,30 @@ class SlamNodeBagTest(unittest.TestCase):
         self.assertLess(np.mean(errs), 0.1)
 
     def test_zz_bad_scans_are_rejected_not_fatal(self):
-        bad = LaserScan()
-        bad.header.frame_id = "laser"
-        bad.header.stamp = rospy.Time.now()
-        bad.angle_min, bad.angle_increment = -1.0, 0.1
-        bad.range_max = 10.0
-        bad.ranges = [1.0] * 21  # not the 180 beams the filter was set up with
-        nan_scan = LaserScan()
-        nan_scan.header = bad.header
-        nan_scan.angle_min, nan_scan.angle_increment = -math.pi / 2, math.pi / 180
-        nan_scan.range_max = 50.0
-        nan_scan.ranges = [float("nan")] * 180
+        # each bad scan differs from the bag's geometry in one field only, so that every
+        # single check is needed (one scan wrong in beam count, angle_min and range_max at
+        # once was caught by any of the three)
+        ref = self.scans[0]
+
+        def like_bag(**change):
+            m = LaserScan()
+            m.header.frame_id = ref.header.frame_id
+            m.header.stamp = rospy.Time.now()
+            m.angle_min, m.angle_max = ref.angle_min, ref.angle_max
+            m.angle_increment, m.range_min = ref.angle_increment, ref.range_min
+            m.range_max, m.ranges = ref.range_max, list(ref.ranges)
+            for key, value in change.items():
+                setattr(m, key, value)
+            return m
+
+        bad = [like_bag(ranges=list(ref.ranges) + [1.0]),          # beam count
+               like_bag(angle_min=ref.angle_min + 0.01),            # angle_min
+               like_bag(angle_increment=ref.angle_increment * 1.01),  # angle_increment
+               like_bag(range_max=ref.range_max - 1.0)]             # range_max
+        nan_scan = like_bag(ranges=[float("nan")] * len(ref.ranges))  # valid geometry
         time.sleep(0.5)
-        for _ in range(3):
-            self.bad_pub.publish(bad)
-            self.bad_pub.publish(nan_scan)
+        for scan in bad + [nan_scan]:
+            self.bad_pub.publish(scan)
             time.sleep(0.2)
         rospy.wait_for_service("dynamic_map", timeout=10.0)
         res = rospy.ServiceProxy("dynamic_map", GetMap)()  # still alive and serving
@@ -176,13 +185,14 @@ class SlamNodeBagTest(unittest.TestCase):
         self.diagnostics.clear()
         deadline = time.time() + 10.0
         counts = {}
-        while time.time() < deadline and counts.get("wrong_beam_geometry", 0) < 3:
+        while time.time() < deadline and counts.get("wrong_beam_geometry", 0) < len(bad):
             t += rospy.Duration(0.1)
             clock_pub.publish(Clock(clock=t))
             for st in list(self.diagnostics):
                 counts = {kv.key: int(kv.value) for kv in st.values}
             time.sleep(0.05)
-        self.assertGreaterEqual(counts.get("wrong_beam_geometry", 0), 3, counts)
+        # exactly one per bad scan; the all-NaN scan has the right geometry: not rejected
+        self.assertEqual(counts.get("wrong_beam_geometry", 0), len(bad), counts)
 
 
 if __name__ == "__main__":
