@@ -355,3 +355,17 @@ def test_plan_rooms_uses_the_configured_method_from_the_robots_room():
     node_bnb = plan_problem(pr, HighLevelPlannerOptions(method="branch_and_bound"))
     assert node_bnb.nodes == branch_and_bound_plan(pr, lower_bound=True).nodes
     assert node_bnb.nodes < branch_and_bound_plan(pr).nodes
+
+
+def test_branch_and_bound_goes_on_after_a_certain_room():
+    # room 1 (P = 1, E = 10, but T = 1000 s) has no path to rooms 2 and 3. Greedy (divisor
+    # T) searches it last: (2, 3, 1) = 15 + 0.5 * 15 + 0.25 * 15 = 26.25, so branch and
+    # bound expands below room 1 first, where the product is 0 and every later term must
+    # add 0: (1, 2, 3) = 5 + 10 = 15 (ties keep room 2 before room 3)
+    p, t, e = [0.0, 1.0, 0.5, 0.5], [0.0, 1000.0, 10.0, 10.0], [0.0, 10.0, 10.0, 10.0]
+    m = [[0, 5, 5, 5], [5, 0, np.inf, np.inf], [5, 5, 0, 5], [5, 5, 5, 0]]
+    pr = OrderingProblem.build([1, 2, 3], 0, p, t, e, m)
+    assert greedy_plan(pr).expected_search_time == pytest.approx(26.25)
+    for plan in (branch_and_bound_plan(pr), branch_and_bound_plan(pr, lower_bound=True),
+                 exact_plan(pr)):
+        assert plan.order == (1, 2, 3) and plan.expected_search_time == 15.0

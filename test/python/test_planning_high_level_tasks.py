@@ -7,7 +7,8 @@ import pytest
 from active_object_search.core.options import HighLevelPlannerOptions
 from active_object_search.planning.high_level.movement import movement
 from active_object_search.planning.high_level.session import Finished, SearchSession
-from active_object_search.planning.high_level.state import SearchState, TaskResult
+from active_object_search.planning.high_level.state import (SearchState, TaskResult,
+                                                           follow_room_ids)
 from active_object_search.planning.high_level.tasks import Task, TaskType, next_task
 from active_object_search.planning.high_level.topological_map import (
     Doorway, TopologicalMap, TopologicalMapError, make_room)
@@ -292,6 +293,19 @@ def test_a_map_that_lost_visited_rooms_restarts_the_state():
     st.update_from_map(plain_map(0, [True]))
     assert (st.visited, st.explored, st.searched) == ([True], [False], [False])
     assert st.realigned == 1
+    # the room the robot stands in counts as visited after a restart even when the new
+    # mapping node has not marked it yet
+    st.update_from_map(plain_map(0, [False, False]))
+    assert st.visited == [True, False] and st.realigned == 2
+
+
+def test_follow_room_ids_prefers_the_robots_room_at_its_new_id():
+    # old rooms: 0 unvisited, 1 visited (the robot's), 2 unvisited; the new answer has
+    # two visited rooms: either 0 was removed and 2 entered, or 2 was removed and 0
+    # entered; the robot's new id tells which
+    assert follow_room_ids([False, True, False], [True, True], 1, 0) == [1, 2]
+    assert follow_room_ids([False, True, False], [True, True], 1, 1) == [0, 1]
+    assert follow_room_ids([True, True], [True, False], 0, 0) is None
 
 
 def test_session_steps_on_after_a_room_is_removed():
