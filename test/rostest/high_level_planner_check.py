@@ -139,7 +139,9 @@ class HighLevelPlannerTest(unittest.TestCase):
         rospy.Subscriber("/current_high_level_task", HighLevelTaskGoal,
                          lambda m: cls.current_tasks.append(m.type))
         cls.client = actionlib.SimpleActionClient("/search_object", SearchObjectAction)
-        assert cls.client.wait_for_server(rospy.Duration(60.0)), "no search_object server"
+        # sim seconds: the clock runs 10x, and the node may take tens of wall seconds to
+        # start on a loaded machine
+        assert cls.client.wait_for_server(rospy.Duration(600.0)), "no search_object server"
         deadline = time.time() + 10.0
         while time.time() < deadline and cls.fakes.odom_pub.get_num_connections() == 0:
             time.sleep(0.05)
