@@ -140,20 +140,23 @@ def test_table_footprint_half_covered_gives_recall_one_half(tmp_path, world):
     # In the map frame (start (2, 1, 90 deg)) the table (world x 0.5..1.5, y 0.7..1.3)
     # covers map x -0.3..0.3, y 0.5..1.5: on 0.1 m cells from origin (-1, -1) the
     # centres x -0.25..0.25 (6 columns 7..12) and y 0.55..1.45 (10 rows 15..24), 60
-    # cells. The desk (world (1, 5), room b) lies at map x 3.8..4.2, y 0.6..1.4.
-    grid = np.zeros((30, 60), np.int8)
+    # cells. The desk (world (1, 5), room b) lies at map x 3.8..4.2, y 0.6..1.4: off
+    # this 3 m x 3 m map (columns 48..51)
+    grid = np.zeros((30, 30), np.int8)
     grid[15:20, 7:13] = 100          # 5 of the 10 rows: half the table top
     grid[15:20, 13:16] = 100         # beside the table: does not count
     write_output(tmp_path, grid, 0.1, (-1.0, -1.0), trajectory=[(1.0, 0.0, 0.0, 0.0),
                                                                 (2.0, 0.5, 0.2, 0.0)])
     out = outputs.read_output(tmp_path)
     assert score.rooms_driven(out.trajectory[:, 1:3], world, START) == ["a"]
-    foot = score.table_footprint(out.navigation, world, START, ["a"])
-    assert foot.sum() == 60 and foot[15:25, 7:13].all()
-    assert score.table_top_recall(out.navigation, foot) == pytest.approx(0.5)
-    # with room b driven too the desk's 4 x 8 cells, all free, join: 30 / 92
+    rows, cols = score.table_footprint(out.navigation, world, START, ["a"])
+    assert sorted(zip(rows.tolist(), cols.tolist())) == \
+        [(r, c) for r in range(15, 25) for c in range(7, 13)]
+    assert score.table_top_recall(out.navigation, (rows, cols)) == pytest.approx(0.5)
+    # with room b driven too the desk's 4 x 8 cells join; off the map they count as not
+    # occupied: 30 / 92
     both = score.table_footprint(out.navigation, world, START, ["a", "b"])
-    assert both.sum() == 92
+    assert len(both[0]) == 92 and sorted(set(both[1].tolist()))[-4:] == [48, 49, 50, 51]
     assert score.table_top_recall(out.navigation, both) == pytest.approx(30 / 92)
     s = score.score(out, world, START)
     assert s.table_top_recall == pytest.approx(0.5) and s.table_cells == 60

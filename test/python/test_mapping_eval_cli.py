@@ -90,6 +90,14 @@ def test_failing_runner(tmp_path, capsys):
         "mapping_benchmark: mapping_offline failed (exit 3): cannot open bag X"
 
 
+def test_crashing_runner(tmp_path, capsys):
+    runner = executable(tmp_path / "r", "#!/bin/sh\nkill -SEGV $$\n")
+    assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+                 "--max-time", "1.2"]) == 1
+    assert one_error_line(capsys) == \
+        "mapping_benchmark: mapping_offline was killed by signal 11 (SIGSEGV)"
+
+
 def test_runner_output_off_contract(tmp_path, capsys):
     runner = executable(tmp_path / "r", "#!/bin/sh\necho 'particles=1 realtime_factor=1 "
                         "peak_rss_mb=1'\n")

@@ -82,6 +82,10 @@ def run_runner(runner: str, bag: Path, out: Path, particles: Optional[int], seed
         raise BenchmarkError("cannot run %s: %s" % (runner, err)) from None
     for line in proc.stdout.strip().splitlines():
         print("  %s: %s" % (RUNNER, line))
+    if proc.returncode < 0:
+        import signal
+        raise BenchmarkError("%s was killed by signal %d (%s)" % (
+            RUNNER, -proc.returncode, signal.Signals(-proc.returncode).name))
     if proc.returncode != 0:
         err = (proc.stderr.strip().splitlines() or ["(no message)"])[-1]
         raise BenchmarkError("%s failed (exit %d): %s" % (RUNNER, proc.returncode, err))
@@ -111,8 +115,11 @@ def camera_table_coverage(summary, world, rooms: Sequence[str]) -> float:
     seen = summary.camera_surface
     grid = GridMap(np.zeros(seen.shape, np.int8), summary.camera_surface_resolution,
                    np.asarray(summary.camera_surface_origin))
-    foot = table_footprint(grid, world, Pose2D(), rooms)
-    return float(seen[foot].mean()) if foot.any() else float("nan")
+    rows, cols = table_footprint(grid, world, Pose2D(), rooms)
+    if len(rows) == 0:
+        return float("nan")
+    on = (rows >= 0) & (cols >= 0) & (rows < seen.shape[0]) & (cols < seen.shape[1])
+    return float(seen[rows[on], cols[on]].sum() / len(rows))
 
 
 def benchmark(args: argparse.Namespace) -> int:

@@ -78,28 +78,43 @@ def rooms_driven(trajectory_map: np.ndarray, world: World, start: Pose2D) -> Lis
 
 
 def table_footprint(nav: GridMap, world: World, start: Pose2D,
-                    rooms: Optional[Iterable[str]] = None) -> np.ndarray:
-    """(H, W) cells whose centre lies in the footprint of a table or desk standing in one
-    of ``rooms`` (None: all rooms)."""
+                    rooms: Optional[Iterable[str]] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) of the navigation-map cells (on its lattice, extended beyond its
+    extent where a table lies off the map) whose centre lies in the footprint of a table
+    or desk standing in one of ``rooms`` (None: all rooms)."""
     wanted = None if rooms is None else set(rooms)
-    centres = map_to_world(start, nav.cell_centres()).reshape(-1, 2)
-    mask = np.zeros(len(centres), dtype=bool)
+    rows, cols = [], []
     for item in world.furniture:
         if item.kind != "table":
             continue
         room = world.room_at(float(item.center[0]), float(item.center[1]))
         if wanted is not None and (room is None or room.name not in wanted):
             continue
-        mask |= in_box(centres, item.center, item.size, item.yaw)
-    return mask.reshape(nav.grid.shape)
+        c, s = math.cos(item.yaw), math.sin(item.yaw)
+        half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * np.asarray(item.size[:2]) / 2
+        corners = world_to_map(start, half @ np.array([[c, s], [-s, c]]) + item.center[:2])
+        r0, c0 = nav.cell_of(corners.min(axis=0)[None])
+        r1, c1 = nav.cell_of(corners.max(axis=0)[None])
+        rr, cc = np.mgrid[r0[0]:r1[0] + 1, c0[0]:c1[0] + 1]
+        centres = nav.origin + (np.stack([cc.ravel(), rr.ravel()], axis=1) + 0.5) * nav.resolution
+        inside = in_box(map_to_world(start, centres), item.center, item.size, item.yaw)
+        rows.append(rr.ravel()[inside])
+        cols.append(cc.ravel()[inside])
+    if not rows:
+        return np.zeros(0, int), np.zeros(0, int)
+    cells = np.unique(np.stack([np.concatenate(rows), np.concatenate(cols)], axis=1), axis=0)
+    return cells[:, 0], cells[:, 1]
 
 
-def table_top_recall(nav: GridMap, footprint: np.ndarray) -> float:
-    """Fraction of the footprint cells occupied in the navigation map (NaN: none)."""
-    n = int(footprint.sum())
-    if n == 0:
+def table_top_recall(nav: GridMap, footprint: Tuple[np.ndarray, np.ndarray]) -> float:
+    """Fraction of the footprint cells occupied in the navigation map (a cell off the
+    map counts as not occupied; NaN: no footprint cell)."""
+    rows, cols = footprint
+    if len(rows) == 0:
         return float("nan")
-    return float((nav.grid[footprint] == OCCUPIED).sum() / n)
+    h, w = nav.grid.shape
+    on = (rows >= 0) & (cols >= 0) & (rows < h) & (cols < w)
+    return float((nav.grid[rows[on], cols[on]] == OCCUPIED).sum() / len(rows))
 
 
 # ------------------------------------------------------------------ objects
@@ -249,6 +264,6 @@ def score(out: MappingOutput, world: World, start: Pose2D,
     acc, n_rt = room_type_accuracy(out, room_type_labels(out.navigation, world, start))
     doors = np.array([[d.x, d.y] for d in out.doorways]).reshape(-1, 2)
     found, false = doorway_match(doors, world, start)
-    return Scores(table_top_recall(out.navigation, foot), int(foot.sum()), driven,
+    return Scores(table_top_recall(out.navigation, foot), len(foot[0]), driven,
                   mean_auc(aucs), aucs, acc, n_rt, int(found.sum()), len(found), false,
                   found.tolist())
