@@ -75,3 +75,14 @@ if(AOS_ROSBAG_LIBRARY AND AOS_ROSBAG_STORAGE_LIBRARY AND AOS_ROSBAG_INCLUDE_DIR)
 else()
   message(WARNING "rosbag (librosbag-dev) not found: mapping_offline is not built")
 endif()
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_mapping_pipeline
+    test/cpp/mapping/test_mapping_pipeline.cpp
+    test/cpp/slam/test_main.cpp)
+  if(TARGET test_mapping_pipeline)
+    target_compile_definitions(test_mapping_pipeline PRIVATE
+      AOS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_link_libraries(test_mapping_pipeline aos_mapping_ros ${catkin_LIBRARIES})
+  endif()
+endif()

@@ -9,10 +9,13 @@
          backend: cnn (YOLOv3 + Places CNN; weights as in docs/perception.md) or sim
          nav: external (the robot's own move_base, the default) or own (this package's
               move_base-compatible server, for robots without move_base)
-         doors: false leaves doorway detection out (the uninformed baseline, 7.3.1) -->
+         doors: false leaves doorway detection out (the uninformed baseline, 7.3.1)
+         mapping: true (default) runs mapping_node (SLAM and the semantic room maps,
+              docs/mapping.md); false only the SLAM node -->
   <arg name="backend" default="cnn"/>
   <arg name="nav" default="external"/>
   <arg name="doors" default="true"/>
+  <arg name="mapping" default="true"/>
   <arg name="perception_config" default="$(find active_object_search)/config/perception.yaml"/>
 
   <param name="/use_sim_time" value="false"/>
@@ -23,7 +26,8 @@
     <arg name="config" value="$(arg perception_config)"/>
   </include>
 
-  <include file="$(find active_object_search)/launch/slam.launch"/>
+  <include if="$(arg mapping)" file="$(find active_object_search)/launch/mapping.launch"/>
+  <include unless="$(arg mapping)" file="$(find active_object_search)/launch/slam.launch"/>
 
   <include if="$(eval nav == 'own')"
            file="$(find active_object_search)/launch/navigation.launch"/>

@@ -11,7 +11,9 @@
        noise: false turns range, depth and odometry noise off;
        perception: also start scan filter, scan costmap, doorway detection and vision
        (sim backend, launch/perception.launch); slam: also start the SLAM node on the
-       filtered scans (launch/slam.launch; use it instead of gt_map). -->
+       filtered scans (launch/slam.launch; use it instead of gt_map); mapping: the mapping
+       node (SLAM and semantic room maps, launch/mapping.launch) instead of the SLAM node;
+       doors: false leaves the doorway detection out of perception (uninformed baseline). -->
   <arg name="world" default="home"/>
   <arg name="start" default="1"/>
   <arg name="rate_factor" default="1.0"/>
@@ -21,7 +23,9 @@
   <arg name="noise" default="true"/>
   <arg name="perception" default="false"/>
   <arg name="slam" default="false"/>
+  <arg name="mapping" default="false"/>
   <arg name="seed" default="0"/>
+  <arg name="doors" default="true"/>
   <arg name="config" default="$(find active_object_search)/config/simulator.yaml"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -42,6 +46,10 @@
   <include if="$(arg perception)" file="$(find active_object_search)/launch/perception.launch">
     <arg name="backend" value="sim"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="doors" value="$(arg doors)"/>
   </include>
-  <include if="$(arg slam)" file="$(find active_object_search)/launch/slam.launch"/>
+  <include if="$(eval slam and not mapping)" file="$(find active_object_search)/launch/slam.launch"/>
+  <include if="$(arg mapping)" file="$(find active_object_search)/launch/mapping.launch">
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
 </launch>

@@ -5,7 +5,9 @@
 // cells involved, and the real-time factor, ending with one key=value line.
 //
 //   mapping_benchmark_core [--particles N] [--seconds S] [--leaf M] [--max-points N]
-//                          [--kb FILE] [--seed S]
+//                          [--cloud-interval S] [--vision-interval S] [--kb FILE] [--seed S]
+// Defaults are the node's (config/mapping.yaml, mapping_node section): 10 particles, 0.1 m
+// leaf, 500 points, clouds and vision results at most every 0.4 s.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -122,6 +124,8 @@ int main(int argc, char** argv) {
   o.particles = particles;
   std::string kb = "data/kb/room_type_sensor_model.csv";
   int seed = 1;
+  double cloud_interval = 0.4, vision_interval = 0.4;
+  o.octo.max_points = 500;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--particles") particles = std::atoi(v.c_str());
@@ -129,6 +133,8 @@ int main(int argc, char** argv) {
     else if (a == "--leaf") o.octo.downsample_leaf = std::atof(v.c_str());
     else if (a == "--max-points") o.octo.max_points = std::atoi(v.c_str());
     else if (a == "--kb") kb = v;
+    else if (a == "--cloud-interval") cloud_interval = std::atof(v.c_str());
+    else if (a == "--vision-interval") vision_interval = std::atof(v.c_str());
     else if (a == "--seed") seed = std::atoi(v.c_str());
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
@@ -159,6 +165,7 @@ int main(int argc, char** argv) {
   auto secs = [](double a, double b) { return b - a; };
   // a loop around the table: 0.2 m/s, turning 0.15 rad/s
   slam::Pose2 pose{0.0, -1.2, 0.0};
+  double last_cloud = -1e9, last_vision = -1e9;
   const double dt = 0.1;
   const int steps = static_cast<int>(seconds / dt);
   for (int k = 0; k <= steps; ++k) {
@@ -172,19 +179,33 @@ int main(int argc, char** argv) {
     ++scans;
     if (k % 2 != 0) continue;  // camera 5 Hz
     const std::vector<Point3> cloud = cloudAt(pose, base_from_camera, rng);
-    a = clock::now();
-    const PreparedCloud pc = prepareCloud(cloud, base_from_camera, o.octo);
-    b = clock::now();
-    const CloudUpdateStats cs = mapper.processCloud(pc, stamp, odom);
-    auto c = clock::now();
-    t_prep += secs(a, b);
-    t_cloud += secs(b, c);
-    ++clouds;
-    input_pts += pc.input_points - pc.invalid_points;
-    kept += pc.kept_points;
-    occ_cells += cs.occupied_cells;
-    free_cells += cs.free_cells;
-    copies += cs.trees_copied;
+    const bool do_cloud = stamp - last_cloud >= cloud_interval - 1e-9;
+    const bool do_vision = stamp - last_vision >= vision_interval - 1e-9;
+    if (do_cloud) last_cloud = stamp;
+    if (do_vision) last_vision = stamp;
+    if (do_cloud) {
+      a = clock::now();
+      const PreparedCloud pc = prepareCloud(cloud, base_from_camera, o.octo);
+      b = clock::now();
+      const CloudUpdateStats cs = mapper.processCloud(pc, stamp, odom);
+      auto c = clock::now();
+      t_prep += secs(a, b);
+      t_cloud += secs(b, c);
+      ++clouds;
+      input_pts += pc.input_points - pc.invalid_points;
+      kept += pc.kept_points;
+      occ_cells += cs.occupied_cells;
+      free_cells += cs.free_cells;
+      copies += cs.trees_copied;
+    }
+    if (k % 10 == 0) {  // the navigation map of the best particle, 1 Hz
+      a = clock::now();
+      const auto nav = mapper.navigationMap(mapper.bestParticleIndex());
+      b = clock::now();
+      t_nav += secs(a, b);
+      (void)nav;
+    }
+    if (!do_vision) continue;
     // a VisionResult per cloud: 1000 samples of valid pixels, the table top carrying a class
     VisionInput vi;
     vi.base_from_camera = base_from_camera;
@@ -219,13 +240,6 @@ int main(int argc, char** argv) {
       t_rt += c2 - c1;
     }
     ++visions;
-    if (k % 10 == 0) {  // the navigation map of the best particle, 1 Hz
-      a = clock::now();
-      const auto nav = mapper.navigationMap(mapper.bestParticleIndex());
-      b = clock::now();
-      t_nav += secs(a, b);
-      (void)nav;
-    }
   }
   const double wall = t_scan + t_prep + t_cloud + t_vision + t_nav;
   const double sim = steps * dt;

@@ -64,9 +64,10 @@ class MappingNode {
   Input<active_object_search::VisionResult> vision_in_;
   Input<geometry_msgs::PoseArray> doorway_in_;
   ros::Publisher map_pub_, slam_map_pub_, doorways_pub_, diagnostics_pub_;
-  ros::Timer map_timer_, tf_timer_, diagnostics_timer_;
+  // the queue outlives the timers on it (members go in reverse order)
   ros::CallbackQueue tf_queue_;
   std::unique_ptr<ros::AsyncSpinner> tf_spinner_;
+  ros::Timer map_timer_, tf_timer_, diagnostics_timer_;
   ros::Time last_tf_stamp_;
   std::map<std::string, std::size_t> reported_drops_;
   std::size_t published_scans_ = 0;

@@ -55,6 +55,7 @@ struct Pending {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ros::Time::init();  // no master: the throttled log messages read the wall clock
   std::string bag_path, out, params;
   int particles = -1;
   long seed = 0;

@@ -142,11 +142,11 @@ std::size_t RoomTypeMapper::updateMaps(const std::vector<double>& image_probabil
   const auto cells = viewConeCells(camera.x, camera.y, camera.theta, options_.hfov,
                                    options_.view_range, options_.resolution);
   const double prior = 1.0 / kRoomTypes;
-  std::uint64_t last_key = ~0ull;
-  Tile* tile = nullptr;
+  std::uint64_t last_key = 0;
+  Tile* tile = nullptr;  // no sentinel key: every key is a valid tile (~0 is tile (-1, -1))
   for (const auto& c : cells) {
     const std::uint64_t key = tileKey(c.first, c.second);
-    if (key != last_key) {
+    if (tile == nullptr || key != last_key) {
       std::shared_ptr<Tile>& t = tiles_[key];
       if (!t) {
         t = std::make_shared<Tile>();

@@ -122,6 +122,20 @@ TEST(RoomTypeMapper, OneImageGivesTheMatrixRow) {
   EXPECT_NEAR(copy.distribution(1, 0)[kitchen], 0.8, 1e-6);
 }
 
+TEST(RoomTypeMapper, NegativeCellsNextToTheOrigin) {
+  // every cell of this cone lies in tile (-1, -1), whose packed key is all ones
+  RoomTypeMapperOptions o;
+  o.view_range = 0.3;
+  RoomTypeMapper mapper(o, shipped());
+  std::vector<double> img(kRoomTypes, 0.0);
+  img[38] = 1.0;
+  EXPECT_GT(mapper.updateMaps(img, {-0.5, -0.5, 0.0}), 10u);
+  // cell (-8, -10): centre (-0.375, -0.475), 0.127 m ahead at 11 deg
+  EXPECT_EQ(mapper.seenCount(-8, -10), 1);
+  EXPECT_NEAR(mapper.distribution(-8, -10)[38], 0.3, 1e-6);
+  EXPECT_EQ(mapper.seenCount(-12, -10), 0);  // behind the camera
+}
+
 TEST(RoomTypeMapper, VEqMustMatchTheMatrix) {
   RoomTypeMapperOptions o;
   o.v_eq = 0.5;

@@ -1,0 +1,19 @@
+<launch>
+  <!-- mapping_node (docs/mapping.md): SLAM and the semantic room maps on the filtered scans,
+       the main camera cloud, the vision results and the doorway detections. Publishes the
+       latched /map (navigation map), /mapping/slam_map, /mapping/doorways and map -> odom.
+       Parameters: config/mapping.yaml (sections mapping, mapping_node, mapping_slam). -->
+  <arg name="scan" default="scan_filtered"/>
+  <arg name="particles" default="10"/>
+  <arg name="seed" default="0"/>
+  <arg name="config" default="$(find active_object_search)/config/mapping.yaml"/>
+  <node pkg="active_object_search" type="mapping_node" name="mapping_node" output="screen">
+    <rosparam file="$(arg config)" command="load"/>
+    <remap from="scan_filtered" to="$(arg scan)"/>
+    <param name="particles" value="$(arg particles)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="base_frame" value="base_footprint"/>
+    <param name="odom_frame" value="odom"/>
+    <param name="map_frame" value="map"/>
+  </node>
+</launch>

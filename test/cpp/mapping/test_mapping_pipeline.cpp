@@ -1,0 +1,192 @@
+// The ROS boundary without a master: parameters, and every bad input of issue 11 item 4
+// counted by reason (tf from a tf2::BufferCore filled by hand).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <sensor_msgs/point_cloud2_iterator.h>
+
+#include "mapping_pipeline.h"
+
+namespace aos {
+namespace mapping {
+namespace {
+
+const std::string kSource = AOS_SOURCE_DIR;
+
+MappingNodeOptions defaults() {
+  MappingNodeOptions o;
+  o.room_type_model = kSource + "/data/kb/room_type_sensor_model.csv";
+  applyYaml(readFlatYaml(kSource + "/config/mapping.yaml"), &o);
+  o.mapping.particles = 2;
+  return o;
+}
+
+TEST(MappingParameters, ShippedYamlLoads) {
+  MappingNodeOptions o;
+  applyYaml(readFlatYaml(kSource + "/config/mapping.yaml"), &o);
+  EXPECT_EQ(o.mapping.particles, 10);  // mapping_node overrides mapping.particles
+  EXPECT_EQ(o.mapping.octo.max_points, 500);
+  EXPECT_DOUBLE_EQ(o.mapping.room_type.cap, 0.8);
+  EXPECT_DOUBLE_EQ(o.mapping.octo.resolution, 0.1);
+  EXPECT_DOUBLE_EQ(o.mapping.object.resolution, 0.1);
+  EXPECT_DOUBLE_EQ(o.mapping.object.v_hit, 0.7);
+  EXPECT_DOUBLE_EQ(o.slam.matcher.max_range, 4.0);
+  EXPECT_TRUE(o.max_range_set);
+}
+
+TEST(MappingParameters, BadValuesNameTheParameter) {
+  auto message = [](const std::string& section, const std::string& key, const std::string& value) {
+    MappingNodeOptions o;
+    try {
+      applyYaml({{section, {{key, value}}}}, &o);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("mapping", "v_hit", "1.5").find("v_hit"), std::string::npos);
+  EXPECT_NE(message("mapping_node", "particles", "0").find("particles"), std::string::npos);
+  EXPECT_NE(message("mapping_node", "max_points", "2.5").find("max_points"), std::string::npos);
+  EXPECT_NE(message("mapping_node", "room_type_cap", "abc").find("room_type_cap"), std::string::npos);
+  EXPECT_NE(message("mapping_node", "no_such_key", "1").find("no_such_key"), std::string::npos);
+  EXPECT_NE(message("mapping_node", "cloud_interval", "-1").find("cloud_interval"), std::string::npos);
+  EXPECT_EQ(message("mapping", "gaussian_sigma", "0.5"), "");  // a Python-side key: ignored
+  MappingNodeOptions o = defaults();
+  o.mapping.octo.clamp_min = 0.99;
+  try {
+    MappingPipeline p(o);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("octomap_clamp_min"), std::string::npos);
+  }
+}
+
+geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child,
+                                          double x, double y, double z, double stamp) {
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.header.stamp = ros::Time(stamp);
+  t.transform.translation.x = x;
+  t.transform.translation.y = y;
+  t.transform.translation.z = z;
+  t.transform.rotation.w = 1.0;
+  return t;
+}
+
+class PipelineTest : public ::testing::Test {
+ protected:
+  PipelineTest() : pipeline(defaults()), tf(ros::Duration(100.0)) {
+    ros::Time::init();  // the throttled log messages read the clock
+    tf.setTransform(transform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
+    tf.setTransform(transform("base_footprint", "camera", 0, 0, 1.0, 0), "test", true);
+    for (int i = 0; i <= 20; ++i)
+      tf.setTransform(transform("odom", "base_footprint", 0.01 * i, 0, 0, 0.1 * i), "test");
+  }
+  sensor_msgs::LaserScan scan(double stamp) const {
+    sensor_msgs::LaserScan s;
+    s.header.frame_id = "laser";
+    s.header.stamp = ros::Time(stamp);
+    s.angle_min = -1.5;
+    s.angle_increment = 0.01;
+    s.range_min = 0.02;
+    s.range_max = 4.0;
+    s.ranges.assign(301, 2.0f);
+    return s;
+  }
+  sensor_msgs::PointCloud2 cloud(double stamp, int w, int h, float value) const {
+    sensor_msgs::PointCloud2 c;
+    c.header.frame_id = "camera";
+    c.header.stamp = ros::Time(stamp);
+    sensor_msgs::PointCloud2Modifier m(c);
+    m.setPointCloud2FieldsByString(1, "xyz");
+    m.resize(static_cast<std::size_t>(w) * h);
+    c.width = w;
+    c.height = h;
+    c.row_step = c.point_step * w;
+    sensor_msgs::PointCloud2Iterator<float> x(c, "x"), y(c, "y"), z(c, "z");
+    for (; x != x.end(); ++x, ++y, ++z) {
+      *x = 1.0f;
+      *y = 0.0f;
+      *z = value;
+    }
+    return c;
+  }
+  active_object_search::VisionResult vision(double stamp, int probs, int room_types) const {
+    active_object_search::VisionResult v;
+    v.header.frame_id = "camera";
+    v.header.stamp = ros::Time(stamp);
+    v.camera_pose_stamp = v.header.stamp;
+    v.odom_frame = "odom";
+    active_object_search::DetectionSample s;
+    s.position.x = 0.0;
+    s.position.y = 0.0;
+    s.position.z = 1.5;
+    s.probabilities.assign(probs, 0.0f);
+    v.samples.push_back(s);
+    v.room_type_probabilities.assign(room_types, 1.0f / 60.0f);
+    return v;
+  }
+  MappingPipeline pipeline;
+  tf2::BufferCore tf;
+};
+
+TEST_F(PipelineTest, BadInputsAreCountedDrops) {
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(0.0, 4, 3, 1.0f), tf));  // nothing before a scan
+  EXPECT_EQ(pipeline.drops().at("before_first_scan"), 1u);
+  ASSERT_TRUE(pipeline.handleScan(scan(0.0), tf));
+  sensor_msgs::LaserScan fewer = scan(0.1);
+  fewer.ranges.resize(300);
+  EXPECT_FALSE(pipeline.handleScan(fewer, tf));
+  EXPECT_EQ(pipeline.drops().at("wrong_beam_geometry"), 1u);
+  // clouds: empty, not organized, all NaN, no tf at the stamp; then a good one
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(0.5, 0, 0, 1.0f), tf));
+  EXPECT_EQ(pipeline.drops().at("empty_cloud"), 1u);
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(0.5, 12, 1, 1.0f), tf));
+  EXPECT_EQ(pipeline.drops().at("unorganized_cloud"), 1u);
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(0.5, 4, 3, std::numeric_limits<float>::quiet_NaN()), tf));
+  EXPECT_EQ(pipeline.drops().at("nan_cloud"), 1u);
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(50.0, 4, 3, 1.0f), tf));  // odometry ends at 2 s
+  EXPECT_EQ(pipeline.drops().at("no_tf"), 1u);
+  auto job = pipeline.prepareCloud(cloud(0.5, 4, 3, 1.0f), tf);
+  ASSERT_TRUE(job);
+  EXPECT_EQ(job->cloud.kept_points, 1u);  // 12 equal points: one voxel
+  EXPECT_NEAR(job->odometry.x, 0.05, 1e-9);
+  pipeline.integrateCloud(*job);
+  EXPECT_EQ(pipeline.clouds(), 1u);
+  // vision: wrong probability count, wrong room-type count, then a good one
+  EXPECT_FALSE(pipeline.handleVision(vision(1.0, 60, 60), tf));
+  EXPECT_EQ(pipeline.drops().at("wrong_probability_count"), 1u);
+  EXPECT_FALSE(pipeline.handleVision(vision(1.0, 61, 59), tf));
+  EXPECT_EQ(pipeline.drops().at("wrong_room_type_count"), 1u);
+  active_object_search::VisionResult nan_sample = vision(1.0, 61, 60);
+  nan_sample.samples[0].position.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(pipeline.handleVision(nan_sample, tf));  // the message is used, the sample not
+  EXPECT_EQ(pipeline.drops().at("bad_samples"), 1u);
+  EXPECT_EQ(pipeline.visionResults(), 1u);
+  // doorways: one NaN pose skipped and counted, the other mapped
+  geometry_msgs::PoseArray doors;
+  doors.header.frame_id = "base_footprint";
+  doors.header.stamp = ros::Time(1.0);
+  doors.poses.resize(2);
+  doors.poses[0].orientation.w = 1.0;
+  doors.poses[0].position.x = 2.0;
+  doors.poses[1].orientation.w = 1.0;
+  doors.poses[1].position.y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(pipeline.handleDoorways(doors, tf));
+  EXPECT_EQ(pipeline.drops().at("nan_doorway_pose"), 1u);
+  const geometry_msgs::PoseArray out = pipeline.doorways(ros::Time(1.0));
+  ASSERT_EQ(out.poses.size(), 1u);
+  // robot at odometry x = 0.1 at t = 1 s, map = odom at the first scan: doorway at 2.1
+  EXPECT_NEAR(out.poses[0].position.x, 2.1, 0.05);
+  // maps published ternary
+  const nav_msgs::OccupancyGrid nav = pipeline.navigationMap(ros::Time(1.0));
+  ASSERT_GT(nav.data.size(), 0u);
+  for (std::int8_t v : nav.data) EXPECT_TRUE(v == -1 || v == 0 || v == 100);
+}
+
+}  // namespace
+}  // namespace mapping
+}  // namespace aos
