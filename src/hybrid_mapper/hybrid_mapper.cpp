@@ -180,7 +180,27 @@ bool HybridMapper::processDoorways(const std::vector<Pose2>& detections, double 
   if (stale(stamp)) return false;
   if (detections.empty()) return true;
   const int room = currentRoom();
-  mutableMapper(room).processDoorways(detections, stamp, odometry);
+  mapping::RoomMapper& mapper = mutableMapper(room);
+  // A doorway faces out of the room whose map holds it. The door camera reports a doorway
+  // facing the robot's +x, so a known doorway seen from the far side (just after passing
+  // it, or looking back) faces into the room: turn such a detection round before the
+  // doorway maps average it with the others.
+  std::vector<Pose2> turned = detections;
+  Pose2 robot;
+  if (mapper.particlePoseAt(mapper.bestParticleIndex(), stamp, odometry, &robot)) {
+    const double radius = options_.mapping.doorway.association_distance;
+    for (Pose2& d : turned) {
+      const Pose2 in_map = slam::compose(robot, d);
+      for (int t : topology_.room(room).doorways) {
+        const Pose2 p = topology_.poseIn(t, room);
+        if (std::hypot(p.x - in_map.x, p.y - in_map.y) > radius) continue;
+        if (std::fabs(slam::wrapAngle(p.theta - in_map.theta)) > M_PI / 2)
+          d.theta = slam::wrapAngle(d.theta + M_PI);
+        break;
+      }
+    }
+  }
+  mapper.processDoorways(turned, stamp, odometry);
   bump(room);
   associateDoorways(stamp);
   return true;

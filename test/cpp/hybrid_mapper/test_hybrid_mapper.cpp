@@ -201,21 +201,33 @@ TEST(HybridMapper, ReenteringAKnownRoomFollowsEq516OfTheRefinedDoorway) {
   m->takeRoomTransitions();
   m->takeDoorwayEvents();
 
+  // just through, the door camera still sees the passed doorway behind, facing the robot's
+  // +x (into room 1): the same doorway (0.21 m from its pose here), turned round to face
+  // out of room 1: no new room, no change
+  ASSERT_TRUE(m->processDoorways({{-0.21, 0.0, 0.0}}, 1.05, {1.21, 0.0, 0.0}));
+  EXPECT_TRUE(m->takeDoorwayEvents().empty());
+  EXPECT_EQ(m->topology().numRooms(), 2);
+  expectPose(m->topology().doorway(0).pose2, {1.0, 0.0, M_PI}, 1e-12, "far side ignored");
+
   // in room 1, turned round, the robot sees the doorway facing out of room 1 a little off
-  // the flipped pose: (1.05, 0.02, pi + 0.05)
+  // the flipped pose: (1.05, 0.02, pi + 0.05). Room 1's doorway map averages it with the
+  // window of 10 the first detection (1, 0, pi) filled: x = (9 + 1.05) / 10,
+  // y = 0.02 / 10, angle pi + atan2(sin 0.05, 9 + cos 0.05)
   const Pose2 robot{1.5, 0.0, M_PI};
   scanAt(*m, robot, 2.0);
-  const Pose2 door1{1.05, 0.02, M_PI + 0.05};
-  ASSERT_TRUE(m->processDoorways({slam::relative(robot, door1)}, 2.1, robot));
+  const Pose2 seen{1.05, 0.02, M_PI + 0.05};
+  ASSERT_TRUE(m->processDoorways({slam::relative(robot, seen)}, 2.1, robot));
   EXPECT_TRUE(m->takeDoorwayEvents().empty());  // the passed doorway, not a new one
   ASSERT_EQ(m->topology().numDoorways(), 1);
+  const Pose2 door1{1.005, 0.002, M_PI + std::atan2(std::sin(0.05), 9.0 + std::cos(0.05))};
   expectPose(m->topology().doorway(0).pose2, door1, 1e-9, "refined in room 1");
   expectPose(m->topology().doorway(0).pose1, {1.0, 0.0, 0.0}, 1e-12, "room 0 keeps its pose");
 
-  // robot 0.15 m through it along its axis: (0.9, 0) is x = 0.15 cos 0.05 + 0.02 sin 0.05
+  // along the doorway's axis (angle a = door1.theta - pi = 0.0055) the robot at (0.9, 0)
+  // is 0.105 cos a + 0.002 sin a = 0.105 m through it: no switch
   scanAt(*m, {0.9, 0.0, M_PI}, 3.0);
   EXPECT_EQ(m->currentRoom(), 1);
-  const Pose2 p_old{0.78, 0.0, M_PI};  // x = 0.27 cos 0.05 + 0.02 sin 0.05 = 0.2707
+  const Pose2 p_old{0.78, 0.0, M_PI};  // 0.225 cos a + 0.002 sin a = 0.225 m: passed
   scanAt(*m, p_old, 4.0);
   ASSERT_EQ(m->currentRoom(), 0);
   const std::vector<RoomTransition> tr = m->takeRoomTransitions();
@@ -228,6 +240,43 @@ TEST(HybridMapper, ReenteringAKnownRoomFollowsEq516OfTheRefinedDoorway) {
     expectPose(room0->slam().particle(i).pose, want, 1e-9, "Eq. 5.16 in room 0");
   // map -> odom: room 1's was the identity (its poses are the odometry), now T
   expectPose(m->mapToOdom(), pose(t10), 1e-9, "map -> odom jumps by old_to_new");
+}
+
+TEST(HybridMapper, ALoopRemovesThePlaceholderRoomAndShiftsTheMappers) {
+  auto m = makeMapper();
+  ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+  // doorway 0 (to placeholder room 1) at (-2, 1) facing +y, doorway 1 (room 2) at (1, 0)
+  ASSERT_TRUE(m->processDoorways({{-2.0, 1.0, M_PI / 2}}, 0.0, {0.0, 0.0, 0.0}));
+  ASSERT_TRUE(m->processDoorways({{1.0, 0.0, 0.0}}, 0.1, {0.0, 0.0, 0.0}));
+  ASSERT_EQ(m->takeDoorwayEvents().size(), 2u);
+  scanAt(*m, {1.21, 0.0, 0.0}, 1.0);
+  ASSERT_EQ(m->currentRoom(), 2);
+  const mapping::RoomMapper* entered = m->roomMapper(2);
+  const std::uint64_t rev = m->revision(2);
+  // from room 2 (its frame is room 0's: Eq. 5.16 of doorway 1 is the identity) a doorway at
+  // (-2, 1) facing -y: flipped it is doorway 0's pose in room 0, so it closes the loop
+  const Pose2 robot{1.5, 0.0, 0.0};
+  scanAt(*m, robot, 2.0);
+  ASSERT_TRUE(m->processDoorways({slam::relative(robot, {-2.0, 1.0, -M_PI / 2})}, 2.1, robot));
+  const std::vector<DoorwayFound> e = m->takeDoorwayEvents();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(e[0].loop_closed);
+  EXPECT_EQ(e[0].doorway, 0);
+  EXPECT_EQ(e[0].removed_room, 1);
+  EXPECT_EQ(e[0].room, 1);        // room 2 is room 1 now
+  EXPECT_EQ(e[0].other_room, 0);
+  EXPECT_EQ(m->topology().numRooms(), 2);
+  EXPECT_EQ(m->currentRoom(), 1);
+  EXPECT_EQ(m->roomMapper(1), entered);
+  EXPECT_EQ(m->roomMapper(2), nullptr);
+  EXPECT_GE(m->revision(1), rev);
+  EXPECT_EQ(m->revision(2), 0u);
+  const auto s = m->snapshot(1, 3);
+  EXPECT_EQ(s->room_id, 1);
+  ASSERT_EQ(s->doorways.size(), 2u);  // doorway 1 (entered by) and doorway 0 (the loop)
+  EXPECT_EQ(s->doorways[0].id, 1);
+  EXPECT_EQ(s->doorways[1].id, 0);
+  EXPECT_EQ(m->topologicalMapAnswer(3).rooms.size(), 2u);
 }
 
 TEST(HybridMapper, SnapshotHoldsTheCellsAKnownCloudOccupied) {
