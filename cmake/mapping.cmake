@@ -51,12 +51,16 @@ foreach(pkg pluginlib class_loader rcpputils ament_index_cpp rcutils)
     list(APPEND AOS_ROSBAG_EXTRA_INCLUDES /usr/include/${pkg})
   endif()
 endforeach()
+# the pipeline drives the hybrid mapper (cmake/hybrid_mapper.cmake, included later: the
+# target is resolved at generation time) and answers with the hybrid map's ros_conversion
 add_library(aos_mapping_ros
   src/mapping/mapping_pipeline.cpp
-  src/slam/ros_conversion.cpp)
+  src/slam/ros_conversion.cpp
+  src/hybrid_map/ros_conversion.cpp)
 target_include_directories(aos_mapping_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/slam
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/mapping ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(aos_mapping_ros aos_mapping ${catkin_LIBRARIES})
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mapping ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(aos_mapping_ros aos_mapping aos_hybrid_mapper ${catkin_LIBRARIES})
 add_dependencies(aos_mapping_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(mapping_node

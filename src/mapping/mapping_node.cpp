@@ -33,7 +33,7 @@ MappingNodeOptions readMappingNodeOptions(const ros::NodeHandle& pnh) {
   o.room_type_model = std::string(AOS_SOURCE_DIR) + "/data/kb/room_type_sensor_model.csv";
   o.slam.matcher.max_urange = 80.0;  // slam_gmapping's default, cut to maxRange at the first scan
   std::map<std::string, std::map<std::string, std::string>> yaml;
-  for (const char* section : {"mapping", "mapping_node", "mapping_slam"}) {
+  for (const char* section : {"mapping", "mapping_node", "mapping_slam", "map_switch", "room_attributes"}) {
     XmlRpc::XmlRpcValue v;
     if (!pnh.getParam(section, v)) continue;
     if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct)
@@ -42,6 +42,8 @@ MappingNodeOptions readMappingNodeOptions(const ros::NodeHandle& pnh) {
   }
   applyYaml(yaml, &o);
   // single private parameters override the sections
+  XmlRpc::XmlRpcValue kb;
+  if (pnh.getParam("knowledge_base", kb)) o.knowledge_base = xmlToString(kb, "knowledge_base");
   for (const char* name : {"base_frame", "odom_frame", "map_frame", "room_type_model",
                            "cloud_interval", "vision_interval", "map_update_interval",
                            "transform_publish_period", "tf_delay"}) {
@@ -84,8 +86,12 @@ MappingNode::MappingNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   slam_map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("mapping/slam_map", 1, true);
   doorways_pub_ = nh_.advertise<geometry_msgs::PoseArray>("mapping/doorways", 1, true);
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  transition_pub_ = nh_.advertise<active_object_search::RoomTransition>("mapping/room_transition", 10);
+  doorway_found_pub_ = nh_.advertise<active_object_search::DoorwayMsg>("mapping/doorway_found", 10);
   subscribe(&scan_in_, "scan_filtered", [this](const sensor_msgs::LaserScan::ConstPtr& m) {
     pipeline_.handleScan(*m, tf_buffer_);
+    if (!services_advertised_ && pipeline_.initialized()) advertiseServices();
+    publishEvents();
   });
   subscribe(&cloud_in_, "main_camera/depth_registered/points",
             [this](const sensor_msgs::PointCloud2::ConstPtr& m) { cloudCallback(m); });
@@ -96,7 +102,12 @@ MappingNode::MappingNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   subscribe(&doorway_in_, "door_detection/doorways",
             [this](const geometry_msgs::PoseArray::ConstPtr& m) {
               pipeline_.handleDoorways(*m, tf_buffer_);
+              publishEvents();
             });
+  task_sub_ = nh_.subscribe("current_high_level_task", 1, &MappingNode::taskCallback, this);
+  explored_sub_ = nh_.subscribe("exploration_finished", 10, &MappingNode::exploredCallback, this);
+  service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
+  service_spinner_->start();
   cloud_thread_ = std::thread([this] { cloudThread(); });
   map_timer_ = nh_.createTimer(ros::Duration(std::max(options_.map_update_interval, 0.05)),
                                &MappingNode::publishMaps, this);
@@ -150,11 +161,77 @@ void MappingNode::cloudThread() {
 
 void MappingNode::publishMaps(const ros::TimerEvent&) {
   if (!pipeline_.initialized() || pipeline_.scans() == published_scans_) return;
+  publishMapsNow();
+}
+
+void MappingNode::publishMapsNow() {
+  if (!pipeline_.initialized()) return;
+  std::lock_guard<std::mutex> lock(publish_mutex_);
   published_scans_ = pipeline_.scans();
   const ros::Time stamp = ros::Time::now();
   map_pub_.publish(pipeline_.navigationMap(stamp));
   slam_map_pub_.publish(pipeline_.slamMap(stamp));
   doorways_pub_.publish(pipeline_.doorways(stamp));
+}
+
+void MappingNode::advertiseServices() {
+  // only once the first scan made room 0: a planner that waits for the service then finds a
+  // map to plan on instead of a rejection
+  services_advertised_ = true;
+  auto topo_opts = ros::AdvertiseServiceOptions::create<active_object_search::TopologicalMap>(
+      "mapping/topological_map",
+      [this](active_object_search::TopologicalMap::Request& req,
+             active_object_search::TopologicalMap::Response& res) {
+        return topologicalMapService(req, res);
+      },
+      ros::VoidConstPtr(), &service_queue_);
+  topological_map_srv_ = nh_.advertiseService(topo_opts);
+  auto opm_opts = ros::AdvertiseServiceOptions::create<active_object_search::ObjectProbabilityMap>(
+      "mapping/object_probability_map",
+      [this](active_object_search::ObjectProbabilityMap::Request& req,
+             active_object_search::ObjectProbabilityMap::Response& res) {
+        return objectProbabilityMapService(req, res);
+      },
+      ros::VoidConstPtr(), &service_queue_);
+  object_probability_map_srv_ = nh_.advertiseService(opm_opts);
+  ROS_INFO("mapping_node: first scan processed, services mapping/topological_map and "
+           "mapping/object_probability_map offered");
+}
+
+void MappingNode::publishEvents() {
+  const auto transitions = pipeline_.takeRoomTransitions();
+  const auto found = pipeline_.takeDoorwaysFound();
+  // the new room's maps and doorways first, so a planner that reacts to the transition
+  // already has them (all latched)
+  if (!transitions.empty() || !found.empty()) publishMapsNow();
+  for (const auto& t : transitions) transition_pub_.publish(t);
+  for (const auto& d : found) doorway_found_pub_.publish(d);
+}
+
+void MappingNode::taskCallback(const active_object_search::HighLevelTaskGoal::ConstPtr& task) {
+  const bool block = task->type == active_object_search::HighLevelTaskGoal::EXPLORE;  // 6.5.2
+  if (block == pipeline_.blockDoorways()) return;
+  pipeline_.setBlockDoorways(block);
+  publishMapsNow();
+}
+
+void MappingNode::exploredCallback(const std_msgs::Int16::ConstPtr& room) {
+  pipeline_.setExplored(room->data);
+}
+
+bool MappingNode::topologicalMapService(active_object_search::TopologicalMap::Request& req,
+                                        active_object_search::TopologicalMap::Response& res) {
+  res = pipeline_.answerTopologicalMap(req.object_id);
+  if (!res.ok) ROS_WARN_THROTTLE(5.0, "mapping_node: topological_map rejected: %s", res.message.c_str());
+  return true;
+}
+
+bool MappingNode::objectProbabilityMapService(active_object_search::ObjectProbabilityMap::Request& req,
+                                              active_object_search::ObjectProbabilityMap::Response& res) {
+  res = pipeline_.answerObjectProbabilityMap(req.room_id, req.object_id);
+  if (!res.ok)
+    ROS_WARN_THROTTLE(5.0, "mapping_node: object_probability_map rejected: %s", res.message.c_str());
+  return true;
 }
 
 void MappingNode::publishTransform(const ros::TimerEvent&) {

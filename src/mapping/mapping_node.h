@@ -1,7 +1,8 @@
-// mapping_node: SLAM and the semantic room maps behind ROS (DESIGN.md section 9). Only ROS
-// plumbing here: every message goes through a tf2_ros::MessageFilter into the
-// MappingPipeline (mapping_pipeline.*), the 3D mapping runs in its own thread behind a
-// one-slot buffer (6.5.2), map -> odom and /diagnostics go out from their own timer thread.
+// mapping_node: SLAM, the semantic room maps and the hybrid map behind ROS (DESIGN.md
+// section 9). Only ROS plumbing here: every message goes through a tf2_ros::MessageFilter
+// into the MappingPipeline (mapping_pipeline.*), the 3D mapping runs in its own thread
+// behind a one-slot buffer (6.5.2), map -> odom and /diagnostics go out from their own
+// timer thread, the two services are answered from a third queue and thread.
 #pragma once
 
 #include <condition_variable>
@@ -21,6 +22,11 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <std_msgs/Int16.h>
+
+#include "active_object_search/HighLevelTaskGoal.h"
+#include "active_object_search/ObjectProbabilityMap.h"
+#include "active_object_search/TopologicalMap.h"
 #include "active_object_search/VisionResult.h"
 #include "mapping_pipeline.h"
 
@@ -50,6 +56,17 @@ class MappingNode {
   void cloudCallback(const sensor_msgs::PointCloud2::ConstPtr& cloud);
   void cloudThread();
   void publishMaps(const ros::TimerEvent&);
+  /// The current room's /map, /mapping/slam_map and /mapping/doorways now.
+  void publishMapsNow();
+  /// Room transitions and new doorways the last input produced.
+  void publishEvents();
+  void advertiseServices();
+  void taskCallback(const active_object_search::HighLevelTaskGoal::ConstPtr& task);
+  void exploredCallback(const std_msgs::Int16::ConstPtr& room);
+  bool topologicalMapService(active_object_search::TopologicalMap::Request& req,
+                             active_object_search::TopologicalMap::Response& res);
+  bool objectProbabilityMapService(active_object_search::ObjectProbabilityMap::Request& req,
+                                   active_object_search::ObjectProbabilityMap::Response& res);
   void publishTransform(const ros::TimerEvent&);
   void publishDiagnostics(const ros::TimerEvent&);
 
@@ -64,6 +81,13 @@ class MappingNode {
   Input<active_object_search::VisionResult> vision_in_;
   Input<geometry_msgs::PoseArray> doorway_in_;
   ros::Publisher map_pub_, slam_map_pub_, doorways_pub_, diagnostics_pub_;
+  ros::Publisher transition_pub_, doorway_found_pub_;
+  ros::Subscriber task_sub_, explored_sub_;
+  // the services on their own queue and thread (a long answer never holds up mapping)
+  ros::CallbackQueue service_queue_;
+  ros::ServiceServer topological_map_srv_, object_probability_map_srv_;
+  std::unique_ptr<ros::AsyncSpinner> service_spinner_;
+  bool services_advertised_ = false;  // scan callback only
   // the queue outlives the timers on it (members go in reverse order)
   ros::CallbackQueue tf_queue_;
   std::unique_ptr<ros::AsyncSpinner> tf_spinner_;
@@ -71,6 +95,7 @@ class MappingNode {
   ros::Time last_tf_stamp_;
   std::map<std::string, std::size_t> reported_drops_;
   std::size_t published_scans_ = 0;
+  std::mutex publish_mutex_;  // publishMapsNow from the callbacks and the timer
 
   // the one-slot buffer of the 3D thread: a newer cloud replaces a waiting one
   std::mutex slot_mutex_;

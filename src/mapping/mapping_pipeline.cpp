@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,6 +15,7 @@
 
 #include "active_object_search/mapping/map_export.h"
 #include "active_object_search/slam/slam_options.h"
+#include "hybrid_map/ros_conversion.h"
 #include "ros_conversion.h"
 
 namespace aos {
@@ -84,10 +86,59 @@ std::map<std::string, std::map<std::string, std::string>> readFlatYaml(const std
 }
 
 const std::vector<std::string>& ignoredMappingKeys() {
-  static const std::vector<std::string> k = {"gaussian_sigma", "n_v", "min_probability_factor",
-                                             "doorway_block_half_width", "samples_per_image"};
+  static const std::vector<std::string> k = {"samples_per_image"};
   return k;
 }
+
+namespace {
+
+/// The Object-Probability-Map keys of `mapping:`; false when `name` is not one of them.
+bool setProbabilityOption(hybrid_map::ObjectProbabilityOptions* p, const std::string& name,
+                          const std::string& value) {
+  double* field = name == "gaussian_sigma"             ? &p->gaussian_sigma
+                  : name == "n_v"                      ? &p->n_v
+                  : name == "min_probability_factor"   ? &p->min_probability_factor
+                  : name == "doorway_block_half_width" ? &p->doorway_block_half_width
+                                                       : nullptr;
+  if (field == nullptr) return false;
+  *field = toDouble(name, value);
+  p->validate();
+  return true;
+}
+
+void setMapSwitchOption(hybrid_map::MapSwitchOptions* o, const std::string& name,
+                        const std::string& value) {
+  if (name == "beyond_threshold") o->beyond_threshold = toDouble(name, value);
+  else if (name == "max_distance") o->max_distance = toDouble(name, value);
+  else throw std::invalid_argument("unknown map_switch parameter " + name);
+  o->validate();
+}
+
+void setAttributeOption(hybrid_map::RoomAttributeOptions* o, const std::string& name,
+                        const std::string& value) {
+  const double v = toDouble(name, value);
+  auto integer = [&]() {
+    if (v != std::floor(v) || std::fabs(v) > 1e9)
+      throw std::invalid_argument("parameter " + name + ": '" + value + "' is not an integer");
+    return static_cast<int>(v);
+  };
+  if (name == "n_room") o->n_room = integer();
+  else if (name == "n_min") o->n_min = integer();
+  else if (name == "corridor_room_type") o->corridor_room_type = integer();
+  else if (name == "n_adj_corridor") o->n_adj_corridor = v;
+  else if (name == "n_adj_other") o->n_adj_other = v;
+  else if (name == "t_c") o->t_c = v;
+  else if (name == "t_room") o->t_room = v;
+  else if (name == "t_min") o->t_min = v;
+  else if (name == "time_step") o->time_step = v;
+  else if (name == "average_velocity") o->average_velocity = v;
+  else if (name == "robot_radius") o->robot_radius = v;
+  else if (name == "unvisited_to_doorway_time") o->unvisited_to_doorway_time = v;
+  else throw std::invalid_argument("unknown room_attributes parameter " + name);
+  o->validate();
+}
+
+}  // namespace
 
 bool setNodeOption(MappingNodeOptions* o, const std::string& name, const std::string& value) {
   if (name == "base_frame") o->base_frame = value;
@@ -119,6 +170,7 @@ void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& 
   if (yaml.count("mapping"))
     for (const auto& kv : yaml.at("mapping")) {
       if (std::find(ignored.begin(), ignored.end(), kv.first) != ignored.end()) continue;
+      if (setProbabilityOption(&o->probability, kv.first, kv.second)) continue;
       if (!setNodeOption(o, kv.first, kv.second))
         throw std::invalid_argument("unknown mapping parameter " + kv.first);
     }
@@ -133,11 +185,44 @@ void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& 
       slam::setSlamOption(&o->slam, kv.first, toDouble(kv.first, kv.second));
       if (kv.first == "maxRange") o->max_range_set = true;
     }
+  if (yaml.count("map_switch"))
+    for (const auto& kv : yaml.at("map_switch")) setMapSwitchOption(&o->map_switch, kv.first, kv.second);
+  if (yaml.count("room_attributes"))
+    for (const auto& kv : yaml.at("room_attributes"))
+      setAttributeOption(&o->attributes, kv.first, kv.second);
 }
+
+namespace {
+
+hybrid_mapper::HybridMapperOptions hybridOptions(const MappingNodeOptions& o,
+                                                 const slam::SlamOptions& slam) {
+  hybrid_mapper::HybridMapperOptions h;
+  h.mapping = o.mapping;
+  h.slam = slam;
+  h.topology = o.topology;
+  h.map_switch = o.map_switch;
+  h.probability = o.probability;
+  // one value each, owned by the mapping options (the voxels hold that prior)
+  h.probability.object_prior = o.mapping.object.prior;
+  h.probability.occupancy_threshold = o.mapping.octo.occupancy_threshold;
+  h.probability.robot_height = o.mapping.octo.robot_height;
+  h.attributes = o.attributes;
+  return h;
+}
+
+}  // namespace
 
 MappingPipeline::MappingPipeline(const MappingNodeOptions& options) : options_(options) {
   validate(options_.mapping);
   model_ = std::make_shared<RoomTypeSensorModel>(loadRoomTypeSensorModel(options_.room_type_model));
+  if (options_.knowledge_base.empty())
+    options_.knowledge_base = options_.room_type_model.substr(
+                                  0, options_.room_type_model.find_last_of('/') + 1) + "kb.csv";
+  kb_ = hybrid_map::loadRoomObjectCsv(options_.knowledge_base);
+  hybridOptions(options_, options_.slam).validate();  // a bad value fails before any data
+  queries_ = std::make_unique<hybrid_mapper::MapQueries>(
+      hybrid_map::kbStar(kb_, options_.probability.n_v), hybridOptions(options_, options_.slam).probability,
+      options_.attributes);
   // checks the room-type options against the matrix and the SLAM options before any data
   RoomTypeMapper check(options_.mapping.room_type, model_);
   slam::SlamOptions so = options_.slam;
@@ -147,7 +232,7 @@ MappingPipeline::MappingPipeline(const MappingNodeOptions& options) : options_(o
                         "empty_cloud", "unorganized_cloud", "bad_cloud_fields", "nan_cloud",
                         "wrong_probability_count", "wrong_room_type_count",
                         "bad_room_type_probabilities", "bad_samples", "nan_doorway_pose",
-                        "before_first_scan"})
+                        "before_first_scan", "unknown_room"})
     drops_[r] = 0;
 }
 
@@ -218,7 +303,8 @@ bool MappingPipeline::initialize(const sensor_msgs::LaserScan& scan, const tf2::
   so.matcher.laser_pose = slam::toPose2(laser.transform);
   try {
     // the map frame is the odometry frame at the first scan (as slam_node's)
-    mapper_ = std::make_unique<RoomMapper>(options_.mapping, so, model_, odom);
+    // (HybridMapper::addScan starts room 0 there)
+    mapper_ = std::make_unique<hybrid_mapper::HybridMapper>(hybridOptions(options_, so), model_, kb_);
   } catch (const std::invalid_argument& e) {
     drop("unusable_first_scan");
     ROS_ERROR_THROTTLE(5.0, "mapping: cannot set the filter up from the first scan: %s", e.what());
@@ -324,7 +410,10 @@ std::optional<CloudJob> MappingPipeline::prepareCloud(const sensor_msgs::PointCl
 void MappingPipeline::integrateCloud(const CloudJob& job) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!mapper_) return;
-  mapper_->processCloud(job.cloud, job.stamp, job.odometry);
+  if (!mapper_->processCloud(job.cloud, job.stamp, job.odometry)) {
+    info("stale_after_switch");  // taken in the room just left
+    return;
+  }
   ++clouds_;
 }
 
@@ -404,8 +493,11 @@ bool MappingPipeline::handleVision(const active_object_search::VisionResult& v,
                       "skipped (%zu so far)", bad, n);
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  mapper_->processVision(in, stamp, odom);
   last_vision_stamp_ = stamp;
+  if (!mapper_->processVision(in, stamp, odom)) {
+    info("stale_after_switch");
+    return false;
+  }
   ++visions_;
   return true;
 }
@@ -439,34 +531,38 @@ bool MappingPipeline::handleDoorways(const geometry_msgs::PoseArray& msg, const 
     ROS_WARN_THROTTLE(5.0, "mapping: %zu doorway poses with NaN skipped (%zu so far)", bad, n);
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  mapper_->processDoorways(detections, msg.header.stamp.toSec(), odom);
+  if (!mapper_->processDoorways(detections, msg.header.stamp.toSec(), odom)) {
+    info("stale_after_switch");
+    return false;
+  }
   ++doorway_msgs_;
   return true;
 }
 
 bool MappingPipeline::initialized() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return mapper_ != nullptr;
+  return mapper_ != nullptr && mapper_->initialized();
 }
 
 slam::Pose2 MappingPipeline::mapToOdom() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!mapper_) return {};
-  return mapper_->slam().mapToOdom(mapper_->bestParticleIndex());
+  return mapper_->mapToOdom();
 }
 
 nav_msgs::OccupancyGrid MappingPipeline::navigationMap(const ros::Time& stamp) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!mapper_) return {};
-  return slam::toOccupancyGrid(mapper_->navigationMap(mapper_->bestParticleIndex()),
-                               options_.map_frame, stamp);
+  if (!mapper_ || !mapper_->initialized()) return {};
+  slam::TernaryMap map = mapper_->navigationMap();
+  if (block_doorways_) hybrid_mapper::drawDoorwayBlocks(&map, mapper_->doorwaysToBlock());  // 6.5.2
+  return slam::toOccupancyGrid(map, options_.map_frame, stamp);
 }
 
 nav_msgs::OccupancyGrid MappingPipeline::slamMap(const ros::Time& stamp) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!mapper_) return {};
-  return slam::toOccupancyGrid(mapper_->slamMap(mapper_->bestParticleIndex()), options_.map_frame,
-                               stamp);
+  if (!mapper_ || !mapper_->initialized()) return {};
+  const RoomMapper& m = mapper_->currentMapper();
+  return slam::toOccupancyGrid(m.slamMap(m.bestParticleIndex()), options_.map_frame, stamp);
 }
 
 geometry_msgs::PoseArray MappingPipeline::doorways(const ros::Time& stamp) const {
@@ -474,16 +570,151 @@ geometry_msgs::PoseArray MappingPipeline::doorways(const ros::Time& stamp) const
   geometry_msgs::PoseArray out;
   out.header.frame_id = options_.map_frame;
   out.header.stamp = stamp;
-  if (!mapper_) return out;
-  for (const Doorway& d : mapper_->maps(mapper_->bestParticleIndex()).doorways.doorways()) {
-    geometry_msgs::Pose p;  // poses[i] is doorway id i
-    p.position.x = d.pose.x;
-    p.position.y = d.pose.y;
-    p.orientation.z = std::sin(0.5 * d.pose.theta);
-    p.orientation.w = std::cos(0.5 * d.pose.theta);
-    out.poses.push_back(p);
+  if (!mapper_ || !mapper_->initialized()) return out;
+  const hybrid_map::TopologicalMap& topo = mapper_->topology();
+  const int room = topo.currentRoom();
+  for (const hybrid_map::Doorway& d : topo.doorways()) {  // poses[i] is topology doorway i
+    if (d.room1 == room || d.room2 == room) {
+      out.poses.push_back(hybrid_map::toPoseMsg(topo.poseIn(d.id, room)));
+    } else {  // a doorway of another room
+      geometry_msgs::Pose p;
+      p.position.x = p.position.y = p.position.z = std::numeric_limits<double>::quiet_NaN();
+      p.orientation.w = 1.0;
+      out.poses.push_back(p);
+    }
   }
   return out;
+}
+
+std::vector<active_object_search::RoomTransition> MappingPipeline::takeRoomTransitions() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<active_object_search::RoomTransition> out;
+  if (!mapper_) return out;
+  for (const hybrid_mapper::RoomTransition& t : mapper_->takeRoomTransitions()) {
+    active_object_search::RoomTransition m;
+    m.header.stamp = ros::Time(t.stamp);
+    m.header.frame_id = options_.map_frame;
+    m.old_room = static_cast<std::int16_t>(t.old_room);
+    m.new_room = static_cast<std::int16_t>(t.new_room);
+    m.doorway = static_cast<std::int16_t>(t.doorway);
+    m.old_to_new = hybrid_map::toTransformMsg(t.old_to_new);  // Eq. 5.16
+    out.push_back(m);
+    ++switches_;
+    ROS_INFO("mapping: room %d -> %d through doorway %d%s", t.old_room, t.new_room, t.doorway,
+             t.fresh_room ? " (new room, fresh particle filter)" : "");
+  }
+  return out;
+}
+
+std::vector<active_object_search::DoorwayMsg> MappingPipeline::takeDoorwaysFound() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<active_object_search::DoorwayMsg> out;
+  if (!mapper_) return out;
+  const hybrid_map::TopologicalMap& topo = mapper_->topology();
+  for (const hybrid_mapper::DoorwayFound& e : mapper_->takeDoorwayEvents()) {
+    active_object_search::DoorwayMsg m;
+    m.room1 = static_cast<std::int16_t>(e.room);
+    m.room2 = static_cast<std::int16_t>(e.other_room);
+    m.door1_pose = hybrid_map::toPoseMsg(e.pose);
+    if (e.doorway >= 0 && e.doorway < topo.numDoorways() && topo.doorway(e.doorway).room2 == e.other_room)
+      m.door2_pose = hybrid_map::toPoseMsg(topo.doorway(e.doorway).pose2);
+    if (e.loop_closed) ++loops_closed_;
+    ROS_INFO("mapping: doorway %d found in room %d at (%.2f, %.2f), %s %d", e.doorway, e.room,
+             e.pose.x, e.pose.y, e.loop_closed ? "closes a loop to known room" : "new room",
+             e.other_room);
+    out.push_back(m);
+  }
+  return out;
+}
+
+int MappingPipeline::currentRoom() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return mapper_ && mapper_->initialized() ? mapper_->currentRoom() : -1;
+}
+
+std::size_t MappingPipeline::roomSwitches() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return switches_;
+}
+
+bool MappingPipeline::setExplored(int room) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (mapper_ && room >= 0 && room < mapper_->topology().numRooms()) {
+      mapper_->setExplored(room);
+      ROS_INFO("mapping: room %d explored", room);
+      return true;
+    }
+  }
+  const std::size_t n = drop("unknown_room");
+  ROS_WARN_THROTTLE(5.0, "mapping: exploration_finished for room %d, which the topology does not "
+                    "have (%zu so far)", room, n);
+  return false;
+}
+
+void MappingPipeline::setBlockDoorways(bool block) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  block_doorways_ = block;
+}
+
+bool MappingPipeline::blockDoorways() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return block_doorways_;
+}
+
+active_object_search::TopologicalMap::Response MappingPipeline::answerTopologicalMap(int object_id) {
+  hybrid_mapper::MapCapture capture;
+  std::size_t loops = 0;
+  try {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!mapper_ || !mapper_->initialized())
+      return hybrid_map::rejectedTopologicalMap("no map yet: no scan was processed");
+    capture = mapper_->capture(object_id);  // std::out_of_range for an unknown object
+    loops = loops_closed_;
+  } catch (const std::exception& e) {
+    return hybrid_map::rejectedTopologicalMap(e.what());
+  }
+  std::lock_guard<std::mutex> lock(queries_mutex_);
+  try {
+    if (loops != queries_loops_) {  // room ids shifted: the attribute cache is keyed by id
+      queries_->clearCache();
+      queries_loops_ = loops;
+    }
+    return hybrid_map::toTopologicalMapResponse(capture.topology, queries_->topologicalMap(capture));
+  } catch (const std::exception& e) {
+    return hybrid_map::rejectedTopologicalMap(e.what());
+  }
+}
+
+active_object_search::ObjectProbabilityMap::Response MappingPipeline::answerObjectProbabilityMap(
+    int room_id, int object_id) {
+  hybrid_mapper::MapCapture capture;
+  int room = room_id;
+  try {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!mapper_ || !mapper_->initialized())
+      return hybrid_map::rejectedObjectProbabilityMap("no map yet: no scan was processed");
+    const hybrid_map::TopologicalMap& topo = mapper_->topology();
+    if (room < 0) room = topo.currentRoom();
+    if (room >= topo.numRooms())
+      return hybrid_map::rejectedObjectProbabilityMap("unknown room " + std::to_string(room_id));
+    if (!topo.room(room).visited)
+      return hybrid_map::rejectedObjectProbabilityMap("room " + std::to_string(room) +
+                                                      " was never visited (no maps)");
+    capture.topology = topo;
+    capture.object_id = object_id;
+    capture.snapshots.assign(static_cast<std::size_t>(topo.numRooms()), nullptr);
+    capture.snapshots[static_cast<std::size_t>(room)] = mapper_->snapshot(room, object_id);
+  } catch (const std::exception& e) {  // unknown object
+    return hybrid_map::rejectedObjectProbabilityMap(e.what());
+  }
+  std::lock_guard<std::mutex> lock(queries_mutex_);
+  try {
+    return hybrid_map::toObjectProbabilityMapResponse(queries_->objectProbabilityMap(capture, room),
+                                                      options_.map_frame);
+  } catch (const std::exception& e) {
+    return hybrid_map::rejectedObjectProbabilityMap(e.what());
+  }
 }
 
 void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
@@ -492,11 +723,13 @@ void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
   struct stat st;
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     throw std::runtime_error("cannot create output directory " + dir);
-  if (!mapper_) throw std::runtime_error("no scan was processed: nothing to write");
-  const std::size_t best = mapper_->bestParticleIndex();
-  const ParticleMaps& maps = mapper_->maps(best);
-  const slam::TernaryMap nav = mapper_->navigationMap(best);
-  const slam::TernaryMap slam_map = mapper_->slamMap(best);
+  if (!mapper_ || !mapper_->initialized())
+    throw std::runtime_error("no scan was processed: nothing to write");
+  const RoomMapper& room = mapper_->currentMapper();
+  const std::size_t best = room.bestParticleIndex();
+  const ParticleMaps& maps = room.maps(best);
+  const slam::TernaryMap nav = room.navigationMap(best);
+  const slam::TernaryMap slam_map = room.slamMap(best);
   writePgm(dir + "/navigation_map.pgm", nav);
   writeMapYaml(dir + "/navigation_map.yaml", "navigation_map.pgm", nav);
   writePgm(dir + "/slam_map.pgm", slam_map);
@@ -557,7 +790,7 @@ void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
   std::ostringstream tr;
   tr.precision(9);
   tr << "stamp,x,y,yaw\n";
-  for (const slam::TrajectoryNode* n : mapper_->slam().trajectory(best))
+  for (const slam::TrajectoryNode* n : room.slam().trajectory(best))
     tr << n->stamp << "," << n->pose.x << "," << n->pose.y << "," << n->pose.theta << "\n";
   writeFileAtomic(dir + "/trajectory.csv", tr.str());
 }

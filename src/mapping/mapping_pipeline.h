@@ -1,7 +1,9 @@
 // The one boundary between ROS messages and the mapping core (cartographer_ros'
 // sensor_bridge / map_builder_bridge): turns LaserScan, PointCloud2, VisionResult and
-// PoseArray messages plus tf into RoomMapper calls, counts every bad input by reason, and
-// turns the best particle's maps back into messages and files. Used by mapping_node (live,
+// PoseArray messages plus tf into HybridMapper calls (a RoomMapper per room, the topology,
+// the room switch; docs/hybrid_mapper.md), counts every bad input by reason, and turns the
+// current room's best particle maps, the hybrid-map events and the service answers back
+// into messages and files. Used by mapping_node (live,
 // 3D mapping in its own thread) and by mapping_offline (a bag, one thread).
 #pragma once
 
@@ -19,7 +21,14 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2/buffer_core.h>
 
+#include "active_object_search/DoorwayMsg.h"
+#include "active_object_search/ObjectProbabilityMap.h"
+#include "active_object_search/RoomTransition.h"
+#include "active_object_search/TopologicalMap.h"
 #include "active_object_search/VisionResult.h"
+#include "active_object_search/hybrid_map/hybrid_map_options.h"
+#include "active_object_search/hybrid_map/knowledge_base.h"
+#include "active_object_search/hybrid_mapper/hybrid_mapper.h"
 #include "active_object_search/mapping/room_mapper.h"
 #include "active_object_search/slam/rbpf_slam.h"
 
@@ -32,6 +41,7 @@ struct MappingNodeOptions {
   std::string odom_frame = "odom";
   std::string map_frame = "map";
   std::string room_type_model;            ///< path of room_type_sensor_model.csv
+  std::string knowledge_base;             ///< path of data/kb/kb.csv (KB of Eq. 5.1)
   double cloud_interval = 0.4;            ///< [s] clouds closer in time are skipped
   double vision_interval = 0.4;           ///< [s] vision results closer in time are skipped
   double map_update_interval = 1.0;       ///< [s] between /map publications (node)
@@ -40,16 +50,24 @@ struct MappingNodeOptions {
   bool max_range_set = false;             ///< maxRange given; else the scan's range_max - 0.01
   MappingOptions mapping;
   slam::SlamOptions slam;
+  /// The hybrid map: `map_switch:`, `room_attributes:` and the Object-Probability-Map
+  /// keys of `mapping:` (gaussian_sigma, n_v, min_probability_factor,
+  /// doorway_block_half_width); object_prior, occupancy_threshold and robot_height follow
+  /// MappingOptions when the mapper is built.
+  hybrid_map::TopologyOptions topology;
+  hybrid_map::MapSwitchOptions map_switch;
+  hybrid_map::ObjectProbabilityOptions probability;
+  hybrid_map::RoomAttributeOptions attributes;
 };
 
 /// Flat `section: {key: value}` YAML (the shape of config/mapping.yaml): comments and
 /// blank lines skipped; std::runtime_error naming the file and line otherwise.
 std::map<std::string, std::map<std::string, std::string>> readFlatYaml(const std::string& path);
 
-/// Applies the sections `mapping`, `mapping_node` and `mapping_slam` of a parsed YAML file:
-/// known keys set (std::invalid_argument naming a bad value), the `mapping:` keys the C++
-/// mapper does not use (Python-side values) ignored, unknown keys in `mapping_node` /
-/// `mapping_slam` are errors naming them.
+/// Applies the sections `mapping`, `mapping_node`, `mapping_slam`, `map_switch` and
+/// `room_attributes` of a parsed YAML file: known keys set (std::invalid_argument naming a
+/// bad value), the `mapping:` keys the C++ side does not use (Python-side values) ignored,
+/// unknown keys in the other sections are errors naming them.
 void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& yaml,
                MappingNodeOptions* options);
 /// Sets one option of the `mapping_node` section (node-level keys and every
@@ -82,6 +100,31 @@ class MappingPipeline {
   bool handleVision(const active_object_search::VisionResult& vision, const tf2::BufferCore& tf);
   bool handleDoorways(const geometry_msgs::PoseArray& doorways, const tf2::BufferCore& tf);
 
+  // ---- the hybrid map (issue 12 items 2 and 6) -------------------------------------------
+  /// Room switches since the last call as /mapping/room_transition messages (frame_id =
+  /// the map frame, which names the current room's frame after the switch).
+  std::vector<active_object_search::RoomTransition> takeRoomTransitions();
+  /// New doorways since the last call as /mapping/doorway_found messages: a DoorwayMsg
+  /// with room1 = the current room, room2 = the room behind it, both poses
+  /// (traverse_times empty).
+  std::vector<active_object_search::DoorwayMsg> takeDoorwaysFound();
+  int currentRoom() const;   ///< -1 before the first scan
+  std::size_t roomSwitches() const;
+  /// exploration_finished: false (and a counted `unknown_room` drop) for a room id the
+  /// topology does not have or before the first scan.
+  bool setExplored(int room);
+  /// While true the navigation map carries a virtual wall across every doorway of the
+  /// current room (the high-level task is EXPLORE, 6.5.2).
+  void setBlockDoorways(bool block);
+  bool blockDoorways() const;
+  /// The services, answered on a consistent capture taken under the mapping lock and
+  /// computed outside it (one answering thread at a time); a rejected response (ok =
+  /// false, message) before the first scan, for an unknown object or room, or an
+  /// unvisited room. room_id -1 = the current room.
+  active_object_search::TopologicalMap::Response answerTopologicalMap(int object_id);
+  active_object_search::ObjectProbabilityMap::Response answerObjectProbabilityMap(int room_id,
+                                                                                 int object_id);
+
   /// Counts a drop; returns the new total of that reason.
   std::size_t drop(const std::string& reason, std::size_t n = 1);
   std::map<std::string, std::size_t> drops() const;
@@ -92,8 +135,11 @@ class MappingPipeline {
   slam::Pose2 mapToOdom() const;
   nav_msgs::OccupancyGrid navigationMap(const ros::Time& stamp) const;
   nav_msgs::OccupancyGrid slamMap(const ros::Time& stamp) const;
+  /// poses[i] = topological doorway i in the current room's frame (facing out of it);
+  /// a NaN pose for a doorway of another room.
   geometry_msgs::PoseArray doorways(const ros::Time& stamp) const;
-  /// The output directory of docs/mapping.md (mapping_offline's contract).
+  /// The output directory of docs/mapping.md (mapping_offline's contract), of the current
+  /// room.
   void writeOutputDirectory(const std::string& dir) const;
 
   std::size_t scans() const { return scans_; }
@@ -111,7 +157,13 @@ class MappingPipeline {
   MappingNodeOptions options_;
   std::shared_ptr<const RoomTypeSensorModel> model_;
   mutable std::mutex mutex_;  // the mapper and its bookkeeping
-  std::unique_ptr<RoomMapper> mapper_;
+  hybrid_map::RoomObjectMatrix kb_;
+  std::unique_ptr<hybrid_mapper::HybridMapper> mapper_;
+  bool block_doorways_ = false;
+  std::size_t switches_ = 0, loops_closed_ = 0;
+  std::mutex queries_mutex_;  // the service computations (and their attribute cache)
+  std::unique_ptr<hybrid_mapper::MapQueries> queries_;
+  std::size_t queries_loops_ = 0;  // loops_closed_ when the cache was last valid
   std::size_t beams_ = 0;
   double angle_min_ = 0.0, angle_increment_ = 0.0, range_max_ = 0.0, no_return_range_ = 0.0;
   bool upside_down_ = false;
