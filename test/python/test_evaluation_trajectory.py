@@ -113,3 +113,18 @@ def test_result_line_keys():
                         "position_error_m": float("nan"), "outcome": "found"})
     assert line.startswith("found=1 search_s=95.25 path_m=12 rooms_visited=2 "
                            "position_error_m=nan")
+
+
+def test_feedback_descriptions_name_their_task():
+    # the high-level planner's feedback says "EXPLORE room 0" or "MOVE_THROUGH_DOORWAY 1
+    # into room 2" (planning.high_level.tasks.Task.describe); the figure colours by the type
+    from active_object_search.evaluation.trajectory import task_name
+    from active_object_search.planning.high_level.tasks import TaskType
+    assert task_name("EXPLORE room 0") == "EXPLORE"
+    assert task_name("MOVE_THROUGH_DOORWAY 1 into room 2") == "MOVE_THROUGH_DOORWAY"
+    assert task_name("") == "IDLE" and task_name("waiting for the map") == "IDLE"
+    for t in TaskType.NAMES.values():
+        assert task_name(t + " room 3") == t
+    log = TrajectoryLog()
+    log.append(0.0, 0.0, 0.0, "SEARCH room 1")
+    assert log.tasks == ["SEARCH"]

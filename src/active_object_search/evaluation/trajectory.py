@@ -28,6 +28,13 @@ SEGMENT_LABEL: Dict[str, str] = {
 }
 
 
+def task_name(description: str) -> str:
+    """The task type of a feedback description ("EXPLORE room 0", "MOVE_THROUGH_DOORWAY 1
+    into room 2"): its first word when that is a task type, else IDLE."""
+    words = (description or "").split()
+    return words[0] if words and words[0] in TASKS else IDLE
+
+
 @dataclasses.dataclass
 class TrajectoryLog:
     """Poses in the world frame with the task active at each; appended in time order."""
@@ -44,7 +51,7 @@ class TrajectoryLog:
             return False
         self.stamps.append(float(stamp))
         self.xy.append((float(x), float(y)))
-        self.tasks.append(task if task in TASKS else IDLE)
+        self.tasks.append(task_name(task))
         return True
 
     def __len__(self) -> int:
