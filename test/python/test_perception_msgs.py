@@ -64,3 +64,26 @@ def test_transform_matrix_of_a_known_transform():
     assert yaw_of_matrix(m) == pytest.approx(math.pi / 2)
     with pytest.raises(ValueError):
         transform_to_matrix(Transform(Vector3(0, 0, 0), Quaternion(0, 0, 0, 0)))
+
+
+def test_filtered_scan_message_keeps_the_kept_beams_and_their_intensities():
+    # 10 beams from -0.45 rad by 0.1 rad; the core keeps beams 2..7 (trimmed 0.2 rad a
+    # side): angle_min -0.25, 6 ranges and intensities 2..7
+    from types import SimpleNamespace
+
+    import numpy as np
+    from sensor_msgs.msg import LaserScan
+
+    from active_object_search.perception.msg_conversion import filtered_scan_message
+    raw = LaserScan(angle_min=-0.45, angle_increment=0.1, range_min=0.02, range_max=4.0,
+                    ranges=[1.0] * 10, intensities=[float(i) for i in range(10)],
+                    scan_time=0.1, time_increment=0.001)
+    raw.header.frame_id = "laser"
+    out = SimpleNamespace(angle_min=-0.25, angle_max=0.25, first_beam=2,
+                          ranges=np.full(6, 2.0))
+    res = filtered_scan_message(raw, out)
+    assert (res.angle_min, res.angle_max, res.angle_increment) == (-0.25, 0.25, 0.1)
+    assert res.ranges == [2.0] * 6 and res.intensities == [2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
+    assert res.header.frame_id == "laser" and res.scan_time == 0.1
+    raw.intensities = []          # no intensities (or not one per beam): none out
+    assert list(filtered_scan_message(raw, out).intensities) == []

@@ -55,6 +55,7 @@ from active_object_search.perception.door_detection import (DoorDetectionOptions
                                                             detect_doorways)
 from active_object_search.perception.gating import (MotionGate, MotionGateOptions,
                                                     angular_velocity)
+from active_object_search.perception.msg_conversion import filtered_scan_message
 from active_object_search.perception.options import options_from
 from active_object_search.perception.scan_filter import (ScanFilterOptions, filter_scan,
                                                          scan_points)
@@ -176,17 +177,7 @@ def filtered_scan_msg(raw: LaserScan, index: int, options: ScanFilterOptions) ->
     core for a scan it rejects)."""
     out = filter_scan(raw.ranges, raw.angle_min, raw.angle_increment, raw.range_min,
                       raw.range_max, index, options)
-    res = LaserScan()
-    res.header = raw.header
-    res.angle_min = out.angle_min
-    res.angle_max = out.angle_max
-    res.angle_increment = raw.angle_increment
-    res.time_increment = raw.time_increment
-    res.scan_time = raw.scan_time
-    res.range_min = raw.range_min
-    res.range_max = raw.range_max
-    res.ranges = out.ranges.tolist()
-    return res
+    return filtered_scan_message(raw, out)
 
 
 def vision_result_msg(res: VisionOutput, stamp: rospy.Time, frame: str,

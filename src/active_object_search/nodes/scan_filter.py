@@ -14,6 +14,7 @@ from sensor_msgs.msg import LaserScan
 
 from active_object_search import config_path
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.perception.msg_conversion import filtered_scan_message
 from active_object_search.perception.options import options_from
 from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
 
@@ -38,19 +39,7 @@ class ScanFilterNode:
         except ValueError as err:
             self.drops.drop("bad_scan", err)
             return
-        res = LaserScan()
-        res.header = msg.header
-        res.angle_min = out.angle_min
-        res.angle_max = out.angle_max
-        res.angle_increment = msg.angle_increment
-        res.time_increment = msg.time_increment
-        res.scan_time = msg.scan_time
-        res.range_min = msg.range_min
-        res.range_max = msg.range_max
-        res.ranges = out.ranges.tolist()
-        if len(msg.intensities) == len(msg.ranges):
-            res.intensities = list(msg.intensities[out.first_beam:
-                                                   out.first_beam + out.ranges.size])
+        res = filtered_scan_message(msg, out)
         self.pub.publish(res)
 
 

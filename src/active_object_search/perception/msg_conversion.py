@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from sensor_msgs.msg import Image, PointCloud2, PointField
+from sensor_msgs.msg import Image, LaserScan, PointCloud2, PointField
 
 _NP_TYPES = {PointField.INT8: "i1", PointField.UINT8: "u1", PointField.INT16: "i2",
              PointField.UINT16: "u2", PointField.INT32: "i4", PointField.UINT32: "u4",
@@ -101,3 +101,23 @@ def apply(m: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Points (..., 3) through a 4x4 transform."""
     p = np.asarray(points, dtype=np.float64)
     return p @ m[:3, :3].T + m[:3, 3]
+
+
+def filtered_scan_message(raw: LaserScan, out) -> LaserScan:
+    """/scan_filtered for ``raw`` and the scan filter core's result ``out``
+    (perception.scan_filter.filter_scan): the kept beams, their angles, and the matching
+    intensities when the raw scan has one per beam."""
+    res = LaserScan()
+    res.header = raw.header
+    res.angle_min = out.angle_min
+    res.angle_max = out.angle_max
+    res.angle_increment = raw.angle_increment
+    res.time_increment = raw.time_increment
+    res.scan_time = raw.scan_time
+    res.range_min = raw.range_min
+    res.range_max = raw.range_max
+    res.ranges = out.ranges.tolist()
+    if len(raw.intensities) == len(raw.ranges):
+        res.intensities = list(raw.intensities[out.first_beam:
+                                               out.first_beam + out.ranges.size])
+    return res
