@@ -31,6 +31,7 @@ from std_msgs.msg import Int16, String
 
 from active_object_search import config_path
 from active_object_search.core.geometry import Pose2D, quaternion_from_yaw, wrap_angle
+from active_object_search.core.detection_range import DetectionRanges, kernel_ranges
 from active_object_search.core.options import load_mapping, load_planning
 from active_object_search.msg import (HighConfidenceObjects, HighLevelTaskAction,
                                       HighLevelTaskFeedback, HighLevelTaskGoal,
@@ -86,6 +87,8 @@ class LowLevelPlanner:
         self.robot_opts, _, self.opts, self.search_opts = load_planning(path)
         self.map_opts = load_mapping(rospy.get_param("~mapping_config",
                                                      config_path("mapping.yaml")))[0]
+        self.ranges = DetectionRanges.load(rospy.get_param(
+            "~detection_ranges", config_path("detection_ranges.yaml")))
         self.strategy = str(rospy.get_param("~strategy", "informed"))
         if self.strategy not in ("informed", "uninformed"):
             raise ValueError("~strategy: expected informed or uninformed, got %r"
@@ -524,12 +527,15 @@ class LowLevelPlanner:
             self.tick(rate)
 
     # ---- search (5.7.4, 6.7.4)
-    def _view_model(self) -> ViewModel:
+    def _view_model(self, target: int) -> ViewModel:
         r, s = self.robot_opts, self.search_opts
+        # figure 5.19's kernel cut to the searched class' detection range
+        full, top = kernel_ranges(self.ranges.of(target), s.kernel_full_range,
+                                  r.camera_max_range)
         return ViewModel(sectors=s.sectors, sample_spacing=s.sample_spacing,
                          half_fov=math.radians(r.camera_hfov_deg) / 2.0,
-                         min_range=r.camera_min_range, full_range=s.kernel_full_range,
-                         max_range=r.camera_max_range, edge=math.radians(s.kernel_edge_deg),
+                         min_range=r.camera_min_range, full_range=full,
+                         max_range=top, edge=math.radians(s.kernel_edge_deg),
                          seen_range=s.seen_range,
                          visibility_sigma=math.radians(s.visibility_sigma_deg),
                          v_b=s.v_b, omega=s.omega, v=s.v, t_const=s.t_const)
@@ -575,8 +581,10 @@ class LowLevelPlanner:
             return None
         pts = np.array([[s.position.x, s.position.y, s.position.z] for s in msg.samples],
                        dtype=float).reshape(-1, 3)
+        # range weight of each sample: its distance from the camera (the message frame)
+        weights = self.ranges.weight(target, np.linalg.norm(pts, axis=1))
         pts = apply(transform_to_matrix(tf), pts) if n else pts
-        bad = own.integrate(pts, probs)
+        bad = own.integrate(pts, probs, weights)
         if bad:
             self.drops.drop("vision_malformed", "%d NaN samples" % bad, n=bad)
         seen.add_view(pose.x, pose.y, pose.theta)
@@ -603,7 +611,7 @@ class LowLevelPlanner:
         seen = SeenMaps(self.grid, s.sectors, s.seen_range,
                         math.radians(self.robot_opts.camera_hfov_deg) / 2.0)
         prev = PreviousPoses(s.sectors)
-        model = self._view_model()
+        model = self._view_model(target)
         radius = self.robot_opts.radius + self.opts.clearance
         with self.lock:
             self.visions.clear()

@@ -90,12 +90,12 @@ def _column_lookup(own: SearchObjectMap, grid: GridMap, select: np.ndarray,
                    values: np.ndarray) -> np.ndarray:
     """(rows, cols): the maximum of ``values`` over the selected own voxels in the
     column over each cell (0 where none)."""
-    out = np.zeros(grid.shape, dtype=np.int64)
+    out = np.zeros(grid.shape, dtype=np.asarray(values).dtype)
     if not np.any(select):
         return out
     col_keys = own.keys[select] >> 21          # drop the z bits: one key per column
     cols, inv = np.unique(col_keys, return_inverse=True)
-    col_max = np.zeros(len(cols), dtype=np.int64)
+    col_max = np.zeros(len(cols), dtype=np.asarray(values).dtype)
     np.maximum.at(col_max, inv, values[select])
     xy = cell_centres(grid)
     cell_keys = voxel_keys(np.column_stack([xy, np.zeros(len(xy))]), own.resolution) >> 21

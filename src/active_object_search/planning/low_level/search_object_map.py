@@ -7,7 +7,10 @@ instead of the point cloud. Each voxel keeps its own update count (the number of
 whose samples fell into it), so cells seen during exploration are not already "seen
 enough" when the search starts (the listing 6.23 threshold uses these counts, not the
 mapping node's). The object probability follows the mapping's Eq. 5.3-5.5 with the
-sample's probability of the searched class. Voxels are stored sparsely in sorted arrays
+sample's probability of the searched class, a detection-free sample's evidence scaled by
+the class' range weight (core.detection_range; an image counts for a voxel by the highest
+weight of its samples there, so views from too far do not make a voxel "seen enough").
+Voxels are stored sparsely in sorted arrays
 keyed by their world indices (vectorised merges, no per-voxel loops).
 """
 from __future__ import annotations
@@ -15,6 +18,8 @@ from __future__ import annotations
 from typing import Optional, Tuple
 
 import numpy as np
+
+from active_object_search.core.detection_range import attenuated_miss
 
 _OFF = 1 << 20
 _BITS = 21
@@ -60,39 +65,47 @@ class SearchObjectMap:
         self.v_hit = v_hit
         self.v_miss = v_miss
         self.keys = np.zeros(0, dtype=np.int64)
-        self.counts = np.zeros(0, dtype=np.int64)
+        self.counts = np.zeros(0, dtype=float)
         self.prob = np.zeros(0, dtype=float)
         self.images = 0
 
-    def integrate(self, points: np.ndarray, p_target: np.ndarray) -> int:
+    def integrate(self, points: np.ndarray, p_target: np.ndarray,
+                  weights: Optional[np.ndarray] = None) -> int:
         """One image: (N, 3) sample points in the map frame with the searched class'
-        probability each; non-finite samples are skipped (their number is returned)."""
+        probability each and optionally its range weight (1 when None); non-finite
+        samples are skipped (their number is returned)."""
         pts = np.asarray(points, dtype=float).reshape(-1, 3)
         p = np.asarray(p_target, dtype=float).reshape(-1)
-        if len(pts) != len(p):
-            raise ValueError("SearchObjectMap.integrate: %d points but %d probabilities"
-                             % (len(pts), len(p)))
-        good = np.all(np.isfinite(pts), axis=1) & np.isfinite(p)
+        w = np.ones(len(p)) if weights is None else \
+            np.asarray(weights, dtype=float).reshape(-1)
+        if len(pts) != len(p) or len(w) != len(p):
+            raise ValueError("SearchObjectMap.integrate: %d points, %d probabilities, %d "
+                             "weights" % (len(pts), len(p), len(w)))
+        good = np.all(np.isfinite(pts), axis=1) & np.isfinite(p) & np.isfinite(w)
         bad = int(np.count_nonzero(~good))
-        pts, p = pts[good], np.clip(p[good], 0.0, 1.0)
+        pts, p, w = pts[good], np.clip(p[good], 0.0, 1.0), np.clip(w[good], 0.0, 1.0)
         self.images += 1
         if not len(pts):
             return bad
         keys, inv = np.unique(voxel_keys(pts, self.resolution), return_inverse=True)
         sensor = np.zeros(len(keys))
-        # Eq. 5.5: the highest sample of the voxel
-        np.maximum.at(sensor, inv, inverse_sensor_model(p, self.v_hit, self.v_miss))
+        seen = np.zeros(len(keys))
+        # Eq. 5.5: the highest sample of the voxel (misses scaled by the range weight)
+        term = attenuated_miss(inverse_sensor_model(p, self.v_hit, self.v_miss), w,
+                               self.prior)
+        np.maximum.at(sensor, inv, term)
+        np.maximum.at(seen, inv, w)
         new = ~np.isin(keys, self.keys)
         if new.any():
             all_keys = np.concatenate([self.keys, keys[new]])
             order = np.argsort(all_keys, kind="stable")
             self.keys = all_keys[order]
-            self.counts = np.concatenate([self.counts, np.zeros(int(new.sum()),
-                                                                np.int64)])[order]
+            self.counts = np.concatenate([self.counts,
+                                          np.zeros(int(new.sum()))])[order]
             self.prob = np.concatenate([self.prob, np.full(int(new.sum()),
                                                            self.prior)])[order]
         at = np.searchsorted(self.keys, keys)
-        self.counts[at] += 1
+        self.counts[at] += seen
         self.prob[at] = object_update(self.prob[at], sensor, self.prior)
         return bad
 
@@ -100,7 +113,7 @@ class SearchObjectMap:
         """Update counts of ``keys`` (0 for voxels never updated)."""
         keys = np.asarray(keys, dtype=np.int64)
         if not len(self.keys):
-            return np.zeros(len(keys), dtype=np.int64)
+            return np.zeros(len(keys))
         at = np.clip(np.searchsorted(self.keys, keys), 0, len(self.keys) - 1)
         return np.where(self.keys[at] == keys, self.counts[at], 0)
 

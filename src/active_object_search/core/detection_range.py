@@ -1,0 +1,112 @@
+"""Per-class detection ranges (thesis 7.1.1; package's addition to Eq. 5.5 and fig. 5.19).
+
+The thesis uses one inverse sensor model (Eq. 5.5) and one detection kernel (figure 5.19)
+for every object class, while its own evaluation (7.1.1) found small cutlery "only
+detected when the robot was right in front" and remotes and mice "even from some
+distance". With one model a spoon that cannot be seen from 2 m still collects the
+negative evidence V_miss of every image taken from 2 m, and the search never goes close
+enough to see it. ``config/detection_ranges.yaml`` gives each class ``near`` (detected as
+well as anywhere up to it) and ``far`` (never beyond it); the weight
+
+    w(d) = 1 for d <= near, (far - d) / (far - near) between, 0 for d >= far
+
+scales a detection-free sample's evidence (the mapping node's object maps and the
+search's own map) and cuts the low-level planner's detection kernel. Classes not listed
+take ``default`` (the camera's range: the thesis' behaviour). docs/parameters.md,
+"Detection ranges", records the choice.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Dict, Mapping, Optional
+
+import numpy as np
+import yaml
+
+from active_object_search import config_path
+from active_object_search.core import vocab
+from active_object_search.core.params import ParameterError
+
+
+def range_weight(d, near: float, far: float) -> np.ndarray:
+    """w(d) of the module docstring (detection range weight, package addition to
+    Eq. 5.5); ``near == far`` is a step at ``near``."""
+    d = np.asarray(d, dtype=float)
+    if far <= near:
+        return np.where(d <= near, 1.0, 0.0)
+    return np.clip((far - d) / (far - near), 0.0, 1.0)
+
+
+def attenuated_miss(sensor: np.ndarray, weight: np.ndarray, prior: float) -> np.ndarray:
+    """Eq. 5.5's sample term where it is negative evidence (below the prior) moved back
+    towards the prior by the range weight: prior + w (sensor - prior). Terms above the
+    prior (a detection) are kept as they are."""
+    sensor = np.asarray(sensor, dtype=float)
+    weight = np.asarray(weight, dtype=float)
+    return np.where(sensor < prior, prior + weight * (sensor - prior), sensor)
+
+
+@dataclasses.dataclass(frozen=True)
+class ClassRange:
+    near: float
+    far: float
+
+    def __post_init__(self):
+        for name in ("near", "far"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 0.0:
+                raise ParameterError("detection_ranges: %s must be a number >= 0 (.inf: "
+                                     "no limit), got %r" % (name, v))
+        if self.far < self.near:
+            raise ParameterError("detection_ranges: far (%g) below near (%g)"
+                                 % (self.far, self.near))
+
+
+class DetectionRanges:
+    """near/far per object id (0..60) from a ``detection_ranges`` mapping."""
+
+    def __init__(self, entries: Optional[Mapping[str, Mapping[str, float]]] = None):
+        entries = dict(entries or {})
+        default = entries.pop("default", {"near": math.inf, "far": math.inf})
+        self.default = self._entry("default", default)
+        objs = vocab.objects()
+        self.by_id: Dict[int, ClassRange] = {}
+        for name, fields in entries.items():
+            try:
+                oid = objs.object_id(str(name))
+            except vocab.UnknownNameError as err:
+                raise ParameterError("detection_ranges: %s" % err) from None
+            self.by_id[oid] = self._entry(name, fields)
+
+    @staticmethod
+    def _entry(name: str, fields) -> ClassRange:
+        if not isinstance(fields, Mapping) or set(fields) != {"near", "far"}:
+            raise ParameterError("detection_ranges: %r needs exactly near and far, got %r"
+                                 % (name, fields))
+        return ClassRange(fields["near"], fields["far"])
+
+    @classmethod
+    def load(cls, path: Optional[str] = None) -> "DetectionRanges":
+        path = path or config_path("detection_ranges.yaml")
+        with open(path) as f:
+            doc = yaml.safe_load(f) or {}
+        section = doc.get("detection_ranges")
+        if not isinstance(section, Mapping):
+            raise ParameterError("%s: no 'detection_ranges' dictionary" % path)
+        return cls(section)
+
+    def of(self, object_id: int) -> ClassRange:
+        return self.by_id.get(int(object_id), self.default)
+
+    def weight(self, object_id: int, d) -> np.ndarray:
+        r = self.of(object_id)
+        return range_weight(d, r.near, r.far)
+
+
+def kernel_ranges(r: ClassRange, full_range: float, max_range: float):
+    """(full, max) range of the figure 5.19 kernel for a class: P(det) 1 up to the
+    smaller of the kernel's full range and the class' ``near``, 0 beyond the smaller of
+    the camera range and the class' ``far``."""
+    top = min(max_range, r.far)
+    return min(full_range, r.near, top), top
