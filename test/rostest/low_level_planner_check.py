@@ -178,8 +178,11 @@ class LowLevelPlannerHome(unittest.TestCase):
 
     def test_6_move_through_doorway_into_home2(self):
         # the doorway home1 -> home2 at (3.4, 5.0) facing +y (out of home1), given in the
-        # SLAM map frame; no mapping node: no room switch, the task ends behind it
-        door = self.start.inverse() * Pose2D(3.4, 5.0, math.pi / 2)
+        # SLAM map frame; no mapping node: no room switch, the task ends behind it. The
+        # world -> map transform is measured now (true pose and map -> base_footprint of
+        # the standing robot), not assumed to be the start pose: after the EXPLORE the
+        # SLAM map may have drifted from the world by tenths of a metre.
+        door = self.world_to_map() * Pose2D(3.4, 5.0, math.pi / 2)
         g = G(type=G.MOVE_THROUGH_DOORWAY, target_room=1)
         g.pose.position.x, g.pose.position.y = door.x, door.y
         q = quaternion_from_yaw(door.theta)
@@ -189,8 +192,28 @@ class LowLevelPlannerHome(unittest.TestCase):
         self.assertEqual(res.result_number, R.SUCCEEDED, text)
         self.assertIn("no room switch seen", text)
         p = self.truth.pose.position
-        self.assertGreater(p.y, 5.2)                 # inside home2
-        self.assertAlmostEqual(p.x, 3.4, delta=0.3)
+        where = "robot ended at (%.2f, %.2f) in the world" % (p.x, p.y)
+        self.assertGreater(p.y, 5.2, where)          # inside home2
+        self.assertAlmostEqual(p.x, 3.4, delta=0.3, msg=where)
+
+    def world_to_map(self):
+        """map <- world, from the true pose and map -> base_footprint at one instant."""
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline:
+            truth = self.truth
+            try:
+                tf = self.tf_buffer.lookup_transform("map", "base_footprint",
+                                                     truth.header.stamp, rospy.Duration(0.5))
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                    tf2_ros.ExtrapolationException):
+                time.sleep(0.1)
+                continue
+            t = tf.transform
+            in_map = Pose2D(t.translation.x, t.translation.y, yaw_of(t.rotation))
+            in_world = Pose2D(truth.pose.position.x, truth.pose.position.y,
+                              yaw_of(truth.pose.orientation))
+            return in_map * in_world.inverse()
+        self.fail("no map -> base_footprint at the true pose's stamp")
 
 
 if __name__ == "__main__":
