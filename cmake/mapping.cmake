@@ -9,6 +9,7 @@ add_library(aos_mapping
   src/mapping/octo_mapper.cpp
   src/mapping/navigation_map.cpp
   src/mapping/object_map.cpp
+  src/mapping/detection_ranges.cpp
   src/mapping/room_type_map.cpp
   src/mapping/doorway_mapper.cpp
   src/mapping/room_mapper.cpp
@@ -24,6 +25,7 @@ target_link_libraries(mapping_benchmark_core aos_mapping)
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_mapping_core
     test/cpp/mapping/test_object_map.cpp
+    test/cpp/mapping/test_detection_ranges.cpp
     test/cpp/mapping/test_room_type_map.cpp
     test/cpp/mapping/test_doorway_mapper.cpp
     test/cpp/mapping/test_octo_mapper.cpp

@@ -2,13 +2,17 @@
   <!-- mapping_node (docs/mapping.md): SLAM and the semantic room maps on the filtered scans,
        the main camera cloud, the vision results and the doorway detections. Publishes the
        latched /map (navigation map), /mapping/slam_map, /mapping/doorways and map -> odom.
-       Parameters: config/mapping.yaml (sections mapping, mapping_node, mapping_slam). -->
+       Parameters: config/mapping.yaml (sections mapping, mapping_node, mapping_slam) and
+       config/detection_ranges.yaml (~detection_ranges: per-class range of the negative
+       evidence, package addition to Eq. 5.5). -->
   <arg name="scan" default="scan_filtered"/>
   <arg name="particles" default="10"/>
   <arg name="seed" default="0"/>
   <arg name="config" default="$(find active_object_search)/config/mapping.yaml"/>
+  <arg name="detection_ranges" default="$(find active_object_search)/config/detection_ranges.yaml"/>
   <node pkg="active_object_search" type="mapping_node" name="mapping_node" output="screen">
     <rosparam file="$(arg config)" command="load"/>
+    <rosparam file="$(arg detection_ranges)" command="load"/>
     <remap from="scan_filtered" to="$(arg scan)"/>
     <param name="particles" value="$(arg particles)"/>
     <param name="seed" value="$(arg seed)"/>

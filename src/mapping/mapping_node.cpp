@@ -5,6 +5,7 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
 
+#include "active_object_search/mapping/detection_ranges.h"
 #include "active_object_search/slam/slam_options.h"
 #include "ros_conversion.h"
 
@@ -24,6 +25,34 @@ std::string xmlToString(XmlRpc::XmlRpcValue& v, const std::string& name) {
     case XmlRpc::XmlRpcValue::TypeString: return static_cast<std::string>(v);
     default: throw std::invalid_argument("parameter " + name + " must be a number or a string");
   }
+}
+
+/// ~detection_ranges (config/detection_ranges.yaml loaded into the private namespace): a
+/// struct class name -> struct {near, far}; the checks are setDetectionRanges'.
+void readDetectionRanges(const ros::NodeHandle& pnh, const std::string& object_classes,
+                         MappingNodeOptions* o) {
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam("detection_ranges", v)) return;
+  const std::string param = "~detection_ranges";
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+    throw std::invalid_argument("parameter " + param + " must be a dictionary class: {near, far}");
+  DetectionRangeTable table;
+  for (auto& entry : v) {
+    const std::string where = param + "/" + entry.first;
+    if (entry.second.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+      throw std::invalid_argument("parameter " + where + " must be a dictionary {near, far}");
+    auto& keys = table[entry.first];
+    for (auto& kv : entry.second) {
+      XmlRpc::XmlRpcValue& x = kv.second;
+      if (x.getType() == XmlRpc::XmlRpcValue::TypeDouble) keys[kv.first] = static_cast<double>(x);
+      else if (x.getType() == XmlRpc::XmlRpcValue::TypeInt) keys[kv.first] = static_cast<int>(x);
+      else throw std::invalid_argument("parameter " + where + "/" + kv.first + " must be a number");
+    }
+  }
+  setDetectionRanges(&o->mapping.object, table, readObjectClassNames(object_classes), param);
+  std::string names;
+  for (const auto& kv : table) names += (names.empty() ? "" : ", ") + kv.first;
+  ROS_INFO("mapping_node: detection ranges of the object maps' misses for %s", names.c_str());
 }
 
 }  // namespace
@@ -50,6 +79,7 @@ MappingNodeOptions readMappingNodeOptions(const ros::NodeHandle& pnh) {
     XmlRpc::XmlRpcValue v;
     if (pnh.getParam(name, v)) setNodeOption(&o, name, xmlToString(v, name));
   }
+  readDetectionRanges(pnh, std::string(AOS_SOURCE_DIR) + "/data/coco_classes.txt", &o);
   int particles;
   if (pnh.getParam("particles", particles)) setMappingOption(&o.mapping, "particles", particles);
   int seed;

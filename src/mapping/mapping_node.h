@@ -34,7 +34,8 @@ namespace aos {
 namespace mapping {
 
 /// Options from the private namespace: the sections of config/mapping.yaml loaded there
-/// (~mapping, ~mapping_node, ~mapping_slam), then single private parameters (~particles,
+/// (~mapping, ~mapping_node, ~mapping_slam), ~detection_ranges (config/detection_ranges.yaml,
+/// names through data/coco_classes.txt), then single private parameters (~particles,
 /// frames, slam_gmapping names). std::invalid_argument naming a bad one.
 MappingNodeOptions readMappingNodeOptions(const ros::NodeHandle& private_nh);
 

@@ -4,6 +4,7 @@
 // odom -> base is known at their stamp; one thread processes everything in bag order.
 //
 //   mapping_offline --bag FILE --out DIR [--particles N] [--seed S] [--params YAML]
+//                   [--detection-ranges YAML]
 #include <sys/resource.h>
 #include <time.h>
 
@@ -43,7 +44,7 @@ double peakRssMb() {
 int usage(const std::string& why) {
   std::cerr << "mapping_offline: " << why
             << "\nusage: mapping_offline --bag FILE --out DIR [--particles N] [--seed S] "
-               "[--params YAML]\n";
+               "[--params YAML] [--detection-ranges YAML]\n";
   return 2;
 }
 
@@ -57,6 +58,7 @@ struct Pending {
 int main(int argc, char** argv) {
   ros::Time::init();  // no master: the throttled log messages read the wall clock
   std::string bag_path, out, params;
+  std::string ranges = std::string(AOS_SOURCE_DIR) + "/config/detection_ranges.yaml";
   int particles = -1;
   long seed = 0;
   for (int i = 1; i < argc; ++i) {
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
       if (a == "--bag") bag_path = v;
       else if (a == "--out") out = v;
       else if (a == "--params") params = v;
+      else if (a == "--detection-ranges") ranges = v;
       else if (a == "--particles") particles = std::stoi(v);
       else if (a == "--seed") seed = std::stol(v);
       else return usage("unknown option " + a);
@@ -80,7 +83,14 @@ int main(int argc, char** argv) {
   std::unique_ptr<MappingPipeline> pipeline;
   try {
     applyYaml(readFlatYaml(std::string(AOS_SOURCE_DIR) + "/config/mapping.yaml"), &options);
-    if (!params.empty()) applyYaml(readFlatYaml(params), &options);
+    // per-class detection ranges (package addition to Eq. 5.5), as mapping.launch loads them
+    const std::string classes = std::string(AOS_SOURCE_DIR) + "/data/coco_classes.txt";
+    applyDetectionRangesYaml(readFlatYaml(ranges), classes, &options);
+    if (!params.empty()) {
+      const auto yaml = readFlatYaml(params);
+      applyYaml(yaml, &options);
+      applyDetectionRangesYaml(yaml, classes, &options);
+    }
     if (particles != -1) setMappingOption(&options.mapping, "particles", particles);
     options.slam.seed = static_cast<std::uint64_t>(seed);
     pipeline = std::make_unique<MappingPipeline>(options);

@@ -91,6 +91,19 @@ void setMappingOption(MappingOptions* options, const std::string& name, double v
   if (name == "resolution_3d") options->object.resolution = value;
 }
 
+void validateDetectionRanges(const ObjectMapperOptions& o) {
+  for (int c = 0; c < kObjectClasses; ++c) {
+    const double near = o.detection_near[c], far = o.detection_far[c];
+    const std::string id = "mapping: detection range of object id " + std::to_string(c);
+    if (std::isnan(near) || std::isnan(far) || near < 0.0 || far < 0.0)
+      throw std::invalid_argument(id + ": near = " + std::to_string(near) + ", far = " +
+                                  std::to_string(far) + " must be >= 0");
+    if (far < near)
+      throw std::invalid_argument(id + ": far = " + std::to_string(far) + " below near = " +
+                                  std::to_string(near));
+  }
+}
+
 void validate(const MappingOptions& o) {
   for (const auto& kv : fields()) check(kv.first, kv.second, kv.second.get(o));
   if (!(o.octo.clamp_min < o.octo.clamp_max))
@@ -101,6 +114,7 @@ void validate(const MappingOptions& o) {
   if (o.object.resolution != o.octo.resolution)
     throw std::invalid_argument("mapping: object maps must use the OctoMap resolution "
                                 "(resolution_3d)");
+  validateDetectionRanges(o.object);
 }
 
 }  // namespace mapping

@@ -13,6 +13,7 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2/exceptions.h>
 
+#include "active_object_search/mapping/detection_ranges.h"
 #include "active_object_search/mapping/map_export.h"
 #include "active_object_search/slam/slam_options.h"
 #include "hybrid_map/ros_conversion.h"
@@ -190,6 +191,20 @@ void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& 
   if (yaml.count("room_attributes"))
     for (const auto& kv : yaml.at("room_attributes"))
       setAttributeOption(&o->attributes, kv.first, kv.second);
+}
+
+void applyDetectionRangesYaml(const std::map<std::string, std::map<std::string, std::string>>& yaml,
+                              const std::string& object_classes, MappingNodeOptions* o) {
+  const auto section = yaml.find("detection_ranges");
+  if (section == yaml.end()) return;
+  DetectionRangeTable table;
+  for (const auto& kv : section->second) {
+    std::string name = kv.first;  // a quoted key: 'cell phone'
+    if (name.size() >= 2 && (name.front() == '\'' || name.front() == '"') && name.back() == name.front())
+      name = name.substr(1, name.size() - 2);
+    table[name] = parseFlowMapping(kv.second, "detection_ranges/" + name);
+  }
+  setDetectionRanges(&o->mapping.object, table, readObjectClassNames(object_classes));
 }
 
 namespace {

@@ -70,6 +70,13 @@ std::map<std::string, std::map<std::string, std::string>> readFlatYaml(const std
 /// unknown keys in the other sections are errors naming them.
 void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& yaml,
                MappingNodeOptions* options);
+/// The `detection_ranges:` section of a parsed YAML file (config/detection_ranges.yaml:
+/// `class name: {near: N, far: F}` per line, plus `default`) into options->mapping.object,
+/// the names resolved through the data/coco_classes.txt at `object_classes`
+/// (setDetectionRanges); nothing when the section is absent. std::invalid_argument naming
+/// the entry.
+void applyDetectionRangesYaml(const std::map<std::string, std::map<std::string, std::string>>& yaml,
+                              const std::string& object_classes, MappingNodeOptions* options);
 /// Sets one option of the `mapping_node` section (node-level keys and every
 /// setMappingOption name); false when the name is not one of them.
 bool setNodeOption(MappingNodeOptions* options, const std::string& name, const std::string& value);

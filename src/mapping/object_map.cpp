@@ -11,6 +11,13 @@ double objectSampleModel(double p_sample, double v_hit, double v_miss) {  // Eq.
   return v_hit * p_sample + v_miss * (1.0 - p_sample);
 }
 
+// detection range weight (package addition to Eq. 5.5, config/detection_ranges.yaml)
+double detectionRangeWeight(double d, double near, double far) {
+  if (d <= near) return 1.0;
+  if (d >= far) return 0.0;
+  return (far - d) / (far - near);
+}
+
 double objectMapUpdate(double prev, double ism, double prior) {  // Eq. 5.3, 5.4
   const double yes = ism * prev / prior;
   const double no = (1.0 - ism) * (1.0 - prev) / (1.0 - prior);
@@ -83,6 +90,7 @@ std::size_t ObjectMap::sharedBlockCount() const {
 ObjectMapper::ObjectMapper(const ObjectMapperOptions& options) : options_(options) {
   if (!(options.prior > 0.0 && options.prior < 1.0))
     throw std::invalid_argument("ObjectMapper: prior must lie in (0, 1)");
+  validateDetectionRanges(options);
   for (auto& m : maps_) m = std::make_shared<ObjectMap>(options.resolution, options.prior);
 }
 
@@ -92,6 +100,11 @@ std::size_t ObjectMapper::updateMaps(const ObjectSamples& s) {
     throw std::invalid_argument("ObjectMapper::updateMaps: " + std::to_string(s.probabilities.size()) +
                                 " probabilities for " + std::to_string(n) + " samples (expected " +
                                 std::to_string(n * kObjectClasses) + ")");
+  const bool ranged = !s.ranges.empty();
+  if (ranged && s.ranges.size() != n)
+    throw std::invalid_argument("ObjectMapper::updateMaps: " + std::to_string(s.ranges.size()) +
+                                " ranges for " + std::to_string(n) + " samples");
+  const double prior = options_.prior;
   // Eq. 5.5: per cell and class the maximum over the samples in the cell
   struct CellModel {
     VoxelKey key;
@@ -114,11 +127,20 @@ std::size_t ObjectMapper::updateMaps(const ObjectSamples& s) {
       c.ism.fill(-1.0f);
       cells.push_back(c);
     }
+    const double d = ranged ? static_cast<double>(s.ranges[i]) : 0.0;
+    if (ranged && !(d >= 0.0 && std::isfinite(d)))
+      throw std::invalid_argument("ObjectMapper::updateMaps: range " + std::to_string(d) +
+                                  " of sample " + std::to_string(i) + " is not finite and >= 0");
     CellModel& c = cells[it->second];
     const float* probs = &s.probabilities[i * kObjectClasses];
     for (int o = 0; o < kObjectClasses; ++o) {
-      const float m = static_cast<float>(objectSampleModel(probs[o], options_.v_hit, options_.v_miss));
-      if (m > c.ism[o]) c.ism[o] = m;
+      double m = objectSampleModel(probs[o], options_.v_hit, options_.v_miss);
+      // a miss only counts as far as the class can be seen; positive evidence is untouched
+      if (ranged && m < prior)
+        m = prior + detectionRangeWeight(d, options_.detection_near[o], options_.detection_far[o]) *
+                        (m - prior);
+      const float mf = static_cast<float>(m);
+      if (mf > c.ism[o]) c.ism[o] = mf;
     }
   }
   if (cells.empty()) return 0;
@@ -134,7 +156,6 @@ std::size_t ObjectMapper::updateMaps(const ObjectSamples& s) {
   for (int o = 0; o < kObjectClasses; ++o) {
     std::shared_ptr<ObjectMap>& m = maps_[o];
     if (m.use_count() > 1) m = std::make_shared<ObjectMap>(*m);  // shares the blocks
-    const double prior = options_.prior;
     m->update(keys, [&](std::size_t i, double prev) {
       return objectMapUpdate(prev, cells[i].ism[o], prior);  // Eq. 5.3
     });

@@ -85,6 +85,13 @@ std::size_t RoomMapper::processVision(const VisionInput& v, double stamp,
   std::size_t cells = 0;
   ObjectSamples samples;
   samples.probabilities = v.probabilities;
+  // camera -> sample distances for the detection range weight, the same for every particle
+  const Point3 camera{v.base_from_camera.t[0], v.base_from_camera.t[1], v.base_from_camera.t[2]};
+  samples.ranges.reserve(v.positions.size());
+  for (const Point3& p : v.positions)
+    samples.ranges.push_back(static_cast<float>(
+        std::sqrt((p.x - camera.x) * (p.x - camera.x) + (p.y - camera.y) * (p.y - camera.y) +
+                  (p.z - camera.z) * (p.z - camera.z))));
   for (std::size_t i = 0; i < maps_.size(); ++i) {
     slam::Pose2 pose;
     if (!particlePoseAt(i, stamp, odom, &pose)) continue;

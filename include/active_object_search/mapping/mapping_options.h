@@ -2,11 +2,22 @@
 // filled by the node from rosparam / YAML and passed into the core.
 #pragma once
 
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace aos {
 namespace mapping {
+
+constexpr int kObjectClasses = 61;  ///< used COCO classes (data/coco_classes.txt)
+
+/// One value per object class, every entry `v`.
+inline std::array<double, kObjectClasses> perClass(double v) {
+  std::array<double, kObjectClasses> a;
+  a.fill(v);
+  return a;
+}
 
 /// 3D map (5.5.1, 6.5.2): liboctomap parameters and the cloud preparation.
 struct OctoMapperOptions {
@@ -29,7 +40,18 @@ struct ObjectMapperOptions {
   double prior = 0.01;      ///< P(O_c^o | occ_c)
   double v_hit = 0.7;       ///< Eq. 5.5
   double v_miss = 0.005;    ///< Eq. 5.5
+  /// Detection range per object id [m] (package addition to Eq. 5.5,
+  /// config/detection_ranges.yaml): a detection-free sample at distance d from the camera
+  /// counts as a miss with weight 1 up to `detection_near`, falling linearly to 0 at
+  /// `detection_far` (detectionRangeWeight). +infinity, the default: no attenuation, the
+  /// thesis' Eq. 5.5.
+  std::array<double, kObjectClasses> detection_near = perClass(std::numeric_limits<double>::infinity());
+  std::array<double, kObjectClasses> detection_far = perClass(std::numeric_limits<double>::infinity());
 };
+
+/// Checks the detection ranges: each >= 0 (+infinity allowed, NaN not), far >= near;
+/// std::invalid_argument naming the object id otherwise.
+void validateDetectionRanges(const ObjectMapperOptions& options);
 
 /// Room-type map (5.5.3, Eq. 5.7-5.9, 7.2.2).
 struct RoomTypeMapperOptions {

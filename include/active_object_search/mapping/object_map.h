@@ -19,8 +19,6 @@
 namespace aos {
 namespace mapping {
 
-constexpr int kObjectClasses = 61;  ///< used COCO classes (data/coco_classes.txt)
-
 struct VoxelKey {
   int x = 0, y = 0, z = 0;
   bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
@@ -38,6 +36,12 @@ inline Point3 voxelCentre(const VoxelKey& k, double resolution) {
 /// The inverse sensor model of a cell is the maximum of this over the samples in it (and
 /// the prior where no sample falls).
 double objectSampleModel(double p_sample, double v_hit, double v_miss);
+
+/// Weight of a detection-free sample at distance d [m] from the camera: 1 for d <= near,
+/// (far - d) / (far - near) between, 0 for d >= far (near == far: a step at near). Package
+/// addition to Eq. 5.5 (config/detection_ranges.yaml, docs/mapping.md): a miss only counts
+/// as far as the detector can see the class.
+double detectionRangeWeight(double d, double near, double far);
 
 /// Eq. 5.3 with the normaliser of Eq. 5.4: the new P(O_c^o | I_1:t, x_1:t, occ_c) from the
 /// inverse sensor model ism, the previous value prev and the prior P(O_c^o | occ_c).
@@ -105,6 +109,9 @@ class ObjectMap {
 struct ObjectSamples {
   std::vector<Point3> positions;      ///< map frame
   std::vector<float> probabilities;   ///< positions.size() x kObjectClasses, row-major
+  /// Distance camera -> sample [m], one per position (finite, >= 0 where the position is
+  /// finite), for the detection range weight; empty: no attenuation.
+  std::vector<float> ranges;
 };
 
 /// A particle's 61 object maps (listing 6.9's ObjectMapper); copying shares every map.
@@ -114,7 +121,11 @@ class ObjectMapper {
 
   const ObjectMapperOptions& options() const { return options_; }
   /// Eq. 5.3-5.5 for every cell a sample falls in, every class: all-zero samples are the
-  /// negative evidence (V_miss). Returns the number of cells updated (per class).
+  /// negative evidence (V_miss). A sample term below the prior (a miss) is pulled towards the
+  /// prior by the class' detection range weight at the sample's range (when `ranges` is
+  /// given); positive evidence is untouched. Returns the number of cells updated (per class).
+  /// std::invalid_argument for a probability or range count that does not match the samples
+  /// or a negative / non-finite range of a finite sample.
   std::size_t updateMaps(const ObjectSamples& samples);
   const ObjectMap& map(int object_class) const { return *maps_.at(static_cast<std::size_t>(object_class)); }
   bool sharesMapWith(const ObjectMapper& other, int object_class) const {

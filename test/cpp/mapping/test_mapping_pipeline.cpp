@@ -36,6 +36,36 @@ TEST(MappingParameters, ShippedYamlLoads) {
   EXPECT_TRUE(o.max_range_set);
 }
 
+TEST(MappingParameters, ShippedDetectionRangesLoad) {
+  MappingNodeOptions o;
+  const std::string classes = kSource + "/data/coco_classes.txt";
+  applyDetectionRangesYaml(readFlatYaml(kSource + "/config/detection_ranges.yaml"), classes, &o);
+  // spoon (object id 25): {near: 0.6, far: 1.4}; cell phone (48): {near: 1.2, far: 2.5}
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_near[25], 0.6);
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_far[25], 1.4);
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_near[48], 1.2);
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_far[48], 2.5);
+  // dining table (41) is not listed: default {near: 3.5, far: 3.5}
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_near[41], 3.5);
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_far[41], 3.5);
+  validate(o.mapping);
+  // an entry that is no flow mapping, or an unknown class, names the entry
+  for (const auto& bad : std::vector<std::pair<std::string, std::string>>{
+           {"spoon", "0.6"}, {"spork", "{near: 0.6, far: 1.4}"}, {"spoon", "{near: 1.4, far: 0.6}"}}) {
+    try {
+      applyDetectionRangesYaml({{"detection_ranges", {{bad.first, bad.second}}}}, classes, &o);
+      ADD_FAILURE() << bad.first << ": " << bad.second << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("detection_ranges/" + bad.first), std::string::npos)
+          << e.what();
+    }
+  }
+  // no section: nothing changes
+  MappingNodeOptions p;
+  applyDetectionRangesYaml({{"mapping", {}}}, classes, &p);
+  EXPECT_EQ(p.mapping.object.detection_far[25], std::numeric_limits<double>::infinity());
+}
+
 TEST(MappingParameters, BadValuesNameTheParameter) {
   auto message = [](const std::string& section, const std::string& key, const std::string& value) {
     MappingNodeOptions o;

@@ -135,6 +135,31 @@ TEST(RoomMapper, VisionUpdatesObjectAndRoomTypeMaps) {
   EXPECT_NEAR(m.maps(1).room_types.distribution(ix, iy)[38], 0.3, 1e-6);
 }
 
+TEST(RoomMapper, VisionMissesWeightedByTheCameraDistance) {
+  MappingOptions o;
+  o.particles = 1;
+  o.object.detection_near[25] = 0.6;  // spoon (config/detection_ranges.yaml)
+  o.object.detection_far[25] = 1.4;
+  RoomMapper m(o, slamOpts(), model(), {1.0, 0.0, 0.0});
+  ASSERT_TRUE(m.addScan(slam::testing::castScan(kRoom, {}), {}, 0.0));
+  VisionInput v;
+  v.base_from_camera.r = {0, 0, 1, -1, 0, 0, 0, -1, 0};
+  v.base_from_camera.t = {0.05, 0.05, 1.05};
+  // detection-free samples (robot frame) 1.0 m (0.6, 0.8, 0) and 2.0 m (1.2, 1.6, 0) from
+  // the camera origin
+  v.positions = {{0.65, 0.85, 1.05}, {1.25, 1.65, 1.05}};
+  v.probabilities.assign(2 * kObjectClasses, 0.0f);
+  v.room_type_probabilities.assign(kRoomTypes, 1.0 / kRoomTypes);
+  m.processVision(v, 0.0, {});
+  // robot at (1, 0, 0): voxels (16, 8, 10) and (22, 16, 10). At 1.0 m w = 0.5: ISM
+  // 0.01 + 0.5 (0.005 - 0.01) = 0.0075, the posterior from the prior; at 2.0 m w = 0: prior
+  EXPECT_NEAR(m.maps(0).objects.map(25).value({16, 8, 10}), 0.0075, 1e-6);
+  EXPECT_NEAR(m.maps(0).objects.map(25).value({22, 16, 10}), 0.01, 1e-8);
+  // person (no range configured) takes the full miss in both
+  EXPECT_NEAR(m.maps(0).objects.map(0).value({16, 8, 10}), 0.005, 1e-7);
+  EXPECT_NEAR(m.maps(0).objects.map(0).value({22, 16, 10}), 0.005, 1e-7);
+}
+
 }  // namespace
 }  // namespace mapping
 }  // namespace aos
