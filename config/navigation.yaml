@@ -23,6 +23,9 @@ costmap:
   track_unknown_space: true      # -1 cells stay unknown (costmap_2d)
   obstacle_range: 3.5            # m, scan hits marked up to this range (choice, LIDAR 4 m, 5.2)
   raytrace_range: 4.0            # m, scan rays clear up to this range (LIDAR max, 5.2)
+  camera_hfov_deg: 58.0          # deg, main camera's view (5.2): only beams within it clear camera marks
+  camera_clear_min_range: 1.5    # m, camera marks nearer the sensor stay: (1.0 - 0.15) / tan 30 deg (5.2 geometry)
+  camera_clear_max_range: 3.5    # m, nor beyond the camera's range (5.2)
 
 planner:
   allow_unknown: false           # goals/paths in unknown space are refused (choice)
@@ -53,3 +56,4 @@ recovery:
   backup_distance: 0.15             # m (choice)
   backup_speed: 0.1                 # m/s (choice)
   recovery_behaviors: [clear, rotate, backup]   # order tried (move_base-like; choice)
+  conservative_reset_dist: 3.0      # m, move_base default: clear keeps obstacles within half of it

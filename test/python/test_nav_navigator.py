@@ -108,9 +108,11 @@ def test_blocked_doorway_runs_recoveries_then_aborts_and_next_goal_works():
     assert "even after executing recovery behaviors" in step.text
     assert nav.recoveries_run == ["clear", "rotate", "backup"]
     assert clearance(trace) > 0.18 and pose.x < 3.05 - 0.18
-    # the doorway opens again: a scan without the block clears it, the next goal works
-    ends = np.array([[4.0, 2.0]])
-    nav.add_scan((pose.x, pose.y), ends, np.array([False]), t)
+    # the doorway opens again: a scan without the block (beams without a return fanned
+    # across the doorway) clears it, the next goal works; the clear recovery alone would
+    # not, it keeps what lies within conservative_reset_dist / 2 = 1.5 m of the robot
+    ends = np.stack([np.full(81, 4.5), np.linspace(0.5, 3.5, 81)], axis=1)
+    nav.add_scan((pose.x, pose.y), ends, np.zeros(len(ends), bool), t)
     step, pose, trace, t = run(nav, pose, Pose2D(5.0, 2.0, 0.0))
     assert step.outcome == Outcome.SUCCEEDED
 

@@ -35,6 +35,17 @@ class CostmapOptions:
     track_unknown_space: bool = param(True, doc="keep -1 cells unknown (else free)")
     obstacle_range: float = param(3.5, "m", lo=0.0, doc="scan hits marked up to this range")
     raytrace_range: float = param(4.0, "m", lo=0.0, doc="scan rays clear up to this range")
+    camera_hfov_deg: float = param(58.0, "deg", lo=0.0, hi=360.0, section="5.2",
+                                   doc="the main camera's horizontal field of view: only "
+                                   "beams within it can clear what the camera marked")
+    camera_clear_min_range: float = param(1.5, "m", lo=0.0,
+                                          doc="camera marks closer than this to the "
+                                          "sensor are not cleared: the camera (1.0 m "
+                                          "high, view down to 30 deg below level, 5.2) "
+                                          "sees anything above the LIDAR plane (0.15 m) "
+                                          "only beyond (1.0 - 0.15) / tan 30 = 1.47 m")
+    camera_clear_max_range: float = param(3.5, "m", lo=0.0, section="5.2",
+                                          doc="nor beyond the camera's range")
 
     @property
     def inscribed_radius(self) -> float:
@@ -86,42 +97,66 @@ class ObstacleLayer:
     """Obstacles seen by the latest scans, on the grid of the current map.
 
     Each scan first clears the cells its rays cross (up to ``raytrace_range``), then marks
-    its hits (up to ``obstacle_range``), like costmap_2d's ObstacleLayer.
+    its hits (up to ``obstacle_range``), like costmap_2d's ObstacleLayer. Hits the
+    RGB-D camera added to ``/scan_costmap`` (thesis 6.2: table tops, chair seats above
+    the LIDAR plane) go to a layer of their own, ``camera``: the LIDAR's beams pass
+    under such an obstacle, so a ray clears a camera cell only where the camera looked
+    along it (beam within ``camera_hfov_deg``) and could have seen the obstacle
+    (``camera_clear_min_range`` .. ``camera_clear_max_range`` from the sensor).
     """
 
     def __init__(self, grid: GridMap, options: CostmapOptions) -> None:
         self.grid = grid
         self.options = options
-        self.marked = np.zeros(grid.shape, dtype=bool)
+        self.lidar = np.zeros(grid.shape, dtype=bool)
+        self.camera = np.zeros(grid.shape, dtype=bool)
+
+    @property
+    def marked(self) -> np.ndarray:
+        """Every obstacle cell (LIDAR or camera)."""
+        return self.lidar | self.camera
+
+    def copy_from(self, other: "ObstacleLayer") -> None:
+        self.lidar = other.lidar.copy()
+        self.camera = other.camera.copy()
 
     def clear(self, keep_within: Optional[float] = None, centre=None) -> None:
         """Forget obstacles (all, or those farther than ``keep_within`` from ``centre``)."""
-        if keep_within is None or centre is None:
-            self.marked[:] = False
-            return
-        rows, cols = np.nonzero(self.marked)
-        if rows.size == 0:
-            return
-        xy = self.grid.cell_to_world(np.stack([rows, cols], axis=1))
-        far = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1]) > keep_within
-        self.marked[rows[far], cols[far]] = False
+        for layer in (self.lidar, self.camera):
+            if keep_within is None or centre is None:
+                layer[:] = False
+                continue
+            rows, cols = np.nonzero(layer)
+            if rows.size == 0:
+                continue
+            xy = self.grid.cell_to_world(np.stack([rows, cols], axis=1))
+            far = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1]) > keep_within
+            layer[rows[far], cols[far]] = False
 
-    def update(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray) -> None:
+    def update(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray,
+               camera: Optional[np.ndarray] = None, sensor_yaw: Optional[float] = None
+               ) -> None:
         """One scan in the grid's frame: ``endpoints`` (N, 2) of every beam (a beam
-        without a return ends at its max range with ``hit`` False)."""
+        without a return ends at its max range with ``hit`` False); ``camera`` (N,) True
+        where the hit is the camera's (``sensor_yaw``: the sensor's heading, the
+        camera's optical axis, needed to clear camera cells)."""
         endpoints = np.asarray(endpoints, dtype=float).reshape(-1, 2)
         hit = np.asarray(hit, dtype=bool).reshape(-1)
+        camera = np.zeros(hit.shape, dtype=bool) if camera is None else \
+            np.asarray(camera, dtype=bool).reshape(-1)
         if endpoints.shape[0] == 0:
             return
         origin = np.asarray(sensor_xy, dtype=float).reshape(1, 2)
         delta = endpoints - origin
         length = np.hypot(delta[:, 0], delta[:, 1])
         ok = np.isfinite(length)
-        delta, length, hit, endpoints = delta[ok], length[ok], hit[ok], endpoints[ok]
+        delta, length, hit, endpoints, camera = (delta[ok], length[ok], hit[ok],
+                                                 endpoints[ok], camera[ok])
         if length.size == 0:
             return
+        o = self.options
         # Clear: sample every ray at half-cell steps, stopping one cell short of a hit.
-        clear_len = np.minimum(length, self.options.raytrace_range)
+        clear_len = np.minimum(length, o.raytrace_range)
         clear_len = np.where(hit, clear_len - self.grid.resolution, clear_len)
         step = 0.5 * self.grid.resolution
         n = int(math.ceil(max(float(clear_len.max()), 0.0) / step)) + 1
@@ -130,13 +165,28 @@ class ObstacleLayer:
         valid = t[None, :] <= clear_len[:, None]
         pts = origin[:, None, :] + unit[:, None, :] * t[None, :, None]
         cells = self.grid.world_to_cell(pts[valid])
-        cells = cells[self.grid.inside(cells)]
-        self.marked[cells[:, 0], cells[:, 1]] = False
+        inside = self.grid.inside(cells)
+        self.lidar[cells[inside, 0], cells[inside, 1]] = False
+        if sensor_yaw is not None and self.camera.any():
+            bearing = np.arctan2(unit[:, 1], unit[:, 0]) - sensor_yaw
+            bearing = np.abs((bearing + math.pi) % (2.0 * math.pi) - math.pi)
+            seen = bearing <= math.radians(o.camera_hfov_deg) / 2.0
+            cam_ok = valid & seen[:, None] & (t[None, :] >= o.camera_clear_min_range) & \
+                (t[None, :] <= o.camera_clear_max_range)
+            cells = self.grid.world_to_cell(pts[cam_ok])
+            cells = cells[self.grid.inside(cells)]
+            self.camera[cells[:, 0], cells[:, 1]] = False
         # Mark.
-        mark = hit & (length <= self.options.obstacle_range)
-        cells = self.grid.world_to_cell(endpoints[mark])
-        cells = cells[self.grid.inside(cells)]
-        self.marked[cells[:, 0], cells[:, 1]] = True
+        mark = hit & (length <= o.obstacle_range)
+        for layer, which in ((self.lidar, mark & ~camera), (self.camera, mark & camera)):
+            cells = self.grid.world_to_cell(endpoints[which])
+            cells = cells[self.grid.inside(cells)]
+            layer[cells[:, 0], cells[:, 1]] = True
+
+    def camera_points(self) -> np.ndarray:
+        """(N, 2) world centres of the camera's cells."""
+        rows, cols = np.nonzero(self.camera)
+        return self.grid.cell_to_world(np.stack([rows, cols], axis=1))
 
 
 class Costmap:
@@ -157,16 +207,19 @@ class Costmap:
 
     def costs(self, with_obstacles: bool = True) -> np.ndarray:
         """The inflated master grid (uint8), with or without the scan obstacles."""
-        if not with_obstacles or not self.obstacles.marked.any():
+        marked = self.obstacles.marked
+        if not with_obstacles or not marked.any():
             return self.static_inflated
         if self._combined is None:
             master = self.static.copy()
-            master[self.obstacles.marked & (master != LETHAL)] = LETHAL
+            master[marked & (master != LETHAL)] = LETHAL
             self._combined = inflate(master, self.grid.resolution, self.options)
         return self._combined
 
-    def add_scan(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray) -> None:
-        self.obstacles.update(sensor_xy, endpoints, hit)
+    def add_scan(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray,
+                 camera: Optional[np.ndarray] = None,
+                 sensor_yaw: Optional[float] = None) -> None:
+        self.obstacles.update(sensor_xy, endpoints, hit, camera, sensor_yaw)
         self.invalidate()
 
     def clear_obstacles(self, keep_within: Optional[float] = None, centre=None) -> None:

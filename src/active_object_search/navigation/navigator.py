@@ -126,6 +126,7 @@ class Navigator:
         self.plan: Optional[np.ndarray] = None   # pruned polyline of the current plan
         self.plan_count = 0
         self._scan_points: Optional[np.ndarray] = None
+        self._camera_points: Tuple[Any, np.ndarray] = (None, np.zeros((0, 2)))
         self._scan_time = -math.inf
         self._reset_goal_state(0.0)
 
@@ -136,22 +137,27 @@ class Navigator:
         old = self.costmap
         self.costmap = Costmap(grid, self.options.costmap)
         if old is not None and old.grid.same_geometry(grid):
-            self.costmap.obstacles.marked = old.obstacles.marked
+            self.costmap.obstacles.copy_from(old.obstacles)
             self.costmap.invalidate()
         self._static = None
         self._dynamic = None
         self._replan = True
         self._best_togo = math.inf
 
-    def add_scan(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray, now: float) -> None:
-        """A scan in the map frame: each beam's end point, ``hit`` False for no return."""
+    def add_scan(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray, now: float,
+                 camera: Optional[np.ndarray] = None,
+                 sensor_yaw: Optional[float] = None) -> None:
+        """A scan in the map frame: each beam's end point, ``hit`` False for no return;
+        ``camera`` True for the hits the RGB-D camera put into /scan_costmap (kept in
+        the costmap until the camera sees the cell free, see ObstacleLayer)."""
         endpoints = np.asarray(endpoints, dtype=float).reshape(-1, 2)
         hit = np.asarray(hit, dtype=bool).reshape(-1)
         good = np.all(np.isfinite(endpoints), axis=1)
         self._scan_points = endpoints[good & hit]
         self._scan_time = now
         if self.costmap is not None:
-            self.costmap.add_scan(sensor_xy, endpoints[good], hit[good])
+            cam = None if camera is None else np.asarray(camera, dtype=bool).reshape(-1)[good]
+            self.costmap.add_scan(sensor_xy, endpoints[good], hit[good], cam, sensor_yaw)
 
     def set_goal(self, goal: Pose2D, pose: Pose2D, now: float) -> Step:
         """Start a new goal (replacing any active one); ABORTED at once when the static
@@ -312,7 +318,9 @@ class Navigator:
         co = self.options.controller
         if name == "clear":
             assert self.costmap is not None
-            return ClearRecovery(self.costmap.clear_obstacles)
+            cm, keep = self.costmap, self.options.recovery.conservative_reset_dist / 2.0
+            return ClearRecovery(lambda: cm.clear_obstacles(
+                keep, (self._recovery_pose.x, self._recovery_pose.y)))
         if name == "rotate":
             return RotateRecovery(co.max_vel_theta, co.acc_lim_theta, co.acc_lim_x)
         if name == "backup":
@@ -335,6 +343,7 @@ class Navigator:
         if self._recovery_index >= len(names):
             return self._abort("Failed to reach the goal (%s), even after executing "
                                "recovery behaviors." % why)
+        self._recovery_pose = pose
         self._recovery = self._make_behavior(names[self._recovery_index])
         self._recovery_index += 1
         self.recoveries_run.append(self._recovery.name)
@@ -343,9 +352,20 @@ class Navigator:
         return None
 
     def _recent_obstacles(self, now: float) -> Optional[np.ndarray]:
+        """The points the controller checks the path ahead against: the latest scan's
+        hits and every cell the camera marked (a table top the robot has come too close
+        to for the camera to see is still there: the LIDAR passes under it)."""
         if now - self._scan_time > self.options.server.scan_timeout:
             return None
-        return self._scan_points
+        if self.costmap is None or self._scan_points is None:
+            return self._scan_points
+        key = (id(self.costmap), self.costmap.version)
+        if self._camera_points[0] != key:
+            self._camera_points = (key, self.costmap.obstacles.camera_points())
+        camera = self._camera_points[1]
+        if len(camera) == 0:
+            return self._scan_points
+        return np.vstack([self._scan_points, camera])
 
     def step(self, pose: Pose2D, now: float) -> Step:
         """One control period: the command to send and the goal's outcome."""

@@ -26,6 +26,11 @@ class RecoveryOptions:
     backup_speed: float = param(0.1, "m/s", lo=0.0, lo_open=True)
     recovery_behaviors: List[str] = param(["clear", "rotate", "backup"],
                                      doc="order of the behaviours tried")
+    conservative_reset_dist: float = param(3.0, "m", lo=0.0,
+                                           doc="move_base's: the clear behaviour keeps "
+                                           "the obstacles within half of this of the "
+                                           "robot (what the camera saw of a desk beside "
+                                           "it is not forgotten)")
 
 
 class RecoveryBehavior:

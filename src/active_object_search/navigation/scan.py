@@ -26,3 +26,26 @@ def scan_endpoints(ranges, angle_min: float, angle_increment: float, range_min: 
     length = np.where(hit, r, min(range_max, no_return_length))
     local = np.stack([length * np.cos(angles), length * np.sin(angles)], axis=1)
     return sensor.transform_points(local), hit, int(nan.sum())
+
+
+def camera_beams(costmap_ranges, costmap_angle_min: float, raw_ranges, raw_angle_min: float,
+                 angle_increment: float, tolerance: float = 1e-3) -> np.ndarray:
+    """Which beams of a ``/scan_costmap`` message the camera shortened (thesis 6.2: each
+    beam is min(LIDAR echo, first camera obstacle) over the LIDAR's beams, trimmed at
+    both ends): True where the beam differs from the LIDAR scan it was made from, at the
+    same angle, by more than ``tolerance`` (m). Beams outside the raw scan are False."""
+    cm = np.asarray(costmap_ranges, dtype=float).reshape(-1)
+    raw = np.asarray(raw_ranges, dtype=float).reshape(-1)
+    if angle_increment == 0.0:
+        return np.zeros(cm.size, dtype=bool)
+    offset = int(round((costmap_angle_min - raw_angle_min) / angle_increment))
+    idx = offset + np.arange(cm.size)
+    inside = (idx >= 0) & (idx < raw.size)
+    out = np.zeros(cm.size, dtype=bool)
+    r = raw[idx[inside]]
+    c = cm[inside]
+    with np.errstate(invalid="ignore"):
+        differ = ~(np.abs(c - r) <= tolerance) & ~(np.isnan(c) & np.isnan(r)) & \
+            ~(np.isinf(c) & np.isinf(r) & (np.sign(c) == np.sign(r)))
+    out[inside] = differ & ~np.isnan(c)
+    return out

@@ -10,6 +10,7 @@ back to ``/scan`` when it is silent) for the obstacle layer and the path check, 
 """
 from __future__ import annotations
 
+import collections
 import math
 import threading
 from typing import Optional
@@ -33,7 +34,7 @@ from active_object_search.core.params import ParameterError, from_dict, load_yam
 from active_object_search.navigation.grid import GridMap
 from active_object_search.navigation.navigator import (NavigationOptions, Navigator,
                                                        Outcome, merge_overrides)
-from active_object_search.navigation.scan import scan_endpoints
+from active_object_search.navigation.scan import camera_beams, scan_endpoints
 from active_object_search.nodes.diagnostics import DropCounter
 
 _FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance"}
@@ -85,7 +86,9 @@ class MoveBaseServer:
         self.goal_msg: Optional[PoseStamped] = None
         self.drops = DropCounter("move_base_server", ("scan_tf", "scan_nan_beams",
                                                       "scan_empty", "pose_tf", "bad_goal",
-                                                      "bad_map"))
+                                                      "bad_map", "scan_unpaired"))
+        self.raw_scans = collections.OrderedDict()   # stamp -> /scan message
+        self.pending_costmap = {}                     # stamp -> unpaired /scan_costmap
         self.last_costmap_scan = rospy.Time(0)
         self.idle_zero_ticks = 0
         self.no_pose_since: Optional[rospy.Time] = None
@@ -105,7 +108,7 @@ class MoveBaseServer:
         rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
         rospy.Subscriber("scan_costmap", LaserScan, self.on_scan, callback_args=True,
                          queue_size=1)
-        rospy.Subscriber("scan", LaserScan, self.on_scan, callback_args=False, queue_size=1)
+        rospy.Subscriber("scan", LaserScan, self.on_scan, callback_args=False, queue_size=5)
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self.on_simple_goal,
                          queue_size=1)
         rospy.Service("~make_plan", GetPlan, self.on_make_plan)
@@ -196,13 +199,48 @@ class MoveBaseServer:
         rospy.loginfo("move_base_server: map %dx%d at %.3f m in %s" % (
             info.width, info.height, info.resolution, self.map_frame))
 
+    def _camera_mask(self, msg: LaserScan, raw: LaserScan) -> np.ndarray:
+        """The /scan_costmap beams the camera shortened, from the /scan message of the
+        same stamp."""
+        return camera_beams(msg.ranges, msg.angle_min, raw.ranges, raw.angle_min,
+                            msg.angle_increment)
+
     def on_scan(self, msg: LaserScan, from_costmap: bool) -> None:
+        """/scan_costmap is paired with the /scan of its stamp (either may come first)
+        to tell the camera's hits from the LIDAR's; one left unpaired for 0.5 s is used
+        with all its hits as the LIDAR's (counted ``scan_unpaired``)."""
         now = rospy.Time.now()
-        if from_costmap:
-            self.last_costmap_scan = now
-        elif (now - self.last_costmap_scan).to_sec() < 2.0 * self.options.server.scan_timeout \
-                and self.last_costmap_scan != rospy.Time(0):
-            return   # /scan_costmap is alive: it already holds the LIDAR's obstacles
+        todo = []
+        with self.lock:
+            if from_costmap:
+                self.last_costmap_scan = now
+                raw = self.raw_scans.get(msg.header.stamp)
+                if raw is not None:
+                    todo.append((msg, self._camera_mask(msg, raw)))
+                else:
+                    self.pending_costmap[msg.header.stamp] = msg
+            else:
+                self.raw_scans[msg.header.stamp] = msg
+                while len(self.raw_scans) > 20:
+                    self.raw_scans.popitem(last=False)
+                cm = self.pending_costmap.pop(msg.header.stamp, None)
+                if cm is not None:
+                    todo.append((cm, self._camera_mask(cm, msg)))
+                alive = (now - self.last_costmap_scan).to_sec() < \
+                    2.0 * self.options.server.scan_timeout and \
+                    self.last_costmap_scan != rospy.Time(0)
+                if not alive:   # else /scan_costmap already holds the LIDAR's obstacles
+                    todo.append((msg, None))
+            for k in [k for k in self.pending_costmap
+                      if (msg.header.stamp - k).to_sec() > 0.5]:
+                todo.append((self.pending_costmap.pop(k), None))
+                self.drops.drop("scan_unpaired", "no /scan at the /scan_costmap stamp "
+                                "%.3f" % k.to_sec())
+        for m, camera in todo:
+            self._use_scan(m, camera, from_costmap=m is not msg or from_costmap)
+
+    def _use_scan(self, msg: LaserScan, camera: Optional[np.ndarray],
+                  from_costmap: bool) -> None:
         if len(msg.ranges) == 0:
             self.drops.drop("scan_empty", "scan_costmap" if from_costmap else "scan")
             return
@@ -217,8 +255,11 @@ class MoveBaseServer:
                                         self.options.costmap.raytrace_range)
         if nan:
             self.drops.drop("scan_nan_beams", n=nan)
+            if camera is not None:   # scan_endpoints dropped the NaN beams
+                camera = camera[~np.isnan(np.asarray(msg.ranges, dtype=float))]
         with self.lock:
-            self.nav.add_scan((sensor.x, sensor.y), ends, hit, msg.header.stamp.to_sec())
+            self.nav.add_scan((sensor.x, sensor.y), ends, hit, msg.header.stamp.to_sec(),
+                              camera, sensor.theta)
 
     def on_simple_goal(self, msg: PoseStamped) -> None:
         action_goal = MoveBaseActionGoal()
