@@ -13,7 +13,9 @@
        (sim backend, launch/perception.launch); slam: also start the SLAM node on the
        filtered scans (launch/slam.launch; use it instead of gt_map); mapping: the mapping
        node (SLAM and semantic room maps, launch/mapping.launch) instead of the SLAM node;
-       doors: false leaves the doorway detection out of perception (uninformed baseline). -->
+       doors: false leaves the doorway detection out of perception (uninformed baseline);
+       vision: false leaves the vision node out of perception (nav_benchmark: the camera
+       costmap without the detector's CPU load). -->
   <arg name="world" default="home"/>
   <arg name="start" default="1"/>
   <arg name="rate_factor" default="1.0"/>
@@ -26,6 +28,7 @@
   <arg name="mapping" default="false"/>
   <arg name="seed" default="0"/>
   <arg name="doors" default="true"/>
+  <arg name="vision" default="true"/>
   <arg name="config" default="$(find active_object_search)/config/simulator.yaml"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -47,6 +50,7 @@
     <arg name="backend" value="sim"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="doors" value="$(arg doors)"/>
+    <arg name="vision" value="$(arg vision)"/>
   </include>
   <include if="$(eval slam and not mapping)" file="$(find active_object_search)/launch/slam.launch"/>
   <include if="$(arg mapping)" file="$(find active_object_search)/launch/mapping.launch">

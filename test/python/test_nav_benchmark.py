@@ -1,11 +1,14 @@
 """The benchmark's ROS-free helpers: optimal length, goal sampling, summary line."""
 import math
+import os
 
 import numpy as np
 import pytest
 
-from active_object_search.navigation.benchmark import (GoalResult, optimal_length,
-                                                       sample_goals, summary_line)
+from active_object_search.navigation.benchmark import (GoalResult, box_distance,
+                                                       collided_part, optimal_length,
+                                                       sample_goals, summary_line,
+                                                       world_files)
 from active_object_search.navigation.costmap import Costmap, CostmapOptions
 from active_object_search.navigation.grid import GridMap
 
@@ -77,3 +80,55 @@ def test_time_planner_uses_the_injected_clock():
     goals = [GoalResult(0, "a", 5.0, 2.0, 0.0), GoalResult(1, "a", 1.0, 2.0, 0.0)]
     # each plan reads the clock twice, one tick (1 s) apart: 1000 ms per plan
     assert time_planner(two_rooms(), goals, (1.0, 2.0), lambda: float(next(ticks))) == 1000.0
+
+
+class Box:
+    def __init__(self, center, size, yaw, owner):
+        self.center, self.size, self.yaw, self.owner = (np.array(center, float),
+                                                        np.array(size, float), yaw, owner)
+
+
+def test_box_distance_of_a_rotated_box():
+    # 2 m x 0.5 m turned 90 deg: it spans x -0.25..0.25, y -1..1
+    assert box_distance((0, 0), (2.0, 0.5), math.pi / 2, (0.0, 1.5)) == pytest.approx(0.5)
+    assert box_distance((0, 0), (2.0, 0.5), math.pi / 2, (1.0, 0.0)) == pytest.approx(0.75)
+    assert box_distance((0, 0), (2.0, 0.5), math.pi / 2, (0.1, 0.2)) == 0.0
+
+
+def test_collided_part_names_the_nearest_box_in_the_robots_height_band():
+    boxes = [Box((0, 0, 0.45), (1.0, 1.0, 0.1), 0.0, 0),     # seat z 0.40-0.50, x -0.5..0.5
+             Box((2.0, 0, 0.2), (0.1, 0.1, 0.4), 0.0, 1),    # post z 0-0.4, x 1.95..2.05
+             Box((0.7, 0, 1.25), (1.0, 1.0, 0.1), 0.0, 2)]   # a shelf above the robot
+    names = ["bench_top", "post", "high_shelf"]
+    # from (0.7, 0): seat 0.2 m, post 1.25 m, shelf 0 m but above the 1.1 m robot
+    assert collided_part(boxes, names, (0.7, 0.0)) == "bench_top@0.40-0.50m"
+    # from (2.3, 0): post 0.25 m, seat 1.8 m
+    assert collided_part(boxes, names, (2.3, 0.0)) == "post@0.00-0.40m"
+    assert collided_part([], [], (0.0, 0.0)) == "?"
+
+
+def test_world_files_sorted_without_summary(tmp_path):
+    for name in ("b.yaml", "a.yaml", "summary.yaml", "notes.txt"):
+        (tmp_path / name).write_text("x")
+    assert [os.path.basename(f) for f in world_files(str(tmp_path), None)] == ["a.yaml",
+                                                                                "b.yaml"]
+    assert [os.path.basename(f) for f in world_files(str(tmp_path), 1)] == ["a.yaml"]
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(OSError, match="no world files"):
+        world_files(str(tmp_path / "empty"), None)
+    with pytest.raises(OSError, match="no such folder"):
+        world_files(str(tmp_path / "missing"), None)
+
+
+def test_nav_benchmark_homes_folder_errors_are_one_line(tmp_path, capsys):
+    from active_object_search.nodes.nav_benchmark import main
+    # checked before anything is launched
+    assert main(["--homes", str(tmp_path / "missing")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("nav_benchmark: --homes ") and \
+        "no such folder" in err[0]
+    assert main(["--homes", str(tmp_path), "--limit", "3"]) == 1
+    assert "no world files" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["--world", "lab", "--limit", "3"])      # --limit needs --homes
+    assert "--limit needs --homes" in capsys.readouterr().err

@@ -1,5 +1,6 @@
 """ROS-free parts of the navigation benchmark (scripts/nav_benchmark): goal sampling on
-the inflated map, the optimal path length to compare with, and the summary line."""
+the inflated map, the optimal path length to compare with, what a collision hit, the
+world files of a folder and the summary line."""
 from __future__ import annotations
 
 import dataclasses
@@ -28,6 +29,7 @@ class GoalResult:
     travelled: float = math.nan
     optimal: float = math.nan
     collisions: int = 0
+    hit: List[str] = dataclasses.field(default_factory=list)   # what each collision hit
 
     @property
     def succeeded(self) -> bool:
@@ -98,6 +100,32 @@ def sample_goals(grid: GridMap, start_xy, room_of: Callable[[np.ndarray], np.nda
     return goals
 
 
+def box_distance(center, size, yaw: float, xy) -> float:
+    """Distance (m) from the point ``xy`` to the footprint rectangle of a box (centre,
+    size along its own axes, yaw); 0 inside."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    gx, gy = float(xy[0]) - float(center[0]), float(xy[1]) - float(center[1])
+    lx, ly = c * gx + s * gy, -s * gx + c * gy
+    return math.hypot(max(abs(lx) - size[0] / 2.0, 0.0), max(abs(ly) - size[1] / 2.0, 0.0))
+
+
+def collided_part(boxes, names: Sequence[str], xy, z_band=(0.02, 1.1)) -> str:
+    """What the robot at ``xy`` touched: ``name@z0-z1`` of the nearest box (``boxes``:
+    objects with ``center``, ``size``, ``yaw``, ``owner``; ``names`` by owner) whose
+    height band overlaps the robot's ``z_band`` (the simulator's collision model:
+    floor clearance .. robot height)."""
+    best, label = math.inf, "?"
+    for b in boxes:
+        z0 = float(b.center[2] - b.size[2] / 2.0)
+        z1 = float(b.center[2] + b.size[2] / 2.0)
+        if z1 < z_band[0] or z0 > z_band[1]:
+            continue
+        d = box_distance(b.center, b.size, b.yaw, xy)
+        if d < best:
+            best, label = d, "%s@%.2f-%.2fm" % (names[b.owner], z0, z1)
+    return label
+
+
 def summary_line(results: Sequence[GoalResult], collisions: int) -> str:
     """The benchmark's last line: succeeded=N/M collisions=N seconds_per_metre=X ..."""
     ok = [r for r in results if r.succeeded]
@@ -129,3 +157,17 @@ def time_planner(grid: GridMap, goals: Sequence[GoalResult], start_xy,
         total += clock() - t0
         prev = Pose2D(g.x, g.y, g.yaw)
     return 1000.0 * total / max(len(goals), 1)
+
+
+def world_files(folder: str, limit: Optional[int]) -> List[str]:
+    """The world files (``*.yaml`` but import_floorplans' ``summary.yaml``) of a folder,
+    sorted by name, the first ``limit``; OSError naming the folder when there are none."""
+    import os
+    if not os.path.isdir(folder):
+        raise OSError("--homes %s: no such folder" % folder)
+    files = sorted(f for f in os.listdir(folder)
+                   if f.endswith(".yaml") and f != "summary.yaml")
+    if not files:
+        raise OSError("--homes %s: no world files (*.yaml) in it" % folder)
+    files = files[:limit] if limit is not None else files
+    return [os.path.join(folder, f) for f in files]
