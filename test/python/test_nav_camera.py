@@ -81,3 +81,20 @@ def test_path_check_sees_camera_cells_the_latest_scan_misses():
     pts = nav._recent_obstacles(0.2)
     # the camera cell's centre (2.05, 1.05) is checked against the path ahead
     assert pts.tolist() == [[pytest.approx(2.05), pytest.approx(1.05)]]
+
+
+def test_camera_hits_beside_a_map_obstacle_are_that_obstacle():
+    from active_object_search.navigation.costmap import Costmap
+    data = np.zeros((20, 40), dtype=np.int16)
+    data[:, 30] = 100                   # a wall in column 30 (cell centres x = 3.05)
+    cm = Costmap(GridMap(data, 0.1), OPT)
+    # camera hits at x = 2.95 (cell centre 0.1 m from the wall's: within the 0.1 m
+    # margin, not marked) and x = 2.75 (0.3 m: a table edge in front of it, marked)
+    cm.add_scan((0.05, 1.05), np.array([[2.95, 1.05], [2.75, 0.55]]), np.array([True, True]),
+                camera=np.array([True, True]), sensor_yaw=0.0)
+    assert not cm.obstacles.camera[10, 29]
+    assert cm.obstacles.camera[5, 27] and cm.obstacles.camera.sum() == 1
+    # the LIDAR's own hit there is marked as before
+    cm.add_scan((0.05, 1.05), np.array([[2.95, 1.45]]), np.array([True]),
+                camera=np.array([False]), sensor_yaw=0.0)
+    assert cm.obstacles.lidar[14, 29]

@@ -46,6 +46,12 @@ class CostmapOptions:
                                           "only beyond (1.0 - 0.15) / tan 30 = 1.47 m")
     camera_clear_max_range: float = param(3.5, "m", lo=0.0, section="5.2",
                                           doc="nor beyond the camera's range")
+    camera_map_margin: float = param(0.1, "m", lo=0.0,
+                                     doc="camera hits this close to an obstacle of the "
+                                     "map are that obstacle (a wall, a doorway's jamb, a "
+                                     "sofa both see) and are not marked: the projected "
+                                     "points lie a disc radius in front of it and would "
+                                     "narrow a doorway for good")
 
     @property
     def inscribed_radius(self) -> float:
@@ -105,11 +111,14 @@ class ObstacleLayer:
     (``camera_clear_min_range`` .. ``camera_clear_max_range`` from the sensor).
     """
 
-    def __init__(self, grid: GridMap, options: CostmapOptions) -> None:
+    def __init__(self, grid: GridMap, options: CostmapOptions,
+                 near_map: Optional[np.ndarray] = None) -> None:
         self.grid = grid
         self.options = options
         self.lidar = np.zeros(grid.shape, dtype=bool)
         self.camera = np.zeros(grid.shape, dtype=bool)
+        # cells within camera_map_margin of the map's obstacles: no camera marks there
+        self.near_map = np.zeros(grid.shape, dtype=bool) if near_map is None else near_map
 
     @property
     def marked(self) -> np.ndarray:
@@ -118,7 +127,7 @@ class ObstacleLayer:
 
     def copy_from(self, other: "ObstacleLayer") -> None:
         self.lidar = other.lidar.copy()
-        self.camera = other.camera.copy()
+        self.camera = other.camera & ~self.near_map
 
     def clear(self, keep_within: Optional[float] = None, centre=None) -> None:
         """Forget obstacles (all, or those farther than ``keep_within`` from ``centre``)."""
@@ -181,6 +190,8 @@ class ObstacleLayer:
         for layer, which in ((self.lidar, mark & ~camera), (self.camera, mark & camera)):
             cells = self.grid.world_to_cell(endpoints[which])
             cells = cells[self.grid.inside(cells)]
+            if layer is self.camera:
+                cells = cells[~self.near_map[cells[:, 0], cells[:, 1]]]
             layer[cells[:, 0], cells[:, 1]] = True
 
     def camera_points(self) -> np.ndarray:
@@ -197,7 +208,12 @@ class Costmap:
         self.options = options
         self.static = static_costs(grid, options)
         self.static_inflated = inflate(self.static, grid.resolution, options)
-        self.obstacles = ObstacleLayer(grid, options)
+        lethal = self.static == LETHAL
+        near = np.zeros(grid.shape, dtype=bool)
+        if lethal.any() and options.camera_map_margin > 0.0:
+            near = ndimage.distance_transform_edt(~lethal, sampling=grid.resolution) <= \
+                options.camera_map_margin + 1e-9
+        self.obstacles = ObstacleLayer(grid, options, near)
         self._combined: Optional[np.ndarray] = None
         self.version = 0
 
