@@ -37,7 +37,7 @@ from active_object_search.navigation.navigator import (NavigationOptions, Naviga
 from active_object_search.navigation.scan import camera_beams, scan_endpoints
 from active_object_search.nodes.diagnostics import DropCounter
 
-_FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance"}
+_FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance", "trace"}
 
 
 def pose_msg_to_2d(pose) -> Pose2D:
@@ -99,6 +99,10 @@ class MoveBaseServer:
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
         self.status_pub = rospy.Publisher("~nav_status", String, queue_size=1, latch=True)
+        self.costmap_pub = rospy.Publisher("~costmap", OccupancyGrid, queue_size=1)
+        self.last_costmap_pub = rospy.Time(0)
+        self.last_state = ""
+        self.trace = bool(rospy.get_param("~trace", False))
         self.goal_pub = rospy.Publisher("move_base/goal", MoveBaseActionGoal, queue_size=1)
 
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction,
@@ -384,6 +388,32 @@ class MoveBaseServer:
                 self.server.publish_feedback(fb)
                 if step.state.startswith("recovery"):
                     rospy.loginfo_throttle(2.0, "move_base_server: " + step.state)
+            if step.state != self.last_state and self.trace:   # one line a change
+                rospy.loginfo("move_base_server: %s at (%.2f, %.2f, %.2f)"
+                               % (step.state, pose.x, pose.y, pose.theta))
+                self.last_state = step.state
+            self._publish_costmap(now)
+
+    def _publish_costmap(self, now) -> None:
+        """~costmap (nav_msgs/OccupancyGrid, 1 Hz while someone listens): the master
+        grid the planner uses, costs 0..254 scaled to 0..100 as costmap_2d's publisher
+        does (unknown -1), for rviz and for tracing a failed goal."""
+        if self.costmap_pub.get_num_connections() == 0 or \
+                (now - self.last_costmap_pub).to_sec() < 1.0 or self.nav.costmap is None:
+            return
+        self.last_costmap_pub = now
+        cm = self.nav.costmap
+        costs = cm.costs(True)
+        data = np.where(costs == 255, -1, (costs.astype(np.int32) * 100) // 254)
+        g = cm.grid
+        msg = OccupancyGrid()
+        msg.header.frame_id = self.map_frame
+        msg.header.stamp = now
+        msg.info.resolution = g.resolution
+        msg.info.height, msg.info.width = costs.shape
+        msg.info.origin = pose_stamped(g.origin, self.map_frame, now).pose
+        msg.data = data.astype(np.int8).ravel().tolist()
+        self.costmap_pub.publish(msg)
 
 
 def main() -> None:
