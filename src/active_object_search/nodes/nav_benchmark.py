@@ -252,6 +252,20 @@ def run(world_name: str, args: argparse.Namespace, launch: subprocess.Popen,
             raise BenchmarkError("no /scan_costmap within 60 s (log %s)" % log_path) from None
     while state["pose"] is None and not rospy.is_shutdown():
         rospy.sleep(0.1)
+    # the server rejects goals while it has no robot pose: wait for the whole tf chain
+    # (map -> odom is latched by the simulator, odom -> base_footprint streams), as a
+    # move_base client on a robot waits for localisation, and give the server's own
+    # listener a second more
+    import tf2_ros
+    tf_buffer = tf2_ros.Buffer()
+    tf2_ros.TransformListener(tf_buffer)
+    deadline = time.monotonic() + 60.0
+    while not tf_buffer.can_transform(grid.frame_id, "base_footprint", rospy.Time(0)):
+        if time.monotonic() > deadline:
+            raise BenchmarkError("no tf %s -> base_footprint within 60 s (log %s)"
+                                 % (grid.frame_id, log_path))
+        time.sleep(0.1)
+    time.sleep(1.0)
     rng = np.random.default_rng(args.seed)
     goals = sample_goals(reach, state["pose"], world.room_index_at,
                          [r.name for r in world.rooms],
@@ -264,6 +278,8 @@ def run(world_name: str, args: argparse.Namespace, launch: subprocess.Popen,
         " bare (no perception)" if args.bare_map else " + scan_costmap", log_path),
         flush=True)
     for g in goals:
+        if rospy.is_shutdown():   # Ctrl-C: stop, rather than time out every goal left
+            raise BenchmarkError("interrupted")
         start = state["pose"]
         g.optimal = optimal_length(costs, reach, start, (g.x, g.y))
         goal = MoveBaseGoal()
