@@ -240,18 +240,20 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
     }
     a_col[col] = roomTypeObjectProbability(pr, kb_star, object);
   }
-  // Candidate voxels (post-processing of 5.5.5), layer by layer for memory locality.
+  // Candidate voxels (post-processing of 5.5.5), layer by layer for memory locality: the
+  // 3D map's band below robot_height (above it points only clear, nothing is ever
+  // occupied), never over a free navigation cell ("if there would be an object, the
+  // robot would not be able to drive there"), not known free, not ground.
   std::vector<int> candidates(ncol, 0);
   for (std::uint32_t z = 0; z < geo.size_z; ++z) {
     const double zc = geo.origin_z + (z + 0.5) * geo.resolution;
-    const bool below_robot = zc < options.robot_height;
+    if (zc >= options.robot_height) break;
     for (std::size_t col = 0; col < ncol; ++col) {
       if (!out.explored_columns[col]) continue;
       const std::size_t i = col + ncol * z;
       const bool known = p_occ[i] >= 0.0f;
       const bool is_free = known && p_occ[i] < options.occupancy_threshold;
-      const bool drivable =
-          below_robot && nav.data[static_cast<std::size_t>(nav_cell[col])] == 0;
+      const bool drivable = nav.data[static_cast<std::size_t>(nav_cell[col])] == 0;
       if ((known && ground[i]) || is_free || drivable) continue;
       out.data[i] = -1.0f;  // mark as candidate
       ++candidates[col];

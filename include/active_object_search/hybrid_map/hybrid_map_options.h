@@ -33,7 +33,7 @@ struct ObjectProbabilityOptions {
   double object_prior = 0.01;           ///< 5.5.2 (choice): P(O|occ) of unobserved voxels
   double occupancy_threshold = 0.5;     ///< 5.5.1: known voxels below it are free space
   double unknown_occupancy = 0.5;       ///< (choice) P(occ) of a voxel the 3D map never saw
-  double robot_height = 1.1;            ///< [m] below it a free navigation cell is drivable
+  double robot_height = 1.1;            ///< [m] top of the 3D map's band: candidate voxels lie below it
                                         ///< space, so no object there (5.5.1 projection)
   double doorway_block_half_width = 0.6;  ///< 6.5.2 (choice): [m] room border at a doorway
   double room_occupied_margin = 0.5;    ///< (choice) [m] occupied cells this close (through

@@ -63,8 +63,9 @@ struct ObjectProbabilityMap {
 /// Builds the map from a snapshot (whose object_map must be of `object`), its region and
 /// KB*. Each column (x, y) samples the 2D layers at its centre. Per column: outside the
 /// room or never seen -> 0; the room-type distribution from the camera, else Eq. 5.11;
-/// its probability a_c of Eq. 5.13 is spread over the column's candidate voxels (not known
-/// free, not ground, not drivable space below robot_height over a free navigation cell):
+/// its probability a_c of Eq. 5.13 is spread over the column's candidate voxels (below
+/// robot_height, the 3D map's band; not over a free navigation cell; not known free, not
+/// ground; a column over free floor has none and stays 0):
 /// a_v = 1 - (1 - a_c)^(1/n), so the column keeps a_c; each candidate fuses a_v with the
 /// Object-Map by Eq. 5.14 (Eq. 5.6 for the Object-Map side) and is floored at
 /// min_probability_factor * a_v. Throws std::invalid_argument on inconsistent input.

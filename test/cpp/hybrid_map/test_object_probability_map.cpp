@@ -128,13 +128,10 @@ TEST(ObjectProbabilityMap, ThreeColumnRoomByHand) {
   EXPECT_NEAR(m.average_room_type[0], 0.5, 1e-12);
   // Eq. 5.13 for both columns (column 1 by Eq. 5.11 = P_avg, the only camera cell being
   // P_avg itself): 0.5 * 0.02 + 0.5 * 0.04 = 0.03.
-  // Column 0: candidates z = 1, 2 (unknown): a_v = 1 - 0.97^(1/2) = 0.0151136; Object side
-  // prior 0.01 x unknown occupancy 0.5 = 0.005, fused far below the floor 0.5 a_v.
-  const double a_v0 = 1.0 - std::sqrt(0.97);
-  EXPECT_EQ(m.data[0 + 3 * 0], 0.0f);  // drivable floor
-  EXPECT_NEAR(m.data[0 + 3 * 1], 0.5 * a_v0, 1e-7);
-  EXPECT_NEAR(m.data[0 + 3 * 2], 0.5 * a_v0, 1e-7);
-  EXPECT_NEAR(m.data_2d[0], 1.0 - (1.0 - 0.5 * a_v0) * (1.0 - 0.5 * a_v0), 1e-7);
+  // Column 0 lies over a free navigation cell: no candidate at any height (z = 1, 2 are
+  // unknown but above robot_height, and free floor holds no object), all 0.
+  for (int z = 0; z < 3; ++z) EXPECT_EQ(m.data[0 + 3 * z], 0.0f);
+  EXPECT_EQ(m.data_2d[0], 0.0f);
   // Column 1: only z = 0 is a candidate (z = 1 free, z = 2 ground): a_v = 0.03;
   // Object side 0.6 x 0.8 = 0.48 (Eq. 5.6); Eq. 5.14: 0.0144 / (0.0144 + 0.97 * 0.52).
   const double p10 = 0.0144 / (0.0144 + 0.97 * 0.52);
@@ -146,6 +143,30 @@ TEST(ObjectProbabilityMap, ThreeColumnRoomByHand) {
   // Column 2 is outside the room.
   for (int z = 0; z < 3; ++z) EXPECT_EQ(m.data[2 + 3 * z], 0.0f);
   EXPECT_EQ(m.data_2d[2], 0.0f);
+}
+
+TEST(ObjectProbabilityMap, CandidatesLieBelowTheRobotHeightOverObstacles) {
+  // The same room with column 1's z = 1 voxel never seen (unknown) and robot_height 0.25:
+  // z = 0 (centre 0.05) and z = 1 (0.15) are in the 3D map's band, z = 2 (0.25) is not.
+  hm::RoomSnapshot s = threeColumnRoom();
+  s.occupancy.erase(s.occupancy.begin() + 1);
+  hm::ObjectProbabilityOptions o;
+  o.robot_height = 0.25;
+  const hm::RoomRegion region = hm::computeRoomRegion(s, o);
+  const hm::ObjectProbabilityMap m = hm::computeObjectProbabilityMap(s, region, twoTypeKbStar(), 0, o);
+  // column 0 over free floor: nothing, at any height
+  for (int z = 0; z < 3; ++z) EXPECT_EQ(m.data[0 + 3 * z], 0.0f);
+  // column 1: candidates z = 0 (occupied) and z = 1 (unknown); a_c = 0.03 (Eq. 5.13)
+  // spread: a_v = 1 - 0.97^(1/2) = 0.0151142.
+  const double a_v = 1.0 - std::sqrt(0.97);
+  EXPECT_NEAR(a_v, 0.0151142, 1e-7);
+  // z = 0: Object side 0.6 x 0.8 = 0.48, Eq. 5.14: a_v 0.48 / (a_v 0.48 + (1 - a_v) 0.52)
+  const double p0 = a_v * 0.48 / (a_v * 0.48 + (1.0 - a_v) * 0.52);
+  EXPECT_NEAR(m.data[1 + 3 * 0], p0, 1e-7);
+  // z = 1: prior 0.01 x unknown occupancy 0.5 fuses far below the floor 0.5 a_v
+  EXPECT_NEAR(m.data[1 + 3 * 1], 0.5 * a_v, 1e-7);
+  EXPECT_EQ(m.data[1 + 3 * 2], 0.0f);  // above the band (and ground)
+  EXPECT_NEAR(m.data_2d[1], 1.0 - (1.0 - p0) * (1.0 - 0.5 * a_v), 1e-7);
 }
 
 TEST(ObjectProbabilityMap, BadInputIsAClearError) {
