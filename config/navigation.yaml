@@ -50,6 +50,7 @@ controller:
   heading_gain: 2.0              # 1/s, in-place turn rate per rad of error (choice)
   obstacle_check_distance: 0.8   # m of path ahead checked against the scan (choice)
   obstacle_clearance: 0.0        # m added to robot_radius in that check (choice)
+  motion_clearance: 0.03         # m added to robot_radius in the stopping-arc check of each command (choice)
 
 recovery:
   recovery_behavior_enabled: true   # move_base

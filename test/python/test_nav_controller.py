@@ -107,3 +107,21 @@ def test_obstacle_beside_path_does_not_block():
     obstacle = np.array([[2.0, 0.5]])
     pose, log = drive([[0, 0], [4, 0]], 0.0, Pose2D(0, 0, 0), obstacles=obstacle)
     assert log[-1][2].state == ControlState.REACHED
+
+
+def test_stopping_arc_check_hand_worked():
+    from active_object_search.navigation.controller import ControllerOptions, PathFollower
+    f = PathFollower(ControllerOptions(), robot_radius=0.18)   # limit 0.18 + 0.03 = 0.21
+    y = np.arange(-1.0, 1.001, 0.02)
+    wall = np.stack([np.full_like(y, 0.30), y], axis=1)        # a wall 0.30 m ahead
+    # v = 0.3: stops after 0.3^2 / (2 * 0.5) = 0.09 m, plus one 0.1 s period at 0.3
+    # (0.03 m): 0.12 m -> 0.18 m from the wall < 0.21, nearer than now: unsafe
+    assert f.arc_unsafe(Pose2D(0.0, 0.0, 0.0), 0.3, 0.0, 0.1, wall)
+    # v = 0.1: 0.01 + 0.01 m -> 0.28 m: safe
+    assert not f.arc_unsafe(Pose2D(0.0, 0.0, 0.0), 0.1, 0.0, 0.1, wall)
+    # driving away from it, or along it at 0.2 m (< 0.21 but not nearer): allowed
+    assert not f.arc_unsafe(Pose2D(0.0, 0.0, math.pi), 0.3, 0.0, 0.1, wall)
+    assert not f.arc_unsafe(Pose2D(0.1, 0.0, math.pi / 2), 0.3, 0.0, 0.1, wall)
+    # no points, or standing still: nothing to check
+    assert not f.arc_unsafe(Pose2D(0.0, 0.0, 0.0), 0.3, 0.0, 0.1, None)
+    assert not f.arc_unsafe(Pose2D(0.0, 0.0, 0.0), 0.0, 0.5, 0.1, wall)

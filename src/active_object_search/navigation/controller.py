@@ -10,7 +10,11 @@ above ``rotate_in_place_angle`` turns the robot on the spot first. At the goal p
 
 Before moving it checks the path ahead (``obstacle_check_distance``) against the latest
 scan points: a point closer than the robot radius to the path means BLOCKED: it brakes
-and the navigator re-plans around the obstacle.
+and the navigator re-plans around the obstacle. It also checks the command itself: the
+arc the robot would drive before it could stop (``v / acc_lim_x`` plus one period) must
+not bring it nearer than ``robot_radius + motion_clearance`` to a point, unless it is
+moving away from it; such a command is replaced by braking (the pursuit near the goal can
+swing the robot past the path's end, towards a wall the path kept clear of).
 """
 from __future__ import annotations
 
@@ -43,6 +47,9 @@ class ControllerOptions:
     obstacle_check_distance: float = param(0.8, "m", lo=0.0)
     obstacle_clearance: float = param(0.0, "m", lo=0.0,
                                       doc="margin added to the robot radius in the check")
+    motion_clearance: float = param(0.03, "m", lo=0.0,
+                                    doc="margin added to the robot radius in the check "
+                                    "of the stopping arc of each command")
 
 
 class ControlState(enum.Enum):
@@ -149,11 +156,51 @@ class PathFollower:
         near = distance_to_polyline(obstacles, poly)
         return bool(np.any(near < self.robot_radius + self.options.obstacle_clearance))
 
+    def arc_unsafe(self, pose: Pose2D, v: float, w: float, dt: float,
+                   obstacles: Optional[np.ndarray]) -> bool:
+        """Whether driving (v, w) until the robot could stop (v / acc_lim_x + dt) brings
+        it nearer than robot_radius + motion_clearance to an obstacle point and nearer
+        than it is now."""
+        if obstacles is None or len(obstacles) == 0 or v <= 1e-6:
+            return False
+        o = self.options
+        horizon = v / o.acc_lim_x + max(dt, 0.1)
+        reach = v * horizon
+        xy = np.array([pose.x, pose.y])
+        d_now = np.hypot(*(obstacles - xy).T)
+        near = d_now < reach + self.robot_radius + o.motion_clearance + 0.05
+        if not near.any():
+            return False
+        pts = obstacles[near]
+        t = np.linspace(0.0, horizon, 8)[1:]
+        # distance travelled under braking from v at acc_lim_x (v t - a t^2 / 2, capped)
+        s = np.minimum(v * t - 0.5 * o.acc_lim_x * t * t, v * v / (2.0 * o.acc_lim_x))
+        s = np.maximum(s, 0.0) + v * max(dt, 0.1) * (t > 0)   # one period at v first
+        heading = pose.theta + (w / v) * s if abs(w) > 1e-9 else np.full_like(s, pose.theta)
+        if abs(w) > 1e-9:
+            r = v / w
+            px = pose.x + r * (np.sin(heading) - math.sin(pose.theta))
+            py = pose.y - r * (np.cos(heading) - math.cos(pose.theta))
+        else:
+            px = pose.x + s * math.cos(pose.theta)
+            py = pose.y + s * math.sin(pose.theta)
+        d_pred = np.hypot(px[:, None] - pts[None, :, 0], py[:, None] - pts[None, :, 1]).min()
+        limit = self.robot_radius + o.motion_clearance
+        return bool(d_pred < limit and d_pred < d_now[near].min() - 1e-3)
+
     def _limit(self, v_t: float, w_t: float, dt: float, state: ControlState) -> Command:
         o = self.options
         self.v = limit_acceleration(v_t, self.v, o.acc_lim_x, dt)
         self.w = limit_acceleration(w_t, self.w, o.acc_lim_theta, dt)
         return Command(self.v, self.w, state)
+
+    def _stop(self, w0: float, dt: float, state: ControlState = ControlState.BLOCKED
+              ) -> Command:
+        """Emergency stop: forward speed 0 at once (the base brakes at its own limit),
+        the turn rate within acc_lim_theta."""
+        self.v = 0.0
+        self.w = limit_acceleration(0.0, w0, self.options.acc_lim_theta, dt)
+        return Command(0.0, self.w, state)
 
     def brake(self, dt: float, state: ControlState = ControlState.BLOCKED) -> Command:
         return self._limit(0.0, 0.0, dt, state)
@@ -167,7 +214,11 @@ class PathFollower:
         dist_goal = float(np.hypot(*(goal - xy)))
         if self.latched or dist_goal <= o.xy_goal_tolerance:
             self.latched = o.latch_xy_goal_tolerance
-            return self._rotate_to_goal(pose, dt)
+            w0 = self.w
+            cmd = self._rotate_to_goal(pose, dt)
+            if self.arc_unsafe(pose, cmd.v, cmd.w, dt, obstacles):   # still rolling on
+                cmd = self._stop(w0, dt, cmd.state)
+            return cmd
         self.progress = self._project(xy)
         if self.blocked(pose, obstacles):
             return self.brake(dt)
@@ -186,7 +237,11 @@ class PathFollower:
         v_t = min(o.max_vel_x, stopping_speed(max(remaining, dist_goal), 0.8 * o.acc_lim_x))
         if abs(kappa) > 1e-9:
             v_t = min(v_t, o.max_vel_theta / abs(kappa))
-        return self._limit(v_t, v_t * kappa, dt, ControlState.FOLLOWING)
+        w0 = self.w
+        cmd = self._limit(v_t, v_t * kappa, dt, ControlState.FOLLOWING)
+        if self.arc_unsafe(pose, cmd.v, cmd.w, dt, obstacles):
+            return self._stop(w0, dt)
+        return cmd
 
     def _rotate_to_goal(self, pose: Pose2D, dt: float) -> Command:
         o = self.options
