@@ -33,7 +33,7 @@ planner:
   neutral_cost: 50.0             # global_planner default
   cost_factor: 0.8               # global_planner's cost multiplier (choice; default 3.0)
   unknown_cost: 100              # costmap value of unknown cells when allowed (choice)
-  default_tolerance: 0.0         # m, global_planner default: no goal relocation
+  default_tolerance: 0.1         # m, a goal the camera's hits put within the robot radius is planned to the nearest free cell within this (global_planner's name; its default 0.0)
   start_escape_radius: 0.3       # m, robot inside the inscribed zone starts from the nearest free cell (choice)
 
 controller:

@@ -167,8 +167,11 @@ def run_world(world: str, args: argparse.Namespace):
     if not args.bare_map:
         cmd += ["perception:=true", "doors:=false",
                 "vision:=%s" % ("true" if args.vision else "false")]
+    # the server logs each change of its controller's state with the pose (~trace):
+    # the log then traces every failed goal
     launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
-                              start_new_session=True)
+                              start_new_session=True,
+                              env=dict(os.environ, AOS_NAV_TRACE="true"))
     try:
         return run(world, args, launch, log_path)
     finally:
