@@ -10,6 +10,8 @@
                    explores before it searches)
          rate_factor: simulated seconds per wall second (0 = as fast as it runs)
          seed: seeds the simulator's noise, the vision backend and the particle filter
+         debug_dir: when set, the low-level planner writes one npz per view-pose
+                    decision there (docs/low_level_planner.md, "Reading a search")
          headless: true keeps the simulator's optional debug output off (no GUI exists;
                    the flag is kept for scripts written against other simulators) -->
   <arg name="world" default="home"/>
@@ -18,6 +20,7 @@
   <arg name="rate_factor" default="1.0"/>
   <arg name="headless" default="true"/>
   <arg name="seed" default="0"/>
+  <arg name="debug_dir" default=""/>
 
   <include file="$(find active_object_search)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -35,5 +38,6 @@
   <node pkg="active_object_search" type="low_level_planner" name="low_level_planner"
         output="screen">
     <param name="strategy" value="$(eval 'informed' if strategy == 'intelligent' else 'uninformed')"/>
+    <param name="debug_dir" value="$(arg debug_dir)"/>
   </node>
 </launch>

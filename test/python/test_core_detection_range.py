@@ -102,3 +102,9 @@ def test_search_map_rejects_mismatched_weights():
     m = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
     with pytest.raises(ValueError, match="2 weights"):
         m.integrate(np.zeros((3, 3)), np.zeros(3), np.ones(2))
+
+
+def test_coverage_range_is_cut_to_the_class():
+    from active_object_search.core.detection_range import coverage_range
+    assert coverage_range(ClassRange(0.6, 1.4), 2.2) == 1.4      # spoon: its far
+    assert coverage_range(ClassRange(3.5, 3.5), 2.2) == 2.2      # default: the seen range

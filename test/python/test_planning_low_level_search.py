@@ -149,6 +149,27 @@ def test_search_ends_when_the_border_is_fully_viewed_or_poses_are_used_up():
     assert search_finished(used_up.p_find, used_up.coverage)
 
 
+def test_a_coverage_pose_does_not_end_a_search_that_can_still_find():
+    # the one-pose setup's pose (30, 10) sees the object cells but lies 1000 m of path
+    # away; a second pose (30, 50), next to the robot, sees only a border cell of interest
+    # at (30, 55): Eq. 5.31 picks the near coverage pose (P 0), yet the search goes on
+    grid, acc, prob, direction, interest, prev, dist = one_pose_setup()
+    dist[30, 10] = 1000.0
+    acc[30, 50], dist[30, 50] = 1, 0.0
+    interest[30, 55], direction[30, 55] = 1, 0.0
+    robot = Pose2D(5.05, 3.05, 0.0)
+    best = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                     robot, MODEL)
+    assert (best.pose.x, best.pose.y, best.pose.theta) == pytest.approx((5.05, 3.05, 0.0))
+    assert best.p_find == 0.0 and best.coverage == pytest.approx(0.002)
+    assert best.value == pytest.approx(0.002 / 3.0)      # T = T_const: no turn, no path
+    far = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1),
+                    np.where(np.arange(60)[None, :] == 50, np.inf, dist), robot, MODEL)
+    assert best.p_find_left == pytest.approx(far.p_find) and far.p_find > 0.5
+    assert search_finished(best.p_find, best.coverage)          # the thesis' literal rule
+    assert not search_finished(best.p_find_left, best.coverage)  # this package's reading
+
+
 def test_sectors_and_seen_maps():
     assert sector_of(np.array([0.0, 0.39, 0.4, math.pi, -math.pi / 2]), 8).tolist() == \
         [0, 0, 1, 4, 6]

@@ -110,3 +110,10 @@ def kernel_ranges(r: ClassRange, full_range: float, max_range: float):
     the camera range and the class' ``far``."""
     top = min(max_range, r.far)
     return min(full_range, r.near, top), top
+
+
+def coverage_range(r: ClassRange, seen_range: float) -> float:
+    """Range [m] within which a view counts a border cell as looked at (Eq. 5.35's
+    counters, the seen maps of fig. 5.21): the search's seen range, cut to the class'
+    ``far``. A spoon's table edge seen from 2 m is not searched for a spoon."""
+    return min(seen_range, r.far)

@@ -181,7 +181,7 @@ class SearchOptions:
                                doc="ObjectProbabilityMap requested every 5th pose")
     border_seen_threshold: int = param(2, "", lo=1, section="5.7.4 (choice)",
                                        doc="border counter limit of Eq. 5.35")
-    v_b: float = param(0.002, "", lo=0.0, lo_open=True, section="5.7.4 (choice)",
+    v_b: float = param(1e-5, "", lo=0.0, lo_open=True, section="5.7.4 (choice)",
                        doc="coverage weight V_B, Eq. 5.35")
     omega: float = param(0.4, "rad/s", lo=0.0, lo_open=True, section="5.7.4 (choice)",
                          doc="average rotational velocity of Eq. 5.32")

@@ -46,6 +46,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--wall-limit", type=float, default=1500.0, help="[s] wall time")
     ap.add_argument("--out", default="search_output", help="directory for the log, "
                     "trajectory CSV and PNG, result.json")
+    ap.add_argument("--debug-views", action="store_true",
+                    help="the low-level planner writes one npz per view-pose decision "
+                    "into OUT/views (docs/low_level_planner.md)")
     args = ap.parse_args(argv)
 
     from active_object_search.core.vocab import UnknownNameError, objects
@@ -53,7 +56,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         world = load_world(args.world)
         common = dict(strategy=args.strategy, seed=args.seed, rate_factor=args.rate_factor,
-                      time_limit=args.time_limit, wall_limit=args.wall_limit)
+                      time_limit=args.time_limit, wall_limit=args.wall_limit,
+                      debug_views=args.debug_views)
         if args.setting:
             spec = spec_for_setting(world, args.setting, world_name=args.world, **common)
         else:

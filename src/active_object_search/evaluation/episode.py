@@ -44,6 +44,7 @@ class EpisodeSpec:
     time_limit: float = 1800.0      # [s] sim time given to the search
     wall_limit: float = 1500.0      # [s] wall time after which the episode is abandoned
     startup_timeout: float = 180.0  # [s] wall time for the stack to come up
+    debug_views: bool = False       # low-level planner's view-decision dumps in OUT/views
 
     def __post_init__(self):
         if self.strategy not in STRATEGIES:
@@ -99,6 +100,8 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
     cmd = ["roslaunch", "-p", str(port), "active_object_search", "sim_search.launch",
            "world:=" + spec.world, "start:=" + spec.start, "strategy:=" + spec.strategy,
            "rate_factor:=%g" % spec.rate_factor, "seed:=%d" % spec.seed, "headless:=true"]
+    if spec.debug_views:
+        cmd.append("debug_dir:=%s" % (out_dir.resolve() / "views"))
     wall0 = time.monotonic()
     with open(log_path, "w") as log:
         launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,

@@ -16,6 +16,7 @@ from __future__ import annotations
 import collections
 import copy
 import math
+import os
 import threading
 from typing import Callable, Deque, Dict, Optional, Tuple
 
@@ -31,7 +32,8 @@ from std_msgs.msg import Int16, String
 
 from active_object_search import config_path
 from active_object_search.core.geometry import Pose2D, quaternion_from_yaw, wrap_angle
-from active_object_search.core.detection_range import DetectionRanges, kernel_ranges
+from active_object_search.core.detection_range import (DetectionRanges, coverage_range,
+                                                       kernel_ranges)
 from active_object_search.core.options import load_mapping, load_planning
 from active_object_search.msg import (HighConfidenceObjects, HighLevelTaskAction,
                                       HighLevelTaskFeedback, HighLevelTaskGoal,
@@ -48,7 +50,8 @@ from active_object_search.planning.low_level.frontiers import exploration_goal
 from active_object_search.planning.low_level.msg_conversion import (doorways_from_msg,
                                                                    pose_to_2d,
                                                                    transform_msg_to_2d)
-from active_object_search.planning.low_level.next_best_view import ViewModel, best_view
+from active_object_search.planning.low_level.next_best_view import (ViewModel, best_view,
+                                                                   save_view_decision)
 from active_object_search.planning.low_level.object_found import (multi_image_found,
                                                                   single_image_found)
 from active_object_search.planning.low_level.peek import PeekTask
@@ -97,6 +100,10 @@ class LowLevelPlanner:
         self.base_frame = rospy.get_param("~robot_base_frame", "base_footprint")
         self.odom_frame = rospy.get_param("~odom_frame", "odom")
         self.tf_timeout = float(rospy.get_param("~tf_timeout", 0.2))
+        self.debug_dir = str(rospy.get_param("~debug_dir", ""))
+        self.debug_count = 0
+        if self.debug_dir:
+            os.makedirs(self.debug_dir, exist_ok=True)
         self.lock = threading.RLock()
         self.grid: Optional[GridMap] = None
         self.map_seq = 0
@@ -536,7 +543,7 @@ class LowLevelPlanner:
                          half_fov=math.radians(r.camera_hfov_deg) / 2.0,
                          min_range=r.camera_min_range, full_range=full,
                          max_range=top, edge=math.radians(s.kernel_edge_deg),
-                         seen_range=s.seen_range,
+                         seen_range=coverage_range(self.ranges.of(target), s.seen_range),
                          visibility_sigma=math.radians(s.visibility_sigma_deg),
                          v_b=s.v_b, omega=s.omega, v=s.v, t_const=s.t_const)
 
@@ -608,10 +615,10 @@ class LowLevelPlanner:
             grid3 = self.wait_for("object_probability_map service", fetch, rate)
         own = SearchObjectMap(self.map_opts.resolution_3d, self.map_opts.object_prior,
                               self.map_opts.v_hit, self.map_opts.v_miss)
-        seen = SeenMaps(self.grid, s.sectors, s.seen_range,
+        model = self._view_model(target)
+        seen = SeenMaps(self.grid, s.sectors, model.seen_range,
                         math.radians(self.robot_opts.camera_hfov_deg) / 2.0)
         prev = PreviousPoses(s.sectors)
-        model = self._view_model(target)
         radius = self.robot_opts.radius + self.opts.clearance
         with self.lock:
             self.visions.clear()
@@ -677,9 +684,10 @@ class LowLevelPlanner:
                                                "object_probability_map (%s)" % err)
                 calcs += 1
                 best = self._next_view(grid, pose, radius, grid3, own, seen, prev, model)
-                if best.pose is None or search_finished(best.p_find, best.coverage):
+                if best.pose is None or search_finished(best.p_find_left,
+                                                               best.coverage):
                     return R.SUCCEEDED, "room searched (P*=%.3g, B*=%.3g, %d views)" % (
-                        best.p_find, best.coverage, len(prev.poses)), None
+                        best.p_find_left, best.coverage, len(prev.poses)), None
                 self.send_goal(best.pose)
                 sent = best.pose
                 last_move = (now, pose)
@@ -708,8 +716,22 @@ class LowLevelPlanner:
         else:
             dist = path_distances(acc.accessible, acc.start_cell, grid.resolution)
         step = max(1, int(round(s.sample_spacing / grid.resolution)))
-        return best_view(grid, acc.accessible, prob, direction, interest,
-                         prev.visited(grid, step), dist, pose, model)
+        visited = prev.visited(grid, step)
+        best = best_view(grid, acc.accessible, prob, direction, interest, visited, dist,
+                         pose, model)
+        if self.debug_dir:
+            self._dump_view(grid, acc.accessible, prob, interest, visited, pose, best)
+        return best
+
+    def _dump_view(self, grid, accessible, prob, interest, visited, pose, best) -> None:
+        """~debug_dir: one npz per view-pose decision (docs/low_level_planner.md)."""
+        self.debug_count += 1
+        path = os.path.join(self.debug_dir, "view_%04d.npz" % self.debug_count)
+        try:
+            save_view_decision(path, grid, accessible, prob, interest, visited, pose, best,
+                               rospy.Time.now().to_sec())
+        except OSError as err:
+            self.drops.drop("debug_dump", err)
 
 
 def main() -> None:

@@ -53,6 +53,7 @@ class BestView:
     coverage: float            # B(p*)
     time: float                # T(p0, p*)
     candidates: int            # poses evaluated
+    p_find_left: float = 0.0   # max P(o|p) over the candidates with B(p) > 0
 
 
 def sample_cells(shape, step: int) -> np.ndarray:
@@ -131,6 +132,7 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
                       int(math.ceil(max(model.max_range, model.seen_range)
                                     / grid.resolution)) + 2)
     best = BestView(None, -math.inf, 0.0, -math.inf, math.inf, 0)
+    p_left = 0.0
     centres = grid.cell_to_world(cells) if len(cells) else np.zeros((0, 2))
     for s in range(model.sectors):
         free = ~visited[s, blocks[:, 0], blocks[:, 1]] if len(cells) else np.zeros(0, bool)
@@ -153,9 +155,30 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
                              model.t_const, distances[part[:, 0], part[:, 1]])
             value = view_value(p_find, b, t)
             best.candidates += len(part)
+            if np.any(b > 0.0):
+                p_left = max(p_left, float(np.max(p_find[b > 0.0])))
             j = int(np.argmax(value))
             if value[j] > best.value:
                 best = BestView(Pose2D(float(xy[i + j, 0]), float(xy[i + j, 1]), heading),
                                 float(value[j]), float(p_find[j]), float(b[j]),
                                 float(t[j]), best.candidates)
+    best.p_find_left = p_left
     return best
+
+
+def save_view_decision(path: str, grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
+                       interest: np.ndarray, visited: np.ndarray, robot: Pose2D,
+                       best: BestView, stamp: float) -> None:
+    """One view-pose decision as an npz (the low-level planner's ``~debug_dir``): the
+    navigation grid (int8), its resolution and origin (x, y, theta), the accessible map,
+    the probability map of Eq. 5.33 (float32), the interesting border cells, the visited
+    sample poses, the robot pose, the chosen pose (NaN when none), its P(o|p), B(p) and
+    Eq. 5.31 value, and the sim time."""
+    bp = best.pose or Pose2D(math.nan, math.nan, math.nan)
+    np.savez_compressed(
+        path, grid=np.asarray(grid.data).astype(np.int8), resolution=grid.resolution,
+        origin=np.array(grid.origin.as_tuple()), accessible=np.asarray(accessible),
+        probability=np.asarray(prob, dtype=np.float32), interest=np.asarray(interest),
+        visited=np.asarray(visited), robot=np.array(robot.as_tuple()),
+        best=np.array(bp.as_tuple()), p_find=best.p_find, coverage=best.coverage,
+        value=best.value, stamp=stamp)

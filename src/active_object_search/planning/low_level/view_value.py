@@ -62,7 +62,10 @@ def view_value(p_find: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
     return (np.asarray(p_find) + np.asarray(b)) / np.asarray(t)
 
 
-def search_finished(p_best: float, b_best: float) -> bool:
+def search_finished(p_left: float, b_best: float) -> bool:
     """Termination of 5.7.4: P(o|p*) = 0 or B(p*) <= 0 (no pose at all also ends it:
-    pass -inf)."""
-    return not (p_best > 0.0) or not (b_best > 0.0)
+    pass -inf). ``p_left`` is the highest P(o|p) of any candidate with B(p) > 0
+    (``BestView.p_find_left``), not only the chosen pose's: a chosen pose that only adds
+    coverage (P 0) must not end a search that still has poses able to find the object
+    (docs/low_level_planner.md)."""
+    return not (p_left > 0.0) or not (b_best > 0.0)
