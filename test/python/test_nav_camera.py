@@ -98,3 +98,21 @@ def test_camera_hits_beside_a_map_obstacle_are_that_obstacle():
     cm.add_scan((0.05, 1.05), np.array([[2.95, 1.45]]), np.array([True]),
                 camera=np.array([False]), sensor_yaw=0.0)
     assert cm.obstacles.lidar[14, 29]
+
+
+def test_backup_refused_towards_an_obstacle_inside_the_inscribed_zone():
+    data = np.zeros((40, 40), dtype=np.int16)
+    data[:, 20] = 100                    # a wall in column 20: cell centres x = 1.025
+    nav = Navigator()
+    nav.set_map(GridMap(data, 0.05))
+    # facing away from it at x = 1.25 (0.225 m from the wall's cell centres: inside the
+    # 0.23 m inscribed zone, cost 253 all the way): reversing 0.15 m to x = 1.10 would
+    # leave 0.075 m (< 0.18 + 0.03 + 0.025) and the LIDAR cannot see behind: refused
+    back = np.array([[1.25 - s, 1.0] for s in np.linspace(0.0, 0.15, 5)])
+    assert not nav._way_back_free(back)
+    # from x = 1.60: 1.45 keeps 0.425 m: allowed
+    back = np.array([[1.60 - s, 1.0] for s in np.linspace(0.0, 0.15, 5)])
+    assert nav._way_back_free(back)
+    # reversing away from it (the wall ahead of a robot facing -x): allowed
+    back = np.array([[1.25 + s, 1.0] for s in np.linspace(0.0, 0.15, 5)])
+    assert nav._way_back_free(back)

@@ -46,6 +46,11 @@ class CostmapOptions:
                                           "only beyond (1.0 - 0.15) / tan 30 = 1.47 m")
     camera_clear_max_range: float = param(3.5, "m", lo=0.0, section="5.2",
                                           doc="nor beyond the camera's range")
+    camera_point_radius: float = param(0.025, "m", lo=0.0,
+                                       doc="scan_costmap's point_radius (perception.yaml): "
+                                       "a camera beam stops at the near edge of a disc "
+                                       "of this radius round the obstacle point, so the "
+                                       "point is marked this much farther along it")
     camera_map_margin: float = param(0.1, "m", lo=0.0,
                                      doc="camera hits this close to an obstacle of the "
                                      "map are that obstacle (a wall, a doorway's jamb, a "
@@ -185,8 +190,10 @@ class ObstacleLayer:
             cells = self.grid.world_to_cell(pts[cam_ok])
             cells = cells[self.grid.inside(cells)]
             self.camera[cells[:, 0], cells[:, 1]] = False
-        # Mark.
+        # Mark (a camera hit at its obstacle point, camera_point_radius beyond the beam's end).
         mark = hit & (length <= o.obstacle_range)
+        endpoints = np.where(camera[:, None], endpoints + unit * o.camera_point_radius,
+                             endpoints)
         for layer, which in ((self.lidar, mark & ~camera), (self.camera, mark & camera)):
             cells = self.grid.world_to_cell(endpoints[which])
             cells = cells[self.grid.inside(cells)]

@@ -330,13 +330,30 @@ class Navigator:
         raise ValueError("unknown recovery behaviour %r (known: clear, rotate, backup)" % name)
 
     def _way_back_free(self, pts: np.ndarray) -> bool:
+        """Whether reversing along ``pts`` (robot first) keeps the robot clear: no
+        lethal cell on it, and it does not come nearer than robot_radius +
+        motion_clearance (+ half a cell) to an obstacle cell of the map or the layers
+        unless it is moving away (the LIDAR does not see behind the robot, and the
+        inscribed zone it may stand in has one cost all the way to the obstacle)."""
         assert self.costmap is not None
         cost = self.costmap.cost_at(pts[1:])
         if np.any(cost == LETHAL):
             return False
-        # the robot may stand in the inscribed zone; it must not move deeper into it
-        return bool(np.all(cost[-1:] <= max(int(self.costmap.cost_at(pts[:1])[0]),
-                                            INSCRIBED - 1)))
+        cm = self.costmap
+        lethal = (cm.static == LETHAL) | cm.obstacles.marked
+        grid = cm.grid
+        c = grid.world_to_cell(pts[:1])[0]
+        k = int(math.ceil(1.0 / grid.resolution))
+        r0, c0 = max(int(c[0]) - k, 0), max(int(c[1]) - k, 0)
+        rows, cols = np.nonzero(lethal[r0:int(c[0]) + k + 1, c0:int(c[1]) + k + 1])
+        if rows.size == 0:
+            return True
+        cells = grid.cell_to_world(np.stack([rows + r0, cols + c0], axis=1))
+        d = np.hypot(pts[:, None, 0] - cells[None, :, 0],
+                     pts[:, None, 1] - cells[None, :, 1]).min(axis=1)
+        limit = self.options.costmap.robot_radius + \
+            self.options.controller.motion_clearance + 0.5 * grid.resolution
+        return not (d[1:].min() < limit and d[1:].min() < d[0] - 1e-3)
 
     def _start_recovery(self, pose: Pose2D, now: float, why: str) -> Optional[Step]:
         names = self._behaviors()
