@@ -271,11 +271,23 @@ class MoveBaseServer:
         action_goal.goal.target_pose = msg
         self.goal_pub.publish(action_goal)
 
+    def wait_for_pose(self) -> Optional[Pose2D]:
+        """The robot pose, waiting up to planner_patience (sim time) for a fresh one: on
+        a loaded machine map -> base_footprint can be late for a moment, which is no
+        reason to reject a goal (move_base also retries its start pose)."""
+        end = rospy.Time.now() + rospy.Duration(self.options.server.planner_patience)
+        pose = self.robot_pose()
+        while pose is None and rospy.Time.now() < end and not rospy.is_shutdown():
+            rospy.sleep(0.05)
+            pose = self.robot_pose()
+        return pose
+
     def on_goal(self) -> None:
+        waited = self.wait_for_pose()
         with self.server.action_server.lock, self.server.lock, self.lock:
             goal = self.server.accept_new_goal()
             msg = goal.target_pose
-            pose = self.robot_pose()
+            pose = self.robot_pose() or waited
             try:
                 target = self.goal_in_map(msg)
             except (ValueError, tf2_ros.TransformException) as err:
