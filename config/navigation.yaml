@@ -27,7 +27,7 @@ costmap:
   camera_clear_min_range: 1.5    # m, camera marks nearer the sensor stay: (1.0 - 0.15) / tan 30 deg (5.2 geometry)
   camera_clear_max_range: 3.5    # m, nor beyond the camera's range (5.2)
   camera_point_radius: 0.025     # m, scan_costmap's point_radius (config/perception.yaml): camera hits marked this much farther along the beam
-  camera_map_margin: 0.1         # m, camera hits this near a map obstacle are that obstacle, not marked (choice)
+  map_obstacle_margin: 0.1       # m, scan hits (LIDAR or camera) this near a map obstacle are that obstacle, not marked (choice)
 
 planner:
   allow_unknown: false           # goals/paths in unknown space are refused (choice)

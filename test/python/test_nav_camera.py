@@ -83,7 +83,7 @@ def test_path_check_sees_camera_cells_the_latest_scan_misses():
     assert pts.tolist() == [[pytest.approx(2.05), pytest.approx(1.05)]]
 
 
-def test_camera_hits_beside_a_map_obstacle_are_that_obstacle():
+def test_scan_hits_beside_a_map_obstacle_are_that_obstacle():
     from active_object_search.navigation.costmap import Costmap
     data = np.zeros((20, 40), dtype=np.int16)
     data[:, 30] = 100                   # a wall in column 30 (cell centres x = 3.05)
@@ -94,10 +94,10 @@ def test_camera_hits_beside_a_map_obstacle_are_that_obstacle():
                 camera=np.array([True, True]), sensor_yaw=0.0)
     assert not cm.obstacles.camera[10, 29]
     assert cm.obstacles.camera[5, 27] and cm.obstacles.camera.sum() == 1
-    # the LIDAR's own hit there is marked as before
-    cm.add_scan((0.05, 1.05), np.array([[2.95, 1.45]]), np.array([True]),
-                camera=np.array([False]), sensor_yaw=0.0)
-    assert cm.obstacles.lidar[14, 29]
+    # the same for the LIDAR's hits (range noise puts them a cell in front of the wall)
+    cm.add_scan((0.05, 1.05), np.array([[2.95, 1.45], [2.75, 1.45]]), np.array([True, True]),
+                camera=np.array([False, False]), sensor_yaw=0.0)
+    assert not cm.obstacles.lidar[14, 29] and cm.obstacles.lidar[14, 27]
 
 
 def test_backup_refused_towards_an_obstacle_inside_the_inscribed_zone():

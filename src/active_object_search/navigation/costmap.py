@@ -51,12 +51,13 @@ class CostmapOptions:
                                        "a camera beam stops at the near edge of a disc "
                                        "of this radius round the obstacle point, so the "
                                        "point is marked this much farther along it")
-    camera_map_margin: float = param(0.1, "m", lo=0.0,
-                                     doc="camera hits this close to an obstacle of the "
-                                     "map are that obstacle (a wall, a doorway's jamb, a "
-                                     "sofa both see) and are not marked: the projected "
-                                     "points lie a disc radius in front of it and would "
-                                     "narrow a doorway for good")
+    map_obstacle_margin: float = param(0.1, "m", lo=0.0,
+                                       doc="scan hits (LIDAR or camera) this close to "
+                                       "an obstacle of the map are that obstacle (a "
+                                       "wall, a doorway's jamb, a bed) and are not "
+                                       "marked: the LIDAR's range noise and the camera's "
+                                       "discs put them a cell in front of it, and kept "
+                                       "they narrowed tight passages for good")
 
     @property
     def inscribed_radius(self) -> float:
@@ -122,7 +123,7 @@ class ObstacleLayer:
         self.options = options
         self.lidar = np.zeros(grid.shape, dtype=bool)
         self.camera = np.zeros(grid.shape, dtype=bool)
-        # cells within camera_map_margin of the map's obstacles: no camera marks there
+        # cells within map_obstacle_margin of the map's obstacles: no marks there
         self.near_map = np.zeros(grid.shape, dtype=bool) if near_map is None else near_map
 
     @property
@@ -131,7 +132,7 @@ class ObstacleLayer:
         return self.lidar | self.camera
 
     def copy_from(self, other: "ObstacleLayer") -> None:
-        self.lidar = other.lidar.copy()
+        self.lidar = other.lidar & ~self.near_map
         self.camera = other.camera & ~self.near_map
 
     def clear(self, keep_within: Optional[float] = None, centre=None) -> None:
@@ -197,8 +198,7 @@ class ObstacleLayer:
         for layer, which in ((self.lidar, mark & ~camera), (self.camera, mark & camera)):
             cells = self.grid.world_to_cell(endpoints[which])
             cells = cells[self.grid.inside(cells)]
-            if layer is self.camera:
-                cells = cells[~self.near_map[cells[:, 0], cells[:, 1]]]
+            cells = cells[~self.near_map[cells[:, 0], cells[:, 1]]]
             layer[cells[:, 0], cells[:, 1]] = True
 
     def camera_points(self) -> np.ndarray:
@@ -217,9 +217,9 @@ class Costmap:
         self.static_inflated = inflate(self.static, grid.resolution, options)
         lethal = self.static == LETHAL
         near = np.zeros(grid.shape, dtype=bool)
-        if lethal.any() and options.camera_map_margin > 0.0:
+        if lethal.any() and options.map_obstacle_margin > 0.0:
             near = ndimage.distance_transform_edt(~lethal, sampling=grid.resolution) <= \
-                options.camera_map_margin + 1e-9
+                options.map_obstacle_margin + 1e-9
         self.obstacles = ObstacleLayer(grid, options, near)
         self._combined: Optional[np.ndarray] = None
         self.version = 0
