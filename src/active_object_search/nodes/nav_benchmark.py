@@ -40,7 +40,9 @@ def free_port() -> int:
 
 
 def parse_args(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--world", default="home", help="built-in name or world file")
     ap.add_argument("--homes", metavar="DIR",
                     help="run every world file of DIR (import_floorplans' output) instead")
