@@ -23,6 +23,7 @@ import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Callable, Dict, List, Optional
@@ -103,6 +104,10 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
     if spec.debug_views:
         cmd.append("debug_dir:=%s" % (out_dir.resolve() / "views"))
     wall0 = time.monotonic()
+    # SIGTERM (kill, a benchmark's timeout) must stop the stack too: the launch runs in
+    # its own session, and Python's default SIGTERM ends the process without `finally`
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate)
     with open(log_path, "w") as log:
         launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
                                   start_new_session=True)
@@ -115,6 +120,10 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
     with open(out_dir / "result.json", "w") as f:
         json.dump(row, f, indent=1, sort_keys=True)
     return row
+
+
+def _terminate(signum, frame) -> None:
+    raise SystemExit(128 + signum)
 
 
 def _stop(launch: subprocess.Popen) -> None:

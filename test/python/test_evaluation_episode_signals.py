@@ -1,0 +1,36 @@
+"""A terminated search_episode stops the stack it launched (the launch runs in its own
+session, so nothing else would): run_episode in a child process against a stand-in
+`roslaunch` that records the signal it gets, then SIGTERM the child."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+
+def test_sigterm_stops_the_launched_stack(tmp_path):
+    fake = tmp_path / "bin" / "roslaunch"
+    fake.parent.mkdir()
+    marker = tmp_path / "got"
+    fake.write_text(textwrap.dedent("""\
+        #!/bin/sh
+        echo started > %(m)s.started
+        trap 'echo INT > %(m)s; exit 0' INT
+        while true; do sleep 0.1; done
+        """ % {"m": marker}))
+    fake.chmod(0o755)
+    env = dict(os.environ, PATH="%s:%s" % (fake.parent, os.environ["PATH"]))
+    code = ("from active_object_search.evaluation.episode import EpisodeSpec, run_episode\n"
+            "run_episode(EpisodeSpec(startup_timeout=60.0), %r)\n" % str(tmp_path / "out"))
+    child = subprocess.Popen([sys.executable, "-c", code], env=env)
+    deadline = time.monotonic() + 30.0
+    while not (tmp_path / "got.started").exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert (tmp_path / "got.started").exists(), "the stand-in roslaunch never started"
+    child.send_signal(signal.SIGTERM)
+    assert child.wait(timeout=30) == 128 + signal.SIGTERM
+    deadline = time.monotonic() + 10.0
+    while not marker.exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert marker.read_text().strip() == "INT"     # _stop sent SIGINT to its group
