@@ -235,6 +235,11 @@ class MoveBaseServer:
                     self.last_costmap_scan != rospy.Time(0)
                 if not alive:   # else /scan_costmap already holds the LIDAR's obstacles
                     todo.append((msg, None))
+                    if self.last_costmap_scan != rospy.Time(0) and self.nav.costmap is not None \
+                            and self.nav.costmap.obstacles.camera.any():
+                        # the camera costmap went silent: nothing keeps its marks true
+                        self.nav.costmap.obstacles.camera[:] = False
+                        self.nav.costmap.invalidate()
             for k in [k for k in self.pending_costmap
                       if (msg.header.stamp - k).to_sec() > 0.5]:
                 todo.append((self.pending_costmap.pop(k), None))
