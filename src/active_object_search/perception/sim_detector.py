@@ -40,7 +40,6 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import cv2
 import numpy as np
 
-from active_object_search.core.detection_range import range_weight
 from active_object_search.core import vocab
 from active_object_search.core.params import param
 from active_object_search.perception.backend import Frame, VisionBackend
@@ -107,9 +106,12 @@ class Labelled:
 
 
 def distance_factor(d: float, near: float, far: float) -> float:
-    """1 up to ``near``, linear down to 0 at ``far`` (the distance curve of 7.1.1): the
-    same curve as the search's detection range model (core.detection_range)."""
-    return float(range_weight(d, near, far))
+    """1 up to ``near``, linear down to 0 at ``far`` (the distance curve of 7.1.1)."""
+    if d <= near:
+        return 1.0
+    if d >= far or far <= near:
+        return 0.0
+    return (far - d) / (far - near)
 
 
 def box_corners(center: np.ndarray, size: np.ndarray, yaw: float) -> np.ndarray:
