@@ -288,3 +288,17 @@ def test_finding_probability_eq_5_33_per_pose():
     p = finding_probability(np.array([0.5, 0.2, 0.4]), np.array([1.0, 0.5, 1.0]),
                             np.array([1.0, 0.5, 0.25]), np.array([0, 0, 2]), 3)
     assert p == pytest.approx([1 - 0.5 * (1 - 0.05), 0.0, 0.1])
+
+
+def test_sample_cells_take_the_accessible_cell_nearest_each_block_centre():
+    from active_object_search.planning.low_level.next_best_view import sample_cells
+    usable = np.zeros((10, 10), dtype=bool)
+    usable[2, 2] = True           # block (0, 0): its centre (2, 2) itself
+    usable[0, 0] = True           # ... a farther cell of the same block is not taken
+    usable[5:10, 9] = True        # block (1, 1), centre (7, 7) blocked: a passage at col 9
+    usable[7, 3] = True           # block (1, 0): centre (7, 2), one column off
+    cells, blocks = sample_cells(usable, 5)
+    got = {tuple(b): tuple(c) for c, b in zip(cells.tolist(), blocks.tolist())}
+    # nearest to (7, 7) in the passage: (7, 9), distance 2
+    assert got == {(0, 0): (2, 2), (1, 1): (7, 9), (1, 0): (7, 3)}
+    assert sample_cells(np.zeros((4, 4), bool), 2)[0].shape == (0, 2)

@@ -112,8 +112,11 @@ def kernel_ranges(r: ClassRange, full_range: float, max_range: float):
     return min(full_range, r.near, top), top
 
 
-def coverage_range(r: ClassRange, seen_range: float) -> float:
+def coverage_range(r: ClassRange, seen_range: float, camera_range: float) -> float:
     """Range [m] within which a view counts a border cell as looked at (Eq. 5.35's
-    counters, the seen maps of fig. 5.21): the search's seen range, cut to the class'
-    ``far``. A spoon's table edge seen from 2 m is not searched for a spoon."""
-    return min(seen_range, r.far)
+    counters, the seen maps of fig. 5.21). The thesis cuts the seen maps at 2.2 m of the
+    camera's 3.5 m because "not the border is of interest, but the area behind the
+    border" (6.7.4); the same share of the class' ``far`` keeps that depth behind the
+    border in reach for a class seen only up close: seen_range * min(1, far /
+    camera_range). A spoon's table edge seen from 1.4 m is not searched for a spoon."""
+    return seen_range * min(1.0, r.far / camera_range)

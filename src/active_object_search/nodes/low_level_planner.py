@@ -543,7 +543,8 @@ class LowLevelPlanner:
                          half_fov=math.radians(r.camera_hfov_deg) / 2.0,
                          min_range=r.camera_min_range, full_range=full,
                          max_range=top, edge=math.radians(s.kernel_edge_deg),
-                         seen_range=coverage_range(self.ranges.of(target), s.seen_range),
+                         seen_range=coverage_range(self.ranges.of(target), s.seen_range,
+                                                    r.camera_max_range),
                          visibility_sigma=math.radians(s.visibility_sigma_deg),
                          v_b=s.v_b, omega=s.omega, v=s.v, t_const=s.t_const)
 

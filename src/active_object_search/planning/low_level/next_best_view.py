@@ -1,7 +1,7 @@
 """The next best view of the search task (thesis 5.7.4, 6.7.4, listings 6.22, 6.24).
 
 Sample poses lie at the centres of ``step`` x ``step`` cell blocks (``sample_spacing``),
-one per sector heading. A pose is a candidate when its cell is accessible and no image was
+or at the accessible cell nearest the centre, one per sector heading. A pose is a candidate when its cell is accessible and no image was
 taken from its block and sector before. For each candidate, Eq. 5.33 runs over the
 detection kernel of its heading (figure 5.19) with the visibility model (Eq. 5.34, our
 choice) and the 2D object probability map; Eq. 5.35 counts the not-fully-viewed border
@@ -56,13 +56,21 @@ class BestView:
     p_find_left: float = 0.0   # max P(o|p) over the candidates with B(p) > 0
 
 
-def sample_cells(shape, step: int) -> np.ndarray:
-    """(n, 2) centre cells of the step x step blocks, and their (n, 2) block indices."""
-    br, bc = np.mgrid[0:shape[0] // step + 1, 0:shape[1] // step + 1]
-    cells = np.stack([br.ravel() * step + step // 2, bc.ravel() * step + step // 2], axis=1)
-    blocks = np.stack([br.ravel(), bc.ravel()], axis=1)
-    inside = (cells[:, 0] < shape[0]) & (cells[:, 1] < shape[1])
-    return cells[inside], blocks[inside]
+def sample_cells(usable: np.ndarray, step: int):
+    """(n, 2) sample cells and their (n, 2) block indices: per ``step`` x ``step`` block,
+    the ``usable`` cell nearest the block centre (the centre itself when usable), so a
+    block whose centre is blocked still offers a pose in the passage through it (a
+    0.3 m gap between a chair and an armchair)."""
+    rows, cols = np.nonzero(usable)
+    if not len(rows):
+        return np.zeros((0, 2), dtype=int), np.zeros((0, 2), dtype=int)
+    br, bc = rows // step, cols // step
+    d2 = (rows - (br * step + step // 2)) ** 2 + (cols - (bc * step + step // 2)) ** 2
+    block = br * (usable.shape[1] // step + 1) + bc
+    order = np.lexsort((d2, block))
+    first = order[np.r_[True, block[order][1:] != block[order][:-1]]]
+    return (np.stack([rows[first], cols[first]], axis=1),
+            np.stack([br[first], bc[first]], axis=1))
 
 
 class PaddedMaps:
@@ -121,10 +129,7 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
     ``visited`` is ``PreviousPoses.visited(grid, step)``; ``distances`` the path lengths
     from the robot (inf where unreachable)."""
     step = max(1, int(round(model.sample_spacing / grid.resolution)))
-    cells, blocks = sample_cells(grid.shape, step)
-    ok = (accessible[cells[:, 0], cells[:, 1]] > 0) & np.isfinite(
-        distances[cells[:, 0], cells[:, 1]])
-    cells, blocks = cells[ok], blocks[ok]
+    cells, blocks = sample_cells((accessible > 0) & np.isfinite(distances), step)
     border_sector = np.where((interest > 0) & np.isfinite(direction),
                              sector_of(np.nan_to_num(direction), model.sectors), -1)
     yaw0 = grid.origin.theta
