@@ -106,9 +106,9 @@ def test_search_map_rejects_mismatched_weights():
 
 def test_coverage_range_is_cut_to_the_class():
     from active_object_search.core.detection_range import coverage_range
-    # the thesis' 2.2 m of a 3.5 m camera (6.7.4): a class seen as far as the camera
-    assert coverage_range(ClassRange(3.5, 3.5), 2.2, 3.5) == pytest.approx(2.2)
-    # seen farther than the camera reaches: still the seen range, never more
-    assert coverage_range(ClassRange(2.5, 4.5), 2.2, 3.5) == pytest.approx(2.2)
-    # spoon, far 1.4: 2.2 * 1.4 / 3.5 = 0.88
-    assert coverage_range(ClassRange(0.6, 1.4), 2.2, 3.5) == pytest.approx(0.88)
+    # the thesis' 2.2 m of a 3.5 m camera (6.7.4): in view to 3.5 m, 1.3 m behind
+    assert coverage_range(ClassRange(3.5, 3.5), 2.2, 3.5) == pytest.approx((3.5, 1.3))
+    # seen farther than the camera reaches: the camera's range
+    assert coverage_range(ClassRange(2.5, 4.5), 2.2, 3.5) == pytest.approx((3.5, 1.3))
+    # spoon, far 1.4: 1.4 and 1.4 * (1 - 2.2 / 3.5) = 0.52
+    assert coverage_range(ClassRange(0.6, 1.4), 2.2, 3.5) == pytest.approx((1.4, 0.52))

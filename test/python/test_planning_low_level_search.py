@@ -302,3 +302,59 @@ def test_sample_cells_take_the_accessible_cell_nearest_each_block_centre():
     # nearest to (7, 7) in the passage: (7, 9), distance 2
     assert got == {(0, 0): (2, 2), (1, 1): (7, 9), (1, 0): (7, 3)}
     assert sample_cells(np.zeros((4, 4), bool), 2)[0].shape == (0, 2)
+
+
+def test_border_coverage_is_read_behind_the_border():
+    from active_object_search.planning.low_level.seen_maps import behind_cells
+    grid = GridMap(np.zeros((40, 40), np.int16), 0.05)
+    direction = np.full(grid.shape, np.nan)
+    direction[20, 10], direction[25, 10], direction[20, 35] = 0.0, math.pi / 2, 0.0
+    rows, cols = np.array([20, 25, 20]), np.array([10, 10, 35])
+    rb, cb = behind_cells(rows, cols, direction, 0.5, grid)      # 0.5 m = 10 cells
+    assert list(zip(rb.tolist(), cb.tolist())) == [(20, 20), (35, 10), (20, 39)]  # clipped
+    assert behind_cells(rows, cols, direction, 0.0, grid)[1].tolist() == [10, 10, 35]
+    # border cell (20, 10) at (0.525, 1.025), outward +x, behind point (1.025, 1.025).
+    # An oblique view 0.5 m away sees the border cell dead ahead at 60 deg (sector 1,
+    # so sector 0 is counted as its neighbour) but the point behind at 30 deg bearing,
+    # outside the 29 deg half field of view
+    border = np.zeros(grid.shape, np.uint8)
+    border[20, 10] = 1
+    seen = SeenMaps(grid, 8, 1.0, HALF_FOV)
+    for _ in range(2):
+        seen.add_view(0.525 - 0.5 * math.cos(math.pi / 3), 1.025 - 0.5 * math.sin(math.pi / 3),
+                      math.pi / 3)
+    assert seen.not_fully_viewed(border, direction, 2)[20, 10] == 0          # at the border
+    assert seen.not_fully_viewed(border, direction, 2, behind=0.5)[20, 10] == 1
+    # two views straight at it from 0.25 m before the border see the point behind
+    for _ in range(2):
+        seen.add_view(0.275, 1.025, 0.0)
+    assert seen.not_fully_viewed(border, direction, 2, behind=0.5)[20, 10] == 0
+
+
+def test_view_counts_the_border_where_its_counter_is_read():
+    # candidate cell (20, 5) at (0.275, 1.025) heading 0; border cell (20, 10) 0.25 m
+    # ahead; with behind 0.5 m it is counted at (20, 20), 0.75 m ahead
+    grid = GridMap(np.zeros((40, 40), np.int16), 0.05)
+    acc = np.zeros(grid.shape, np.uint8)
+    acc[20, 5] = 1
+    direction = np.full(grid.shape, np.nan)
+    interest = np.zeros(grid.shape, np.uint8)
+    interest[20, 10], direction[20, 10] = 1, 0.0
+    prev = PreviousPoses(8)
+    for s in range(1, 8):
+        prev.add(0.275, 1.025, sector_heading(s, 8))
+    dist = np.full(grid.shape, np.inf)
+    dist[20, 5] = 0.0
+    prob = np.zeros(grid.shape)
+    prob[20, 22] = 0.1                                  # something to find, 0.85 m ahead
+    robot = Pose2D(0.275, 1.025, 0.0)
+
+    def coverage(seen_range, behind):
+        import dataclasses
+        model = dataclasses.replace(MODEL, sample_spacing=0.05, seen_range=seen_range,
+                                    behind=behind)
+        return best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                         robot, model).coverage
+    assert coverage(0.6, 0.0) == pytest.approx(0.002)      # border at 0.25 m
+    assert coverage(0.6, 0.5) == -math.inf                 # its point behind at 0.75 m
+    assert coverage(1.0, 0.5) == pytest.approx(0.002)

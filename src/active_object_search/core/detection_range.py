@@ -112,11 +112,14 @@ def kernel_ranges(r: ClassRange, full_range: float, max_range: float):
     return min(full_range, r.near, top), top
 
 
-def coverage_range(r: ClassRange, seen_range: float, camera_range: float) -> float:
-    """Range [m] within which a view counts a border cell as looked at (Eq. 5.35's
+def coverage_range(r: ClassRange, seen_range: float, camera_range: float):
+    """(range, behind) [m] of the search's border coverage for a class (Eq. 5.35's
     counters, the seen maps of fig. 5.21). The thesis cuts the seen maps at 2.2 m of the
     camera's 3.5 m because "not the border is of interest, but the area behind the
-    border" (6.7.4); the same share of the class' ``far`` keeps that depth behind the
-    border in reach for a class seen only up close: seen_range * min(1, far /
-    camera_range). A spoon's table edge seen from 1.4 m is not searched for a spoon."""
-    return seen_range * min(1.0, r.far / camera_range)
+    border" (6.7.4): a border cell is viewed once the point 3.5 - 2.2 = 1.3 m behind it
+    was in view. The seen maps here reach the class' detection range, min(far, camera
+    range), and look that share of it behind the border, range * (1 - seen_range /
+    camera_range): (3.5, 1.3) for a class seen as far as the camera, (1.4, 0.52) for a
+    spoon. A spoon's table edge seen from 1.4 m is not searched for a spoon."""
+    view = min(r.far, camera_range)
+    return view, view * max(0.0, 1.0 - seen_range / camera_range)

@@ -539,12 +539,13 @@ class LowLevelPlanner:
         # figure 5.19's kernel cut to the searched class' detection range
         full, top = kernel_ranges(self.ranges.of(target), s.kernel_full_range,
                                   r.camera_max_range)
+        view, behind = coverage_range(self.ranges.of(target), s.seen_range,
+                                      r.camera_max_range)
         return ViewModel(sectors=s.sectors, sample_spacing=s.sample_spacing,
                          half_fov=math.radians(r.camera_hfov_deg) / 2.0,
                          min_range=r.camera_min_range, full_range=full,
                          max_range=top, edge=math.radians(s.kernel_edge_deg),
-                         seen_range=coverage_range(self.ranges.of(target), s.seen_range,
-                                                    r.camera_max_range),
+                         seen_range=view, behind=behind,
                          visibility_sigma=math.radians(s.visibility_sigma_deg),
                          v_b=s.v_b, omega=s.omega, v=s.v, t_const=s.t_const)
 
@@ -658,6 +659,9 @@ class LowLevelPlanner:
                 last_move = (now, pose)
             state = self.move_state()
             if sent is not None and state == GoalStatus.SUCCEEDED and reached_at is None:
+                # the goal's own block and sector: the robot may stop inside the goal
+                # tolerance but in the next block, and the pose must not come back
+                prev.add(sent.x, sent.y, sent.theta)
                 reached_at, sent, failures = now, None, 0
             elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
                 failures += 1
@@ -703,7 +707,8 @@ class LowLevelPlanner:
         border = border_map(acc.accessible, s.border_dilation, grid.resolution)
         direction = direction_map(acc.accessible, s.border_dilation, grid.resolution,
                                   grid.origin.theta)
-        interest = seen.not_fully_viewed(border, direction, s.border_seen_threshold)
+        interest = seen.not_fully_viewed(border, direction, s.border_seen_threshold,
+                                         model.behind)
         if grid3 is not None:
             prob = prob2d.informed_probability(grid3, own, s.update_count_threshold, grid)
         else:

@@ -20,7 +20,8 @@ import numpy as np
 from active_object_search.core.geometry import Pose2D
 from active_object_search.navigation.grid import GridMap
 from active_object_search.planning.low_level.detection_kernel import Kernel, make_kernel
-from active_object_search.planning.low_level.seen_maps import sector_heading, sector_of
+from active_object_search.planning.low_level.seen_maps import (behind_cells, sector_heading,
+                                                               sector_of)
 from active_object_search.planning.low_level.view_value import (coverage_term,
                                                                  finding_probability,
                                                                  travel_times, view_value)
@@ -43,6 +44,7 @@ class ViewModel:
     omega: float
     v: float
     t_const: float
+    behind: float = 0.0        # [m] border coverage read this far behind the border
 
 
 @dataclasses.dataclass
@@ -132,8 +134,17 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
     cells, blocks = sample_cells((accessible > 0) & np.isfinite(distances), step)
     border_sector = np.where((interest > 0) & np.isfinite(direction),
                              sector_of(np.nan_to_num(direction), model.sectors), -1)
+    counted = interest
+    if model.behind > 0.0:
+        # Eq. 5.35 counts a border cell where its counter is read: ``behind`` beyond it
+        rows, cols = np.nonzero(border_sector >= 0)
+        rb, cb = behind_cells(rows, cols, direction, model.behind, grid)
+        counted = np.zeros(interest.shape, dtype=np.uint8)
+        shifted = np.full(interest.shape, -1, dtype=int)
+        counted[rb, cb], shifted[rb, cb] = 1, border_sector[rows, cols]
+        border_sector = shifted
     yaw0 = grid.origin.theta
-    maps = PaddedMaps(prob, direction, interest, border_sector,
+    maps = PaddedMaps(prob, direction, counted, border_sector,
                       int(math.ceil(max(model.max_range, model.seen_range)
                                     / grid.resolution)) + 2)
     best = BestView(None, -math.inf, 0.0, -math.inf, math.inf, 0)

@@ -5,7 +5,8 @@ search task (thesis 6.7.4, figure 5.21).
 ``s * 2 pi / sectors``. Every processed image increments, in the seen maps of the
 camera's sector and its two neighbours, the cells within ``seen_range`` in the camera's
 horizontal field of view. A border cell is fully viewed when the seen map of its own
-outward direction's sector has reached the threshold. The maps keep the history of
+outward direction's sector has reached the threshold at the point ``behind`` metres
+beyond it (:func:`behind_cells`). The maps keep the history of
 camera poses, so a map whose geometry changed (a growing SLAM map) is rebuilt exactly.
 """
 from __future__ import annotations
@@ -80,15 +81,34 @@ class SeenMaps:
             self._apply(*view)
 
     def not_fully_viewed(self, border: np.ndarray, direction: np.ndarray,
-                         threshold: int) -> np.ndarray:
+                         threshold: int, behind: float = 0.0) -> np.ndarray:
         """uint8: border cells whose seen count in their outward direction's sector is
-        below ``threshold`` (the thesis' not_fully_viewed_border_map)."""
+        below ``threshold`` (the thesis' not_fully_viewed_border_map), the count read
+        ``behind`` metres beyond the cell along that direction (:func:`behind_cells`)."""
         rows, cols = np.nonzero((border > 0) & np.isfinite(direction))
         out = np.zeros(border.shape, dtype=np.uint8)
         k = sector_of(direction[rows, cols], self.sectors)
-        low = self.counts[k, rows, cols] < threshold
+        rb, cb = behind_cells(rows, cols, direction, behind, self.grid)
+        low = self.counts[k, rb, cb] < threshold
         out[rows[low], cols[low]] = 1
         return out
+
+
+def behind_cells(rows: np.ndarray, cols: np.ndarray, direction: np.ndarray, behind: float,
+                 grid: GridMap) -> Tuple[np.ndarray, np.ndarray]:
+    """The cells ``behind`` metres beyond border cells (rows, cols) along their outward
+    direction (map frame, ``direction`` map), clipped to the grid. 6.7.4 cuts the seen
+    maps to 2.2 m of the camera's 3.5 m because "not the border is of interest, but the
+    area behind the border": a border cell counts as viewed when the point 1.3 m behind
+    it was in view, which also asks an oblique view to see that point, not only the
+    border (choice: docs/low_level_planner.md)."""
+    if behind <= 0.0 or not len(rows):
+        return rows, cols
+    ang = direction[rows, cols] - grid.origin.theta      # grid frame: cols x, rows y
+    steps = behind / grid.resolution
+    rb = np.clip(np.rint(rows + np.sin(ang) * steps).astype(int), 0, grid.shape[0] - 1)
+    cb = np.clip(np.rint(cols + np.cos(ang) * steps).astype(int), 0, grid.shape[1] - 1)
+    return rb, cb
 
 
 class PreviousPoses:
