@@ -128,3 +128,14 @@ def test_feedback_descriptions_name_their_task():
     log = TrajectoryLog()
     log.append(0.0, 0.0, 0.0, "SEARCH room 1")
     assert log.tasks == ["SEARCH"]
+
+
+def test_target_detections_count_images_and_reports():
+    from active_object_search.evaluation.detections import TargetDetections
+    d = TargetDetections(25, threshold=0.3)
+    d.add_result([0.0, 0.29, float("nan")])       # no sample reaches 0.3
+    d.add_result([0.0, 0.31, 0.6])                 # one image, however many samples
+    d.add_result([])
+    d.add_high_confidence([25, 3, 25])
+    d.add_high_confidence([])
+    assert (d.images, d.detections, d.high_confidence) == (3, 1, 2)

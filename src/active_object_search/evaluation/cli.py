@@ -20,7 +20,8 @@ from active_object_search.evaluation.episode import (STRATEGIES, EpisodeSpec, ru
                                                      spec_for_setting)
 
 RESULT_KEYS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
-               "collisions", "realtime_factor", "wall_s", "outcome")
+               "collisions", "detections", "high_confidence", "realtime_factor", "wall_s",
+               "outcome")
 
 
 def result_line(row) -> str:

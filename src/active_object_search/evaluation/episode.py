@@ -144,7 +144,7 @@ def _base_row(spec: EpisodeSpec) -> Dict[str, object]:
             "start": spec.start, "strategy": spec.strategy, "seed": spec.seed,
             "found": 0, "search_s": math.nan, "path_m": math.nan, "rooms_visited": 0,
             "position_error_m": math.nan, "collisions": 0, "realtime_factor": math.nan,
-            "outcome": "", "message": ""}
+            "detections": 0, "high_confidence": 0, "outcome": "", "message": ""}
 
 
 def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
@@ -186,6 +186,19 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     rospy.Subscriber("/sim/room", String, on_room, queue_size=10)
     rospy.Subscriber("/sim/collisions", UInt32,
                      lambda m: state.__setitem__("collisions", int(m.data)), queue_size=5)
+    from active_object_search.core import vocab
+    from active_object_search.evaluation.detections import TargetDetections
+    from active_object_search.msg import HighConfidenceObjects, VisionResult
+    target = vocab.objects().lookup(spec.object_class).object_id
+    seen = TargetDetections(target)
+
+    def on_vision(msg) -> None:
+        seen.add_result([s.probabilities[target] if len(s.probabilities) > target
+                         else math.nan for s in msg.samples])
+
+    rospy.Subscriber("/vision/result", VisionResult, on_vision, queue_size=20)
+    rospy.Subscriber("/vision/high_confidence_objects", HighConfidenceObjects,
+                     lambda m: seen.add_high_confidence(m.object_types), queue_size=20)
     tf_buffer = tf2_ros.Buffer(rospy.Duration(30.0))
     tf2_ros.TransformListener(tf_buffer)
 
@@ -220,6 +233,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     wall_s = time.monotonic() - wall0
     row["realtime_factor"] = round(sim_s / wall_s, 3) if wall_s > 0 else math.nan
     row["collisions"] = state["collisions"]
+    row["detections"], row["high_confidence"] = seen.detections, seen.high_confidence
     row["rooms_visited"] = len(state["rooms"])
     row["path_m"] = round(traj.path_length(), 2)
     if not finished:
