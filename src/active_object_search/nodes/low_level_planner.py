@@ -689,8 +689,7 @@ class LowLevelPlanner:
                                                "object_probability_map (%s)" % err)
                 calcs += 1
                 best = self._next_view(grid, pose, radius, grid3, own, seen, prev, model)
-                if best.pose is None or search_finished(best.p_find_left,
-                                                               best.coverage):
+                if best.pose is None or search_finished(best.p_find_left, best.coverage):
                     return R.SUCCEEDED, "room searched (P*=%.3g, B*=%.3g, %d views)" % (
                         best.p_find_left, best.coverage, len(prev.poses)), None
                 self.send_goal(best.pose)

@@ -1,8 +1,9 @@
 """The next best view of the search task (thesis 5.7.4, 6.7.4, listings 6.22, 6.24).
 
 Sample poses lie at the centres of ``step`` x ``step`` cell blocks (``sample_spacing``),
-or at the accessible cell nearest the centre, one per sector heading. A pose is a candidate when its cell is accessible and no image was
-taken from its block and sector before. For each candidate, Eq. 5.33 runs over the
+or at the accessible cell nearest the centre, one per sector heading. A pose is a
+candidate when its cell is accessible and no image was taken from its block and sector
+before. For each candidate, Eq. 5.33 runs over the
 detection kernel of its heading (figure 5.19) with the visibility model (Eq. 5.34, our
 choice) and the 2D object probability map; Eq. 5.35 counts the not-fully-viewed border
 cells whose counter the view would increase (inside the seen cone, outward direction in
@@ -61,8 +62,7 @@ class BestView:
 def sample_cells(usable: np.ndarray, step: int):
     """(n, 2) sample cells and their (n, 2) block indices: per ``step`` x ``step`` block,
     the ``usable`` cell nearest the block centre (the centre itself when usable), so a
-    block whose centre is blocked still offers a pose in the passage through it (a
-    0.3 m gap between a chair and an armchair)."""
+    block whose centre is blocked still offers a pose in a narrow passage through it."""
     rows, cols = np.nonzero(usable)
     if not len(rows):
         return np.zeros((0, 2), dtype=int), np.zeros((0, 2), dtype=int)
