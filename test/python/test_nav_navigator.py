@@ -117,6 +117,25 @@ def test_blocked_doorway_runs_recoveries_then_aborts_and_next_goal_works():
     assert step.outcome == Outcome.SUCCEEDED
 
 
+def test_a_map_every_second_does_not_count_as_progress():
+    """SLAM sends the same map every second. Before, each one re-set the best
+    cost-to-goal, the next step counted that as progress and re-armed the recoveries:
+    "clear" ran every few seconds for ever and the blocked goal never ended (the whole
+    search stood 600 s at a doorway goal). The recoveries must run in order and end."""
+    nav = make_nav()
+    y = np.arange(1.55, 2.46, 0.02)
+    block = np.stack([np.full_like(y, 3.05), y], axis=1)
+
+    def new_map(nav, t):
+        if abs(t - round(t)) < 1e-6:
+            nav.set_map(two_rooms())
+
+    step, pose, trace, t = run(nav, Pose2D(1.0, 2.0, 0.0), Pose2D(5.0, 2.0, 0.0),
+                               obstacles=block, on_step=new_map)
+    assert step.outcome == Outcome.ABORTED
+    assert nav.recoveries_run == ["clear", "rotate", "backup"]
+
+
 def test_map_with_new_origin_replans_and_succeeds():
     nav = make_nav()
     shifted = {"done": False}

@@ -142,7 +142,11 @@ class Navigator:
         self._static = None
         self._dynamic = None
         self._replan = True
-        self._best_togo = math.inf
+        # the cost-to-goal is measured anew on the new map: re-based at the next step,
+        # not counted as progress (SLAM sends a map every second; counting the re-base
+        # as progress re-armed the recoveries at "clear" each time and a blocked goal
+        # never ended)
+        self._rebase_togo = True
 
     def add_scan(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray, now: float,
                  camera: Optional[np.ndarray] = None,
@@ -292,6 +296,7 @@ class Navigator:
         self._blocked_since: Optional[float] = None
         self._plan_blocked = False
         self._best_togo = math.inf
+        self._rebase_togo = False
         self._progress_time = now
         self._recovery_index = 0
         self._recovery: Optional[RecoveryBehavior] = None
@@ -394,8 +399,13 @@ class Navigator:
         f = self.follower
 
         # progress watchdog: progress is a drop of the static cost-to-goal by
-        # oscillation_distance below the best so far; it also re-arms the recoveries
+        # oscillation_distance below the best so far (re-based, not counted, when a new
+        # map arrives); it also re-arms the recoveries
         togo = self._static_cost_to_goal(pose)
+        if self._rebase_togo:
+            self._rebase_togo = False
+            if math.isfinite(self._best_togo):
+                self._best_togo = togo
         if f.latched or togo < self._best_togo - so.oscillation_distance:
             if togo < self._best_togo - so.oscillation_distance and self._recovery is None:
                 self._recovery_index = 0

@@ -31,7 +31,7 @@ from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import Int16, String
 
 from active_object_search import config_path
-from active_object_search.core.geometry import Pose2D, quaternion_from_yaw, wrap_angle
+from active_object_search.core.geometry import Pose2D, quaternion_from_yaw
 from active_object_search.core.detection_range import (DetectionRanges, coverage_range,
                                                        kernel_ranges)
 from active_object_search.core.options import load_mapping, load_planning
@@ -58,6 +58,7 @@ from active_object_search.planning.low_level.peek import PeekTask
 from active_object_search.planning.low_level.search_maps import border_map, direction_map
 from active_object_search.planning.low_level.search_object_map import SearchObjectMap
 from active_object_search.planning.low_level.seen_maps import PreviousPoses, SeenMaps
+from active_object_search.planning.low_level.stuck import StuckWatchdog
 from active_object_search.planning.low_level.view_value import search_finished
 
 N_OBJECTS = 61
@@ -363,6 +364,8 @@ class LowLevelPlanner:
         seq = -1
         switched_at = start
         rematch = False
+        watchdog = StuckWatchdog(self.opts.stuck_timeout)
+        watchdog.reset(rospy.Time.now().to_sec())
         with self.lock:
             self.transitions.clear()
         while True:
@@ -386,14 +389,25 @@ class LowLevelPlanner:
                 rematch = False
             if door_id >= 0 and door_id in doors and doors_at > switched_at:
                 task.update_doorway(doors[door_id])
+            now, pose = rospy.Time.now().to_sec(), self.robot_pose()
+            watchdog.update(now, pose)
             state = self.move_state()
+            stuck = sent is not None and state in (GoalStatus.PENDING, GoalStatus.ACTIVE) \
+                and watchdog.stuck(now)
+            if stuck:
+                # no motion for stuck_timeout (6.7.3's trigger, as in EXPLORE and SEARCH):
+                # the goal counts as failed, whatever move_base still says of it
+                self.cancel_move()
+                watchdog.reset(now, pose)
+                state = GoalStatus.ABORTED
             if sent is not None and state == GoalStatus.SUCCEEDED:
                 if task.goal_reached() == DoorwayState.FINISHED:
                     return R.SUCCEEDED, "through doorway %d%s" % (
                         door_id, "" if task.switched else " (no room switch seen)"), None
                 sent = None
             elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
-                text = self.move_base.get_goal_status_text()
+                text = ("no motion for %.0f s" % self.opts.stuck_timeout) if stuck else \
+                    self.move_base.get_goal_status_text()
                 if retries >= self.opts.move_retries:
                     raise TaskAborted("move_base aborted the %s goal: %s"
                                       % (task.state.value, text))
@@ -410,6 +424,8 @@ class LowLevelPlanner:
                     raise TaskAborted("no accessible goal near doorway %d (%s)"
                                       % (door_id, task.state.value))
                 if sent is None or goal_changed(sent, target, 0.1, 0.2):
+                    if sent is None:
+                        watchdog.reset(now, pose)
                     self.send_goal(target)
                     sent = target
             self.feedback("MOVE_THROUGH_DOORWAY %s" % task.state.value, start)
@@ -473,7 +489,8 @@ class LowLevelPlanner:
         sent = None
         seq = -1
         failures = 0
-        last_move = (rospy.Time.now(), None)
+        watchdog = StuckWatchdog(self.opts.stuck_timeout)
+        watchdog.reset(rospy.Time.now().to_sec())
         while True:
             found = self.found_since(start, goal.target_obj)
             if found is not None:
@@ -489,9 +506,7 @@ class LowLevelPlanner:
                 self.tick(rate)
                 continue
             now = rospy.Time.now()
-            if last_move[1] is None or pose.distance_to(last_move[1]) > 0.1 or \
-                    abs(wrap_angle(pose.theta - last_move[1].theta)) > 0.2:
-                last_move = (now, pose)
+            watchdog.update(now.to_sec(), pose)
             replan = sent is None or map_seq != seq
             state = self.move_state()
             if sent is not None and state == GoalStatus.SUCCEEDED:
@@ -505,9 +520,9 @@ class LowLevelPlanner:
                     raise TaskAborted("move_base aborted %d exploration goals in a row: %s"
                                       % (failures, self.move_base.get_goal_status_text()))
                 sent, replan = None, True
-            elif sent is not None and (now - last_move[0]).to_sec() > self.opts.stuck_timeout:
+            elif sent is not None and watchdog.stuck(now.to_sec()):
                 excluded.append((sent.x, sent.y))
-                last_move = (now, pose)
+                watchdog.reset(now.to_sec(), pose)
                 sent, replan = None, True
             if replan:
                 seq = map_seq
@@ -627,7 +642,8 @@ class LowLevelPlanner:
         sent = None
         reached_at = None
         failures, calcs = 0, 0
-        last_move = (rospy.Time.now(), None)
+        watchdog = StuckWatchdog(self.opts.stuck_timeout)
+        watchdog.reset(rospy.Time.now().to_sec())
         need_pose = True
         view_wait = 2.0 / self.robot_opts.camera_rate * 5
         while True:
@@ -653,10 +669,7 @@ class LowLevelPlanner:
                     s.found_threshold, out
             pose = self.robot_pose()
             now = rospy.Time.now()
-            if pose is not None and (last_move[1] is None or pose.distance_to(last_move[1])
-                                     > 0.1 or abs(wrap_angle(pose.theta -
-                                                             last_move[1].theta)) > 0.2):
-                last_move = (now, pose)
+            watchdog.update(now.to_sec(), pose)
             state = self.move_state()
             if sent is not None and state == GoalStatus.SUCCEEDED and reached_at is None:
                 # the goal's own block and sector: the robot may stop inside the goal
@@ -670,7 +683,7 @@ class LowLevelPlanner:
                     raise TaskAborted("move_base aborted %d view poses in a row: %s"
                                       % (failures, self.move_base.get_goal_status_text()))
                 sent, need_pose = None, True
-            elif sent is not None and (now - last_move[0]).to_sec() > self.opts.stuck_timeout:
+            elif sent is not None and watchdog.stuck(now.to_sec()):
                 prev.add(sent.x, sent.y, sent.theta)
                 sent, need_pose = None, True
             if reached_at is not None and (now - reached_at).to_sec() > view_wait:
@@ -694,7 +707,7 @@ class LowLevelPlanner:
                         best.p_find_left, best.coverage, len(prev.poses)), None
                 self.send_goal(best.pose)
                 sent = best.pose
-                last_move = (now, pose)
+                watchdog.reset(now.to_sec(), pose)
             self.feedback("SEARCH (%d views, %d voxels)" % (len(prev.poses), len(own.keys)),
                           start)
             self.tick(rate)
