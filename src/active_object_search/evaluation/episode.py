@@ -173,10 +173,15 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     state = {"task": "IDLE", "room": -1, "rooms": set(), "collisions": 0, "elapsed": 0.0,
              "last_print": -1e9, "last_key": None, "gt_pose": None}
 
+    traj_lock = threading.Lock()   # the log is read once the search has ended
+
     def on_pose(msg: PoseStamped) -> None:
         p, q = msg.pose.position, msg.pose.orientation
-        if traj.append(msg.header.stamp.to_sec(), p.x, p.y, state["task"]):
-            state["gt_pose"] = Pose2D(p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
+        with traj_lock:
+            if state.get("traj_closed"):
+                return
+            if traj.append(msg.header.stamp.to_sec(), p.x, p.y, state["task"]):
+                state["gt_pose"] = Pose2D(p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
 
     def on_room(msg: String) -> None:
         if msg.data:
@@ -229,6 +234,10 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
             break
         if rospy.Time.now().to_sec() - sim0 > spec.time_limit + 60.0:
             break  # the planner should have ended the search at its time limit
+    with traj_lock:
+        # no pose is appended while the log is measured, written and drawn (a pose
+        # arriving in between left the figure one label short)
+        state["traj_closed"] = True
     sim_s = rospy.Time.now().to_sec() - sim0
     wall_s = time.monotonic() - wall0
     row["realtime_factor"] = round(sim_s / wall_s, 3) if wall_s > 0 else math.nan
