@@ -13,7 +13,7 @@
 # active_object_search.core.detection_range and by mapping_node (~detection_ranges).
 detection_ranges:
   default: {near: 3.5, far: 3.5}
-  spoon: {near: 0.6, far: 1.4}
+  spoon: {near: 1.0, far: 1.6}
   fork: {near: 0.5, far: 1.2}
   knife: {near: 0.5, far: 1.2}
   cell phone: {near: 1.2, far: 2.5}

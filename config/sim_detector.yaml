@@ -14,8 +14,12 @@ sim_detector:
   default: {near: 2.0, far: 4.5, p_max: 0.85, c_max: 0.9, loose_box: 0.05}
   profiles:
     # small cutlery: "only detected when the robot was right in front, and then only
-    # sometimes with high confidence" (fig. 7.7 b)
-    spoon: {near: 0.6, far: 1.4, p_max: 0.6, c_max: 0.95}
+    # sometimes with high confidence" (fig. 7.7 b). The spoon's "right in front" is where
+    # a robot stands at a dining table with chairs, ~1 m: the thesis' robot found the
+    # spoon on the table in five of six runs, mostly from the first view poses (7.3.2,
+    # fig. 7.27); 0.6 / 1.4 m made it unfindable from any pose it can reach in `home`
+    # (docs/evaluation.md, runs 13 and 18)
+    spoon: {near: 1.0, far: 1.6, p_max: 0.6, c_max: 0.95}
     fork: {near: 0.5, far: 1.2, p_max: 0.45, c_max: 0.8}
     knife: {near: 0.5, far: 1.2, p_max: 0.45, c_max: 0.8}
     # "remotes and especially mouses were detected most of the time with high

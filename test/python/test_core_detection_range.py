@@ -31,10 +31,10 @@ def test_shipped_ranges_and_defaults():
     r = DetectionRanges.load()
     objs = vocab.objects()
     spoon = objs.object_id("spoon")
-    assert (r.of(spoon).near, r.of(spoon).far) == (0.6, 1.4)
+    assert (r.of(spoon).near, r.of(spoon).far) == (1.0, 1.6)
     person = objs.object_id("person")           # not listed: the camera's range
     assert (r.of(person).near, r.of(person).far) == (3.5, 3.5)
-    assert r.weight(spoon, [1.0])[0] == pytest.approx(0.5)
+    assert r.weight(spoon, [1.3])[0] == pytest.approx(0.5)     # (1.6 - 1.3) / 0.6
     # darknet spelling of a listed COCO name
     r2 = DetectionRanges({"diningtable": {"near": 1.0, "far": 2.0}})
     assert r2.of(objs.object_id("dining table")).far == 2.0

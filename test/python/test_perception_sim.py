@@ -92,9 +92,11 @@ def spoon_world(distance):
                        "size": [0.17, 0.17, 0.02]}])
 
 
-@pytest.mark.parametrize("distance,expect", [(0.7, 0.525), (1.0, 0.3), (1.6, 0.0)])
+@pytest.mark.parametrize("distance,expect", [(0.9, 0.6), (1.3, 0.3), (1.45, 0.15),
+                                             (1.7, 0.0)])
 def test_spoon_detection_rate_follows_the_distance_curve(distance, expect):
-    # config: spoon near 0.6 m, far 1.4 m, p_max 0.6 -> rate 0.6 f(d) (visibility off)
+    # config: spoon near 1.0 m, far 1.6 m, p_max 0.6 -> rate 0.6 f(d) (visibility off):
+    # 0.6 inside near, 0.6 (1.6 - d) / 0.6 between, 0 beyond far
     det = detector(spoon_world(distance), false_positives_per_image=0.0, duplicate=0.0,
                    visibility_exponent=0.0)
     found = classes_of(det, 1.0, 2.0, 0.0, draws=400)

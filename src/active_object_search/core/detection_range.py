@@ -119,7 +119,7 @@ def coverage_range(r: ClassRange, seen_range: float, camera_range: float):
     border" (6.7.4): a border cell is viewed once the point 3.5 - 2.2 = 1.3 m behind it
     was in view. The seen maps here reach the class' detection range, min(far, camera
     range), and look that share of it behind the border, range * (1 - seen_range /
-    camera_range): (3.5, 1.3) for a class seen as far as the camera, (1.4, 0.52) for a
-    spoon. A spoon's table edge seen from 1.4 m is not searched for a spoon."""
+    camera_range): (3.5, 1.3) for a class seen as far as the camera, (1.6, 0.59) for a
+    spoon. A spoon's table edge seen from 1.6 m is not searched for a spoon."""
     view = min(r.far, camera_range)
     return view, view * max(0.0, 1.0 - seen_range / camera_range)

@@ -40,9 +40,9 @@ TEST(MappingParameters, ShippedDetectionRangesLoad) {
   MappingNodeOptions o;
   const std::string classes = kSource + "/data/coco_classes.txt";
   applyDetectionRangesYaml(readFlatYaml(kSource + "/config/detection_ranges.yaml"), classes, &o);
-  // spoon (object id 25): {near: 0.6, far: 1.4}; cell phone (48): {near: 1.2, far: 2.5}
-  EXPECT_DOUBLE_EQ(o.mapping.object.detection_near[25], 0.6);
-  EXPECT_DOUBLE_EQ(o.mapping.object.detection_far[25], 1.4);
+  // spoon (object id 25): {near: 1.0, far: 1.6}; cell phone (48): {near: 1.2, far: 2.5}
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_near[25], 1.0);
+  EXPECT_DOUBLE_EQ(o.mapping.object.detection_far[25], 1.6);
   EXPECT_DOUBLE_EQ(o.mapping.object.detection_near[48], 1.2);
   EXPECT_DOUBLE_EQ(o.mapping.object.detection_far[48], 2.5);
   // dining table (41) is not listed: default {near: 3.5, far: 3.5}

@@ -93,7 +93,7 @@ TEST(ObjectMapper, WrongProbabilityCountThrows) {
 }
 
 TEST(ObjectMap, DetectionRangeWeight) {
-  // spoon's range of config/detection_ranges.yaml: 1 up to 0.6 m, 0 from 1.4 m
+  // a small class' range (the spoon's until 2026-12-16): 1 up to 0.6 m, 0 from 1.4 m
   EXPECT_DOUBLE_EQ(detectionRangeWeight(0.0, 0.6, 1.4), 1.0);
   EXPECT_DOUBLE_EQ(detectionRangeWeight(0.6, 0.6, 1.4), 1.0);
   EXPECT_NEAR(detectionRangeWeight(0.8, 0.6, 1.4), 0.75, 1e-12);  // (1.4 - 0.8) / 0.8
