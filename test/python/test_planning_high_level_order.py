@@ -342,6 +342,8 @@ def test_plan_rooms_uses_the_configured_method_from_the_robots_room():
     state.searched[1] = True
     choice = plan_rooms(topo, movement(topo), state, HighLevelPlannerOptions())
     assert choice.plan.order == (0,) and choice.plan.expected_search_time == 156.0
+    # the status line names each room still to search with its P_r(o) and E_r(o)
+    assert choice.attributes_text() == "0:0.25/150s"
     # the method option is what runs: on the two-room example greedy takes room 2 first
     # (161 s), the exact DP and branch and bound room 1 (158 s)
     pr = OrderingProblem.build([1, 2], 0, [0.0, 0.4, 0.3], [0.0, 150.0, 60.0],

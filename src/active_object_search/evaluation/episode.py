@@ -7,7 +7,9 @@ path (``/sim/robot_pose``, world frame: evaluation only) labelled by the task th
 reports in its feedback, and returns one row: found, search time (sim), path length,
 rooms entered, the reported position's error against the nearest true object of the
 class, the real-time factor, and how the search ended. The episode's log, trajectory CSV
-and PNG (thesis figure 7.27) go to ``out_dir``.
+and PNG (thesis figure 7.27) and the high-level planner's ``/search/status`` lines
+(``search_status.log``: each decision's room order, expected time and room attributes) go
+to ``out_dir``.
 
 The ROS client side runs in this process (``rospy.init_node`` once per process), so each
 episode is its own process: ``scripts/search_episode`` for one, ``search_benchmark`` for
@@ -189,6 +191,10 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
 
     rospy.Subscriber("/sim/robot_pose", PoseStamped, on_pose, queue_size=100)
     rospy.Subscriber("/sim/room", String, on_room, queue_size=10)
+    # the high-level planner's decisions (plan, expected time, each room's attributes)
+    status_lines: List[str] = []
+    rospy.Subscriber("/search/status", String,
+                     lambda m: status_lines.append(m.data), queue_size=50)
     rospy.Subscriber("/sim/collisions", UInt32,
                      lambda m: state.__setitem__("collisions", int(m.data)), queue_size=5)
     from active_object_search.core import vocab
@@ -269,6 +275,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
                               GoalStatus.ABORTED: "aborted",
                               GoalStatus.REJECTED: "rejected"}.get(status, "not_found")
     traj.write_csv(out_dir / "trajectory.csv")
+    (out_dir / "search_status.log").write_text("".join(line + "\n" for line in status_lines))
     try:
         plot_trajectory(world, traj, str(out_dir / "trajectory.png"),
                         found=(row.get("found_x", math.nan), row.get("found_y", math.nan)),

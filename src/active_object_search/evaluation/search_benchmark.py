@@ -32,7 +32,8 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 from active_object_search.evaluation import summary
 from active_object_search.evaluation.episode import STRATEGIES
 
-EPISODE_FILES = ("result.json", "trajectory.csv", "trajectory.png", "launch.log")
+EPISODE_FILES = ("result.json", "trajectory.csv", "trajectory.png", "launch.log",
+                 "search_status.log")
 MAX_LOG_BYTES = 2_000_000
 
 

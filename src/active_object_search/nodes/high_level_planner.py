@@ -311,10 +311,12 @@ class HighLevelPlannerNode:
         fb.room_probabilities = [r.object_probability for r in self.topo.rooms]
         self.server.publish_feedback(fb)
         order, value, method = self.session.plan_summary()
-        self.status("[%7.1f s] %s: %s%s | plan %s (E %.0f s, %s) | rooms %s" % (
+        choice = self.session.last_choice
+        self.status("[%7.1f s] %s: %s%s | plan %s (E %.0f s, %s) | rooms %s | P/E %s" % (
             fb.elapsed, self.name, task.describe(),
             " (%s)" % self.task_state if self.task_state else "",
-            ",".join(map(str, order)) or "-", value, method, self.session.state.summary()))
+            ",".join(map(str, order)) or "-", value, method, self.session.state.summary(),
+            choice.attributes_text() if choice is not None else "-"))
 
     # -- the action ------------------------------------------------------------------
     def execute(self, goal) -> None:

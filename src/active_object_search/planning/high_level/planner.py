@@ -3,7 +3,7 @@ method chosen by the options, with the fallback past a room count (thesis 5.6.1,
 from __future__ import annotations
 
 import dataclasses
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -40,9 +40,18 @@ def plan_problem(problem: OrderingProblem, options: HighLevelPlannerOptions) -> 
 
 @dataclasses.dataclass(frozen=True)
 class RoomChoice:
-    """The plan and the rooms left out of it because they cannot be reached."""
+    """The plan, the rooms left out of it because they cannot be reached, and the
+    problem it solves (the rooms' P_r(o) and E_r(o), for the status line)."""
     plan: Plan
     unreachable: Tuple[int, ...]
+    problem: Optional[OrderingProblem] = None
+
+    def attributes_text(self) -> str:
+        """'room:P_r/E_r' of each room still to search ("0:0.031/412s 2:4e-04/95s")."""
+        if self.problem is None:
+            return "-"
+        pr = self.problem
+        return " ".join("%d:%.2g/%.0fs" % (r, pr.p[r], pr.e[r]) for r in pr.rooms) or "-"
 
 
 def plan_rooms(topo: TopologicalMap, movement: Movement, state: SearchState,
@@ -54,4 +63,4 @@ def plan_rooms(topo: TopologicalMap, movement: Movement, state: SearchState,
     reachable = tuple(r for r in todo if np.isfinite(movement.times[start, r]))
     unreachable = tuple(r for r in todo if r not in reachable)
     problem = OrderingProblem.build(reachable, start, p, t, e, movement.times)
-    return RoomChoice(plan_problem(problem, options), unreachable)
+    return RoomChoice(plan_problem(problem, options), unreachable, problem)
