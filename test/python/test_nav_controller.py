@@ -125,3 +125,19 @@ def test_stopping_arc_check_hand_worked():
     # no points, or standing still: nothing to check
     assert not f.arc_unsafe(Pose2D(0.0, 0.0, 0.0), 0.3, 0.0, 0.1, None)
     assert not f.arc_unsafe(Pose2D(0.0, 0.0, 0.0), 0.0, 0.5, 0.1, wall)
+
+
+def test_map_points_stop_the_robot_the_scan_does_not_see():
+    # a chair back 0.30 m ahead that the LIDAR passes under: in the map, not in the scan.
+    # Driving at 0.3 m/s towards it the stopping arc ends 0.18 m from it (hand-worked in
+    # the test above): the command brakes; without map points it drives on
+    y = np.arange(-0.3, 0.301, 0.05)
+    chair = np.stack([np.full_like(y, 0.30), y], axis=1)
+    path = np.array([[0.0, 0.0], [0.5, 0.0]])
+    for points, moving in ((None, True), (chair, False)):
+        f = PathFollower(ControllerOptions(), robot_radius=0.18)
+        f.set_path(path, 0.0)
+        f.reset_velocity(0.3, 0.0)
+        cmd = f.compute(Pose2D(0.0, 0.0, 0.0), 0.1, None, points)
+        assert (cmd.v > 0.25) == moving, (points is None, cmd)
+    assert cmd.v == 0.0 and cmd.state == ControlState.BLOCKED

@@ -136,6 +136,17 @@ def test_a_map_every_second_does_not_count_as_progress():
     assert nav.recoveries_run == ["clear", "rotate", "backup"]
 
 
+def test_the_map_cells_near_the_robot_go_to_the_stopping_check():
+    nav = make_nav()
+    # radius 0.4 (0.4 / 0.5 + 0.1) + 0.18 + 0.03 + 0.05 = 0.62 m around (2.5, 2.0): the
+    # wall's two columns (centres x 3.025, 3.075) in rows whose centres lie within
+    # y 1.38..2.62 (rows 28..51), less the doorway's rows 32..47: 8 rows x 2 = 16 cells
+    pts = nav._map_points(Pose2D(2.5, 2.0, 0.0))
+    assert len(pts) == 16
+    assert set(np.round(pts[:, 0], 3)) == {3.025, 3.075}
+    assert np.all(np.abs(pts[:, 1] - 2.0) > 0.4)
+
+
 def test_map_with_new_origin_replans_and_succeeds():
     nav = make_nav()
     shifted = {"done": False}

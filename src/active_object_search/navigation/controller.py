@@ -14,7 +14,10 @@ and the navigator re-plans around the obstacle. It also checks the command itsel
 arc the robot would drive before it could stop (``v / acc_lim_x`` plus one period) must
 not bring it nearer than ``robot_radius + motion_clearance`` to a point, unless it is
 moving away from it; such a command is replaced by braking (the pursuit near the goal can
-swing the robot past the path's end, towards a wall the path kept clear of).
+swing the robot past the path's end, towards a wall the path kept clear of). That check
+also takes ``map_points``, the map's obstacle cells near the robot: a chair back or table
+top the LIDAR passes under is in the map (the camera's 3D map projected), not in the scan,
+and the camera no longer sees it from close by.
 """
 from __future__ import annotations
 
@@ -206,17 +209,24 @@ class PathFollower:
         return self._limit(0.0, 0.0, dt, state)
 
     def compute(self, pose: Pose2D, dt: float,
-                obstacles: Optional[np.ndarray] = None) -> Command:
-        """The next velocity command; ``obstacles`` (N, 2) scan points in the map frame."""
+                obstacles: Optional[np.ndarray] = None,
+                map_points: Optional[np.ndarray] = None) -> Command:
+        """The next velocity command; ``obstacles`` (N, 2) scan points in the map frame,
+        ``map_points`` (M, 2) the map's obstacle cells near the robot (the stopping-arc
+        check only: the path was planned clear of them)."""
         o = self.options
         xy = np.array([pose.x, pose.y])
         goal = self.path[-1]
         dist_goal = float(np.hypot(*(goal - xy)))
+        arc_points = obstacles
+        if map_points is not None and len(map_points):
+            arc_points = map_points if obstacles is None or not len(obstacles) else \
+                np.vstack([obstacles, map_points])
         if self.latched or dist_goal <= o.xy_goal_tolerance:
             self.latched = o.latch_xy_goal_tolerance
             w0 = self.w
             cmd = self._rotate_to_goal(pose, dt)
-            if self.arc_unsafe(pose, cmd.v, cmd.w, dt, obstacles):   # still rolling on
+            if self.arc_unsafe(pose, cmd.v, cmd.w, dt, arc_points):   # still rolling on
                 cmd = self._stop(w0, dt, cmd.state)
             return cmd
         self.progress = self._project(xy)
@@ -239,7 +249,7 @@ class PathFollower:
             v_t = min(v_t, o.max_vel_theta / abs(kappa))
         w0 = self.w
         cmd = self._limit(v_t, v_t * kappa, dt, ControlState.FOLLOWING)
-        if self.arc_unsafe(pose, cmd.v, cmd.w, dt, obstacles):
+        if self.arc_unsafe(pose, cmd.v, cmd.w, dt, arc_points):
             return self._stop(w0, dt)
         return cmd
 

@@ -228,6 +228,19 @@ class Costmap:
         self._combined = None
         self.version += 1
 
+    def map_points_near(self, xy, radius: float) -> np.ndarray:
+        """(N, 2) world centres of the map's obstacle cells within ``radius`` (a square
+        window) of ``xy``."""
+        if not hasattr(self, "_map_points"):
+            rows, cols = np.nonzero(self.static == LETHAL)
+            self._map_points = self.grid.cell_to_world(np.stack([rows, cols], axis=1)) \
+                if rows.size else np.zeros((0, 2))
+        pts = self._map_points
+        if not len(pts):
+            return pts
+        near = (np.abs(pts[:, 0] - xy[0]) <= radius) & (np.abs(pts[:, 1] - xy[1]) <= radius)
+        return pts[near]
+
     def costs(self, with_obstacles: bool = True) -> np.ndarray:
         """The inflated master grid (uint8), with or without the scan obstacles."""
         marked = self.obstacles.marked

@@ -389,6 +389,18 @@ class Navigator:
             return self._scan_points
         return np.vstack([self._scan_points, camera])
 
+    def _map_points(self, pose: Pose2D) -> Optional[np.ndarray]:
+        """The map's obstacle cells the next commands could reach: within the farthest
+        a command's stopping arc can go (max_vel_x over its braking plus a period), the
+        robot radius, the clearance and a cell."""
+        if self.costmap is None:
+            return None
+        co = self.options.controller
+        reach = co.max_vel_x * (co.max_vel_x / co.acc_lim_x + 0.1)
+        radius = reach + self.options.costmap.robot_radius + co.motion_clearance + \
+            self.costmap.grid.resolution
+        return self.costmap.map_points_near((pose.x, pose.y), radius)
+
     def step(self, pose: Pose2D, now: float) -> Step:
         """One control period: the command to send and the goal's outcome."""
         if self.outcome != Outcome.ACTIVE or self.goal is None:
@@ -448,7 +460,8 @@ class Navigator:
                     cmd = f.brake(dt)
                     return Step(cmd.v, cmd.w, Outcome.ACTIVE, "", "no plan, waiting")
 
-        cmd: Command = f.compute(pose, dt, self._recent_obstacles(now))
+        cmd: Command = f.compute(pose, dt, self._recent_obstacles(now),
+                                 self._map_points(pose))
         if cmd.state == ControlState.REACHED:
             self.outcome = Outcome.SUCCEEDED
             self.goal = None
