@@ -14,7 +14,7 @@ mapping:
   v_eq: 0.3                         # 5.5.3 (choice): diagonal V_eq of P(R_c | R_I), Eq. 5.9
   room_type_view_range: 3.5         # 5.5.3 (choice): [m] cells in the view cone up to this range
   gaussian_sigma: 0.5               # 5.5.5 (choice): [m] kernel G of Eq. 5.11
-  n_v: 400.0                        # 5.5.5 (choice): cells seen in a dataset image, Eq. 5.12
+  n_v: 40.0                         # 5.5.5 (choice): cells seen in a dataset image, Eq. 5.12 (docs/parameters.md)
   min_probability_factor: 0.5       # 5.5.5: floor = half the room-type based probability
   doorway_association_distance: 0.5 # 5.5.4 (choice): [m] farther detections are new doorways
   doorway_average_window: 10        # 6.5.2 (choice): poses in the running average

@@ -58,7 +58,7 @@ search:
   update_count_threshold: 20        # 6.7.4: listing 6.23, cells updated this often are done
   service_every: 5                  # 6.7.4: ObjectProbabilityMap every fifth pose
   border_seen_threshold: 2          # 5.7.4 (choice): border counter limit, Eq. 5.35
-  v_b: 1.0e-5                       # 5.7.4 (choice): coverage weight V_B, Eq. 5.35 (docs/parameters.md)
+  v_b: 1.0e-4                       # 5.7.4 (choice): coverage weight V_B, Eq. 5.35 (docs/parameters.md)
   omega: 0.4                        # 5.7.4 (choice): [rad/s] average rotation, Eq. 5.32
   v: 0.2                            # 5.7.4 (choice): [m/s] average translation, Eq. 5.32
   t_const: 3.0                      # 5.7.4 (choice): [s] constant of Eq. 5.32

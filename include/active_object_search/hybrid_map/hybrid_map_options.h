@@ -28,7 +28,7 @@ struct TopologyOptions {
 /// the geometry choices of this layer.
 struct ObjectProbabilityOptions {
   double gaussian_sigma = 0.5;          ///< 5.5.5 (choice): [m] kernel G of Eq. 5.11
-  double n_v = 400.0;                   ///< 5.5.5 (choice): 2D columns in an image, Eq. 5.12
+  double n_v = 40.0;                    ///< 5.5.5 (choice): 2D columns in an image, Eq. 5.12
   double min_probability_factor = 0.5;  ///< 5.5.5: floor = this x room-type probability
   double object_prior = 0.01;           ///< 5.5.2 (choice): P(O|occ) of unobserved voxels
   double occupancy_threshold = 0.5;     ///< 5.5.1: known voxels below it are free space

@@ -72,7 +72,7 @@ class MappingOptions:
     room_type_view_range: float = param(3.5, "m", lo=0.1, section="5.5.3 (choice)")
     gaussian_sigma: float = param(0.5, "m", lo=0.01, section="5.5.5 (choice)",
                                   doc="kernel G of Eq. 5.11")
-    n_v: float = param(400.0, "cells", lo=1.0, section="5.5.5 (choice)",
+    n_v: float = param(40.0, "cells", lo=1.0, section="5.5.5 (choice)",
                        doc="cells visible in a typical dataset image, Eq. 5.12")
     min_probability_factor: float = param(0.5, "", lo=0.0, hi=1.0, section="5.5.5",
                                           doc="floor = factor * room-type probability")
@@ -181,7 +181,7 @@ class SearchOptions:
                                doc="ObjectProbabilityMap requested every 5th pose")
     border_seen_threshold: int = param(2, "", lo=1, section="5.7.4 (choice)",
                                        doc="border counter limit of Eq. 5.35")
-    v_b: float = param(1e-5, "", lo=0.0, lo_open=True, section="5.7.4 (choice)",
+    v_b: float = param(1e-4, "", lo=0.0, lo_open=True, section="5.7.4 (choice)",
                        doc="coverage weight V_B, Eq. 5.35")
     omega: float = param(0.4, "rad/s", lo=0.0, lo_open=True, section="5.7.4 (choice)",
                          doc="average rotational velocity of Eq. 5.32")

@@ -34,10 +34,11 @@ class KbStarOptions:
     """KB* (Eq. 5.12): per-cell object probability from the per-image KB."""
 
     n_v: float = param(
-        400.0, "cells", lo=1.0, section="5.5.5",
-        doc="N_v, cells visible in a typical photo of the source: a 4 m x 1 m footprint of "
-            "visible surface in 0.1 m cells, 2D-projected (the value of config/mapping.yaml "
-            "n_v; package's choice, the thesis gives none)")
+        40.0, "cells", lo=1.0, section="5.5.5",
+        doc="N_v, cells visible in a typical photo of the source: 40 candidate columns of "
+            "0.1 m, chosen so that home1's room probabilities after its exploration have "
+            "the magnitude of the thesis' table 7.1 (the value of config/mapping.yaml n_v; "
+            "package's choice, the thesis gives none; docs/parameters.md)")
 
 
 @dataclasses.dataclass(frozen=True)

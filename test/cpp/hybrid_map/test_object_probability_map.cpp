@@ -17,12 +17,12 @@ TEST(KnowledgeBase, Eq512AndTheShippedMatrices) {
   EXPECT_NEAR(hm::kbStarEntry(0.5, 2.0), 1.0 - std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(hm::kbStarEntry(0.75, 2.0), 0.5, 1e-12);
   EXPECT_DOUBLE_EQ(hm::kbStarEntry(0.3, 1.0), 0.3);
-  // data/kb/kb_star.csv was written by the Python knowledge-base builder with N_v = 400:
+  // data/kb/kb_star.csv was written by the Python knowledge-base builder with N_v = 40:
   // Eq. 5.12 here reproduces it from kb.csv to its printed precision (%.6e).
   const std::string dir = std::string(AOS_SOURCE_DIR) + "/data/kb/";
   const hm::RoomObjectMatrix kb = hm::loadRoomObjectCsv(dir + "kb.csv");
   const hm::RoomObjectMatrix shipped = hm::loadRoomObjectCsv(dir + "kb_star.csv");
-  const hm::RoomObjectMatrix mine = hm::kbStar(kb, 400.0);
+  const hm::RoomObjectMatrix mine = hm::kbStar(kb, 40.0);
   for (std::size_t i = 0; i < mine.values.size(); ++i)
     ASSERT_NEAR(mine.values[i], shipped.values[i], 1e-6 * shipped.values[i] + 1e-15) << i;
   EXPECT_THROW(hm::loadRoomObjectCsv(dir + "no_such_file.csv"), std::runtime_error);
