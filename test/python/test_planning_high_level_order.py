@@ -16,7 +16,7 @@ from active_object_search.planning.high_level.movement import movement
 from active_object_search.planning.high_level.planner import (choose_method, plan_problem,
                                                              plan_rooms)
 from active_object_search.planning.high_level.problem import OrderingProblem
-from active_object_search.planning.high_level.state import SearchState
+from active_object_search.planning.high_level.state import SearchState, TaskResult
 from active_object_search.planning.high_level.tasks import TaskType, next_task
 from active_object_search.planning.high_level.topological_map import (
     Doorway, TopologicalMap, make_room)
@@ -371,3 +371,35 @@ def test_branch_and_bound_goes_on_after_a_certain_room():
     for plan in (branch_and_bound_plan(pr), branch_and_bound_plan(pr, lower_bound=True),
                  exact_plan(pr)):
         assert plan.order == (1, 2, 3) and plan.expected_search_time == 15.0
+
+
+def test_a_room_entered_but_not_peeked_keeps_its_optimistic_attributes():
+    # run 22: room 0 (the start, P 0.71, E 136 s) and behind doorway 0 an unvisited room 1
+    # with 5.5.7's optimistic P 1, E 22 s; the robot goes to peek into it
+    door = (Doorway(0, 1, traverse_times=(-1.0,)),)
+    before = TopologicalMap(0, (make_room(0, 0.71, 150, 136, [0], [5], visited=True),
+                                make_room(1, 1.0, 30, 22, [0], [0])), door)
+    state = SearchState()
+    state.update_from_map(before)
+    choice = plan_rooms(before, movement(before), state, HighLevelPlannerOptions())
+    assert choice.plan.order == (1, 0)            # Eq. 5.30: 5 + 22 = 27 s (P 1)
+    # inside, the map measures room 1 from what the door showed: P 0.23, E 100 s, 5 s
+    # to the doorway (M between the rooms 5 s). With those, (0, 1) = 5 + 136 + 0.29 (5 +
+    # 100) = 171.45 s beats (1, 0) = 100 + 0.77 (5 + 136) = 208.57 s: the robot would
+    # turn round at the door
+    inside = TopologicalMap(1, (make_room(0, 0.71, 150, 136, [0], [5], visited=True),
+                                make_room(1, 0.23, 120, 100, [0], [5], visited=True)),
+                            door)
+    state.apply_result(next_task(choice.plan.order, before, movement(before), state, 25),
+                       TaskResult.SUCCEEDED, 2)
+    state.update_from_map(inside)
+    moves = movement(inside)
+    choice = plan_rooms(inside, moves, state, HighLevelPlannerOptions())
+    assert choice.plan.order == (1, 0) and choice.plan.expected_search_time == 22.0
+    assert next_task(choice.plan.order, inside, moves, state, 25).type == TaskType.PEEK
+    # after the peek the measured values count, and Eq. 5.30 takes the robot back
+    state.apply_result(next_task(choice.plan.order, inside, moves, state, 25),
+                       TaskResult.SUCCEEDED, 2)
+    choice = plan_rooms(inside, moves, state, HighLevelPlannerOptions())
+    assert choice.plan.order == (0, 1)
+    assert choice.plan.expected_search_time == pytest.approx(5 + 136 + 0.29 * 105)

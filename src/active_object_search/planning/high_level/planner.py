@@ -14,7 +14,7 @@ from active_object_search.planning.high_level.greedy import greedy_plan
 from active_object_search.planning.high_level.movement import Movement
 from active_object_search.planning.high_level.problem import OrderingProblem, Plan
 from active_object_search.planning.high_level.state import SearchState
-from active_object_search.planning.high_level.topological_map import TopologicalMap, attributes
+from active_object_search.planning.high_level.topological_map import TopologicalMap
 
 METHODS = {"greedy": greedy_plan, "branch_and_bound": branch_and_bound_plan,
            "exact": exact_plan}
@@ -56,8 +56,9 @@ class RoomChoice:
 
 def plan_rooms(topo: TopologicalMap, movement: Movement, state: SearchState,
                options: HighLevelPlannerOptions) -> RoomChoice:
-    """Eq. 5.29 over the rooms not searched yet that the robot can reach."""
-    p, t, e = attributes(topo)
+    """Eq. 5.29 over the rooms not searched yet that the robot can reach (attributes:
+    :meth:`SearchState.planning_attributes`)."""
+    p, t, e = state.planning_attributes(topo)
     start = state.current_room
     todo = state.unsearched()
     reachable = tuple(r for r in todo if np.isfinite(movement.times[start, r]))

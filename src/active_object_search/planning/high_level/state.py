@@ -7,7 +7,8 @@ import itertools
 from typing import Dict, List, Optional, Sequence, Set, Tuple
 
 from active_object_search.planning.high_level.tasks import Task, TaskType
-from active_object_search.planning.high_level.topological_map import TopologicalMap
+from active_object_search.planning.high_level.topological_map import (TopologicalMap,
+                                                                      attributes)
 
 
 class TaskResult:
@@ -31,7 +32,9 @@ class SearchState:
     mapping node's ``RoomMsg.visited`` of the last answer (the robot has been inside),
     used to follow room ids that a loop closure shifted (:meth:`update_from_map`);
     ``realigned`` counts the answers after which the ids had to be followed or the state
-    restarted."""
+    restarted. ``unpeeked``: the (P_r, T_r, E_r) the map last gave each room while it was
+    unvisited there (5.5.7's optimistic values); :meth:`planning_attributes` keeps them for
+    a room the robot has entered but not had its first look at yet."""
     current_room: int = 0
     visited: List[bool] = dataclasses.field(default_factory=list)
     explored: List[bool] = dataclasses.field(default_factory=list)
@@ -41,6 +44,7 @@ class SearchState:
     given_up: List[str] = dataclasses.field(default_factory=list)
     map_visited: List[bool] = dataclasses.field(default_factory=list)
     realigned: int = 0
+    unpeeked: Dict[int, Tuple[float, float, float]] = dataclasses.field(default_factory=dict)
 
     @property
     def n_rooms(self) -> int:
@@ -77,11 +81,14 @@ class SearchState:
             self.blocked, self.aborts = set(), {}
             if kept is None:
                 self.visited, self.explored, self.searched = [], [], []
+                self.unpeeked = {}
                 first = True
             else:
                 self.visited = [self.visited[i] for i in kept]
                 self.explored = [self.explored[i] for i in kept]
                 self.searched = [self.searched[i] for i in kept]
+                self.unpeeked = {new: self.unpeeked[old] for new, old in enumerate(kept)
+                                 if old in self.unpeeked}
         for room in topo.rooms[self.n_rooms:]:
             self.visited.append(bool(room.visited)
                                 or (first and room.id == topo.current_room))
@@ -90,8 +97,25 @@ class SearchState:
         for room in topo.rooms:
             if room.explored:
                 self.explored[room.id] = True  # the mapping node saw exploration finish
+            if not room.visited:
+                self.unpeeked[room.id] = (room.object_probability, room.search_time,
+                                          room.expected_search_time)
         self.map_visited = flags
         self.current_room = topo.current_room
+
+    def planning_attributes(self, topo: TopologicalMap
+                            ) -> Tuple[List[float], List[float], List[float]]:
+        """(P_r(o), T_r, E_r(o)) of every room for Eq. 5.29. A room the robot has entered
+        (the map has switched to it and measures it from what the door showed) but not
+        yet had its first look at keeps the optimistic values it had while unvisited:
+        5.5.7 sets them "to encourage the robot to peek into rooms", and without them the
+        plan turned the robot round at the door, before the peek listing 6.19 generates,
+        to come back later for it (runs 21 and 22)."""
+        p, t, e = attributes(topo)
+        for r in range(min(self.n_rooms, len(p))):
+            if not self.visited[r] and topo.rooms[r].visited and r in self.unpeeked:
+                p[r], t[r], e[r] = self.unpeeked[r]
+        return p, t, e
 
     def apply_result(self, task: Task, result: int, max_task_aborts: int) -> None:
         """Thesis 6.6.2. SUCCEEDED: a move enters ``task.target_room``, a peek makes the
