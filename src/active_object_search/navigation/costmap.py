@@ -222,6 +222,7 @@ class Costmap:
                 options.map_obstacle_margin + 1e-9
         self.obstacles = ObstacleLayer(grid, options, near)
         self._combined: Optional[np.ndarray] = None
+        self._map_points: Optional[np.ndarray] = None   # map_points_near's cache
         self.version = 0
 
     def invalidate(self) -> None:
@@ -231,7 +232,7 @@ class Costmap:
     def map_points_near(self, xy, radius: float) -> np.ndarray:
         """(N, 2) world centres of the map's obstacle cells within ``radius`` (a square
         window) of ``xy``."""
-        if not hasattr(self, "_map_points"):
+        if self._map_points is None:
             rows, cols = np.nonzero(self.static == LETHAL)
             self._map_points = self.grid.cell_to_world(np.stack([rows, cols], axis=1)) \
                 if rows.size else np.zeros((0, 2))
