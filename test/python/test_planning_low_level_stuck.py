@@ -15,7 +15,7 @@ def test_standing_robot_is_stuck_after_the_timeout_only():
 
 
 def test_motion_or_a_turn_rearms_it_and_small_jitter_does_not():
-    w = StuckWatchdog(20.0, distance=0.1, angle=0.2)
+    w = StuckWatchdog(20.0, 0.0, distance=0.1, angle=0.2)
     w.reset(0.0, Pose2D(0.0, 0.0, 0.0))
     w.update(15.0, Pose2D(0.09, 0.0, 0.19))     # 0.09 m, 0.19 rad: below both
     assert w.stuck(20.5)
@@ -28,8 +28,7 @@ def test_motion_or_a_turn_rearms_it_and_small_jitter_does_not():
 
 
 def test_no_pose_keeps_counting_and_the_first_pose_becomes_the_reference():
-    w = StuckWatchdog(5.0)
-    w.reset(0.0)
+    w = StuckWatchdog(5.0, now=0.0)
     w.update(3.0, None)
     assert w.stuck(5.5)                 # no pose since the reset: still counting
     w.update(6.0, Pose2D(1.0, 1.0, 0.0))

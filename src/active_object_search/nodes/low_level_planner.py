@@ -364,8 +364,7 @@ class LowLevelPlanner:
         seq = -1
         switched_at = start
         rematch = False
-        watchdog = StuckWatchdog(self.opts.stuck_timeout)
-        watchdog.reset(rospy.Time.now().to_sec())
+        watchdog = StuckWatchdog(self.opts.stuck_timeout, rospy.Time.now().to_sec())
         with self.lock:
             self.transitions.clear()
         while True:
@@ -489,8 +488,7 @@ class LowLevelPlanner:
         sent = None
         seq = -1
         failures = 0
-        watchdog = StuckWatchdog(self.opts.stuck_timeout)
-        watchdog.reset(rospy.Time.now().to_sec())
+        watchdog = StuckWatchdog(self.opts.stuck_timeout, rospy.Time.now().to_sec())
         while True:
             found = self.found_since(start, goal.target_obj)
             if found is not None:
@@ -642,8 +640,7 @@ class LowLevelPlanner:
         sent = None
         reached_at = None
         failures, calcs = 0, 0
-        watchdog = StuckWatchdog(self.opts.stuck_timeout)
-        watchdog.reset(rospy.Time.now().to_sec())
+        watchdog = StuckWatchdog(self.opts.stuck_timeout, rospy.Time.now().to_sec())
         need_pose = True
         view_wait = 2.0 / self.robot_opts.camera_rate * 5
         while True:

@@ -3,7 +3,7 @@ method chosen by the options, with the fallback past a room count (thesis 5.6.1,
 from __future__ import annotations
 
 import dataclasses
-from typing import Optional, Tuple
+from typing import Tuple
 
 import numpy as np
 
@@ -44,12 +44,10 @@ class RoomChoice:
     problem it solves (the rooms' P_r(o) and E_r(o), for the status line)."""
     plan: Plan
     unreachable: Tuple[int, ...]
-    problem: Optional[OrderingProblem] = None
+    problem: OrderingProblem
 
     def attributes_text(self) -> str:
         """'room:P_r/E_r' of each room still to search ("0:0.031/412s 2:4e-04/95s")."""
-        if self.problem is None:
-            return "-"
         pr = self.problem
         return " ".join("%d:%.2g/%.0fs" % (r, pr.p[r], pr.e[r]) for r in pr.rooms) or "-"
 

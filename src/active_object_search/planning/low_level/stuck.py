@@ -10,9 +10,11 @@ from active_object_search.core.geometry import Pose2D, wrap_angle
 
 
 class StuckWatchdog:
-    def __init__(self, timeout: float, distance: float = 0.1, angle: float = 0.2) -> None:
+    def __init__(self, timeout: float, now: float = 0.0, distance: float = 0.1,
+                 angle: float = 0.2) -> None:
+        """Counting from ``now`` with no reference pose yet (the first pose becomes it)."""
         self.timeout, self.distance, self.angle = float(timeout), float(distance), float(angle)
-        self._since = 0.0
+        self._since = float(now)
         self._ref: Optional[Pose2D] = None
 
     def reset(self, now: float, pose: Optional[Pose2D] = None) -> None:
