@@ -182,6 +182,33 @@ def test_aborted_tasks_change_nothing_until_given_up():
     assert st.searched[0]
 
 
+def test_a_doorway_given_up_is_tried_again_after_another_task_succeeds():
+    # run 23: the doorway back into the room still to search failed twice, was given up,
+    # and the search ended without that room although the robot went on elsewhere
+    topo = chain_map()
+    st = SearchState()
+    st.update_from_map(topo)
+    move = Task(TaskType.MOVE_THROUGH_DOORWAY, 1, 0, pose(10), 0)
+    other = Task(TaskType.MOVE_THROUGH_DOORWAY, 2, 0, pose(10), 1)
+    st.apply_result(move, TaskResult.ABORTED, 2)
+    st.apply_result(other, TaskResult.ABORTED, 2)
+    st.apply_result(move, TaskResult.ABORTED, 2)
+    assert st.blocked == {0} and st.given_up == ["doorway 0 into room 1"]
+    search = Task(TaskType.SEARCH, 0, 0)
+    st.apply_result(search, TaskResult.ABORTED, 2)   # a failure elsewhere changes nothing
+    assert st.blocked == {0}
+    assert not movement(topo, st.blocked).reachable(0, 1)
+    st.apply_result(search, TaskResult.SUCCEEDED, 2)
+    # both doorways get their two tries again; the search's own failure still counts
+    assert st.blocked == set() and st.given_up == []
+    assert st.aborts == {search.key: 1}
+    assert movement(topo, st.blocked).reachable(0, 1)
+    st.apply_result(move, TaskResult.ABORTED, 2)
+    assert st.blocked == set()                       # one failure of two: not yet
+    st.apply_result(move, TaskResult.ABORTED, 2)
+    assert st.blocked == {0}
+
+
 def test_new_rooms_join_and_a_new_search_keeps_visits():
     small = TopologicalMap(0, (make_room(0, 0.3, 100, 80),), ())
     st = SearchState()

@@ -27,7 +27,7 @@ class SearchState:
     ``visited[r]``: the robot has had a first look at room r (a PEEK, an exploration or
     a search there, or it started there). ``explored[r]``, ``searched[r]``: as in the
     thesis. ``blocked``: doorways the low-level planner failed to pass
-    ``max_task_aborts`` times in this search; ``aborts`` counts failures per task;
+    ``max_task_aborts`` times since the last task that succeeded; ``aborts`` counts failures per task;
     ``given_up``: what was given up, for the result message. ``map_visited``: the
     mapping node's ``RoomMsg.visited`` of the last answer (the robot has been inside),
     used to follow room ids that a loop closure shifted (:meth:`update_from_map`);
@@ -121,11 +121,12 @@ class SearchState:
         """Thesis 6.6.2. SUCCEEDED: a move enters ``task.target_room``, a peek makes the
         room visited, an exploration explored, a search searched. ABORTED: the state is
         unchanged, but after ``max_task_aborts`` failures of the same task it is given up
-        (a doorway is blocked for this search, a room counts as peeked, explored or
-        searched) so that replanning cannot send it forever. OBJECT_FOUND and
+        (a doorway is blocked until another task succeeds, a room counts as peeked,
+        explored or searched) so that replanning cannot send it forever. OBJECT_FOUND and
         NEW_DOORWAY_FOUND change nothing (the search ends / the new map is read)."""
         room = task.target_room
         if result == TaskResult.SUCCEEDED:
+            self._retry_doorways()
             if task.type == TaskType.MOVE_THROUGH_DOORWAY:
                 self.current_room = room
             elif task.type == TaskType.PEEK:
@@ -153,6 +154,24 @@ class SearchState:
                 self.given_up.append("search of room %d" % room)
         elif result not in (TaskResult.OBJECT_FOUND, TaskResult.NEW_DOORWAY_FOUND):
             raise ValueError("unknown HighLevelTask result number %r" % result)
+
+    def _retry_doorways(self) -> None:
+        """A task has succeeded: the robot stands somewhere else and the maps have
+        grown since a doorway failed, so doorways given up get their ``max_task_aborts``
+        tries again (package choice; the thesis retries an aborted task for ever, 6.6.2).
+        A doorway that failed ``max_task_aborts`` times with nothing succeeding in
+        between stays blocked, so the search still ends. Before, a doorway back into the
+        room still to be searched, which had failed twice while a navigation mark stood
+        in it, ended the search with that room unsearched (run 23)."""
+        if not self.blocked and not any(k[0] == TaskType.MOVE_THROUGH_DOORWAY
+                                        for k in self.aborts):
+            return
+        self.aborts = {k: n for k, n in self.aborts.items()
+                       if k[0] != TaskType.MOVE_THROUGH_DOORWAY}
+        retried = {"doorway %d into" % d for d in self.blocked}
+        self.given_up = [g for g in self.given_up
+                         if not any(g.startswith(r + " ") for r in retried)]
+        self.blocked = set()
 
     def unsearched(self) -> List[int]:
         return [r for r in range(self.n_rooms) if not self.searched[r]]
