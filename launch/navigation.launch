@@ -10,11 +10,14 @@
   <arg name="max_vel_theta" default="0.5"/>
   <!-- trace: log each change of the controller's state with the pose (tracing a goal) -->
   <arg name="trace" default="$(optenv AOS_NAV_TRACE false)"/>
+  <!-- debug_dir: when set, one npz per recovery start (map, obstacle layers, pose, goal) -->
+  <arg name="debug_dir" default=""/>
   <node pkg="active_object_search" type="move_base_server" name="move_base" output="screen">
     <param name="config" value="$(arg config)"/>
     <param name="robot_base_frame" value="$(arg robot_base_frame)"/>
     <param name="max_vel_theta" value="$(arg max_vel_theta)"/>
     <param name="trace" value="$(arg trace)"/>
+    <param name="debug_dir" value="$(arg debug_dir)"/>
     <remap from="map" to="$(arg map_topic)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
     <remap from="scan_costmap" to="$(arg scan_costmap_topic)"/>

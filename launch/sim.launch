@@ -16,6 +16,8 @@
        doors: false leaves the doorway detection out of perception (uninformed baseline);
        vision: false leaves the vision node out of perception (nav_benchmark: the camera
        costmap without the detector's CPU load). -->
+  <!-- nav_debug_dir: when set, the navigation server dumps each recovery start there -->
+  <arg name="nav_debug_dir" default=""/>
   <arg name="world" default="home"/>
   <arg name="start" default="1"/>
   <arg name="rate_factor" default="1.0"/>
@@ -45,7 +47,9 @@
     <param name="config" value="$(arg config)"/>
   </node>
 
-  <include if="$(arg nav)" file="$(find active_object_search)/launch/navigation.launch"/>
+  <include if="$(arg nav)" file="$(find active_object_search)/launch/navigation.launch">
+    <arg name="debug_dir" value="$(arg nav_debug_dir)"/>
+  </include>
   <include if="$(arg perception)" file="$(find active_object_search)/launch/perception.launch">
     <arg name="backend" value="sim"/>
     <arg name="seed" value="$(arg seed)"/>

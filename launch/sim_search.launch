@@ -11,7 +11,8 @@
          rate_factor: simulated seconds per wall second (0 = as fast as it runs)
          seed: seeds the simulator's noise, the vision backend and the particle filter
          debug_dir: when set, the low-level planner writes one npz per view-pose
-                    decision there (docs/low_level_planner.md, "Reading a search")
+                    decision there (docs/low_level_planner.md, "Reading a search") and
+                    the navigation server one npz per recovery start
          headless: true keeps the simulator's optional debug output off (no GUI exists;
                    the flag is kept for scripts written against other simulators) -->
   <arg name="world" default="home"/>
@@ -31,6 +32,7 @@
     <arg name="perception" value="true"/>
     <arg name="doors" value="$(eval strategy == 'intelligent')"/>
     <arg name="mapping" value="true"/>
+    <arg name="nav_debug_dir" value="$(arg debug_dir)"/>
   </include>
 
   <node pkg="active_object_search" type="high_level_planner" name="high_level_planner"

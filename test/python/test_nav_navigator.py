@@ -136,6 +136,19 @@ def test_a_map_every_second_does_not_count_as_progress():
     assert nav.recoveries_run == ["clear", "rotate", "backup"]
 
 
+def test_each_recovery_start_is_reported_with_its_reason():
+    # move_base_server's ~debug_dir dumps the costmap at each call (tracing a failed goal)
+    nav = make_nav()
+    calls = []
+    nav.on_recovery = lambda pose, why, name: calls.append((why, name, round(pose.x, 1)))
+    y = np.arange(1.55, 2.46, 0.02)
+    block = np.stack([np.full_like(y, 3.05), y], axis=1)
+    step, _, _, _ = run(nav, Pose2D(1.0, 2.0, 0.0), Pose2D(5.0, 2.0, 0.0), obstacles=block)
+    assert step.outcome == Outcome.ABORTED
+    assert [c[1] for c in calls] == nav.recoveries_run == ["clear", "rotate", "backup"]
+    assert all(c[0] for c in calls)
+
+
 def test_the_map_cells_near_the_robot_go_to_the_stopping_check():
     nav = make_nav()
     # radius 0.4 (0.4 / 0.5 + 0.1) + 0.18 + 0.03 + 0.05 = 0.62 m around (2.5, 2.0): the

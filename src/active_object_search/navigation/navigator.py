@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 import math
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -128,6 +128,9 @@ class Navigator:
         self._scan_points: Optional[np.ndarray] = None
         self._camera_points: Tuple[Any, np.ndarray] = (None, np.zeros((0, 2)))
         self._scan_time = -math.inf
+        # called as on_recovery(pose, why, behaviour) when a recovery starts (tracing a
+        # failed goal: move_base_server's ~debug_dir dumps the costmap layers)
+        self.on_recovery: Optional[Callable[[Pose2D, str, str], None]] = None
         self._reset_goal_state(0.0)
 
     # ----------------------------------------------------------------- inputs
@@ -371,6 +374,8 @@ class Navigator:
         self.recoveries_run.append(self._recovery.name)
         self._recovery.start(pose)
         self._recovery_why = why
+        if self.on_recovery is not None:
+            self.on_recovery(pose, why, self._recovery.name)
         return None
 
     def _recent_obstacles(self, now: float) -> Optional[np.ndarray]:

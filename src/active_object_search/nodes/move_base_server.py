@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import collections
 import math
+import os
 import threading
 from typing import Optional
 
@@ -37,7 +38,8 @@ from active_object_search.navigation.navigator import (NavigationOptions, Naviga
 from active_object_search.navigation.scan import camera_beams, scan_endpoints
 from active_object_search.nodes.diagnostics import DropCounter
 
-_FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance", "trace"}
+_FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance", "trace",
+              "debug_dir"}
 
 
 def pose_msg_to_2d(pose) -> Pose2D:
@@ -103,6 +105,12 @@ class MoveBaseServer:
         self.last_costmap_pub = rospy.Time(0)
         self.last_state = ""
         self.trace = bool(rospy.get_param("~trace", False))
+        # ~debug_dir: one npz per recovery start (map, obstacle layers, pose, goal, why)
+        self.debug_dir = str(rospy.get_param("~debug_dir", ""))
+        self.dumps = 0
+        if self.debug_dir:
+            os.makedirs(self.debug_dir, exist_ok=True)
+            self.nav.on_recovery = self._dump_recovery
         self.goal_pub = rospy.Publisher("move_base/goal", MoveBaseActionGoal, queue_size=1)
 
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction,
@@ -124,6 +132,27 @@ class MoveBaseServer:
                       self.options.controller.max_vel_theta)
 
     # --------------------------------------------------------------- helpers
+    def _dump_recovery(self, pose: Pose2D, why: str, behaviour: str) -> None:
+        """~debug_dir: what the navigator saw when a recovery started (tracing a goal
+        that fails; read with numpy.load)."""
+        cm, goal = self.nav.costmap, self.nav.goal
+        if cm is None:
+            return
+        self.dumps += 1
+        path = os.path.join(self.debug_dir, "recovery_%04d.npz" % self.dumps)
+        o = cm.grid.origin
+        try:
+            np.savez_compressed(
+                path, map=cm.grid.data.astype(np.int8), resolution=cm.grid.resolution,
+                origin=np.array([o.x, o.y, o.theta]), lidar=cm.obstacles.lidar,
+                camera=cm.obstacles.camera, pose=np.array([pose.x, pose.y, pose.theta]),
+                goal=np.array([goal.x, goal.y, goal.theta]) if goal is not None
+                else np.full(3, np.nan),
+                plan=self.nav.plan if self.nav.plan is not None else np.zeros((0, 2)),
+                time=rospy.Time.now().to_sec(), why=why, behaviour=behaviour)
+        except OSError as err:
+            rospy.logwarn_throttle(10.0, "move_base_server: cannot write %s: %s", path, err)
+
     def _lookup(self, target: str, source: str, stamp, timeout: float = 0.1) -> Pose2D:
         tf = self.tf_buffer.lookup_transform(target, source, stamp, rospy.Duration(timeout))
         return transform_to_2d(tf)
