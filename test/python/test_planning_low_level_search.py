@@ -240,6 +240,29 @@ def test_listing_6_23_collapse_skips_voxels_seen_often_enough():
     assert 1 - np.prod(1 - cells[:, 2:]) == pytest.approx(0.4)
 
 
+def test_collapse_skips_what_lies_under_a_seen_surface():
+    # one column of three candidates (centres 0.05, 0.15, 0.25 m, 0.3 each): a counter's
+    # inside under its top; 1 - 0.7^3 = 0.657 while nothing is seen
+    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (1, 1, 3), [0.3, 0.3, 0.3])
+
+    def seen_at(z, times=2):
+        own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+        for _ in range(times):
+            own.integrate(np.array([[0.05, 0.05, z]]), np.array([0.0]))
+        return P2.collapse(grid3, own, threshold=2)[0, 0]
+
+    assert seen_at(0.15, times=0) == pytest.approx(1 - 0.7 ** 3)
+    # the middle voxel seen: it and the one under it are done, the top one is not
+    assert seen_at(0.15) == pytest.approx(0.3)
+    # the free voxel just above the top candidate (a surface at a voxel boundary puts its
+    # samples there): the whole column is done
+    assert seen_at(0.35) == pytest.approx(0.0)
+    # two voxels above the top (a wall cabinet over the counter) says nothing of it
+    assert seen_at(0.45) == pytest.approx(1 - 0.7 ** 3)
+    # seen once of two: not yet
+    assert seen_at(0.35, times=1) == pytest.approx(1 - 0.7 ** 3)
+
+
 def test_uninformed_uniform_probability_on_occupied_cells():
     d = np.zeros((4, 4), np.int16)
     d[0, :] = 100

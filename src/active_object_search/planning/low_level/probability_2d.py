@@ -4,7 +4,8 @@ and the uninformed baseline's uniform map (7.3.1).
 Informed: the mapping node's 3D Object-Probability-Map (``ObjectProbabilityMap`` service)
 is collapsed over z, skipping voxels the search's *own* 3D map updated at least
 ``threshold`` times (listing 6.23; the service's ``update_counts`` are not used, so cells
-seen during exploration still count as unseen when the search starts), then sampled into
+seen during exploration still count as unseen when the search starts) and the voxels
+under such a seen voxel (:func:`collapse`), then sampled into
 the navigation map's cells. A service column of edge ``r`` covers ``(r / res)^2``
 navigation cells; each gets ``1 - (1 - P)^((res / r)^2)``, so the product of Eq. 5.33 over
 the cells of one column gives the column's probability back.
@@ -45,9 +46,40 @@ class ProbabilityGrid3D:
             raise ValueError("ObjectProbabilityMap: non-finite probabilities")
 
 
+def seen_heights(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
+                 top: np.ndarray) -> np.ndarray:
+    """(size_x * size_y,) per service column: the highest centre of an own voxel seen
+    ``threshold`` times that lies in the column no higher than one voxel above the
+    column's highest candidate (``top``: its centre z, -inf without candidates); -inf
+    where there is none."""
+    sx, sy, _ = grid3.size
+    out = np.full(sx * sy, -np.inf)
+    seen = own.counts >= threshold
+    if not np.any(seen):
+        return out
+    c = own.centres()[seen]
+    ij = np.floor((c[:, :2] - grid3.origin[:2]) / grid3.resolution).astype(np.int64)
+    ok = (ij[:, 0] >= 0) & (ij[:, 0] < sx) & (ij[:, 1] >= 0) & (ij[:, 1] < sy)
+    col = ij[ok, 1] * sx + ij[ok, 0]
+    z = c[ok, 2]
+    below = z <= top[col] + 1.5 * grid3.resolution
+    np.maximum.at(out, col[below], z[below])
+    return out
+
+
 def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int) -> np.ndarray:
-    """Listing 6.23 on the service grid: (size_y, size_x) 1 - prod_z (1 - P) over voxels
-    the search's own map updated fewer than ``threshold`` times."""
+    """Listing 6.23 on the service grid: (size_y, size_x) 1 - prod_z (1 - P) over the
+    voxels the search has not seen yet.
+
+    The listing skips voxels the search's own map updated ``threshold`` times. This
+    package also skips a voxel that has such a seen voxel above it in its column, up to
+    one voxel above the column's highest candidate (choice): the camera looks down on a
+    surface, so once the surface is seen, what lies under it (a counter's or a cabinet's
+    inside, unknown voxels the mapping node counts as candidates, 5.5.5) can never be
+    seen, and a surface at a voxel boundary (a 0.9 m counter on 0.1 m voxels) puts its
+    samples into the free voxel above the candidate. Without it the kitchen counters
+    kept 0.0155 of probability per 0.5 m after every view of them and the search went
+    back to them for 500 s (run 24); the uninformed map's seen test is per column too."""
     sx, sy, sz = grid3.size
     p = np.clip(grid3.data, 0.0, 1.0)
     nz = np.nonzero(p > 0.0)[0]
@@ -55,7 +87,10 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int) -> 
     j, i = rest // sx, rest % sx
     centres = grid3.origin + (np.stack([i, j, k], axis=1) + 0.5) * grid3.resolution
     counts = own.counts_at(voxel_keys(centres, own.resolution))
-    keep = counts < threshold
+    top = np.full(sx * sy, -np.inf)
+    np.maximum.at(top, rest, centres[:, 2])
+    hidden = centres[:, 2] <= seen_heights(grid3, own, threshold, top)[rest] + 1e-9
+    keep = (counts < threshold) & ~hidden
     log_miss = np.zeros(sx * sy)
     with np.errstate(divide="ignore"):
         np.add.at(log_miss, rest[keep], np.log1p(-p[nz][keep]))
