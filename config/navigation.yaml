@@ -60,3 +60,4 @@ recovery:
   backup_speed: 0.1                 # m/s (choice)
   recovery_behaviors: [clear, rotate, backup]   # order tried (move_base-like; choice)
   conservative_reset_dist: 3.0      # m, move_base default: clear keeps obstacles within half of it
+  clear_camera_marks: false         # clear also forgets the near camera marks (sim.launch: true with the mapping node's /map)

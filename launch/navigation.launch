@@ -12,12 +12,16 @@
   <arg name="trace" default="$(optenv AOS_NAV_TRACE false)"/>
   <!-- debug_dir: when set, one npz per recovery start (map, obstacle layers, pose, goal) -->
   <arg name="debug_dir" default=""/>
+  <!-- clear_camera_marks: the clear recovery also forgets the camera's near marks (for a
+       /map that carries what the camera sees below the robot, the mapping node's) -->
+  <arg name="clear_camera_marks" default="false"/>
   <node pkg="active_object_search" type="move_base_server" name="move_base" output="screen">
     <param name="config" value="$(arg config)"/>
     <param name="robot_base_frame" value="$(arg robot_base_frame)"/>
     <param name="max_vel_theta" value="$(arg max_vel_theta)"/>
     <param name="trace" value="$(arg trace)"/>
     <param name="debug_dir" value="$(arg debug_dir)"/>
+    <param name="clear_camera_marks" value="$(arg clear_camera_marks)"/>
     <remap from="map" to="$(arg map_topic)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
     <remap from="scan_costmap" to="$(arg scan_costmap_topic)"/>

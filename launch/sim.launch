@@ -49,6 +49,7 @@
 
   <include if="$(arg nav)" file="$(find active_object_search)/launch/navigation.launch">
     <arg name="debug_dir" value="$(arg nav_debug_dir)"/>
+    <arg name="clear_camera_marks" value="$(arg mapping)"/>
   </include>
   <include if="$(arg perception)" file="$(find active_object_search)/launch/perception.launch">
     <arg name="backend" value="sim"/>

@@ -149,6 +149,29 @@ def test_each_recovery_start_is_reported_with_its_reason():
     assert all(c[0] for c in calls)
 
 
+@pytest.mark.parametrize("clear_camera", [False, True])
+def test_the_clear_recovery_forgets_near_camera_marks_only_when_told(clear_camera):
+    # run 24: a stale camera blob 0.3 m from the robot held a goal beside it: the camera
+    # cannot clear what is nearer than camera_clear_min_range (1.5 m), and the clear
+    # recovery kept everything within 1.5 m, so every recovery ran and the goal aborted
+    opts = from_dict(NavigationOptions, {
+        "server": {"planner_patience": 1.0, "controller_patience": 1.0},
+        "recovery": {"clear_camera_marks": clear_camera}})
+    nav = Navigator(opts)
+    nav.set_map(two_rooms())
+    layer = nav.costmap.obstacles
+    layer.camera[32:48, 60:62] = True          # the doorway, 0.5 m ahead of the robot
+    nav.costmap.invalidate()
+    step, pose, _, _ = run(nav, Pose2D(2.5, 2.0, 0.0), Pose2D(3.6, 2.0, 0.0))
+    if clear_camera:
+        assert step.outcome == Outcome.SUCCEEDED and nav.recoveries_run == ["clear"]
+        assert math.hypot(pose.x - 3.6, pose.y - 2.0) <= 0.1
+    else:
+        assert step.outcome == Outcome.ABORTED
+        assert nav.recoveries_run == ["clear", "rotate", "backup"]
+        assert nav.costmap.obstacles.camera[32:48, 60:62].all()
+
+
 def test_the_map_cells_near_the_robot_go_to_the_stopping_check():
     nav = make_nav()
     # radius 0.4 (0.4 / 0.5 + 0.1) + 0.18 + 0.03 + 0.05 = 0.62 m around (2.5, 2.0): the

@@ -135,17 +135,20 @@ class ObstacleLayer:
         self.lidar = other.lidar & ~self.near_map
         self.camera = other.camera & ~self.near_map
 
-    def clear(self, keep_within: Optional[float] = None, centre=None) -> None:
-        """Forget obstacles (all, or those farther than ``keep_within`` from ``centre``)."""
-        for layer in (self.lidar, self.camera):
-            if keep_within is None or centre is None:
+    def clear(self, keep_within: Optional[float] = None, centre=None,
+              all_camera: bool = False) -> None:
+        """Forget obstacles (all, or those farther than ``keep_within`` from ``centre``;
+        with ``all_camera`` every camera mark, near ones included)."""
+        for layer, keep in ((self.lidar, keep_within),
+                            (self.camera, None if all_camera else keep_within)):
+            if keep is None or centre is None:
                 layer[:] = False
                 continue
             rows, cols = np.nonzero(layer)
             if rows.size == 0:
                 continue
             xy = self.grid.cell_to_world(np.stack([rows, cols], axis=1))
-            far = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1]) > keep_within
+            far = np.hypot(xy[:, 0] - centre[0], xy[:, 1] - centre[1]) > keep
             layer[rows[far], cols[far]] = False
 
     def update(self, sensor_xy, endpoints: np.ndarray, hit: np.ndarray,
@@ -259,8 +262,9 @@ class Costmap:
         self.obstacles.update(sensor_xy, endpoints, hit, camera, sensor_yaw)
         self.invalidate()
 
-    def clear_obstacles(self, keep_within: Optional[float] = None, centre=None) -> None:
-        self.obstacles.clear(keep_within, centre)
+    def clear_obstacles(self, keep_within: Optional[float] = None, centre=None,
+                        all_camera: bool = False) -> None:
+        self.obstacles.clear(keep_within, centre, all_camera)
         self.invalidate()
 
     def cost_at(self, xy: np.ndarray, with_obstacles: bool = True) -> np.ndarray:

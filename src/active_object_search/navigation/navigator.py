@@ -326,9 +326,10 @@ class Navigator:
         co = self.options.controller
         if name == "clear":
             assert self.costmap is not None
-            cm, keep = self.costmap, self.options.recovery.conservative_reset_dist / 2.0
+            ro = self.options.recovery
+            cm, keep = self.costmap, ro.conservative_reset_dist / 2.0
             return ClearRecovery(lambda: cm.clear_obstacles(
-                keep, (self._recovery_pose.x, self._recovery_pose.y)))
+                keep, (self._recovery_pose.x, self._recovery_pose.y), ro.clear_camera_marks))
         if name == "rotate":
             return RotateRecovery(co.max_vel_theta, co.acc_lim_theta, co.acc_lim_x)
         if name == "backup":

@@ -31,6 +31,13 @@ class RecoveryOptions:
                                            "the obstacles within half of this of the "
                                            "robot (what the camera saw of a desk beside "
                                            "it is not forgotten)")
+    clear_camera_marks: bool = param(False, doc="the clear behaviour also forgets every "
+                                     "camera mark, near ones included: for a map that "
+                                     "carries what the camera sees below the robot's "
+                                     "height (the mapping node's /map, 5.5.1), where a "
+                                     "stale mark nearer than camera_clear_min_range "
+                                     "could never be cleared by looking and held a goal "
+                                     "next to it until the goal was aborted")
 
 
 class RecoveryBehavior:
