@@ -53,7 +53,7 @@ struct OccupancyVoxel {
   std::uint32_t index = 0;  ///< VoxelGridGeometry::index
   float p_occ = 0.5f;       ///< P(occ_c | I, x), thesis 5.5.1
   bool ground = false;      ///< observed only by ground points (cleared, never an obstacle)
-  std::uint16_t updates = 0;  ///< times 3D mapping updated the voxel (listing 6.23 test)
+  std::uint16_t updates = 0;  ///< not counted (always 0): the search keeps its own counts (listing 6.23)
 };
 
 /// One voxel of the Object-Map of one class whose value differs from the prior.
