@@ -77,9 +77,11 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int) -> 
     surface, so once the surface is seen, what lies under it (a counter's or a cabinet's
     inside, unknown voxels the mapping node counts as candidates, 5.5.5) can never be
     seen, and a surface at a voxel boundary (a 0.9 m counter on 0.1 m voxels) puts its
-    samples into the free voxel above the candidate. Without it the kitchen counters
-    kept 0.0155 of probability per 0.5 m after every view of them and the search went
-    back to them for 500 s (run 24); the uninformed map's seen test is per column too."""
+    samples into the free voxel above the candidate (run 24: the counters' ten voxels a
+    column had no evidence at all, and 0.0155 of probability per 0.5 m block stayed on
+    them from the first view to the last). It only acts once the top is seen
+    ``threshold`` times (run 25 still viewed the counters for 240 s); the uninformed
+    map's seen test is per column too."""
     sx, sy, sz = grid3.size
     p = np.clip(grid3.data, 0.0, 1.0)
     nz = np.nonzero(p > 0.0)[0]
