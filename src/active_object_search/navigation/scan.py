@@ -33,12 +33,17 @@ def camera_beams(costmap_ranges, costmap_angle_min: float, raw_ranges, raw_angle
     """Which beams of a ``/scan_costmap`` message the camera shortened (thesis 6.2: each
     beam is min(LIDAR echo, first camera obstacle) over the LIDAR's beams, trimmed at
     both ends): True where the beam differs from the LIDAR scan it was made from, at the
-    same angle, by more than ``tolerance`` (m). Beams outside the raw scan are False."""
+    same angle, by more than ``tolerance`` (m). Beams outside the raw scan are False, so
+    are all beams when the two scans' angles do not line up to a finite beam offset (NaN,
+    inf or a zero increment)."""
     cm = np.asarray(costmap_ranges, dtype=float).reshape(-1)
     raw = np.asarray(raw_ranges, dtype=float).reshape(-1)
     if angle_increment == 0.0:
         return np.zeros(cm.size, dtype=bool)
-    offset = int(round((costmap_angle_min - raw_angle_min) / angle_increment))
+    shift = (costmap_angle_min - raw_angle_min) / angle_increment
+    if not abs(shift) <= cm.size + raw.size:     # NaN, inf, or no beam in common
+        return np.zeros(cm.size, dtype=bool)
+    offset = int(round(shift))
     idx = offset + np.arange(cm.size)
     inside = (idx >= 0) & (idx < raw.size)
     out = np.zeros(cm.size, dtype=bool)

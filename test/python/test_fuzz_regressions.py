@@ -1,0 +1,19 @@
+"""Plain regression tests of the bugs the fuzz suite (test_fuzz_*.py) found, each with
+the minimal failing example hypothesis reported (no hypothesis needed here)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def test_camera_beams_with_angles_that_do_not_line_up():
+    # NaN increment: ValueError, a huge offset: OverflowError / IndexError from
+    # move_base_server's /scan_costmap callback before; now no beam is the camera's
+    from active_object_search.navigation.scan import camera_beams
+    for cm_min, raw_min, inc in ((0.0, 0.0, float("nan")), (0.0, 1.0, 1e-310),
+                                 (3.4028234663852886e+38, 0.0, 0.03125),
+                                 (float("inf"), 0.0, 0.03125)):
+        mask = camera_beams([1.0, 2.0], cm_min, [1.0, 5.0], raw_min, inc)
+        assert mask.dtype == bool and not mask.any() and mask.shape == (2,)
+    assert camera_beams([], 3.4028234663852886e+38, [], 0.0, 0.03125).shape == (0,)
+    # lined-up scans are unchanged
+    assert camera_beams([1.0, 2.0], 0.1, [1.0, 1.0, 5.0], 0.0, 0.1).tolist() == [False, True]
