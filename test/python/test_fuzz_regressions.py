@@ -3,6 +3,7 @@ the minimal failing example hypothesis reported (no hypothesis needed here)."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 
 def test_camera_beams_with_angles_that_do_not_line_up():
@@ -17,3 +18,15 @@ def test_camera_beams_with_angles_that_do_not_line_up():
     assert camera_beams([], 3.4028234663852886e+38, [], 0.0, 0.03125).shape == (0,)
     # lined-up scans are unchanged
     assert camera_beams([1.0, 2.0], 0.1, [1.0, 1.0, 5.0], 0.0, 0.1).tolist() == [False, True]
+
+
+def test_scan_trim_with_a_denormal_increment():
+    # angle_increment 5e-324 with a 10 deg trim: OverflowError (an infinite beam count)
+    # from filter_scan before; now the ValueError the scan_filter node counts as bad_scan
+    from active_object_search.perception.scan_filter import (ScanFilterOptions,
+                                                             filter_scan, trim_count)
+    with pytest.raises(ValueError, match="too small"):
+        trim_count(5e-324, 10.0)
+    with pytest.raises(ValueError, match="too small"):
+        filter_scan([1.0] * 10, 0.0, 5e-324, 0.1, 4.0, 0, ScanFilterOptions())
+    assert trim_count(5e-324, 0.0) == 0

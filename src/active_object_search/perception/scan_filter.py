@@ -48,7 +48,11 @@ def trim_count(angle_increment: float, trim_deg: float) -> int:
     if angle_increment <= 0.0 or not math.isfinite(angle_increment):
         raise ValueError("scan angle_increment must be positive and finite, got %r"
                          % angle_increment)
-    return int(math.floor(math.radians(trim_deg) / angle_increment + 1e-9))
+    beams = math.radians(trim_deg) / angle_increment
+    if not math.isfinite(beams):       # a denormal increment: an infinite beam count
+        raise ValueError("scan angle_increment %r is too small to trim %g deg"
+                         % (angle_increment, trim_deg))
+    return int(math.floor(beams + 1e-9))
 
 
 def filter_scan(ranges: np.ndarray, angle_min: float, angle_increment: float,
