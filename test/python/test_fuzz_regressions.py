@@ -30,3 +30,15 @@ def test_scan_trim_with_a_denormal_increment():
     with pytest.raises(ValueError, match="too small"):
         filter_scan([1.0] * 10, 0.0, 5e-324, 0.1, 4.0, 0, ScanFilterOptions())
     assert trim_count(5e-324, 0.0) == 0
+
+
+@pytest.mark.parametrize("inc", [0.0, -0.01, float("nan"), float("inf")])
+def test_costmap_scan_checks_the_increment_without_a_trim(inc):
+    # with trim_deg_each_side 0 (the default) costmap_scan took any increment: NaN gave a
+    # NaN angle_min on /scan_costmap, 0 divided by zero in first_hits; now ValueError
+    # (the scan_costmap node's bad_scan), as with a trim and in filter_scan
+    from active_object_search.perception.scan_costmap import (ScanCostmapOptions,
+                                                              costmap_scan)
+    with pytest.raises(ValueError, match="angle_increment"):
+        costmap_scan([1.0] * 10, 0.0, inc, 0.1, 4.0, np.array([[1.0, 0.0]]),
+                     ScanCostmapOptions())

@@ -94,8 +94,7 @@ def costmap_scan(ranges: np.ndarray, angle_min: float, angle_increment: float,
     becomes the camera hit when there is one, else stays as it was (invalid). Hits closer
     than ``range_min`` are reported as ``range_min`` so that they stay valid obstacles."""
     r = np.asarray(ranges, dtype=np.float64)
-    k = trim_count(angle_increment, options.trim_deg_each_side) if \
-        options.trim_deg_each_side > 0 else 0
+    k = trim_count(angle_increment, options.trim_deg_each_side)   # checks the increment
     if 2 * k >= r.size:
         raise ValueError("trimming %d beams at each end leaves nothing of a %d-beam scan"
                          % (k, r.size))
