@@ -42,3 +42,19 @@ def test_costmap_scan_checks_the_increment_without_a_trim(inc):
     with pytest.raises(ValueError, match="angle_increment"):
         costmap_scan([1.0] * 10, 0.0, inc, 0.1, 4.0, np.array([[1.0, 0.0]]),
                      ScanCostmapOptions())
+
+
+@pytest.mark.parametrize("angle_min", [float("nan"), float("inf"), 1e308])
+def test_scan_cores_reject_non_finite_angles(angle_min):
+    # angle_min NaN (a float32 field can hold it): filter_scan and costmap_scan returned
+    # it, and /scan_filtered, /scan_costmap went out with a NaN angle_min; 1e308 with
+    # beams after it overflowed angle_max to inf. Now ValueError (the nodes' bad_scan)
+    from active_object_search.perception.scan_costmap import (ScanCostmapOptions,
+                                                              costmap_scan)
+    from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
+    with pytest.raises(ValueError, match="not finite"):
+        filter_scan([0.0] * 3, angle_min, 1e308, 0.0, 1.0, 0,
+                    ScanFilterOptions(trim_deg_each_side=0.0))
+    with pytest.raises(ValueError, match="not finite"):
+        costmap_scan([0.0] * 3, angle_min, 1e308, 0.02, 4.0, np.zeros((0, 2)),
+                     ScanCostmapOptions())

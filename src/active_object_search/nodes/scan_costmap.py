@@ -11,8 +11,8 @@ Parameters: ``~config`` (section ``scan_costmap``) plus overrides, ``~robot_fram
 truncated) and ``cloud_tf`` (no tf from the cloud's frame at its stamp) drop the cloud;
 ``scan_without_camera``: the latest cloud is too old or the tf to the scan's time is
 missing, so the scan is published unchanged (before the first cloud it is, uncounted);
-``bad_scan``: the core rejects the scan (bad increment, too short for the trim), nothing
-is published.
+``bad_scan``: the core rejects the scan (bad angle_min or increment, too short for the
+trim), nothing is published.
 """
 from __future__ import annotations
 

@@ -2,10 +2,10 @@
 
 Parameters: ``~config`` (default config/perception.yaml, section ``scan_filter``) and
 private overrides of its fields (``~trim_deg_each_side``, ``~max_range_every_nth``).
-A scan the core rejects (bad increment or range_max, empty or too short for the trim) is
-dropped and counted as ``bad_scan`` on ``/diagnostics`` (status ``scan_filter``, with a
-throttled warning); NaN/inf beams are handled by the core (ignored, or range_max every
-fifth scan).
+A scan the core rejects (bad angle_min, increment or range_max, empty or too short for
+the trim) is dropped and counted as ``bad_scan`` on ``/diagnostics`` (status
+``scan_filter``, with a throttled warning); NaN/inf beams are handled by the core
+(ignored, or range_max every fifth scan).
 """
 from __future__ import annotations
 

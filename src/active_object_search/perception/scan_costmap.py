@@ -15,7 +15,7 @@ from typing import Tuple
 import numpy as np
 
 from active_object_search.core.params import param
-from active_object_search.perception.scan_filter import trim_count, valid_mask
+from active_object_search.perception.scan_filter import check_angles, trim_count, valid_mask
 
 
 @dataclasses.dataclass(frozen=True)
@@ -100,6 +100,7 @@ def costmap_scan(ranges: np.ndarray, angle_min: float, angle_increment: float,
                          % (k, r.size))
     r = r[k:r.size - k]
     first = angle_min + k * angle_increment
+    check_angles(first, first + (r.size - 1) * angle_increment, angle_min)
     hits = first_hits(first, angle_increment, r.size, discs_in_scan_frame,
                       options.point_radius)
     hits = np.where(np.isfinite(hits), np.maximum(hits, range_min), np.inf)

@@ -55,6 +55,14 @@ def trim_count(angle_increment: float, trim_deg: float) -> int:
     return int(math.floor(beams + 1e-9))
 
 
+def check_angles(first: float, last: float, angle_min: float) -> None:
+    """ValueError unless the first and last kept beams have finite angles (a NaN or inf
+    angle_min, or one so large that the angles overflow)."""
+    if not (math.isfinite(first) and math.isfinite(last)):
+        raise ValueError("scan angles are not finite (angle_min %r, kept beams from %r to "
+                         "%r)" % (angle_min, first, last))
+
+
 def filter_scan(ranges: np.ndarray, angle_min: float, angle_increment: float,
                 range_min: float, range_max: float, scan_index: int,
                 options: ScanFilterOptions) -> FilteredScan:
@@ -68,6 +76,8 @@ def filter_scan(ranges: np.ndarray, angle_min: float, angle_increment: float,
     if 2 * k >= r.size:
         raise ValueError("trimming %d beams at each end leaves nothing of a %d-beam scan"
                          % (k, r.size))
+    first = angle_min + k * angle_increment
+    check_angles(first, first + (r.size - 2 * k - 1) * angle_increment, angle_min)
     kept = r[k:r.size - k]
     ok = valid_mask(kept, range_min, range_max)
     out = np.where(ok, kept, np.nan).astype(np.float32)
@@ -76,7 +86,6 @@ def filter_scan(ranges: np.ndarray, angle_min: float, angle_increment: float,
     if n > 0 and scan_index % n == 0:
         out[~ok] = np.float32(range_max)
         set_to_max = int((~ok).sum())
-    first = angle_min + k * angle_increment
     return FilteredScan(angle_min=first,
                         angle_max=first + (kept.size - 1) * angle_increment,
                         ranges=out, first_beam=k, set_to_max=set_to_max,
