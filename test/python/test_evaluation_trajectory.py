@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from active_object_search.core.geometry import Pose2D
-from active_object_search.evaluation.episode import (EpisodeSpec, map_point_to_world,
-                                                     position_error, spec_for_setting)
+from active_object_search.evaluation.episode import (EpisodeSpec, judge_find,
+                                                     map_point_to_world, position_error,
+                                                     spec_for_setting)
 from active_object_search.evaluation.trajectory import TrajectoryLog, plot_trajectory
 from active_object_search.sim.world import load_world
 
@@ -68,6 +69,19 @@ def test_position_error_against_the_nearest_object_of_the_class():
     assert position_error(world, "spoon", (s.position[0] + 0.3, s.position[1] + 0.4)) \
         <= 0.5 + 1e-9
     assert position_error(world, "no such class", (0.0, 0.0)) == math.inf
+
+
+def test_a_find_far_from_every_object_of_its_class_is_a_wrong_find():
+    # setting 2: the remote reported on the armchair, 0.93 m from the true one
+    world = load_world("home")
+    error = position_error(world, "remote", (4.773, 1.432))
+    assert error == pytest.approx(math.hypot(5.62 - 4.773, 1.82 - 1.432), abs=1e-9)
+    assert judge_find(error, 0.5) == (0, "wrong_position")
+    assert judge_find(error, 1.0) == (1, "found")
+    assert judge_find(0.138, 0.5) == (1, "found")
+    assert judge_find(math.nan, 0.5) == (1, "found")     # no tf at the end: not judged
+    with pytest.raises(ValueError, match="found_radius"):
+        EpisodeSpec(found_radius=0)
 
 
 def test_setting_spec_follows_table_7_3_and_rejects_bad_values():

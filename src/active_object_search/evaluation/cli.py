@@ -47,6 +47,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--wall-limit", type=float, default=1500.0, help="[s] wall time")
     ap.add_argument("--out", default="search_output", help="directory for the log, "
                     "trajectory CSV and PNG, result.json")
+    ap.add_argument("--found-radius", type=float, default=0.5,
+                    help="[m] a find farther than this from every object of the class "
+                    "is outcome wrong_position, found=0")
     ap.add_argument("--debug-views", action="store_true",
                     help="the low-level planner writes one npz per view-pose decision "
                     "into OUT/views (docs/low_level_planner.md)")
@@ -58,7 +61,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         world = load_world(args.world)
         common = dict(strategy=args.strategy, seed=args.seed, rate_factor=args.rate_factor,
                       time_limit=args.time_limit, wall_limit=args.wall_limit,
-                      debug_views=args.debug_views)
+                      debug_views=args.debug_views, found_radius=args.found_radius)
         if args.setting:
             spec = spec_for_setting(world, args.setting, world_name=args.world, **common)
         else:

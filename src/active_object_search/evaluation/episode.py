@@ -6,7 +6,8 @@ follows the search until it ends or its time limit passes. It records the ground
 path (``/sim/robot_pose``, world frame: evaluation only) labelled by the task the planner
 reports in its feedback, and returns one row: found, search time (sim), path length,
 rooms entered, the reported position's error against the nearest true object of the
-class, the real-time factor, and how the search ended. The episode's log, trajectory CSV
+class (a find farther than ``found_radius``, 0.5 m, is outcome ``wrong_position`` with
+found 0), the real-time factor, and how the search ended. The episode's log, trajectory CSV
 and PNG (thesis figure 7.27) and the high-level planner's ``/search/status`` lines
 (``search_status.log``: each decision's room order, expected time and room attributes) go
 to ``out_dir``.
@@ -28,7 +29,7 @@ import sys
 import threading
 import time
 from pathlib import Path
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Tuple
 
 from active_object_search.evaluation.trajectory import TrajectoryLog, plot_trajectory
 
@@ -48,12 +49,14 @@ class EpisodeSpec:
     wall_limit: float = 1500.0      # [s] wall time after which the episode is abandoned
     startup_timeout: float = 180.0  # [s] wall time for the stack to come up
     debug_views: bool = False       # low-level planner's view-decision dumps in OUT/views
+    found_radius: float = 0.5       # [m] a find farther from every object of the class
+                                    # is a wrong find (issue 15's rostest criterion)
 
     def __post_init__(self):
         if self.strategy not in STRATEGIES:
             raise ValueError("strategy must be one of %s, got %r"
                              % (", ".join(STRATEGIES), self.strategy))
-        for name in ("time_limit", "wall_limit", "startup_timeout"):
+        for name in ("time_limit", "wall_limit", "startup_timeout", "found_radius"):
             if not getattr(self, name) > 0:
                 raise ValueError("%s must be > 0, got %r" % (name, getattr(self, name)))
         if self.rate_factor < 0:
@@ -86,6 +89,17 @@ def position_error(world, object_class: str, xy) -> float:
         if obj.coco_class == object_class:
             best = min(best, math.hypot(obj.position[0] - xy[0], obj.position[1] - xy[1]))
     return best
+
+
+def judge_find(error_m: float, found_radius: float) -> Tuple[int, str]:
+    """(found, outcome) of a search that reported the object ``error_m`` from the nearest
+    object of its class: found within ``found_radius``; farther, ``wrong_position`` with
+    found 0 (the robot would lead a user to the wrong place: in setting 2 a detection's
+    depth put the remote on the armchair in front of it, 0.93 m off). An error that
+    could not be measured (no tf at the end) keeps the find."""
+    if math.isfinite(error_m) and error_m > found_radius:
+        return 0, "wrong_position"
+    return 1, "found"
 
 
 def run_episode(spec: EpisodeSpec, out_dir: Path,
@@ -263,13 +277,13 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
         row["message"] = result.message if result else client.get_goal_status_text()
         row["search_s"] = round(result.search_time, 1) if result else round(sim_s, 1)
         if result and result.found:
-            row["found"] = 1
-            row["outcome"] = "found"
             world_xy = _to_world(tf_buffer, state["gt_pose"], result.position)
             if world_xy is not None:
                 row["position_error_m"] = round(position_error(world, spec.object_class,
                                                                world_xy), 3)
                 row["found_x"], row["found_y"] = round(world_xy[0], 3), round(world_xy[1], 3)
+            row["found"], row["outcome"] = judge_find(float(row["position_error_m"]),
+                                                      spec.found_radius)
         else:
             row["outcome"] = {GoalStatus.PREEMPTED: "preempted",
                               GoalStatus.ABORTED: "aborted",
