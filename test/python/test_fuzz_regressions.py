@@ -58,3 +58,14 @@ def test_scan_cores_reject_non_finite_angles(angle_min):
     with pytest.raises(ValueError, match="not finite"):
         costmap_scan([0.0] * 3, angle_min, 1e308, 0.02, 4.0, np.zeros((0, 2)),
                      ScanCostmapOptions())
+
+
+def test_room_types_of_a_backend_without_place_categories():
+    # no place categories and every room type unknown (-1): IndexError in
+    # room_type_probabilities before; now the uniform distribution over the known types
+    # (none here: all 0), as when the indoor mass is 0
+    from active_object_search.perception.vision_postprocess import room_type_probabilities
+    out = room_type_probabilities(np.zeros(0), np.full(60, -1))
+    assert out.shape == (60,) and not out.any()
+    assert room_type_probabilities([0.2, 0.6], [1, -1, 0]).tolist() == \
+        pytest.approx([0.75, 0.0, 0.25])

@@ -82,10 +82,11 @@ def room_type_probabilities(place_probabilities: np.ndarray,
     if (idx >= p.size).any():
         raise ValueError("room-type index %d beyond the %d place categories"
                          % (int(idx.max()), p.size))
-    out = np.where(idx >= 0, p[np.clip(idx, 0, None)], 0.0)
+    known = idx >= 0
+    out = np.zeros(idx.shape)
+    out[known] = p[idx[known]]            # (p may be empty when every index is -1)
     total = out.sum()
     if total <= 0.0:
-        known = idx >= 0
         out = known / max(known.sum(), 1)
         return out.astype(np.float32)
     return (out / total).astype(np.float32)
