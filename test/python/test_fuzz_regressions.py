@@ -69,3 +69,18 @@ def test_room_types_of_a_backend_without_place_categories():
     assert out.shape == (60,) and not out.any()
     assert room_type_probabilities([0.2, 0.6], [1, -1, 0]).tolist() == \
         pytest.approx([0.75, 0.0, 0.25])
+
+
+@pytest.mark.parametrize("size", [(0, 0), (-1, 0), (640, 0)])
+def test_postprocess_with_an_empty_image_size(size):
+    # BackendOutput.image_size (0, 0): ZeroDivisionError in scale_boxes before; now
+    # ValueError (the vision node counts a failed frame as processing_error)
+    from active_object_search.core import vocab
+    from active_object_search.perception.vision_postprocess import (BackendOutput,
+                                                                    PostprocessOptions,
+                                                                    postprocess)
+    out = BackendOutput(np.zeros((0, 4)), np.zeros((0, 80)), np.ones(1), np.zeros(60, int),
+                        size)
+    with pytest.raises(ValueError, match="image of size"):
+        postprocess(out, np.zeros((0, 0, 3)), vocab.objects().darknet_to_object_id,
+                    PostprocessOptions(), np.random.default_rng(0))

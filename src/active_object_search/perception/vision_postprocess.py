@@ -124,7 +124,11 @@ def sample_valid_pixels(valid: np.ndarray, count: int,
 
 def scale_boxes(boxes: np.ndarray, image_size: Tuple[int, int],
                 cloud_shape: Tuple[int, int]) -> np.ndarray:
-    """Boxes from image pixels into cloud pixels (cloud_shape = (H, W))."""
+    """Boxes from image pixels into cloud pixels (cloud_shape = (H, W)); ValueError for
+    an image size that is not positive."""
+    if not (image_size[0] > 0 and image_size[1] > 0):
+        raise ValueError("backend output for an image of size %r (width, height > 0 "
+                         "expected)" % (tuple(image_size),))
     sx = cloud_shape[1] / float(image_size[0])
     sy = cloud_shape[0] / float(image_size[1])
     return np.asarray(boxes, dtype=np.float64) * np.array([sx, sy, sx, sy])
