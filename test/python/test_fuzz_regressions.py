@@ -84,3 +84,26 @@ def test_postprocess_with_an_empty_image_size(size):
     with pytest.raises(ValueError, match="image of size"):
         postprocess(out, np.zeros((0, 0, 3)), vocab.objects().darknet_to_object_id,
                     PostprocessOptions(), np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("box", [[1e308, 0, 1e308, 5], [0, 0, 1e308, 5], [-1e308, 0, 3, 5]])
+def test_high_confidence_object_of_a_huge_box(box):
+    # a 0.95 box at x 1e308: scaled onto a wider cloud it overflowed to inf and
+    # int(inf) raised OverflowError; a box reaching 1e308 put an object at x = +-inf on
+    # /vision/high_confidence_objects. Now such a box gives no high-confidence object
+    from active_object_search.core import vocab
+    from active_object_search.perception.vision_postprocess import (BackendOutput,
+                                                                    PostprocessOptions,
+                                                                    postprocess)
+    cloud = np.dstack(np.meshgrid(np.linspace(-1, 1, 6), np.linspace(-1, 1, 5))
+                      + [np.full((5, 6), 2.0)])
+    probs = np.zeros((1, 80))
+    probs[0, 41] = 0.95                                  # cup
+    out = BackendOutput(np.array([box], float), probs, np.ones(1), np.zeros(60, int), (3, 5))
+    res = postprocess(out, cloud, vocab.objects().darknet_to_object_id,
+                      PostprocessOptions(min_box_depth_points=1), np.random.default_rng(0))
+    assert res.object_positions.shape == (0, 3)
+    out.boxes = np.array([[0.0, 0.0, 3.0, 5.0]])        # an ordinary box still counts
+    res = postprocess(out, cloud, vocab.objects().darknet_to_object_id,
+                      PostprocessOptions(min_box_depth_points=1), np.random.default_rng(0))
+    assert res.object_positions.shape == (1, 3) and np.isfinite(res.object_positions).all()

@@ -172,8 +172,9 @@ def high_confidence_objects(boxes: np.ndarray, probabilities: np.ndarray,
                             options: PostprocessOptions
                             ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sec. 6.4.3: detections whose best class exceeds the threshold, placed at the
-    median z of the valid points in the box along the ray through the box centre.
-    ``boxes`` are in cloud pixels. Returns (positions (H, 3), object ids, confidences)."""
+    median z of the valid points in the box along the ray through the box centre (none
+    where that position is not finite). ``boxes`` are in cloud pixels. Returns
+    (positions (H, 3), object ids, confidences)."""
     positions, types, confidences = [], [], []
     if len(boxes) == 0:
         return np.zeros((0, 3)), np.zeros(0, np.int16), np.zeros(0, np.float32)
@@ -184,9 +185,10 @@ def high_confidence_objects(boxes: np.ndarray, probabilities: np.ndarray,
     valid = np.isfinite(cloud).all(axis=2) & (z > 0)
     for i in np.nonzero(conf > options.high_confidence)[0]:   # few boxes pass
         x1, y1, x2, y2 = boxes[i]
-        # the pixels whose centres (c + 0.5, r + 0.5) lie in the box
-        c0, c1 = int(max(np.ceil(x1 - 0.5), 0)), int(min(np.floor(x2 - 0.5) + 1, w))
-        r0, r1 = int(max(np.ceil(y1 - 0.5), 0)), int(min(np.floor(y2 - 0.5) + 1, h))
+        # the pixels whose centres (c + 0.5, r + 0.5) lie in the box (clipped first: a
+        # huge box can overflow to inf when scaled onto the cloud)
+        c0, c1 = (int(np.clip(c, 0, w)) for c in (np.ceil(x1 - 0.5), np.floor(x2 + 0.5)))
+        r0, r1 = (int(np.clip(r, 0, h)) for r in (np.ceil(y1 - 0.5), np.floor(y2 + 0.5)))
         if c1 <= c0 or r1 <= r0:
             continue
         window = valid[r0:r1, c0:c1]
@@ -196,6 +198,8 @@ def high_confidence_objects(boxes: np.ndarray, probabilities: np.ndarray,
         u, v = (x1 + x2) / 2.0, (y1 + y2) / 2.0
         direction = np.array([(u - intrinsics.cx) / intrinsics.fx,
                               (v - intrinsics.cy) / intrinsics.fy, 1.0])
+        if not np.isfinite(direction * depth).all():   # a box centre out at infinity
+            continue
         positions.append(direction * depth)
         types.append(best[i])
         confidences.append(conf[i])
