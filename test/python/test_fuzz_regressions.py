@@ -107,3 +107,17 @@ def test_high_confidence_object_of_a_huge_box(box):
     res = postprocess(out, cloud, vocab.objects().darknet_to_object_id,
                       PostprocessOptions(min_box_depth_points=1), np.random.default_rng(0))
     assert res.object_positions.shape == (1, 3) and np.isfinite(res.object_positions).all()
+
+
+@pytest.mark.parametrize("resolution, origin", [(0.1, [0.0, 0.0, float("nan")]),
+                                                (float("inf"), [0.0, 0.0, 0.0]),
+                                                (0.1, [float("-inf"), 0.0, 0.0])])
+def test_service_map_with_non_finite_geometry(resolution, origin):
+    # an ObjectProbabilityMap answer with origin z NaN (or an inf resolution) was
+    # accepted and its probabilities silently fell off the navigation grid (all 0: the
+    # search saw nothing to look for); now ValueError, the node's bad_service_map
+    from active_object_search.planning.low_level.probability_2d import ProbabilityGrid3D
+    with pytest.raises(ValueError, match="non-finite geometry"):
+        ProbabilityGrid3D(resolution, origin, (1, 1, 1), [0.5])
+    with pytest.raises(ValueError, match="non-finite geometry"):
+        ProbabilityGrid3D(resolution, origin, (0, 0, 0), [])

@@ -44,6 +44,9 @@ class ProbabilityGrid3D:
                                                 self.resolution))
         if not np.all(np.isfinite(self.data)):
             raise ValueError("ObjectProbabilityMap: non-finite probabilities")
+        if not (np.isfinite(self.resolution) and np.all(np.isfinite(self.origin))):
+            raise ValueError("ObjectProbabilityMap: non-finite geometry (resolution %r, "
+                             "origin %s)" % (self.resolution, self.origin.tolist()))
 
 
 def seen_heights(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
