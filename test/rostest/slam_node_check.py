@@ -15,23 +15,7 @@ from nav_msgs.srv import GetMap
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 
-BAG_END = 976052974.83  # last stamp in slam_intel_head.bag (rosbag info)
-
-
-def yaw_of(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def pose_of(tf) -> np.ndarray:
-    t = tf.transform
-    return np.array([t.translation.x, t.translation.y, yaw_of(t.rotation)])
-
-
-def relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    c, s = math.cos(a[2]), math.sin(a[2])
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    dth = (b[2] - a[2] + math.pi) % (2 * math.pi) - math.pi
-    return np.array([c * dx + s * dy, -s * dx + c * dy, dth])
+from slam_bag_common import BAG_END, pose_of, relation_errors
 
 
 class SlamNodeBagTest(unittest.TestCase):
@@ -137,16 +121,12 @@ class SlamNodeBagTest(unittest.TestCase):
     def test_relations_of_the_stretch(self):
         rel = np.loadtxt(rospy.get_param("~relations"), ndmin=2)
         self.assertGreater(len(rel), 20)
-        errs = []
-        for t1, t2, dx, dy, _, _, _, dyaw in rel:
-            a = pose_of(self.buffer.lookup_transform("map", "base_link", rospy.Time.from_sec(t1)))
-            b = pose_of(self.buffer.lookup_transform("map", "base_link", rospy.Time.from_sec(t2)))
-            d = relative(a, b) - np.array([dx, dy, dyaw])
-            errs.append(math.hypot(d[0], d[1]))
+        errs, _ = relation_errors(self.buffer, rel, "map")
         rospy.loginfo("online relation error on the stretch: %.3f +- %.3f m",
                       np.mean(errs), np.std(errs))
         # (odometry alone scores 0.018 m here: these relations are short; the check is that
-        # the published map -> odom chain gives poses of the right size and sense)
+        # the published map -> odom chain gives poses of the right size and sense. That the
+        # filter corrects odometry is slam_node_bad_odometry.test's check.)
         self.assertLess(np.mean(errs), 0.1)
 
     def test_zz_bad_scans_are_rejected_not_fatal(self):
