@@ -121,3 +121,19 @@ def test_service_map_with_non_finite_geometry(resolution, origin):
         ProbabilityGrid3D(resolution, origin, (1, 1, 1), [0.5])
     with pytest.raises(ValueError, match="non-finite geometry"):
         ProbabilityGrid3D(resolution, origin, (0, 0, 0), [])
+
+
+@pytest.mark.parametrize("size", [(2 ** 32 - 1, 2 ** 32 - 1, 0), (2 ** 16, 2 ** 16, 0),
+                                  (3, 2, 0)])
+def test_informed_probability_of_a_grid_without_voxels(size):
+    # ObjectProbabilityMap size (4294967295, 4294967295, 0) with no data: ValueError
+    # "Maximum allowed dimension exceeded", (65536, 65536, 0) MemoryError (32 GiB)
+    # from collapse in the search loop; now 0 everywhere, as for a small empty grid
+    from active_object_search.navigation.grid import GridMap
+    from active_object_search.planning.low_level.probability_2d import (
+        ProbabilityGrid3D, informed_probability)
+    from active_object_search.planning.low_level.search_object_map import SearchObjectMap
+    grid3 = ProbabilityGrid3D(0.1, [0.0, 0.0, 0.0], size, [])
+    out = informed_probability(grid3, SearchObjectMap(0.1, 0.01, 0.7, 0.005), 1,
+                               GridMap(np.zeros((4, 3), np.int8), 0.05))
+    assert out.shape == (4, 3) and not out.any()

@@ -123,6 +123,10 @@ def to_navigation_grid(p2: np.ndarray, grid3: ProbabilityGrid3D,
 
 def informed_probability(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
                          grid: GridMap) -> np.ndarray:
+    if grid3.data.size == 0:
+        # no voxels: 0 everywhere, without collapsing size_x * size_y columns (size_z 0
+        # with 2^32 - 1 columns each way asked for exabytes)
+        return np.zeros(grid.shape)
     return to_navigation_grid(collapse(grid3, own, threshold), grid3, grid)
 
 
