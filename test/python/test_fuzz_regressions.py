@@ -137,3 +137,11 @@ def test_informed_probability_of_a_grid_without_voxels(size):
     out = informed_probability(grid3, SearchObjectMap(0.1, 0.01, 0.7, 0.005), 1,
                                GridMap(np.zeros((4, 3), np.int8), 0.05))
     assert out.shape == (4, 3) and not out.any()
+
+
+def test_room_types_of_huge_place_scores():
+    # place score 1e308 for all 60 room types: the sum overflowed to inf and the
+    # "renormalised" room types were all 0 on /vision/result; now they sum to 1
+    from active_object_search.perception.vision_postprocess import room_type_probabilities
+    out = room_type_probabilities(np.array([1e308]), np.zeros(60, int))
+    assert out.sum() == pytest.approx(1.0) and out[0] == pytest.approx(1 / 60)

@@ -89,6 +89,9 @@ def room_type_probabilities(place_probabilities: np.ndarray,
     if total <= 0.0:
         out = known / max(known.sum(), 1)
         return out.astype(np.float32)
+    if not np.isfinite(total):              # huge scores whose sum overflows to inf
+        out = out / out.max()
+        total = out.sum()
     return (out / total).astype(np.float32)
 
 
