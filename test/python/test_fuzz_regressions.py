@@ -145,3 +145,16 @@ def test_room_types_of_huge_place_scores():
     from active_object_search.perception.vision_postprocess import room_type_probabilities
     out = room_type_probabilities(np.array([1e308]), np.zeros(60, int))
     assert out.sum() == pytest.approx(1.0) and out[0] == pytest.approx(1 / 60)
+
+
+def test_search_map_sample_beyond_the_voxel_keys():
+    # a VisionResult sample at z 104858 m (2^20 voxels of 0.1 m) went into the voxel at
+    # z -104857 m, one at z 209716 m into (0.05, 0.15, 0.85): the keys' 21 bits per axis
+    # overflowed into the next axis. Now such samples are skipped and counted
+    from active_object_search.planning.low_level.search_object_map import SearchObjectMap
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    bad = own.integrate(np.array([[0.0, 0.0, 104858.0], [0.0, 0.0, 209716.0],
+                                  [0.0, 0.0, 0.85]]), np.array([0.9, 0.9, 0.0]))
+    assert bad == 2 and len(own.keys) == 1
+    assert own.centres()[0] == pytest.approx([0.05, 0.05, 0.85])
+    assert own.prob[0] < own.prior        # only the real, detection-free sample counted

@@ -73,7 +73,8 @@ class SearchObjectMap:
                   weights: Optional[np.ndarray] = None) -> int:
         """One image: (N, 3) sample points in the map frame with the searched class'
         probability each and optionally its range weight (1 when None); non-finite
-        samples are skipped (their number is returned)."""
+        samples, and samples beyond the keys' reach (+-2^20 voxels, which would alias
+        to other voxels), are skipped (their number is returned)."""
         pts = np.asarray(points, dtype=float).reshape(-1, 3)
         p = np.asarray(p_target, dtype=float).reshape(-1)
         w = np.ones(len(p)) if weights is None else \
@@ -81,7 +82,9 @@ class SearchObjectMap:
         if len(pts) != len(p) or len(w) != len(p):
             raise ValueError("SearchObjectMap.integrate: %d points, %d probabilities, %d "
                              "weights" % (len(pts), len(p), len(w)))
-        good = np.all(np.isfinite(pts), axis=1) & np.isfinite(p) & np.isfinite(w)
+        with np.errstate(invalid="ignore"):
+            inside = np.all(np.abs(pts / self.resolution) < _OFF - 1, axis=1)
+        good = inside & np.isfinite(p) & np.isfinite(w)      # (inside: finite too)
         bad = int(np.count_nonzero(~good))
         pts, p, w = pts[good], np.clip(p[good], 0.0, 1.0), np.clip(w[good], 0.0, 1.0)
         self.images += 1
