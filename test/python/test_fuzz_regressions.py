@@ -158,3 +158,13 @@ def test_search_map_sample_beyond_the_voxel_keys():
     assert bad == 2 and len(own.keys) == 1
     assert own.centres()[0] == pytest.approx([0.05, 0.05, 0.85])
     assert own.prob[0] < own.prior        # only the real, detection-free sample counted
+
+
+def test_parameter_file_that_is_not_utf8(tmp_path):
+    # a parameter file holding the byte 0x80: UnicodeDecodeError from load_yaml (and
+    # options_from, load_options) before; now ParameterError naming the file
+    from active_object_search.core.params import ParameterError, load_yaml
+    path = tmp_path / "bad.yaml"
+    path.write_bytes(b"\x80")
+    with pytest.raises(ParameterError, match="not UTF-8 text"):
+        load_yaml(str(path))

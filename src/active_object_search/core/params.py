@@ -127,6 +127,8 @@ def load_yaml(path: str) -> Dict[str, Any]:
         raise ParameterError("cannot read parameter file %s: %s" % (path, err)) from err
     except yaml.YAMLError as err:
         raise ParameterError("parameter file %s is not valid YAML: %s" % (path, err)) from err
+    except UnicodeDecodeError as err:
+        raise ParameterError("parameter file %s is not UTF-8 text: %s" % (path, err)) from err
     if data is None:
         return {}
     if not isinstance(data, dict):
