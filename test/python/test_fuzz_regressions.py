@@ -168,3 +168,17 @@ def test_parameter_file_that_is_not_utf8(tmp_path):
     path.write_bytes(b"\x80")
     with pytest.raises(ParameterError, match="not UTF-8 text"):
         load_yaml(str(path))
+
+
+@pytest.mark.parametrize("text, words", [(b"$", "top level"), (b"[", "not valid YAML"),
+                                         (b"\x80", "not UTF-8")])
+def test_detection_range_file_errors(tmp_path, text, words):
+    # a detection_ranges file "$" (a string at the top): AttributeError 'str' object
+    # has no attribute 'get'; "[": a bare yaml ParserError; the byte 0x80:
+    # UnicodeDecodeError. Now ParameterError, as for the other parameter files
+    from active_object_search.core.detection_range import DetectionRanges
+    from active_object_search.core.params import ParameterError
+    path = tmp_path / "ranges.yaml"
+    path.write_bytes(text)
+    with pytest.raises(ParameterError, match=words):
+        DetectionRanges.load(str(path))

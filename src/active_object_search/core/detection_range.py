@@ -22,11 +22,10 @@ import math
 from typing import Dict, Mapping, Optional
 
 import numpy as np
-import yaml
 
 from active_object_search import config_path
 from active_object_search.core import vocab
-from active_object_search.core.params import ParameterError
+from active_object_search.core.params import ParameterError, load_yaml
 
 
 def range_weight(d, near: float, far: float) -> np.ndarray:
@@ -89,8 +88,7 @@ class DetectionRanges:
     @classmethod
     def load(cls, path: Optional[str] = None) -> "DetectionRanges":
         path = path or config_path("detection_ranges.yaml")
-        with open(path) as f:
-            doc = yaml.safe_load(f) or {}
+        doc = load_yaml(path)        # ParameterError for unreadable, non-YAML, non-mapping
         section = doc.get("detection_ranges")
         if not isinstance(section, Mapping):
             raise ParameterError("%s: no 'detection_ranges' dictionary" % path)
