@@ -182,3 +182,13 @@ def test_detection_range_file_errors(tmp_path, text, words):
     path.write_bytes(text)
     with pytest.raises(ParameterError, match=words):
         DetectionRanges.load(str(path))
+
+
+def test_world_file_that_is_not_utf8(tmp_path):
+    # a world file holding the byte 0x80: UnicodeDecodeError from load_world before
+    # (the simulator and the vision node's sim backend expect WorldFormatError)
+    from active_object_search.sim.world import WorldFormatError, load_world
+    path = tmp_path / "w.yaml"
+    path.write_bytes(b"name: w\n\x80")
+    with pytest.raises(WorldFormatError, match="not UTF-8 text"):
+        load_world(str(path))

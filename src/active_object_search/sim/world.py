@@ -627,4 +627,6 @@ def load_world(name_or_path: str) -> World:
         raise WorldFormatError("cannot read world file %s: %s" % (path, err)) from err
     except yaml.YAMLError as err:
         raise WorldFormatError("world file %s is not valid YAML: %s" % (path, err)) from err
+    except UnicodeDecodeError as err:
+        raise WorldFormatError("world file %s is not UTF-8 text: %s" % (path, err)) from err
     return world_from_dict(data, path)
