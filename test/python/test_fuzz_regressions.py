@@ -192,3 +192,14 @@ def test_world_file_that_is_not_utf8(tmp_path):
     path.write_bytes(b"name: w\n\x80")
     with pytest.raises(WorldFormatError, match="not UTF-8 text"):
         load_world(str(path))
+
+
+@pytest.mark.parametrize("values", [1, [1, 2], "ab", 0.5])
+def test_from_dict_of_something_that_is_no_mapping(values):
+    # a YAML section that is a number or a list: TypeError ('int' object is not
+    # iterable, cannot convert dictionary update sequence element) from from_dict, a
+    # string: a bare ValueError; now ParameterError naming the options
+    from active_object_search.core.params import ParameterError, from_dict
+    from active_object_search.sim.options import CameraOptions
+    with pytest.raises(ParameterError, match="CameraOptions: expected a mapping"):
+        from_dict(CameraOptions, values)

@@ -101,6 +101,9 @@ def from_dict(cls: Type[T], values: Optional[Mapping[str, Any]], *, prefix: str 
               allow_unknown: bool = False) -> T:
     """Build options ``cls`` from ``values``; missing keys keep their defaults."""
     name = prefix or cls.__name__
+    if values is not None and not isinstance(values, Mapping):
+        raise ParameterError("%s: expected a mapping of parameters, got %r"
+                             % (name, values))
     values = dict(values or {})
     hints = typing.get_type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
