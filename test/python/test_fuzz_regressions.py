@@ -203,3 +203,13 @@ def test_from_dict_of_something_that_is_no_mapping(values):
     from active_object_search.sim.options import CameraOptions
     with pytest.raises(ParameterError, match="CameraOptions: expected a mapping"):
         from_dict(CameraOptions, values)
+
+
+@pytest.mark.parametrize("values", [{None: 1}, {1: 2}, {1: 2, "x": 3}])
+def test_from_dict_with_keys_that_are_no_strings(values):
+    # YAML keys null or 1: TypeError from joining (or sorting int with str) the unknown
+    # names before; now the ParameterError that names them
+    from active_object_search.core.params import ParameterError, from_dict
+    from active_object_search.sim.options import CameraOptions
+    with pytest.raises(ParameterError, match="unknown parameter"):
+        from_dict(CameraOptions, values)

@@ -107,7 +107,7 @@ def from_dict(cls: Type[T], values: Optional[Mapping[str, Any]], *, prefix: str 
     values = dict(values or {})
     hints = typing.get_type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(values) - set(fields))
+    unknown = sorted(map(str, set(values) - set(fields)))   # YAML keys can be 1, null ...
     if unknown and not allow_unknown:
         raise ParameterError("%s: unknown parameter(s) %s; known: %s"
                              % (name, ", ".join(unknown), ", ".join(sorted(fields))))
