@@ -213,3 +213,15 @@ def test_from_dict_with_keys_that_are_no_strings(values):
     from active_object_search.sim.options import CameraOptions
     with pytest.raises(ParameterError, match="unknown parameter"):
         from_dict(CameraOptions, values)
+
+
+def test_options_from_a_section_that_is_no_mapping(tmp_path):
+    # "scan_filter: 1.0" in config/perception.yaml: TypeError 'float' object is not
+    # iterable from options_from (every perception node) before; now ParameterError
+    from active_object_search.core.params import ParameterError
+    from active_object_search.perception.options import options_from
+    from active_object_search.perception.scan_filter import ScanFilterOptions
+    path = tmp_path / "perception.yaml"
+    path.write_text("scan_filter: 1.0\n")
+    with pytest.raises(ParameterError, match="section scan_filter must be a mapping"):
+        options_from(ScanFilterOptions, str(path), "scan_filter", {})
