@@ -225,3 +225,14 @@ def test_options_from_a_section_that_is_no_mapping(tmp_path):
     path.write_text("scan_filter: 1.0\n")
     with pytest.raises(ParameterError, match="section scan_filter must be a mapping"):
         options_from(ScanFilterOptions, str(path), "scan_filter", {})
+
+
+def test_load_options_from_a_file_with_a_number_as_section(tmp_path):
+    # mapping.yaml reading "0: 0.0": TypeError while listing the sections that are
+    # there (load_mapping, load_planning); now the ParameterError naming them
+    from active_object_search.core.options import load_mapping
+    from active_object_search.core.params import ParameterError
+    path = tmp_path / "mapping.yaml"
+    path.write_text("0: 0.0\n")
+    with pytest.raises(ParameterError, match=r"no section 'mapping' \(sections: 0\)"):
+        load_mapping(str(path))

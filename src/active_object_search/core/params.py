@@ -146,7 +146,7 @@ def load_options(cls: Type[T], path: str, section: Optional[str] = None) -> T:
     if section is not None:
         if section not in data:
             raise ParameterError("parameter file %s has no section %r (sections: %s)"
-                                 % (path, section, ", ".join(sorted(data))))
+                                 % (path, section, ", ".join(sorted(map(str, data)))))
         data = data[section]
     return from_dict(cls, data, prefix="%s[%s]" % (cls.__name__, section or path))
 
