@@ -236,3 +236,15 @@ def test_load_options_from_a_file_with_a_number_as_section(tmp_path):
     path.write_text("0: 0.0\n")
     with pytest.raises(ParameterError, match=r"no section 'mapping' \(sections: 0\)"):
         load_mapping(str(path))
+
+
+def test_detection_range_without_a_far_limit():
+    # near 0 (or 1), far .inf, a valid entry ("inf: no limit"): (inf - d) / (inf - near)
+    # gave NaN weights, and the search's own map skipped every sample of that class as
+    # malformed; now weight 1 (the limit), as for the default near = far = inf
+    from active_object_search.core.detection_range import DetectionRanges, range_weight
+    for near in (0.0, 1.0):
+        assert range_weight(np.array([0.0, 0.5, 2.0, 1e9]), near, float("inf")).tolist() \
+            == [1.0, 1.0, 1.0, 1.0]
+    ranges = DetectionRanges({"spoon": {"near": 0.0, "far": float("inf")}})
+    assert ranges.weight(next(iter(ranges.by_id)), np.array([0.5, 2.0])).tolist() == [1, 1]

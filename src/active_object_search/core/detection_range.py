@@ -34,6 +34,8 @@ def range_weight(d, near: float, far: float) -> np.ndarray:
     d = np.asarray(d, dtype=float)
     if far <= near:
         return np.where(d <= near, 1.0, 0.0)
+    if math.isinf(far):            # no far limit: (far - d) / (far - near) -> 1, not NaN
+        return np.where(d <= far, 1.0, 0.0)
     return np.clip((far - d) / (far - near), 0.0, 1.0)
 
 
