@@ -248,3 +248,12 @@ def test_detection_range_without_a_far_limit():
             == [1.0, 1.0, 1.0, 1.0]
     ranges = DetectionRanges({"spoon": {"near": 0.0, "far": float("inf")}})
     assert ranges.weight(next(iter(ranges.by_id)), np.array([0.5, 2.0])).tolist() == [1, 1]
+
+
+def test_from_dict_with_an_integer_beyond_the_float_range():
+    # min_translation: 1000...0 (400 digits) in YAML: OverflowError int too large to
+    # convert to float from from_dict; now ParameterError naming the field
+    from active_object_search.core.params import ParameterError, from_dict
+    from active_object_search.perception.gating import MotionGateOptions
+    with pytest.raises(ParameterError, match="min_translation: .* too large"):
+        from_dict(MotionGateOptions, {"min_translation": 10 ** 400})

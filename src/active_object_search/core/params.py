@@ -64,7 +64,11 @@ def _coerce(cls_name: str, f: dataclasses.Field, hint: Any, value: Any) -> Any:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ParameterError("%s.%s: expected a number, got %r"
                                  % (cls_name, f.name, value))
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:          # an integer beyond the float range (10 ** 400)
+            raise ParameterError("%s.%s: %d is too large for a number"
+                                 % (cls_name, f.name, value)) from None
     if hint is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ParameterError("%s.%s: expected an integer, got %r"
