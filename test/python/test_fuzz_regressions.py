@@ -257,3 +257,13 @@ def test_from_dict_with_an_integer_beyond_the_float_range():
     from active_object_search.perception.gating import MotionGateOptions
     with pytest.raises(ParameterError, match="min_translation: .* too large"):
         from_dict(MotionGateOptions, {"min_translation": 10 ** 400})
+
+
+def test_detection_range_with_an_integer_beyond_the_float_range():
+    # near: 1000...0 (400 digits) was accepted and the first weight raised OverflowError
+    # in numpy; now ParameterError when the ranges are read
+    from active_object_search.core.detection_range import DetectionRanges
+    from active_object_search.core.params import ParameterError
+    with pytest.raises(ParameterError, match="near must be a number"):
+        DetectionRanges({"spoon": {"near": 10 ** 400, "far": 10 ** 400}})
+    assert DetectionRanges({"spoon": {"near": 2, "far": float("inf")}}).by_id

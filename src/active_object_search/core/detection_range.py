@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from typing import Dict, Mapping, Optional
 
 import numpy as np
@@ -56,7 +57,8 @@ class ClassRange:
     def __post_init__(self):
         for name in ("near", "far"):
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 0.0:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 0.0 \
+                    or (isinstance(v, int) and v > sys.float_info.max):   # 10 ** 400
                 raise ParameterError("detection_ranges: %s must be a number >= 0 (.inf: "
                                      "no limit), got %r" % (name, v))
         if self.far < self.near:
