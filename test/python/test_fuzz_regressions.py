@@ -267,3 +267,23 @@ def test_detection_range_with_an_integer_beyond_the_float_range():
     with pytest.raises(ParameterError, match="near must be a number"):
         DetectionRanges({"spoon": {"near": 10 ** 400, "far": 10 ** 400}})
     assert DetectionRanges({"spoon": {"near": 2, "far": float("inf")}}).by_id
+
+
+def _minimal_world():
+    return {"name": "box",
+            "rooms": [{"name": "a", "room_type": "kitchen",
+                       "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]},
+                      {"name": "b", "room_type": "bedroom",
+                       "polygon": [[4, 0], [7, 0], [7, 4], [4, 4]]}],
+            "doorways": [{"name": "d", "rooms": ["a", "b"], "center": [4, 2],
+                          "width": 0.8}]}
+
+
+def test_world_doorway_room_that_is_a_list():
+    # doorways[0].rooms [["a"], "b"]: TypeError unhashable type 'list' from the room
+    # name check; now the WorldFormatError naming the field
+    from active_object_search.sim.world import WorldFormatError, world_from_dict
+    data = _minimal_world()
+    data["doorways"][0]["rooms"] = [["a"], "b"]
+    with pytest.raises(WorldFormatError, match=r"doorways\[0\].rooms\[0\]: unknown room"):
+        world_from_dict(data, "test")

@@ -482,7 +482,8 @@ def world_from_dict(data: Any, source: str = "<world>") -> World:
         if not isinstance(pair, list) or len(pair) != 2:
             raise r.fail(p + ".rooms", "expected a list of two room names, got %r" % (pair,))
         for j, rn in enumerate(pair):
-            if rn not in room_names:
+            # (a list or mapping is no name, and unhashable)
+            if not isinstance(rn, (str, int)) or rn not in room_names:
                 raise r.fail("%s.rooms[%d]" % (p, j), "unknown room %r (rooms: %s)"
                              % (rn, ", ".join(sorted(room_names))))
         width = r.number(e["width"], p + ".width", lo=0.3, hi=3.0)
