@@ -287,3 +287,13 @@ def test_world_doorway_room_that_is_a_list():
     data["doorways"][0]["rooms"] = [["a"], "b"]
     with pytest.raises(WorldFormatError, match=r"doorways\[0\].rooms\[0\]: unknown room"):
         world_from_dict(data, "test")
+
+
+def test_world_with_unknown_keys_of_two_types():
+    # a world with the unknown top-level keys '' and 0: TypeError ('<' between int and
+    # str) while sorting them for the message; now the WorldFormatError listing both
+    from active_object_search.sim.world import WorldFormatError, world_from_dict
+    data = _minimal_world()
+    data[""], data[0] = 0.0, 0.0
+    with pytest.raises(WorldFormatError, match="unknown field"):
+        world_from_dict(data, "test")

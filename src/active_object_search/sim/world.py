@@ -297,7 +297,7 @@ class _Reader:
         missing = [k for k in required if k not in value]
         if missing:
             raise self.fail(path, "missing field(s) %s" % ", ".join(missing))
-        unknown = sorted(set(value) - set(required) - set(optional))
+        unknown = sorted(set(value) - set(required) - set(optional), key=repr)  # 0 and ''
         if unknown:
             raise self.fail(path, "unknown field(s) %s; known: %s" % (
                 ", ".join(map(str, unknown)), ", ".join(list(required) + list(optional))))
