@@ -52,10 +52,10 @@ def test_scan_cores_reject_non_finite_angles(angle_min):
     from active_object_search.perception.scan_costmap import (ScanCostmapOptions,
                                                               costmap_scan)
     from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
-    with pytest.raises(ValueError, match="not finite"):
+    with pytest.raises(ValueError, match="not finite as float32"):
         filter_scan([0.0] * 3, angle_min, 1e308, 0.0, 1.0, 0,
                     ScanFilterOptions(trim_deg_each_side=0.0))
-    with pytest.raises(ValueError, match="not finite"):
+    with pytest.raises(ValueError, match="not finite as float32"):
         costmap_scan([0.0] * 3, angle_min, 1e308, 0.02, 4.0, np.zeros((0, 2)),
                      ScanCostmapOptions())
 
@@ -297,3 +297,17 @@ def test_world_with_unknown_keys_of_two_types():
     data[""], data[0] = 0.0, 0.0
     with pytest.raises(WorldFormatError, match="unknown field"):
         world_from_dict(data, "test")
+
+
+def test_scan_angles_beyond_float32():
+    # angle_increment 3.4e38 (float32 max): angle_max 6.8e38 was returned, and
+    # publishing /scan_filtered or /scan_costmap raised OverflowError (float too large
+    # to pack with f format) in the node's callback; now ValueError (bad_scan)
+    from active_object_search.perception.scan_costmap import (ScanCostmapOptions,
+                                                              costmap_scan)
+    from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
+    inc = 3.4028234663852886e+38
+    with pytest.raises(ValueError, match="not finite as float32"):
+        filter_scan([1.0] * 3, 0.0, inc, 0.0, 4.0, 0, ScanFilterOptions(trim_deg_each_side=0))
+    with pytest.raises(ValueError, match="not finite as float32"):
+        costmap_scan([1.0] * 3, 0.0, inc, 0.02, 4.0, np.zeros((0, 2)), ScanCostmapOptions())

@@ -55,12 +55,16 @@ def trim_count(angle_increment: float, trim_deg: float) -> int:
     return int(math.floor(beams + 1e-9))
 
 
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
 def check_angles(first: float, last: float, angle_min: float) -> None:
-    """ValueError unless the first and last kept beams have finite angles (a NaN or inf
-    angle_min, or one so large that the angles overflow)."""
-    if not (math.isfinite(first) and math.isfinite(last)):
-        raise ValueError("scan angles are not finite (angle_min %r, kept beams from %r to "
-                         "%r)" % (angle_min, first, last))
+    """ValueError unless the first and last kept beams have angles that are finite as
+    the float32 fields of the published LaserScan (a NaN or inf angle_min, or angles so
+    large that they overflow: angle_increment 3.4e38 makes angle_max 6.8e38)."""
+    if not (abs(first) <= _FLOAT32_MAX and abs(last) <= _FLOAT32_MAX):
+        raise ValueError("scan angles are not finite as float32 (angle_min %r, kept beams "
+                         "from %r to %r)" % (angle_min, first, last))
 
 
 def filter_scan(ranges: np.ndarray, angle_min: float, angle_increment: float,
