@@ -17,7 +17,8 @@ def test_camera_beams_with_angles_that_do_not_line_up():
         assert mask.dtype == bool and not mask.any() and mask.shape == (2,)
     assert camera_beams([], 3.4028234663852886e+38, [], 0.0, 0.03125).shape == (0,)
     # lined-up scans are unchanged
-    assert camera_beams([1.0, 2.0], 0.1, [1.0, 1.0, 5.0], 0.0, 0.1).tolist() == [False, True]
+    assert camera_beams([1.0, 2.0], 0.1, [1.0, 1.0, 5.0], 0.0, 0.1).tolist() == \
+        [False, True]
 
 
 def test_scan_trim_with_a_denormal_increment():
@@ -99,7 +100,8 @@ def test_high_confidence_object_of_a_huge_box(box):
                       + [np.full((5, 6), 2.0)])
     probs = np.zeros((1, 80))
     probs[0, 41] = 0.95                                  # cup
-    out = BackendOutput(np.array([box], float), probs, np.ones(1), np.zeros(60, int), (3, 5))
+    out = BackendOutput(np.array([box], float), probs, np.ones(1), np.zeros(60, int),
+                        (3, 5))
     res = postprocess(out, cloud, vocab.objects().darknet_to_object_id,
                       PostprocessOptions(min_box_depth_points=1), np.random.default_rng(0))
     assert res.object_positions.shape == (0, 3)
@@ -308,6 +310,18 @@ def test_scan_angles_beyond_float32():
     from active_object_search.perception.scan_filter import ScanFilterOptions, filter_scan
     inc = 3.4028234663852886e+38
     with pytest.raises(ValueError, match="not finite as float32"):
-        filter_scan([1.0] * 3, 0.0, inc, 0.0, 4.0, 0, ScanFilterOptions(trim_deg_each_side=0))
+        filter_scan([1.0] * 3, 0.0, inc, 0.0, 4.0, 0,
+                    ScanFilterOptions(trim_deg_each_side=0))
     with pytest.raises(ValueError, match="not finite as float32"):
         costmap_scan([1.0] * 3, 0.0, inc, 0.02, 4.0, np.zeros((0, 2)), ScanCostmapOptions())
+
+
+def test_world_with_an_integer_beyond_the_float_range():
+    # rooms[0].polygon[0][0] 1000...0 (400 digits): OverflowError int too large to
+    # convert to float from the world loader; now the WorldFormatError naming the field
+    from active_object_search.sim.world import WorldFormatError, world_from_dict
+    data = _minimal_world()
+    data["rooms"][0]["polygon"][0][0] = 10 ** 400
+    with pytest.raises(WorldFormatError, match=r"rooms\[0\].polygon\[0\]\[0\]: expected a "
+                                               "finite number"):
+        world_from_dict(data, "test")

@@ -308,7 +308,10 @@ class _Reader:
         """A finite number in [lo, hi]; ``metres``: also within +-MAX_COORDINATE_M."""
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.fail(path, "expected a number, got %r" % (value,))
-        v = float(value)
+        try:
+            v = float(value)
+        except OverflowError:          # an integer beyond the float range (10 ** 400)
+            v = math.inf
         if not math.isfinite(v):
             raise self.fail(path, "expected a finite number, got %r" % (value,))
         if metres and abs(v) > MAX_COORDINATE_M:
