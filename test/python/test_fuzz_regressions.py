@@ -325,3 +325,17 @@ def test_world_with_an_integer_beyond_the_float_range():
     with pytest.raises(WorldFormatError, match=r"rooms\[0\].polygon\[0\]\[0\]: expected a "
                                                "finite number"):
         world_from_dict(data, "test")
+
+
+@pytest.mark.parametrize("q", [(-2.0, 1e308, 1.3407807929942597e+154,
+                                1.3407807929942597e+154), (0.0, 0.0, 0.0, 0.0)])
+def test_room_transition_with_a_non_unit_quaternion(q):
+    # RoomTransition.old_to_new with the rotation (-2, 1e308, 1.3e154, 1.3e154): yaw NaN
+    # (inf - inf) went into the low-level planner's transitions; a zero quaternion gave
+    # yaw 0. Now ValueError, the node's bad_transition, as pose_to_2d does for poses
+    from geometry_msgs.msg import Quaternion, Transform, Vector3
+    from active_object_search.planning.low_level.msg_conversion import transform_msg_to_2d
+    with pytest.raises(ValueError, match="unit quaternion"):
+        transform_msg_to_2d(Transform(Vector3(0.0, 0.0, 0.0), Quaternion(*q)))
+    p = transform_msg_to_2d(Transform(Vector3(1.0, 2.0, 0.0), Quaternion(0, 0, 1.0, 0)))
+    assert (p.x, p.y) == (1.0, 2.0) and abs(abs(p.theta) - np.pi) < 1e-9

@@ -22,10 +22,15 @@ def pose_to_2d(pose) -> Pose2D:
 
 
 def transform_msg_to_2d(t) -> Pose2D:
+    """geometry_msgs/Transform -> Pose2D; ValueError on NaN/inf or a non-unit quaternion
+    (a huge one made the yaw NaN, a zero one yaw 0)."""
     q = t.rotation
     vals = (t.translation.x, t.translation.y, q.x, q.y, q.z, q.w)
     if not all(math.isfinite(v) for v in vals):
         raise ValueError("transform has NaN/inf values")
+    n = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w
+    if abs(n - 1.0) > 1e-2:
+        raise ValueError("transform rotation is not a unit quaternion")
     yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
     return Pose2D(t.translation.x, t.translation.y, yaw)
 
