@@ -339,3 +339,16 @@ def test_room_transition_with_a_non_unit_quaternion(q):
         transform_msg_to_2d(Transform(Vector3(0.0, 0.0, 0.0), Quaternion(*q)))
     p = transform_msg_to_2d(Transform(Vector3(1.0, 2.0, 0.0), Quaternion(0, 0, 1.0, 0)))
     assert (p.x, p.y) == (1.0, 2.0) and abs(abs(p.theta) - np.pi) < 1e-9
+
+
+def test_world_name_with_a_lone_surrogate(tmp_path):
+    # a room named "\udc80" (valid YAML escape): accepted, and the next error naming the
+    # rooms (or any log line with the name) raised UnicodeEncodeError when written out;
+    # now the WorldFormatError naming the field, in plain ASCII
+    from active_object_search.sim.world import WorldFormatError, load_world
+    path = tmp_path / "w.yaml"
+    path.write_text('name: w\nrooms:\n  - {name: "\\udc80", room_type: kitchen, '
+                    'polygon: [[0, 0], [4, 0], [4, 4]]}\n')
+    with pytest.raises(WorldFormatError, match=r"rooms\[0\].name: expected text") as err:
+        load_world(str(path))
+    str(err.value).encode("utf-8")

@@ -331,6 +331,11 @@ class _Reader:
         text = str(value).strip()
         if not text:
             raise self.fail(path, "expected a non-empty string")
+        try:
+            text.encode("utf-8")   # a lone surrogate ("\udc80" in YAML) cannot be written
+        except UnicodeEncodeError:
+            raise self.fail(path, "expected text, got %r (not encodable as UTF-8)"
+                            % (value,)) from None
         return text
 
     def vector(self, value: Any, path: str, n: int, positive: bool = False,
