@@ -8,8 +8,14 @@ import sys
 import textwrap
 import time
 
+import pytest
 
-def test_sigterm_stops_the_launched_stack(tmp_path):
+
+# sigint_ignored: a benchmark started in the background by a shell (nohup ... &) has
+# SIGINT ignored, and the stack inherited that: it never saw _stop's SIGINT and was
+# killed 20 s later (a clean-clone `make test` started that way failed here)
+@pytest.mark.parametrize("sigint_ignored", [False, True])
+def test_sigterm_stops_the_launched_stack(tmp_path, sigint_ignored):
     fake = tmp_path / "bin" / "roslaunch"
     fake.parent.mkdir()
     marker = tmp_path / "got"
@@ -21,7 +27,9 @@ def test_sigterm_stops_the_launched_stack(tmp_path):
         """ % {"m": marker}))
     fake.chmod(0o755)
     env = dict(os.environ, PATH="%s:%s" % (fake.parent, os.environ["PATH"]))
-    code = ("from active_object_search.evaluation.episode import EpisodeSpec, run_episode\n"
+    code = ("import signal\n"
+            + ("signal.signal(signal.SIGINT, signal.SIG_IGN)\n" if sigint_ignored else "")
+            + "from active_object_search.evaluation.episode import EpisodeSpec, run_episode\n"
             "run_episode(EpisodeSpec(startup_timeout=60.0), %r)\n" % str(tmp_path / "out"))
     child = subprocess.Popen([sys.executable, "-c", code], env=env)
     deadline = time.monotonic() + 30.0

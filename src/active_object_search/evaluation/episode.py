@@ -125,8 +125,8 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _terminate)
     with open(log_path, "w") as log:
-        launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT,
-                                  start_new_session=True)
+        launch = subprocess.Popen(_with_default_sigint(cmd), stdout=log,
+                                  stderr=subprocess.STDOUT, start_new_session=True)
         try:
             row = _follow(spec, world, launch, out_dir, progress or (lambda s: None))
         finally:
@@ -140,6 +140,17 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
 
 def _terminate(signum, frame) -> None:
     raise SystemExit(128 + signum)
+
+
+def _with_default_sigint(cmd: List[str]) -> List[str]:
+    """``cmd`` run with SIGINT at its default: a process started in the background by a
+    non-interactive shell (``nohup ... &``) has SIGINT ignored, its children inherit that,
+    and roslaunch then never sees the SIGINT that :func:`_stop` sends (the stack was
+    killed after 20 s instead). Done by exec, not ``preexec_fn`` (episodes may run in a
+    thread)."""
+    reset = ("import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); "
+             "os.execvp(sys.argv[1], sys.argv[1:])")
+    return [sys.executable, "-c", reset] + list(cmd)
 
 
 def _stop(launch: subprocess.Popen) -> None:
