@@ -15,7 +15,10 @@
        node (SLAM and semantic room maps, launch/mapping.launch) instead of the SLAM node;
        doors: false leaves the doorway detection out of perception (uninformed baseline);
        vision: false leaves the vision node out of perception (nav_benchmark: the camera
-       costmap without the detector's CPU load). -->
+       costmap without the detector's CPU load); faults: a fault scenario file
+       (config/faults/*.yaml, docs/reliability.md): the simulator's topics, tf and /clock
+       go out under /sim_raw and the fault_injector node relays them to their usual
+       names with the scenario's faults (empty, the default: no injector). -->
   <!-- nav_debug_dir: when set, the navigation server dumps each recovery start there -->
   <arg name="nav_debug_dir" default=""/>
   <arg name="world" default="home"/>
@@ -32,6 +35,7 @@
   <arg name="doors" default="true"/>
   <arg name="vision" default="true"/>
   <arg name="config" default="$(find active_object_search)/config/simulator.yaml"/>
+  <arg name="faults" default=""/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -45,6 +49,19 @@
     <param name="noise" value="$(arg noise)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="config" value="$(arg config)"/>
+    <remap if="$(eval faults != '')" from="/clock" to="/sim_raw/clock"/>
+    <remap if="$(eval faults != '')" from="/tf" to="/sim_raw/tf"/>
+    <remap if="$(eval faults != '')" from="/scan" to="/sim_raw/scan"/>
+    <remap if="$(eval faults != '')" from="/main_camera/rgb/image_raw" to="/sim_raw/main_camera/rgb/image_raw"/>
+    <remap if="$(eval faults != '')" from="/main_camera/depth_registered/points" to="/sim_raw/main_camera/depth_registered/points"/>
+    <remap if="$(eval faults != '')" from="/main_camera/rgb/camera_info" to="/sim_raw/main_camera/rgb/camera_info"/>
+    <remap if="$(eval faults != '')" from="/door_camera/depth/points" to="/sim_raw/door_camera/depth/points"/>
+    <remap if="$(eval faults != '')" from="/door_camera/depth/camera_info" to="/sim_raw/door_camera/depth/camera_info"/>
+    <remap if="$(eval faults != '')" from="/odom" to="/sim_raw/odom"/>
+  </node>
+  <node if="$(eval faults != '')" pkg="active_object_search" type="fault_injector"
+        name="fault_injector" output="screen" required="true">
+    <param name="scenario" value="$(arg faults)"/>
   </node>
 
   <include if="$(arg nav)" file="$(find active_object_search)/launch/navigation.launch">

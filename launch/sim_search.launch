@@ -13,6 +13,8 @@
          debug_dir: when set, the low-level planner writes one npz per view-pose
                     decision there (docs/low_level_planner.md, "Reading a search") and
                     the navigation server one npz per recovery start
+         faults: a fault scenario file (docs/reliability.md; empty, the default: none),
+                 passed to sim.launch
          headless: true keeps the simulator's optional debug output off (no GUI exists;
                    the flag is kept for scripts written against other simulators) -->
   <arg name="world" default="home"/>
@@ -22,6 +24,7 @@
   <arg name="headless" default="true"/>
   <arg name="seed" default="0"/>
   <arg name="debug_dir" default=""/>
+  <arg name="faults" default=""/>
 
   <include file="$(find active_object_search)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -33,6 +36,7 @@
     <arg name="doors" value="$(eval strategy == 'intelligent')"/>
     <arg name="mapping" value="true"/>
     <arg name="nav_debug_dir" value="$(arg debug_dir)"/>
+    <arg name="faults" value="$(arg faults)"/>
   </include>
 
   <node pkg="active_object_search" type="high_level_planner" name="high_level_planner"
