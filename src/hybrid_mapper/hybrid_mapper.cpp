@@ -282,6 +282,33 @@ void HybridMapper::reindexAfterRemoval(int removed) {
   }
 }
 
+void HybridMapper::restore(hybrid_map::TopologicalMap topology,
+                           std::map<int, std::unique_ptr<mapping::RoomMapper>> mappers) {
+  for (const hybrid_map::Room& r : topology.rooms()) {
+    const auto it = mappers.find(r.id);
+    const bool has = it != mappers.end() && it->second != nullptr;
+    if (r.visited != has)
+      throw std::invalid_argument("HybridMapper::restore: room " + std::to_string(r.id) +
+                                  (r.visited ? " is visited but has no maps"
+                                             : " is unvisited but has maps"));
+  }
+  for (const auto& kv : mappers)
+    if (kv.first < 0 || kv.first >= topology.numRooms())
+      throw std::invalid_argument("HybridMapper::restore: maps for room " +
+                                  std::to_string(kv.first) + ", which the topology does not have");
+  if (!topology.room(topology.currentRoom()).visited)
+    throw std::invalid_argument("HybridMapper::restore: the current room is unvisited");
+  topology_ = std::move(topology);
+  mappers_ = std::move(mappers);
+  revisions_.clear();
+  for (const auto& kv : mappers_) bump(kv.first);
+  snapshots_.clear();
+  queries_.clearCache();
+  doorway_events_.clear();
+  transitions_.clear();
+  entered_stamp_ = -1e300;
+}
+
 std::vector<DoorwayFound> HybridMapper::takeDoorwayEvents() {
   std::vector<DoorwayFound> out;
   out.swap(doorway_events_);

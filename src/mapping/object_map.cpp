@@ -163,6 +163,12 @@ std::size_t ObjectMapper::updateMaps(const ObjectSamples& s) {
   return cells.size();
 }
 
+void ObjectMapper::set(int object_class, const VoxelKey& k, double v) {
+  std::shared_ptr<ObjectMap>& m = maps_.at(static_cast<std::size_t>(object_class));
+  if (m.use_count() > 1) m = std::make_shared<ObjectMap>(*m);  // shares the blocks
+  m->set(k, v);
+}
+
 std::size_t ObjectMapper::touchedCells() const {
   std::size_t n = 0;
   for (const auto& m : maps_) n += m->touchedCells();

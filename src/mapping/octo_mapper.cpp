@@ -1,5 +1,9 @@
 #include "active_object_search/mapping/octo_mapper.h"
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
 namespace aos {
 namespace mapping {
 
@@ -10,6 +14,20 @@ OctoMapper::OctoMapper(const OctoMapperOptions& options)
   tree_->setClampingThresMin(options.clamp_min);
   tree_->setClampingThresMax(options.clamp_max);
   tree_->setOccupancyThres(options.occupancy_threshold);
+}
+
+void OctoMapper::setTree(std::shared_ptr<octomap::OcTree> tree) {
+  if (!tree) throw std::invalid_argument("OctoMapper::setTree: no tree");
+  if (std::fabs(tree->getResolution() - options_.resolution) > 1e-9)
+    throw std::invalid_argument("OctoMapper::setTree: tree resolution " +
+                                std::to_string(tree->getResolution()) + " differs from " +
+                                std::to_string(options_.resolution));
+  tree->setProbHit(options_.prob_hit);
+  tree->setProbMiss(options_.prob_miss);
+  tree->setClampingThresMin(options_.clamp_min);
+  tree->setClampingThresMax(options_.clamp_max);
+  tree->setOccupancyThres(options_.occupancy_threshold);
+  tree_ = std::move(tree);
 }
 
 OctoUpdateStats OctoMapper::processCloud(const PreparedCloud& cloud, const Rigid3& map_from_base) {

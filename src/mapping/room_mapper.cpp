@@ -139,5 +139,13 @@ bool RoomMapper::reenter(const slam::Pose2& pose, const slam::RangeScan& scan,
   return addScan(scan, odometry, stamp, scan_index);
 }
 
+void RoomMapper::restore(const ParticleMaps& maps, const slam::TiledGrid& grid,
+                         const slam::Pose2& pose, const slam::Pose2& odometry, double stamp) {
+  slam_.restore(grid, pose, odometry, stamp);
+  for (ParticleMaps& m : maps_) m = maps;
+  odometry_at_processed_.clear();
+  odometry_at_processed_[stamp] = odometry;
+}
+
 }  // namespace mapping
 }  // namespace aos

@@ -199,6 +199,32 @@ bool RoomTypeMapper::bounds(int* x0, int* y0, int* x1, int* y1) const {
   return true;
 }
 
+void RoomTypeMapper::setCell(int ix, int iy, const float* distribution, int seen) {
+  if (seen < 1 || seen > 65535)
+    throw std::invalid_argument("RoomTypeMapper::setCell: seen count " + std::to_string(seen) +
+                                " outside [1, 65535]");
+  std::shared_ptr<Tile>& t = tiles_[tileKey(ix, iy)];
+  if (!t) {
+    t = std::make_shared<Tile>();
+    t->p.assign(kSize * kSize * kRoomTypes, static_cast<float>(1.0 / kRoomTypes));
+    t->seen.assign(kSize * kSize, 0);
+  } else if (t.use_count() > 1) {
+    t = std::make_shared<Tile>(*t);
+  }
+  const int i = ((iy & kMask) << kBits) | (ix & kMask);
+  std::copy(distribution, distribution + kRoomTypes, &t->p[static_cast<std::size_t>(i) * kRoomTypes]);
+  t->seen[i] = static_cast<std::uint16_t>(seen);
+  if (!any_) {
+    x0_ = x1_ = ix;
+    y0_ = y1_ = iy;
+    any_ = true;
+  }
+  x0_ = std::min(x0_, ix);
+  x1_ = std::max(x1_, ix);
+  y0_ = std::min(y0_, iy);
+  y1_ = std::max(y1_, iy);
+}
+
 bool RoomTypeMapper::sharesTileWith(const RoomTypeMapper& other, int ix, int iy) const {
   const auto a = tiles_.find(tileKey(ix, iy));
   const auto b = other.tiles_.find(tileKey(ix, iy));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace aos {
 namespace slam {
@@ -189,6 +190,33 @@ void RbpfSlam::relocate(const Pose2& pose, const Pose2& odometry) {
   for (Particle& p : particles_) p.pose = pose;
   odometry_ = odometry;
   linear_distance_ = std::max(options_.linear_update, linear_distance_);
+}
+
+void RbpfSlam::restore(const TiledGrid& grid, const Pose2& pose, const Pose2& odometry,
+                       double stamp) {
+  if (!finitePose(pose) || !finitePose(odometry) || !std::isfinite(stamp))
+    throw std::invalid_argument("RbpfSlam::restore: pose, odometry and stamp must be finite");
+  if (std::fabs(grid.resolution() - options_.delta) > 1e-12)
+    throw std::invalid_argument("RbpfSlam::restore: grid resolution " +
+                                std::to_string(grid.resolution()) + " differs from delta " +
+                                std::to_string(options_.delta));
+  auto node = std::make_shared<TrajectoryNode>();
+  node->pose = pose;
+  node->stamp = stamp;
+  for (Particle& p : particles_) {
+    p.pose = pose;
+    p.weight = 0.0;
+    p.weight_sum = 0.0;
+    p.grid = grid;
+    p.node = node;
+  }
+  std::iota(resample_indices_.begin(), resample_indices_.end(), 0);
+  resampled_ = false;
+  initialized_ = true;
+  odometry_ = odometry;
+  linear_distance_ = angular_distance_ = 0.0;
+  last_update_stamp_ = stamp;
+  processed_ = std::max<std::size_t>(processed_, 1);  // the next processed scan is matched
 }
 
 }  // namespace slam

@@ -205,6 +205,15 @@ class HybridMapper {
   hybrid_map::ObjectProbabilityMap objectProbabilityMap(int room, int object_id);
   const hybrid_map::RoomObjectMatrix& kbStar() const { return queries_.kbStar(); }
   const HybridMapperOptions& options() const { return options_; }
+  const std::shared_ptr<const mapping::RoomTypeSensorModel>& roomTypeModel() const { return model_; }
+
+  // ---- save and restore (map_store.h) ---------------------------------------------------
+  /// Replaces the whole map: the topology and one RoomMapper per visited room (key = room
+  /// id). Every revision is bumped, caches and queued events dropped; data of any stamp is
+  /// accepted afterwards. std::invalid_argument (the map unchanged) when the visited rooms
+  /// and the mappers do not match.
+  void restore(hybrid_map::TopologicalMap topology,
+               std::map<int, std::unique_ptr<mapping::RoomMapper>> mappers);
 
  private:
   mapping::RoomMapper& mutableMapper(int room);

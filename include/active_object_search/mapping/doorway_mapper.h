@@ -4,6 +4,7 @@
 // circular mean.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "active_object_search/mapping/mapping_options.h"
@@ -36,6 +37,12 @@ class DoorwayMapper {
   int processDoorway(const slam::Pose2& detection);
   const std::vector<Doorway>& doorways() const { return doorways_; }
   std::vector<Doorway>& mutableDoorways() { return doorways_; }
+  /// Replaces the doorways (restore); new doorways get ids from `next_id` on.
+  void restore(std::vector<Doorway> doorways, int next_id) {
+    doorways_ = std::move(doorways);
+    next_id_ = next_id;
+  }
+  int nextId() const { return next_id_; }
   /// Association cost of a detection to a doorway: distance + weight * |angle difference|.
   double associationCost(const Doorway& d, const slam::Pose2& detection) const;
 

@@ -132,6 +132,9 @@ class ObjectMapper {
     return maps_.at(object_class) == other.maps_.at(object_class);
   }
   std::size_t touchedCells() const;
+  /// Writes one cell of one class (restore; the class' map is copied first when shared).
+  /// std::out_of_range for a bad class.
+  void set(int object_class, const VoxelKey& k, double v);
 
  private:
   ObjectMapperOptions options_;

@@ -44,6 +44,9 @@ class OctoMapper {
   std::size_t memoryUsage() const { return tree_->memoryUsage(); }
   const octomap::OcTree& tree() const { return *tree_; }
   bool sharesTreeWith(const OctoMapper& other) const { return tree_ == other.tree_; }
+  /// Takes over a tree read from a file (restore): std::invalid_argument for a null tree
+  /// or one of another resolution; the options' sensor model and clamping are set on it.
+  void setTree(std::shared_ptr<octomap::OcTree> tree);
 
  private:
   OctoMapperOptions options_;

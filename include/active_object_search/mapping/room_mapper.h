@@ -101,6 +101,13 @@ class RoomMapper {
   /// this room's map). Returns addScan's result.
   bool reenter(const slam::Pose2& pose, const slam::RangeScan& scan,
                const slam::Pose2& odometry, double stamp, std::int64_t scan_index = -1);
+
+  /// Restore of a saved room (docs/hybrid_map.md "Save and restore"): every particle gets
+  /// `maps` (shared) and the SLAM grid `grid` at `pose`, `odometry` being the odometry at
+  /// that pose and `stamp` its time (RbpfSlam::restore); clouds, vision results and
+  /// doorways after it are mapped from there. The trajectory before it is not restored.
+  void restore(const ParticleMaps& maps, const slam::TiledGrid& grid, const slam::Pose2& pose,
+               const slam::Pose2& odometry, double stamp);
 };
 
 }  // namespace mapping

@@ -71,6 +71,10 @@ class RoomTypeMapper {
   bool bounds(int* x0, int* y0, int* x1, int* y1) const;
   std::size_t tileCount() const { return tiles_.size(); }
   bool sharesTileWith(const RoomTypeMapper& other, int ix, int iy) const;
+  /// Writes one cell's distribution (kRoomTypes values) and seen count (restore; seen >= 1
+  /// marks it updated and extends bounds()). std::invalid_argument for a seen count outside
+  /// [1, 65535].
+  void setCell(int ix, int iy, const float* distribution, int seen);
 
  private:
   static constexpr int kBits = 4, kSize = 1 << kBits, kMask = kSize - 1;

@@ -120,6 +120,12 @@ class RbpfSlam {
   /// `odometry` as the odometry there, so the next scan's motion update starts from it
   /// (no motion noise for the time spent in other rooms), and makes that scan due.
   void relocate(const Pose2& pose, const Pose2& odometry);
+  /// Restore of a saved map (docs/hybrid_map.md "Save and restore"): every particle gets
+  /// `grid` (shared) and `pose`, weights 0, and one trajectory node at `stamp` (no scan);
+  /// `odometry` is the odometry at that pose, so the next scan is an ordinary motion update
+  /// from it (the odometry frame outlives a respawned node). Throws std::invalid_argument
+  /// for a non-finite pose, odometry or stamp, or a grid of another resolution.
+  void restore(const TiledGrid& grid, const Pose2& pose, const Pose2& odometry, double stamp);
 };
 
 }  // namespace slam
