@@ -21,3 +21,24 @@ detection_ranges:
   scissors: {near: 0.8, far: 1.8}
   toothbrush: {near: 0.7, far: 1.5}
   remote: {near: 2.5, far: 4.5}
+
+# Per-image detection rate r of each class at full range weight (w = 1): the probability
+# that one image detects an unoccluded object of the class (package's addition, beyond
+# the thesis; docs/low_level_planner.md, "When is a surface searched"). The search task
+# counts a surface as searched once every image of it so far would have missed the object
+# with probability prod (1 - r w) <= search.exhausted_miss_probability (config/planning.yaml).
+# On a real robot measure them with `vision_benchmark` (detections per image of an object
+# in view); in the simulator they are the simulated detector's p_max
+# (config/sim_detector.yaml). Classes not listed take `default`; without this section
+# every rate is 1. Not read by mapping_node.
+detection_rates:
+  default: 0.85
+  spoon: 0.6
+  fork: 0.45
+  knife: 0.45
+  cell phone: 0.6
+  wine glass: 0.5
+  scissors: 0.5
+  toothbrush: 0.4
+  remote: 0.85
+  mouse: 0.95

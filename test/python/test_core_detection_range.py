@@ -112,3 +112,37 @@ def test_coverage_range_is_cut_to_the_class():
     assert coverage_range(ClassRange(2.5, 4.5), 2.2, 3.5) == pytest.approx((3.5, 1.3))
     # spoon, far 1.4: 1.4 and 1.4 * (1 - 2.2 / 3.5) = 0.52
     assert coverage_range(ClassRange(0.6, 1.4), 2.2, 3.5) == pytest.approx((1.4, 0.52))
+
+
+def test_detection_rates_per_class_with_a_default():
+    from active_object_search.core import vocab
+    objs = vocab.objects()
+    r = DetectionRanges({"spoon": {"near": 1.0, "far": 1.6}},
+                        {"default": 0.85, "spoon": 0.6})
+    assert r.rate(objs.object_id("spoon")) == 0.6
+    assert r.rate(objs.object_id("mouse")) == 0.85
+    # without the section every rate is 1 (the figure 5.19 kernel's assumption)
+    assert DetectionRanges({}).rate(objs.object_id("spoon")) == 1.0
+    for bad in ({"spoon": 0.0}, {"spoon": 1.2}, {"spoon": True}, {"spoon": "x"},
+                {"spoon": 10 ** 400}, {"default": float("nan")}):
+        with pytest.raises(ParameterError, match="detection_rates"):
+            DetectionRanges({}, bad)
+    with pytest.raises(ParameterError, match="detection_rates"):
+        DetectionRanges({}, {"spork": 0.5})
+    with pytest.raises(ParameterError, match="detection_rates"):
+        DetectionRanges({}, [0.5])
+
+
+def test_shipped_detection_rates_mirror_the_simulated_detector():
+    # the planner's rates are the simulated detector's p_max (its calibration here)
+    import yaml
+    from active_object_search import config_path
+    from active_object_search.core import vocab
+    objs = vocab.objects()
+    sim = yaml.safe_load(open(config_path("sim_detector.yaml")))["sim_detector"]
+    shipped = DetectionRanges.load()
+    for name, prof in sim["profiles"].items():
+        if name in ("spoon", "fork", "knife", "remote", "mouse", "cell phone",
+                    "wine glass", "scissors", "toothbrush"):
+            assert shipped.rate(objs.object_id(name)) == prof["p_max"], name
+    assert shipped.default_rate == sim["default"]["p_max"]

@@ -94,6 +94,10 @@ def test_cross_field_checks():
         from_dict(options.MapSwitchOptions, {"beyond_threshold": 1.0, "max_distance": 1.0})
     with pytest.raises(ParameterError, match="method"):
         from_dict(options.HighLevelPlannerOptions, {"method": "random"})
+    with pytest.raises(ParameterError, match="exhaustion"):
+        from_dict(options.SearchOptions, {"exhaustion": "counts"})
+    with pytest.raises(ParameterError, match="exhausted_miss_probability"):
+        from_dict(options.SearchOptions, {"exhausted_miss_probability": 1.0})
     with pytest.raises(ParameterError, match="tilt band"):
         from_dict(options.RobotOptions, {"camera_min_tilt_deg": -40.0})
 

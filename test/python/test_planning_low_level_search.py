@@ -381,3 +381,57 @@ def test_view_counts_the_border_where_its_counter_is_read():
     assert coverage(0.6, 0.0) == pytest.approx(0.002)      # border at 0.25 m
     assert coverage(0.6, 0.5) == -math.inf                 # its point behind at 0.75 m
     assert coverage(1.0, 0.5) == pytest.approx(0.002)
+
+
+def test_a_voxel_is_searched_once_its_miss_probability_is_low_enough():
+    # the spoon's rate r = 0.6, miss probability 0.02: -ln 0.02 = 3.912. At full range
+    # weight each image adds -ln(1 - 0.6) = 0.916: 4 images 3.665 (not yet), 5 images
+    # 4.581 (searched), where listing 6.23 would ask for 20
+    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (1, 1, 1), [0.3])
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.6, miss_probability=0.02)
+    at = np.array([[0.05, 0.05, 0.05]])
+    for _ in range(4):
+        own.integrate(at, np.array([0.0]))
+    assert own.evidence[0] == pytest.approx(-4 * np.log(0.4))
+    assert P2.collapse(grid3, own, threshold=20)[0, 0] == pytest.approx(0.3)
+    own.integrate(at, np.array([0.0]))
+    assert own.exhausted(20).tolist() == [True]
+    assert P2.collapse(grid3, own, threshold=20)[0, 0] == 0.0
+    # at range weight 0.5 an image adds -ln(1 - 0.3) = 0.357: 10 images 3.567, 11 images
+    # 3.923 >= 3.912
+    half = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.6, miss_probability=0.02)
+    for n in range(1, 12):
+        half.integrate(at, np.array([0.0]), np.array([0.5]))
+        assert half.exhausted(20).tolist() == [n == 11]
+    # without a rate: listing 6.23's 20 range-weighted updates, whatever the evidence
+    thesis = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    for n in range(1, 21):
+        thesis.integrate(at, np.array([0.0]))
+        assert thesis.exhausted(20).tolist() == [n == 20]
+    # a voxel never updated is never searched; a rate of 1 searches it at the first
+    # full-weight image (evidence inf), not at a weight-0 one
+    assert own.exhausted_at(voxel_keys(np.array([[5.0, 5.0, 0.5]]), 0.1), 20).tolist() \
+        == [False]
+    one = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=1.0)
+    one.integrate(at, np.array([0.0]), np.array([0.0]))
+    assert one.exhausted(20).tolist() == [False]
+    one.integrate(at, np.array([0.0]))
+    assert one.exhausted(20).tolist() == [True]
+    for bad in (0.0, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="detection rate"):
+            SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=bad)
+    with pytest.raises(ValueError, match="miss probability"):
+        SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.5, miss_probability=1.0)
+
+
+def test_the_uninformed_map_uses_the_same_rule():
+    # one occupied cell; r = 0.5, miss probability 0.2: -ln 0.2 = 1.609, an image adds
+    # -ln 0.5 = 0.693: 2 images 1.386 keep the cell, 3 images 2.079 drop it
+    d = np.zeros((1, 2), np.int16)
+    d[0, 1] = 100
+    grid = GridMap(d, 0.1)
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.5, miss_probability=0.2)
+    for n in range(1, 4):
+        own.integrate(np.array([[0.15, 0.05, 0.75]]), np.array([0.0]))
+        assert P2.uniform_probability(grid, own, 0.01, threshold=20)[0, 1] == \
+            (0.0 if n == 3 else 0.01)

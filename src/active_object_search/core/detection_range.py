@@ -14,6 +14,12 @@ scales a detection-free sample's evidence (the mapping node's object maps and th
 search's own map) and cuts the low-level planner's detection kernel. Classes not listed
 take ``default`` (the camera's range: the thesis' behaviour). docs/parameters.md,
 "Detection ranges", records the choice.
+
+The optional ``detection_rates`` section of the same file gives each class the
+probability that one image at full range weight detects an unoccluded object (``default``
+for the rest; 1 when the section is absent, the figure 5.19 kernel's own assumption).
+The search task uses it to decide when a surface is searched
+(``SearchObjectMap.exhausted``); the mapping node does not read it.
 """
 from __future__ import annotations
 
@@ -69,7 +75,9 @@ class ClassRange:
 class DetectionRanges:
     """near/far per object id (0..60) from a ``detection_ranges`` mapping."""
 
-    def __init__(self, entries: Optional[Mapping[str, Mapping[str, float]]] = None):
+    def __init__(self, entries: Optional[Mapping[str, Mapping[str, float]]] = None,
+                 rates: Optional[Mapping[str, float]] = None):
+        self.default_rate, self.rate_by_id = self._rates(rates)
         entries = dict(entries or {})
         default = entries.pop("default", {"near": math.inf, "far": math.inf})
         self.default = self._entry("default", default)
@@ -81,6 +89,35 @@ class DetectionRanges:
             except vocab.UnknownNameError as err:
                 raise ParameterError("detection_ranges: %s" % err) from None
             self.by_id[oid] = self._entry(name, fields)
+
+    @staticmethod
+    def _rates(rates) -> "tuple[float, Dict[int, float]]":
+        if rates is None:
+            return 1.0, {}
+        if not isinstance(rates, Mapping):
+            raise ParameterError("detection_rates: expected a mapping of class -> rate, "
+                                 "got %r" % (rates,))
+        rates = dict(rates)
+        out: Dict[int, float] = {}
+        default = 1.0
+        objs = vocab.objects()
+        for name, v in rates.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)) \
+                    or (isinstance(v, int) and v > 1) or not 0.0 < v <= 1.0:
+                raise ParameterError("detection_rates: %s must be a number in (0, 1], got "
+                                     "%r" % (name, v))
+            if name == "default":
+                default = float(v)
+                continue
+            try:
+                out[objs.object_id(str(name))] = float(v)
+            except vocab.UnknownNameError as err:
+                raise ParameterError("detection_rates: %s" % err) from None
+        return default, out
+
+    def rate(self, object_id: int) -> float:
+        """Per-image detection probability of the class at full range weight."""
+        return self.rate_by_id.get(int(object_id), self.default_rate)
 
     @staticmethod
     def _entry(name: str, fields) -> ClassRange:
@@ -96,7 +133,7 @@ class DetectionRanges:
         section = doc.get("detection_ranges")
         if not isinstance(section, Mapping):
             raise ParameterError("%s: no 'detection_ranges' dictionary" % path)
-        return cls(section)
+        return cls(section, doc.get("detection_rates"))
 
     def of(self, object_id: int) -> ClassRange:
         return self.by_id.get(int(object_id), self.default)

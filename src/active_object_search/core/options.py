@@ -177,6 +177,15 @@ class SearchOptions:
     seen_range: float = param(2.2, "m", lo=0.0, lo_open=True, section="6.7.4")
     update_count_threshold: int = param(20, "", lo=1, section="6.7.4",
                                         doc="listing 6.23: cells seen this often are done")
+    exhaustion: str = param("miss_probability", section="beyond the thesis (choice)",
+                            doc="when a voxel is searched: updates (listing 6.23, "
+                                "update_count_threshold) or miss_probability (the class' "
+                                "detection rate, exhausted_miss_probability)")
+    exhausted_miss_probability: float = param(
+        0.02, "", lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+        section="beyond the thesis (choice)",
+        doc="a voxel is searched once every image so far would have missed an object "
+            "in it with at most this probability")
     service_every: int = param(5, "poses", lo=1, section="6.7.4",
                                doc="ObjectProbabilityMap requested every 5th pose")
     border_seen_threshold: int = param(2, "", lo=1, section="5.7.4 (choice)",
@@ -204,6 +213,11 @@ class SearchOptions:
     uniform_probability: float = param(0.01, "", lo=0.0, hi=1.0, lo_open=True,
                                        section="7.3.1 (choice)",
                                        doc="uninformed baseline: P on occupied cells")
+
+    def __post_init__(self):
+        if self.exhaustion not in ("updates", "miss_probability"):
+            raise ParameterError("SearchOptions.exhaustion: expected updates or "
+                                 "miss_probability, got %r" % (self.exhaustion,))
 
 
 def load_mapping(path: Optional[str] = None):

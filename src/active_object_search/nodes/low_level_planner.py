@@ -628,8 +628,14 @@ class LowLevelPlanner:
                                            "object_probability_map (%s)" % err)
                     return None
             grid3 = self.wait_for("object_probability_map service", fetch, rate)
+        # when a voxel is searched: listing 6.23's update count, or the class' miss
+        # probability (docs/low_level_planner.md, "When is a surface searched")
+        det_rate = self.ranges.rate(target) if s.exhaustion == "miss_probability" \
+            else None
         own = SearchObjectMap(self.map_opts.resolution_3d, self.map_opts.object_prior,
-                              self.map_opts.v_hit, self.map_opts.v_miss)
+                              self.map_opts.v_hit, self.map_opts.v_miss,
+                              detection_rate=det_rate,
+                              miss_probability=s.exhausted_miss_probability)
         model = self._view_model(target)
         seen = SeenMaps(self.grid, s.sectors, model.seen_range,
                         math.radians(self.robot_opts.camera_hfov_deg) / 2.0)

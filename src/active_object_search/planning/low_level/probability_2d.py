@@ -2,8 +2,9 @@
 and the uninformed baseline's uniform map (7.3.1).
 
 Informed: the mapping node's 3D Object-Probability-Map (``ObjectProbabilityMap`` service)
-is collapsed over z, skipping voxels the search's *own* 3D map updated at least
-``threshold`` times (listing 6.23; the service's ``update_counts`` are not used, so cells
+is collapsed over z, skipping voxels the search's *own* 3D map has searched enough
+(:meth:`SearchObjectMap.exhausted`: listing 6.23's ``threshold`` updates, or the class'
+miss probability; the service's ``update_counts`` are not used, so cells
 seen during exploration still count as unseen when the search starts) and the voxels
 under such a seen voxel (:func:`collapse`), then sampled into
 the navigation map's cells. A service column of edge ``r`` covers ``(r / res)^2``
@@ -11,8 +12,8 @@ navigation cells; each gets ``1 - (1 - P)^((res / r)^2)``, so the product of Eq.
 the cells of one column gives the column's probability back.
 
 Uninformed: every occupied cell of the navigation map, and every cell under a surface
-the search's own map saw above the floor, gets the same probability, except columns the
-search's own map has seen ``threshold`` times.
+the search's own map saw above the floor, gets the same probability, except columns
+holding a voxel the search's own map has searched enough (the same rule).
 """
 from __future__ import annotations
 
@@ -57,7 +58,7 @@ def seen_heights(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
     where there is none."""
     sx, sy, _ = grid3.size
     out = np.full(sx * sy, -np.inf)
-    seen = own.counts >= threshold
+    seen = own.exhausted(threshold)
     if not np.any(seen):
         return out
     c = own.centres()[seen]
@@ -91,11 +92,11 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int) -> 
     k, rest = nz // (sx * sy), nz % (sx * sy)
     j, i = rest // sx, rest % sx
     centres = grid3.origin + (np.stack([i, j, k], axis=1) + 0.5) * grid3.resolution
-    counts = own.counts_at(voxel_keys(centres, own.resolution))
+    searched = own.exhausted_at(voxel_keys(centres, own.resolution), threshold)
     top = np.full(sx * sy, -np.inf)
     np.maximum.at(top, rest, centres[:, 2])
     hidden = centres[:, 2] <= seen_heights(grid3, own, threshold, top)[rest] + 1e-9
-    keep = (counts < threshold) & ~hidden
+    keep = ~searched & ~hidden
     log_miss = np.zeros(sx * sy)
     with np.errstate(divide="ignore"):
         np.add.at(log_miss, rest[keep], np.log1p(-p[nz][keep]))
@@ -170,5 +171,6 @@ def uniform_probability(grid: GridMap, own: SearchObjectMap, value: float,
     occupied = grid.data >= occupied_value
     if np.isfinite(min_z):
         occupied = occupied | surface_columns(own, grid, min_z)
-    seen = column_max_counts(own, grid) >= threshold
+    seen = _column_lookup(own, grid, own.exhausted(threshold),
+                          np.ones(len(own.keys), np.int64)) > 0
     return np.where(occupied & ~seen, value, 0.0)

@@ -10,6 +10,14 @@ mapping node's). The object probability follows the mapping's Eq. 5.3-5.5 with t
 sample's probability of the searched class, a detection-free sample's evidence scaled by
 the class' range weight (core.detection_range; an image counts for a voxel by the highest
 weight of its samples there, so views from too far do not make a voxel "seen enough").
+
+When is a voxel searched? Listing 6.23: after ``threshold`` updates (20, "set after
+tests"; the ``updates`` rule, :meth:`SearchObjectMap.exhausted` without a detection
+rate). With the class' per-image detection rate r (``detection_rates`` of
+config/detection_ranges.yaml; beyond the thesis, docs/low_level_planner.md, "When is a
+surface searched") each image instead adds its miss evidence -ln(1 - r w) (w: the
+image's range weight there) and the voxel is searched once the probability that every
+image so far missed an object in it, prod (1 - r w), falls to ``miss_probability``.
 Voxels are stored sparsely in sorted arrays
 keyed by their world indices (vectorised merges, no per-voxel loops).
 """
@@ -56,16 +64,26 @@ class SearchObjectMap:
     """Sparse voxels: sorted keys, update counts and P(O_c^o | I, x, occ_c)."""
 
     def __init__(self, resolution: float, prior: float, v_hit: float,
-                 v_miss: float) -> None:
+                 v_miss: float, detection_rate: Optional[float] = None,
+                 miss_probability: float = 0.02) -> None:
         if not (resolution > 0.0 and 0.0 < prior < 1.0):
             raise ValueError("SearchObjectMap: resolution > 0 and 0 < prior < 1 expected, "
                              "got %r, %r" % (resolution, prior))
+        if detection_rate is not None and not 0.0 < detection_rate <= 1.0:
+            raise ValueError("SearchObjectMap: detection rate in (0, 1] expected, got %r"
+                             % (detection_rate,))
+        if not 0.0 < miss_probability < 1.0:
+            raise ValueError("SearchObjectMap: miss probability in (0, 1) expected, got %r"
+                             % (miss_probability,))
+        self.detection_rate = detection_rate
+        self.miss_probability = miss_probability
         self.resolution = resolution
         self.prior = prior
         self.v_hit = v_hit
         self.v_miss = v_miss
         self.keys = np.zeros(0, dtype=np.int64)
         self.counts = np.zeros(0, dtype=float)
+        self.evidence = np.zeros(0, dtype=float)     # sum of -ln(1 - r w), r: the rate
         self.prob = np.zeros(0, dtype=float)
         self.images = 0
 
@@ -105,12 +123,34 @@ class SearchObjectMap:
             self.keys = all_keys[order]
             self.counts = np.concatenate([self.counts,
                                           np.zeros(int(new.sum()))])[order]
+            self.evidence = np.concatenate([self.evidence,
+                                            np.zeros(int(new.sum()))])[order]
             self.prob = np.concatenate([self.prob, np.full(int(new.sum()),
                                                            self.prior)])[order]
         at = np.searchsorted(self.keys, keys)
         self.counts[at] += seen
+        if self.detection_rate is not None:
+            with np.errstate(divide="ignore"):      # r w = 1: certain, evidence inf
+                self.evidence[at] -= np.log1p(-self.detection_rate * seen)
         self.prob[at] = object_update(self.prob[at], sensor, self.prior)
         return bad
+
+    def exhausted(self, threshold: int) -> np.ndarray:
+        """bool per stored voxel: searched enough. Without a detection rate listing
+        6.23's rule, ``threshold`` updates (range-weighted); with one, the probability
+        that every image missed an object there, prod (1 - r w) = exp(-evidence), is at
+        most ``miss_probability`` (``threshold`` unused)."""
+        if self.detection_rate is None:
+            return self.counts >= threshold
+        return self.evidence >= -np.log(self.miss_probability)
+
+    def exhausted_at(self, keys: np.ndarray, threshold: int) -> np.ndarray:
+        """:meth:`exhausted` for ``keys`` (False for voxels never updated)."""
+        keys = np.asarray(keys, dtype=np.int64)
+        if not len(self.keys):
+            return np.zeros(len(keys), dtype=bool)
+        at = np.clip(np.searchsorted(self.keys, keys), 0, len(self.keys) - 1)
+        return (self.keys[at] == keys) & self.exhausted(threshold)[at]
 
     def counts_at(self, keys: np.ndarray) -> np.ndarray:
         """Update counts of ``keys`` (0 for voxels never updated)."""
