@@ -435,3 +435,28 @@ def test_the_uninformed_map_uses_the_same_rule():
         own.integrate(np.array([[0.15, 0.05, 0.75]]), np.array([0.0]))
         assert P2.uniform_probability(grid, own, 0.01, threshold=20)[0, 1] == \
             (0.0 if n == 3 else 0.01)
+
+
+def test_voxels_above_what_a_detecting_image_shows_are_left_out():
+    # camera at 1.0 m reaching 15 deg up, spoon seen up to 1.6 m: 1 + 1.6 tan 15 deg =
+    # 1.4287 m; for the camera's 3.5 m: 1.9378 m
+    assert P2.visible_height(1.0, 15.0, 1.6) == pytest.approx(1.0 + 1.6 * 0.2679492)
+    assert P2.visible_height(1.0, 15.0, 3.5) == pytest.approx(1.9378222)
+    # one column at 0.1 m: 0.3 on a counter (centre 0.85 m) and 0.4 on a fridge top
+    # (centre 1.85 m, bottom 1.8 m): 1 - 0.7 x 0.6 = 0.58 without the limit, 0.3 with it
+    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (1, 1, 19), [0.0] * 8 + [0.3] +
+                                 [0.0] * 9 + [0.4])
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    assert P2.collapse(grid3, own, 20)[0, 0] == pytest.approx(0.58)
+    assert P2.collapse(grid3, own, 20, max_z=1.4287)[0, 0] == pytest.approx(0.3)
+    # a limit of 1.8 m keeps the fridge voxel (its bottom is not above it), 1.79 drops it
+    assert P2.collapse(grid3, own, 20, max_z=1.8 + 1e-9)[0, 0] == pytest.approx(0.58)
+    assert P2.collapse(grid3, own, 20, max_z=1.79)[0, 0] == pytest.approx(0.3)
+    # the uninformed map: a surface seen at 1.85 m does not make its free cell a
+    # candidate under the spoon's limit; one at 0.75 m does
+    grid = GridMap(np.zeros((1, 2), np.int16), 0.1)
+    top = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    top.integrate(np.array([[0.05, 0.05, 1.85], [0.15, 0.05, 0.75]]), np.zeros(2))
+    u = P2.uniform_probability(grid, top, 0.01, 20, min_z=0.1, max_z=1.4287)
+    assert u.tolist() == [[0.0, 0.01]]
+    assert P2.uniform_probability(grid, top, 0.01, 20, min_z=0.1).tolist() == [[0.01, 0.01]]

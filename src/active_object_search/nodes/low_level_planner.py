@@ -724,14 +724,20 @@ class LowLevelPlanner:
                                   grid.origin.theta)
         interest = seen.not_fully_viewed(border, direction, s.border_seen_threshold,
                                          model.behind)
+        # nothing above the camera's upper view edge at the class' farthest detection
+        # range can be searched (docs/low_level_planner.md, "What a view can show")
+        max_z = prob2d.visible_height(self.robot_opts.camera_height,
+                                      self.robot_opts.camera_max_tilt_deg, model.max_range)
         if grid3 is not None:
-            prob = prob2d.informed_probability(grid3, own, s.update_count_threshold, grid)
+            prob = prob2d.informed_probability(grid3, own, s.update_count_threshold, grid,
+                                               max_z=max_z)
         else:
             # surfaces above the floor (voxel centres above the ground margin + half a
             # voxel) count as occupied too: table tops the LIDAR slice misses
             prob = prob2d.uniform_probability(
                 grid, own, s.uniform_probability, s.update_count_threshold,
-                min_z=self.map_opts.ground_margin + 0.5 * self.map_opts.resolution_3d)
+                min_z=self.map_opts.ground_margin + 0.5 * self.map_opts.resolution_3d,
+                max_z=max_z)
         if acc.start_cell is None:
             dist = np.full(grid.shape, np.inf)
         else:

@@ -71,9 +71,23 @@ def seen_heights(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
     return out
 
 
-def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int) -> np.ndarray:
+def visible_height(camera_height: float, max_tilt_deg: float, max_range: float) -> float:
+    """Highest point a camera at ``camera_height`` whose view reaches ``max_tilt_deg``
+    above the horizontal can see within ``max_range`` (a class' farthest detection):
+    h + range x tan(tilt). Beyond the thesis (choice; docs/low_level_planner.md)."""
+    return camera_height + max_range * np.tan(np.radians(max_tilt_deg))
+
+
+def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
+             max_z: float = np.inf) -> np.ndarray:
     """Listing 6.23 on the service grid: (size_y, size_x) 1 - prod_z (1 - P) over the
     voxels the search has not seen yet.
+
+    Voxels whose bottom lies above ``max_z`` (:func:`visible_height` at the class'
+    detection range) are left out too (choice): no image that could detect the class
+    shows them (the top of a 1.8 m fridge or a wall cabinet for a spoon seen up to 1.6 m
+    by a camera at 1 m reaching 15 deg up: 1.43 m), so no view pose can search them and
+    they only drew the search to poses facing them (docs/evaluation.md, run mp 2).
 
     The listing skips voxels the search's own map updated ``threshold`` times. This
     package also skips a voxel that has such a seen voxel above it in its column, up to
@@ -96,7 +110,7 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int) -> 
     top = np.full(sx * sy, -np.inf)
     np.maximum.at(top, rest, centres[:, 2])
     hidden = centres[:, 2] <= seen_heights(grid3, own, threshold, top)[rest] + 1e-9
-    keep = ~searched & ~hidden
+    keep = ~searched & ~hidden & (centres[:, 2] - 0.5 * grid3.resolution <= max_z)
     log_miss = np.zeros(sx * sy)
     with np.errstate(divide="ignore"):
         np.add.at(log_miss, rest[keep], np.log1p(-p[nz][keep]))
@@ -123,12 +137,12 @@ def to_navigation_grid(p2: np.ndarray, grid3: ProbabilityGrid3D,
 
 
 def informed_probability(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
-                         grid: GridMap) -> np.ndarray:
+                         grid: GridMap, max_z: float = np.inf) -> np.ndarray:
     if grid3.data.size == 0:
         # no voxels: 0 everywhere, without collapsing size_x * size_y columns (size_z 0
         # with 2^32 - 1 columns each way asked for exabytes)
         return np.zeros(grid.shape)
-    return to_navigation_grid(collapse(grid3, own, threshold), grid3, grid)
+    return to_navigation_grid(collapse(grid3, own, threshold, max_z), grid3, grid)
 
 
 def _column_lookup(own: SearchObjectMap, grid: GridMap, select: np.ndarray,
@@ -155,22 +169,28 @@ def column_max_counts(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
     return _column_lookup(own, grid, np.ones(len(own.keys), dtype=bool), own.counts)
 
 
-def surface_columns(own: SearchObjectMap, grid: GridMap, min_z: float) -> np.ndarray:
+def surface_columns(own: SearchObjectMap, grid: GridMap, min_z: float,
+                    max_z: float = np.inf) -> np.ndarray:
     """bool (rows, cols): cells under an own voxel (a surface the camera's samples hit)
-    whose centre lies above ``min_z`` (the floor excluded)."""
-    above = own.centres()[:, 2] > min_z if len(own.keys) else np.zeros(0, dtype=bool)
+    whose centre lies above ``min_z`` (the floor excluded) and whose bottom lies no
+    higher than ``max_z`` (what a detecting image can show, as in :func:`collapse`)."""
+    if len(own.keys):
+        z = own.centres()[:, 2]
+        above = (z > min_z) & (z - 0.5 * own.resolution <= max_z)
+    else:
+        above = np.zeros(0, dtype=bool)
     return _column_lookup(own, grid, above, np.ones(len(own.keys), np.int64)) > 0
 
 
 def uniform_probability(grid: GridMap, own: SearchObjectMap, value: float,
                         threshold: int, occupied_value: int = 50,
-                        min_z: float = np.inf) -> np.ndarray:
+                        min_z: float = np.inf, max_z: float = np.inf) -> np.ndarray:
     """7.3.1: ``value`` on every occupied cell (of the navigation map, or under a surface
     the search's own map saw above ``min_z``: table tops the LIDAR misses) whose column
     was seen fewer than ``threshold`` times by the search's own map, 0 elsewhere."""
     occupied = grid.data >= occupied_value
     if np.isfinite(min_z):
-        occupied = occupied | surface_columns(own, grid, min_z)
+        occupied = occupied | surface_columns(own, grid, min_z, max_z)
     seen = _column_lookup(own, grid, own.exhausted(threshold),
                           np.ones(len(own.keys), np.int64)) > 0
     return np.where(occupied & ~seen, value, 0.0)
