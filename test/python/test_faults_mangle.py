@@ -113,6 +113,19 @@ def test_nan_burst_big_endian_and_float64():
     assert struct.unpack(">dd", out.data) == (1.0, -math.inf)
 
 
+def test_nan_burst_on_a_cloud_promising_more_than_its_data_is_quick():
+    # 2^64 points declared, 32 bytes held: only the two points in the data are written
+    msg = PointCloud2(height=2 ** 32 - 1, width=2 ** 32 - 1, point_step=16,
+                      row_step=2 ** 32 - 1, data=bytes(32),
+                      fields=[PointField("x", 0, PointField.FLOAT32, 1)])
+    out = mangle.cloud_nonfinite(msg, 1, None, math.nan, ["x"])
+    assert math.isnan(struct.unpack_from("<f", out.data, 16)[0])
+    assert struct.unpack_from("<f", out.data, 0)[0] == 0.0
+    msg.point_step = msg.row_step = 0                    # every point at byte 0
+    out = mangle.cloud_nonfinite(msg, 0, None, math.inf, ["x"])
+    assert struct.unpack_from("<f", out.data, 0)[0] == math.inf
+
+
 def test_nan_burst_on_a_missing_or_integer_field_is_a_value_error():
     import pytest
     with pytest.raises(ValueError, match="no field 'rgb'"):
@@ -170,6 +183,16 @@ def test_wrong_size_scan_and_cloud_and_image():
     img = Image(height=2, width=3, encoding="rgb8", step=9, data=bytes(range(18)))
     out = mangle.image_wrong_size(img, -1)
     assert (out.width, out.step, len(out.data)) == (2, 6, 18)
+
+
+def test_wrong_size_stays_within_uint32_fields():
+    msg = PointCloud2(height=1, width=2 ** 32 - 1, point_step=16, row_step=0)
+    out = wire(mangle.cloud_wrong_size(msg, 5))          # serialisable
+    assert (out.width, out.row_step) == (2 ** 32 - 1, 2 ** 32 - 1)
+    out = wire(mangle.cloud_wrong_size(PointCloud2(width=3, point_step=2 ** 31), 5))
+    assert (out.width, out.row_step) == (8, 2 ** 32 - 1)
+    out = wire(mangle.image_wrong_size(Image(width=2 ** 32 - 2, step=2 ** 32 - 2), 9))
+    assert (out.width, out.step) == (2 ** 32 - 1, 2 ** 32 - 1)
 
 
 def test_jump_pose_by_hand():

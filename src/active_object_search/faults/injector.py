@@ -229,6 +229,10 @@ class FaultInjector:
     def _add(self, label: str, n: int) -> None:
         self._counts[label] = self._counts.get(label, 0) + n
 
+    def count(self, label: str, n: int = 1) -> None:
+        """Count ``n`` under ``label`` (the node's own counts, e.g. publish errors)."""
+        self._add(label, n)
+
     def counts(self) -> Dict[str, int]:
         return dict(self._counts)
 

@@ -69,17 +69,27 @@ def cloud_nonfinite(msg: Any, first: int, last: Optional[int], value: float,
     """PointCloud2 with the named fields of points first..last (inclusive, row-major
     index over width x height, clipped) set to ``value``; the layout is kept. A point
     (or field) that the data does not hold whole is left alone."""
-    offsets = cloud_field_offsets(msg, fields)
+    offsets = [(off, np.array(value, dtype=dtype).tobytes()) for off, dtype in
+               cloud_field_offsets(msg, fields)]
     data = bytearray(msg.data)
-    width = int(msg.width)
-    n = width * int(msg.height)
-    for i in burst_indices(n, first, last):
-        base = (i // width) * int(msg.row_step) + (i % width) * int(msg.point_step)
-        for off, dtype in offsets:
-            size = np.dtype(dtype).itemsize
-            at = base + off
-            if at + size <= len(data):
-                data[at:at + size] = np.array(value, dtype=dtype).tobytes()
+    width, height = int(msg.width), int(msg.height)
+    row_step, point_step = int(msg.row_step), int(msg.point_step)
+    indices = burst_indices(width * height, first, last)
+    if indices.stop > indices.start:
+        # only rows and columns that start inside the data (the sizes may promise
+        # 2^64 points that a short message does not hold; a step of 0 repeats one)
+        rows = min(height, -(-len(data) // row_step) if row_step else 1)
+        cols = min(width, -(-len(data) // point_step) if point_step else 1)
+        i0, i1 = indices.start, indices.stop - 1
+        for r in range(i0 // width, min(i1 // width, rows - 1) + 1):
+            c0 = i0 - r * width if r == i0 // width else 0
+            c1 = min(i1 - r * width if r == i1 // width else width - 1, cols - 1)
+            for c in range(c0, c1 + 1):
+                base = r * row_step + c * point_step
+                for off, raw in offsets:
+                    at = base + off
+                    if at + len(raw) <= len(data):
+                        data[at:at + len(raw)] = raw
     out = _copy(msg)
     out.data = bytes(data)
     return out
@@ -159,22 +169,31 @@ def scan_wrong_size(msg: Any, delta: int, fill: float = 1.0) -> Any:
     return out
 
 
+UINT32_MAX = 2 ** 32 - 1
+
+
+def _uint32(value: int) -> int:
+    """``value`` clipped to a uint32 field's range (or the message cannot be sent)."""
+    return min(max(0, int(value)), UINT32_MAX)
+
+
 def cloud_wrong_size(msg: Any, delta: int) -> Any:
     """PointCloud2 that declares ``delta`` more points per row (width + delta, row_step
-    following; width at least 0) than its data holds."""
+    following; both clipped to the uint32 range) than its data holds."""
     out = _copy(msg)
-    out.width = max(0, int(msg.width) + delta)
-    out.row_step = out.width * int(msg.point_step)
+    out.width = _uint32(int(msg.width) + delta)
+    out.row_step = _uint32(out.width * int(msg.point_step))
     return out
 
 
 def image_wrong_size(msg: Any, delta: int) -> Any:
     """Image that declares ``delta`` more pixels per row (width + delta, step following
-    at the same bytes per pixel) than its data holds."""
+    at the same bytes per pixel; both clipped to the uint32 range) than its data
+    holds."""
     out = _copy(msg)
     bpp = int(msg.step) // int(msg.width) if int(msg.width) else 0
-    out.width = max(0, int(msg.width) + delta)
-    out.step = out.width * bpp
+    out.width = _uint32(int(msg.width) + delta)
+    out.step = _uint32(out.width * bpp)
     return out
 
 

@@ -14,7 +14,8 @@ Parameters: ``~scenario`` (scenario file; empty = relay unchanged), ``~in_prefix
 
 Out: the relayed topics; ``/diagnostics`` (status ``fault_injector``: one value per
 fault, ``faults[i] kind topic`` = messages it changed, dropped, repeated, reordered or
-delayed, clock jumps and driver actions passed; WARN while a count grows); ``~events``
+delayed, clock jumps and driver actions passed; ``publish_error <topic>`` for a mangled
+message that could not be serialised; WARN while a count grows); ``~events``
 (std_msgs/String, one JSON object per fault start and end: ``fault``, ``kind``,
 ``event``, ``time``, ``topic``, ``driver``, ``params``), for the benchmark driver.
 
@@ -115,7 +116,13 @@ class FaultInjectorNode:
     # -------------------------------------------------------------- relaying
     def _publish(self, pairs: List[Tuple[str, Any]]) -> None:
         for alias, msg in pairs:
-            self.pubs[alias].publish(msg)
+            try:
+                self.pubs[alias].publish(msg)
+            except rospy.ROSSerializationException as err:
+                # a mangled message the wire cannot carry: counted, never a dead callback
+                self.injector.count("publish_error %s" % alias)
+                rospy.logwarn_throttle(5.0, "fault_injector: cannot publish on %s: %s"
+                                       % (alias, err))
 
     def _on_message(self, msg: Any, alias: str) -> None:
         if alias == "clock":
