@@ -22,7 +22,8 @@ message that could not be serialised; WARN while a count grows); ``~events``
 Camera and scan topics are subscribed only while the stack subscribes to their output
 (checked every 0.5 s of sim time), so the simulator renders what it rendered without
 the injector. A bad scenario file stops the node at start (exit 1, the error naming the
-field); it is ``required`` in sim.launch, so the launch stops.
+field), as does an empty ``~in_prefix`` or a ``~diagnostics_period`` that is not a
+positive number; it is ``required`` in sim.launch, so the launch stops.
 """
 from __future__ import annotations
 
@@ -70,8 +71,15 @@ class FaultInjectorNode:
         path = str(rospy.get_param("~scenario", ""))
         self.scenario = (load_scenario(path) if path else
                          Scenario("none", "relay only", "", ()))
-        prefix = str(rospy.get_param("~in_prefix", "sim_raw")).rstrip("/")
+        prefix = str(rospy.get_param("~in_prefix", "sim_raw")).strip("/")
+        if not prefix:
+            raise ValueError("~in_prefix: expected a namespace (the outputs would be "
+                             "relayed onto themselves), got %r"
+                             % rospy.get_param("~in_prefix"))
         self.period = float(rospy.get_param("~diagnostics_period", 1.0))
+        if not (self.period > 0.0 and self.period < float("inf")):
+            raise ValueError("~diagnostics_period: expected a number > 0 [s], got %r"
+                             % self.period)
         self.injector = FaultInjector(self.scenario,
                                       str(rospy.get_param("~odom_frame", "odom")),
                                       str(rospy.get_param("~base_frame", "base_footprint")))
@@ -83,7 +91,7 @@ class FaultInjectorNode:
             cls = MESSAGE_CLASSES[topic.type]
             out = topic.name.lstrip("/")
             self.pubs[alias] = rospy.Publisher(out, cls, queue_size=QUEUE.get(alias, 5))
-            self.inputs[alias] = "%s/%s" % (prefix, out) if prefix else out
+            self.inputs[alias] = "%s/%s" % (prefix, out)
         self.pub_diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
         self.pub_events = rospy.Publisher("~events", String, queue_size=50)
         self._reported: Dict[str, int] = {}
@@ -163,7 +171,7 @@ def main() -> None:
     rospy.init_node("fault_injector")
     try:
         FaultInjectorNode()
-    except FaultScenarioError as err:
+    except (FaultScenarioError, ValueError) as err:
         rospy.logfatal("fault_injector: %s" % err)
         raise SystemExit(1)
     rospy.spin()
