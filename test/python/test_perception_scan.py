@@ -47,12 +47,12 @@ def test_filter_rejects_trim_larger_than_scan_and_bad_increment():
 def test_obstacle_points_height_band_and_thinning():
     opts = ScanCostmapOptions(floor_margin=0.05, robot_height=1.0, grid_cell=0.1)
     cloud = np.array([[1.01, 0.01, 0.02],    # floor
-                      [1.02, 0.02, 0.50],    # obstacle, cell (10, 0)
-                      [1.07, 0.03, 0.70],    # same cell
+                      [1.07, 0.03, 0.70],    # obstacle, cell (10, 0)
+                      [1.02, 0.02, 0.50],    # same cell, nearer the robot: kept
                       [2.05, 0.0, 1.50],     # above the robot
                       [np.nan, 0, 0.5]])
     xy = obstacle_points(cloud, opts)
-    np.testing.assert_allclose(xy, [[1.05, 0.05]])
+    np.testing.assert_allclose(xy, [[1.02, 0.02]])
 
 
 def test_first_hit_of_a_disc_straight_ahead_and_beside():
@@ -87,3 +87,22 @@ def test_costmap_takes_minimum_of_laser_and_camera():
     assert out[2] == pytest.approx(2.0 / math.cos(inc), abs=0.03)  # no echo -> camera
     assert changed == 2 and first == pytest.approx(-inc)
 
+
+
+def test_thinning_keeps_the_edge_point_nearest_the_robot():
+    # A desk top's front edge at x = 1.049 m seen from the robot: its face (z 0.71-0.75)
+    # in the 0.05 m cell (20, 0), its top behind it in cell (21, 0). The cells' centres
+    # (1.025, 0.025), (1.075, 0.025) put the edge 0.024 m nearer the robot than it is, so
+    # over a drive the navigation's camera marks crept a map cell towards the robot and
+    # closed a 0.55 m passage between a desk and a bed (r2v_00_13_72881aa9_0002). Kept
+    # now: each cell's point nearest the robot, (1.049, 0.02) at 1.04919 m (not (1.049,
+    # 0.04) at 1.04976 m) and (1.08, 0.02) at 1.08019 m (not (1.095, 0.04) at 1.09573 m).
+    opts = ScanCostmapOptions(grid_cell=0.05)
+    cloud = np.array([[1.049, 0.04, 0.71], [1.08, 0.02, 0.75], [1.049, 0.02, 0.73],
+                      [1.095, 0.04, 0.75]])
+    np.testing.assert_allclose(obstacle_points(cloud, opts), [[1.049, 0.02], [1.08, 0.02]])
+    # the beam straight at the edge stops point_radius (0.025 m) short of it, where the
+    # navigation marks the obstacle point: hypot(1.049, 0.02) - 0.025 + 0.025 = the edge
+    beam = math.atan2(0.02, 1.049)
+    hit = first_hits(beam, 0.01, 1, obstacle_points(cloud, opts), 0.025)[0]
+    assert hit == pytest.approx(math.hypot(1.049, 0.02) - 0.025)

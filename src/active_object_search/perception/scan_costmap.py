@@ -27,7 +27,8 @@ class ScanCostmapOptions:
     point_radius: float = param(0.025, "m", lo=0.001, hi=0.5, section="",
                                 doc="radius of a projected point (half the grid cell)")
     grid_cell: float = param(0.05, "m", lo=0.005, hi=0.5, section="",
-                             doc="projected points are thinned to one per cell")
+                             doc="projected points are thinned to one per cell "
+                             "(its point nearest the robot)")
     trim_deg_each_side: float = param(0.0, "deg", lo=0.0, hi=179.0, section="6.2",
                                       doc="beams cut at each end (0: keep all)")
 
@@ -36,7 +37,12 @@ def obstacle_points(points: np.ndarray, options: ScanCostmapOptions) -> np.ndarr
     """(N, 3) cloud in the robot frame -> (M, 2) floor projection of obstacle points.
 
     Non-finite points are dropped; the others are kept when ``floor_margin < z <
-    robot_height`` and thinned to one point per ``grid_cell`` (cell centres)."""
+    robot_height`` and thinned to one point per ``grid_cell``: the cell's point nearest
+    the robot (the obstacle's edge the beams meet). A cell's centre instead moved an
+    edge up to half a cell diagonal (0.035 m) towards the robot: over the frames of a
+    drive the navigation's sticky camera marks took the nearest of those positions, a
+    map cell in front of a desk top or a chair seat, and closed passages the robot
+    fits through."""
     p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     ok = np.isfinite(p).all(axis=1)
     p = p[ok]
@@ -44,8 +50,12 @@ def obstacle_points(points: np.ndarray, options: ScanCostmapOptions) -> np.ndarr
     xy = p[keep, :2]
     if xy.size == 0:
         return np.zeros((0, 2))
-    cells = np.unique(np.floor(xy / options.grid_cell).astype(np.int64), axis=0)
-    return (cells + 0.5) * options.grid_cell
+    cells = np.floor(xy / options.grid_cell).astype(np.int64)
+    order = np.lexsort((np.hypot(xy[:, 0], xy[:, 1]), cells[:, 1], cells[:, 0]))
+    cells = cells[order]
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = np.any(cells[1:] != cells[:-1], axis=1)
+    return xy[order[first]]
 
 
 def first_hits(angle_min: float, angle_increment: float, count: int,
