@@ -19,8 +19,10 @@
        (config/faults/*.yaml, docs/reliability.md): the simulator's topics, tf and /clock
        go out under /sim_raw and the fault_injector node relays them to their usual
        names with the scenario's faults (empty, the default: no injector). -->
-  <!-- nav_debug_dir: when set, the navigation server dumps each recovery start there -->
-  <arg name="nav_debug_dir" default=""/>
+  <!-- nav_debug_dir: when set, the navigation server dumps each recovery start there
+       (default: the environment variable AOS_NAV_DEBUG_DIR, so nav_benchmark runs can
+       be traced) -->
+  <arg name="nav_debug_dir" default="$(optenv AOS_NAV_DEBUG_DIR)"/>
   <arg name="world" default="home"/>
   <arg name="start" default="1"/>
   <arg name="rate_factor" default="1.0"/>

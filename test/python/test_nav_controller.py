@@ -141,3 +141,52 @@ def test_map_points_stop_the_robot_the_scan_does_not_see():
         cmd = f.compute(Pose2D(0.0, 0.0, 0.0), 0.1, None, points)
         assert (cmd.v > 0.25) == moving, (points is None, cmd)
     assert cmd.v == 0.0 and cmd.state == ControlState.BLOCKED
+
+
+def _door(width=0.5):
+    """The map's obstacle cells (every 0.05 m) of a wall at x = 0.95 .. 1.05 with a door
+    |y| < width / 2 (a closet door of 0.51 m in an imported home)."""
+    ys = np.round(np.arange(-1.0, 1.0001, 0.05), 3)
+    ys = ys[np.abs(ys) >= width / 2.0]
+    return np.array([[x, y] for x in (0.95, 1.0, 1.05) for y in ys])
+
+
+def test_unsafe_arc_turns_back_to_the_path_instead_of_stopping_for_good():
+    # Off the path 0.1 m, heading 0.29 rad, 0.2 m from the jamb cell (0.95, -0.25): every
+    # pursuit arc (carrots 0.4, 0.2, 0.1 m ahead) closes on the jamb below 0.21 m. The
+    # robot's projection on the path (0.7, 0) -> (1.6, 0) is (0.80, 0); the carrot one
+    # path step (0.05 m) further, (0.85, 0), lies atan2(0.1, 0.05) - 0.29 = 0.817 rad to
+    # the left (> rotate_in_place_angle 0.8): turn on the spot towards it, at
+    # min(0.5, 2 * 0.817) rad/s limited to acc_lim_theta * dt = 0.1 rad/s from rest.
+    # The old controller stopped (v = w = 0, BLOCKED) and stayed there.
+    f = PathFollower(OPT, robot_radius=0.18)
+    f.set_path(np.array([[0.4, -0.2], [0.7, 0.0], [1.6, 0.0]]), 0.0)
+    cmd = f.compute(Pose2D(0.80, -0.10, 0.29), DT, None, _door())
+    assert cmd.state == ControlState.ROTATING
+    assert cmd.v == 0.0 and cmd.w == pytest.approx(0.1)
+
+
+@pytest.mark.parametrize("start", [(0.4, -0.2, -0.5), (0.4, 0.2, 0.7)])
+def test_a_turn_into_a_narrow_door_does_not_get_stuck_at_its_jamb(start):
+    # The plan's path through the middle of a 0.5 m door (0.25 m from both jambs); the
+    # robot starts beside its start facing away from the door (less than
+    # rotate_in_place_angle), so the pursuit's first arc swings it towards a jamb, where
+    # the stopping-arc check (0.18 + 0.03 m) held it BLOCKED until the goal was aborted
+    # (a closet door of r2v_00_50_0ae54bc5_0004). Now it turns back onto the path, passes
+    # the door and reaches the goal, never nearer than 0.2 m to a jamb cell centre.
+    wall = _door()
+    f = PathFollower(OPT, robot_radius=0.18)
+    f.set_path(np.array([[0.4, -0.2], [0.7, 0.0], [1.6, 0.0]]), 0.0)
+    pose, t, nearest, log = Pose2D(*start), 0.0, math.inf, []
+    while t < 30.0:
+        cmd = f.compute(pose, DT, None, wall)
+        log.append((t, pose, cmd))
+        if cmd.state == ControlState.REACHED:
+            break
+        pose = unicycle(pose, cmd.v, cmd.w, DT)
+        nearest = min(nearest, float(np.hypot(*(wall - [pose.x, pose.y]).T).min()))
+        t += DT
+    assert log[-1][2].state == ControlState.REACHED, (pose, log[-1][2])
+    assert math.hypot(pose.x - 1.6, pose.y) <= OPT.xy_goal_tolerance
+    assert nearest > 0.2
+    assert t < 15.0

@@ -13,8 +13,12 @@ scan points: a point closer than the robot radius to the path means BLOCKED: it 
 and the navigator re-plans around the obstacle. It also checks the command itself: the
 arc the robot would drive before it could stop (``v / acc_lim_x`` plus one period) must
 not bring it nearer than ``robot_radius + motion_clearance`` to a point, unless it is
-moving away from it; such a command is replaced by braking (the pursuit near the goal can
-swing the robot past the path's end, towards a wall the path kept clear of). That check
+moving away from it; such a command is replaced by an arc to a carrot nearer along the
+path (half the lookahead, halved again down to one path step) whose stopping arc is safe,
+else by a turn on the spot towards the nearest carrot, else by braking (the pursuit near
+the goal can swing the robot past the path's end, towards a wall the path kept clear of;
+after a turn into a narrow door its arc cuts towards the jamb, where braking alone held
+the robot until the goal was aborted). That check
 also takes ``map_points``, the map's obstacle cells near the robot: a chair back or table
 top the LIDAR passes under is in the map (the camera's 3D map projected), not in the scan,
 and the camera no longer sees it from close by.
@@ -53,6 +57,13 @@ class ControllerOptions:
     motion_clearance: float = param(0.03, "m", lo=0.0,
                                     doc="margin added to the robot radius in the check "
                                     "of the stopping arc of each command")
+
+
+#: when the pursuit's arc is unsafe: carrots down to this distance along the path (one
+#: step of the published plan) are tried, and the robot turns on the spot towards the
+#: nearest one when its heading is off it by more than this angle (rad)
+BACK_TO_PATH_STEP = 0.05
+BACK_TO_PATH_ANGLE = 0.1
 
 
 class ControlState(enum.Enum):
@@ -233,25 +244,62 @@ class PathFollower:
         if self.blocked(pose, obstacles):
             return self.brake(dt)
         remaining = self.length - self.progress
-        carrot = self._point_at(self.progress + o.lookahead_distance)
-        if remaining < o.lookahead_distance or float(np.hypot(*(carrot - xy))) < 1e-6:
-            carrot = goal
+        alpha, v_t, kappa = self._pursuit(pose, o.lookahead_distance, remaining, dist_goal)
+        if abs(alpha) > o.rotate_in_place_angle:
+            return self._limit(0.0, self._turn_rate(alpha), dt, ControlState.ROTATING)
+        v0, w0 = self.v, self.w
+        cmd = self._limit(v_t, v_t * kappa, dt, ControlState.FOLLOWING)
+        if not self.arc_unsafe(pose, cmd.v, cmd.w, dt, arc_points):
+            return cmd
+        # The pursuit's arc cuts towards an obstacle (off the path after a turn, a door
+        # jamb ahead): steer back onto the path, which keeps the planner's clearance,
+        # with carrots nearer along it, and turn on the spot towards the nearest one
+        # when no arc to them is safe either; stop only when already facing it.
+        for lookahead in self._back_lookaheads():
+            alpha, v_t, kappa = self._pursuit(pose, lookahead, remaining, dist_goal)
+            if abs(alpha) > o.rotate_in_place_angle:
+                continue
+            self.v, self.w = v0, w0
+            cmd = self._limit(v_t, v_t * kappa, dt, ControlState.FOLLOWING)
+            if not self.arc_unsafe(pose, cmd.v, cmd.w, dt, arc_points):
+                return cmd
+        self.v, self.w = v0, w0
+        if abs(alpha) > BACK_TO_PATH_ANGLE:
+            self.v = 0.0      # at once, as _stop: the base brakes at its own limit
+            self.w = limit_acceleration(self._turn_rate(alpha), w0, o.acc_lim_theta, dt)
+            return Command(0.0, self.w, ControlState.ROTATING)
+        return self._stop(w0, dt)
+
+    def _back_lookaheads(self):
+        """Carrot distances tried when the pursuit's arc is unsafe: halving the
+        lookahead down to one path step (0.05 m), nearest last."""
+        out, lookahead = [], self.options.lookahead_distance / 2.0
+        while lookahead > BACK_TO_PATH_STEP:
+            out.append(lookahead)
+            lookahead /= 2.0
+        return out + [BACK_TO_PATH_STEP]
+
+    def _pursuit(self, pose: Pose2D, lookahead: float, remaining: float, dist_goal: float):
+        """(heading error to the carrot ``lookahead`` along the path, speed, curvature)
+        of the pure-pursuit arc through it."""
+        o = self.options
+        xy = np.array([pose.x, pose.y])
+        carrot = self._point_at(self.progress + lookahead)
+        if remaining < lookahead or float(np.hypot(*(carrot - xy))) < 1e-6:
+            carrot = self.path[-1]
         to = carrot - xy
         ld = max(float(np.hypot(*to)), 1e-6)
         alpha = wrap_angle(math.atan2(to[1], to[0]) - pose.theta)
-        if abs(alpha) > o.rotate_in_place_angle:
-            w_t = math.copysign(min(o.max_vel_theta, max(o.min_in_place_vel_theta,
-                                                         o.heading_gain * abs(alpha))), alpha)
-            return self._limit(0.0, w_t, dt, ControlState.ROTATING)
         kappa = 2.0 * math.sin(alpha) / ld
         v_t = min(o.max_vel_x, stopping_speed(max(remaining, dist_goal), 0.8 * o.acc_lim_x))
         if abs(kappa) > 1e-9:
             v_t = min(v_t, o.max_vel_theta / abs(kappa))
-        w0 = self.w
-        cmd = self._limit(v_t, v_t * kappa, dt, ControlState.FOLLOWING)
-        if self.arc_unsafe(pose, cmd.v, cmd.w, dt, arc_points):
-            return self._stop(w0, dt)
-        return cmd
+        return alpha, v_t, kappa
+
+    def _turn_rate(self, alpha: float) -> float:
+        o = self.options
+        return math.copysign(min(o.max_vel_theta, max(o.min_in_place_vel_theta,
+                                                      o.heading_gain * abs(alpha))), alpha)
 
     def _rotate_to_goal(self, pose: Pose2D, dt: float) -> Command:
         o = self.options
