@@ -10,6 +10,11 @@
   <arg name="seed" default="0"/>
   <arg name="config" default="$(find active_object_search)/config/mapping.yaml"/>
   <arg name="detection_ranges" default="$(find active_object_search)/config/detection_ranges.yaml"/>
+  <!-- save and restore (docs/mapping.md): a directory for ~save / ~load; when it holds a
+       saved map, the node loads it at its first scan; autosave_period > 0 saves it there
+       every that many seconds -->
+  <arg name="map_dir" default=""/>
+  <arg name="autosave_period" default="0"/>
   <node pkg="active_object_search" type="mapping_node" name="mapping_node" output="screen">
     <rosparam file="$(arg config)" command="load"/>
     <rosparam file="$(arg detection_ranges)" command="load"/>
@@ -19,5 +24,7 @@
     <param name="base_frame" value="base_footprint"/>
     <param name="odom_frame" value="odom"/>
     <param name="map_frame" value="map"/>
+    <param name="map_dir" type="str" value="$(arg map_dir)"/>
+    <param name="autosave_period" type="double" value="$(arg autosave_period)"/>
   </node>
 </launch>

@@ -1,10 +1,12 @@
 #include "mapping_node.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
 
+#include "active_object_search/hybrid_mapper/map_store.h"
 #include "active_object_search/mapping/detection_ranges.h"
 #include "active_object_search/slam/slam_options.h"
 #include "ros_conversion.h"
@@ -136,6 +138,42 @@ MappingNode::MappingNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
             });
   task_sub_ = nh_.subscribe("current_high_level_task", 1, &MappingNode::taskCallback, this);
   explored_sub_ = nh_.subscribe("exploration_finished", 10, &MappingNode::exploredCallback, this);
+  // save and restore (docs/hybrid_map.md): ~save / ~load at any time (refused with a reason
+  // before the first scan), ~load_on_start loads ~map_dir at the first scan
+  auto save_opts = ros::AdvertiseServiceOptions::create<active_object_search::MapDirectory>(
+      "save",
+      [this](active_object_search::MapDirectory::Request& req,
+             active_object_search::MapDirectory::Response& res) { return saveService(req, res); },
+      ros::VoidConstPtr(), &service_queue_);
+  save_srv_ = private_nh_.advertiseService(save_opts);
+  auto load_opts = ros::AdvertiseServiceOptions::create<active_object_search::MapDirectory>(
+      "load",
+      [this](active_object_search::MapDirectory::Request& req,
+             active_object_search::MapDirectory::Response& res) { return loadService(req, res); },
+      ros::VoidConstPtr(), &service_queue_);
+  load_srv_ = private_nh_.advertiseService(load_opts);
+  const std::string map_dir = mapDirectory("");
+  bool load_on_start = !map_dir.empty();
+  private_nh_.param("load_on_start", load_on_start, load_on_start);
+  if (load_on_start && !map_dir.empty()) {
+    if (hybrid_mapper::hasSavedMap(map_dir)) {
+      pipeline_.loadAtFirstScan(map_dir);
+      ROS_INFO("mapping_node: the saved map in %s is loaded at the first scan", map_dir.c_str());
+    } else {
+      ROS_INFO("mapping_node: no saved map in %s yet: a new map", map_dir.c_str());
+    }
+  }
+  double autosave_period = 0.0;
+  private_nh_.param("autosave_period", autosave_period, 0.0);
+  if (!std::isfinite(autosave_period) || autosave_period < 0.0)
+    throw std::invalid_argument("parameter ~autosave_period must be >= 0 (0: off)");
+  if (autosave_period > 0.0) {
+    if (map_dir.empty()) throw std::invalid_argument("parameter ~autosave_period needs ~map_dir");
+    ros::TimerOptions ao(ros::Duration(autosave_period),
+                         [this](const ros::TimerEvent& e) { autosave(e); }, &service_queue_);
+    autosave_timer_ = nh_.createTimer(ao);
+    ROS_INFO("mapping_node: the map is saved to %s every %.1f s", map_dir.c_str(), autosave_period);
+  }
   service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
   service_spinner_->start();
   cloud_thread_ = std::thread([this] { cloudThread(); });
@@ -262,6 +300,67 @@ bool MappingNode::objectProbabilityMapService(active_object_search::ObjectProbab
   if (!res.ok)
     ROS_WARN_THROTTLE(5.0, "mapping_node: object_probability_map rejected: %s", res.message.c_str());
   return true;
+}
+
+std::string MappingNode::mapDirectory(const std::string& requested) const {
+  if (!requested.empty()) return requested;
+  std::string dir;
+  private_nh_.getParam("map_dir", dir);
+  return dir;
+}
+
+bool MappingNode::saveService(active_object_search::MapDirectory::Request& req,
+                              active_object_search::MapDirectory::Response& res) {
+  const std::string dir = mapDirectory(req.directory);
+  if (dir.empty()) {
+    res.success = false;
+    res.message = "no directory: give one or set ~map_dir";
+    return true;
+  }
+  try {
+    res.message = pipeline_.saveMap(dir);
+    res.success = true;
+    ROS_INFO("mapping_node: %s", res.message.c_str());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string("not saved (the previous map directory is kept): ") + e.what();
+    ROS_ERROR("mapping_node: %s", res.message.c_str());
+  }
+  return true;
+}
+
+bool MappingNode::loadService(active_object_search::MapDirectory::Request& req,
+                              active_object_search::MapDirectory::Response& res) {
+  const std::string dir = mapDirectory(req.directory);
+  if (dir.empty()) {
+    res.success = false;
+    res.message = "no directory: give one or set ~map_dir";
+    return true;
+  }
+  try {
+    res.message = pipeline_.loadMap(dir);
+    res.success = true;
+    ROS_INFO("mapping_node: %s", res.message.c_str());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string("not loaded (the current map is kept): ") + e.what();
+    ROS_ERROR("mapping_node: %s", res.message.c_str());
+    return true;
+  }
+  publishMapsNow();  // the loaded room's /map, /mapping/slam_map and /mapping/doorways
+  return true;
+}
+
+void MappingNode::autosave(const ros::TimerEvent&) {
+  if (!pipeline_.initialized()) return;
+  const std::string dir = mapDirectory("");
+  if (dir.empty()) return;
+  try {
+    ROS_DEBUG("mapping_node: autosave: %s", pipeline_.saveMap(dir).c_str());
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(60.0, "mapping_node: autosave failed (the previous map directory is kept): %s",
+                       e.what());
+  }
 }
 
 void MappingNode::publishTransform(const ros::TimerEvent&) {

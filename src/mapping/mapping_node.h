@@ -25,6 +25,7 @@
 #include <std_msgs/Int16.h>
 
 #include "active_object_search/HighLevelTaskGoal.h"
+#include "active_object_search/MapDirectory.h"
 #include "active_object_search/ObjectProbabilityMap.h"
 #include "active_object_search/TopologicalMap.h"
 #include "active_object_search/VisionResult.h"
@@ -68,6 +69,14 @@ class MappingNode {
                              active_object_search::TopologicalMap::Response& res);
   bool objectProbabilityMapService(active_object_search::ObjectProbabilityMap::Request& req,
                                    active_object_search::ObjectProbabilityMap::Response& res);
+  /// ~save / ~load (docs/hybrid_map.md "Save and restore"); an empty request directory
+  /// means ~map_dir, read at each call.
+  bool saveService(active_object_search::MapDirectory::Request& req,
+                   active_object_search::MapDirectory::Response& res);
+  bool loadService(active_object_search::MapDirectory::Request& req,
+                   active_object_search::MapDirectory::Response& res);
+  std::string mapDirectory(const std::string& requested) const;
+  void autosave(const ros::TimerEvent&);
   void publishTransform(const ros::TimerEvent&);
   void publishDiagnostics(const ros::TimerEvent&);
 
@@ -88,6 +97,8 @@ class MappingNode {
   ros::CallbackQueue service_queue_;
   ros::ServiceServer topological_map_srv_, object_probability_map_srv_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
+  ros::ServiceServer save_srv_, load_srv_;  // on service_queue_ too
+  ros::Timer autosave_timer_;               // ~autosave_period, on service_queue_
   bool services_advertised_ = false;  // scan callback only
   // the queue outlives the timers on it (members go in reverse order)
   ros::CallbackQueue tf_queue_;

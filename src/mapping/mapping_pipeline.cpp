@@ -13,6 +13,7 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2/exceptions.h>
 
+#include "active_object_search/hybrid_mapper/map_store.h"
 #include "active_object_search/mapping/detection_ranges.h"
 #include "active_object_search/mapping/map_export.h"
 #include "active_object_search/slam/slam_options.h"
@@ -347,6 +348,18 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
   }
   slam::Pose2 odom;
   if (!odometryAt(tf, scan.header.stamp, &odom)) return false;
+  if (!load_at_first_scan_.empty()) {  // ~load_on_start, before this scan is mapped
+    const std::string dir = load_at_first_scan_;
+    load_at_first_scan_.clear();
+    try {
+      hybrid_mapper::loadHybridMap(dir, mapper_.get());
+      ++maps_loaded_;
+      ROS_INFO("mapping: saved map %s loaded: %d rooms, current room %d", dir.c_str(),
+               mapper_->topology().numRooms(), mapper_->currentRoom());
+    } catch (const std::exception& e) {
+      ROS_ERROR("mapping: saved map refused, starting a new map: %s", e.what());
+    }
+  }
   slam::BeamCounts counts;
   const slam::RangeScan rs = slam::toRangeScan(scan, no_return_range_, upside_down_, &counts);
   if (counts.dropped > 0) info("ignored_beams", counts.dropped);
@@ -730,6 +743,47 @@ active_object_search::ObjectProbabilityMap::Response MappingPipeline::answerObje
   } catch (const std::exception& e) {
     return hybrid_map::rejectedObjectProbabilityMap(e.what());
   }
+}
+
+std::string MappingPipeline::saveMap(const std::string& dir) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!mapper_ || !mapper_->initialized())
+    throw std::runtime_error("no map yet: no scan was processed");
+  const std::size_t bytes = hybrid_mapper::saveHybridMap(*mapper_, dir);
+  const hybrid_map::TopologicalMap& t = mapper_->topology();
+  int visited = 0;
+  for (const hybrid_map::Room& r : t.rooms()) visited += r.visited;
+  return "saved " + std::to_string(t.numRooms()) + " rooms (" + std::to_string(visited) +
+         " visited), " + std::to_string(t.numDoorways()) + " doorways, " +
+         std::to_string(bytes) + " bytes to " + dir;
+}
+
+std::string MappingPipeline::loadMap(const std::string& dir) {
+  std::string summary;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!mapper_)
+      throw std::runtime_error("no scan yet: the filter is set up from the first scan "
+                               "(~load_on_start loads a saved map then)");
+    hybrid_mapper::loadHybridMap(dir, mapper_.get());  // the current map kept when it throws
+    ++maps_loaded_;
+    summary = "loaded " + std::to_string(mapper_->topology().numRooms()) + " rooms, " +
+              std::to_string(mapper_->topology().numDoorways()) + " doorways from " + dir +
+              ", current room " + std::to_string(mapper_->currentRoom());
+  }
+  std::lock_guard<std::mutex> lock(queries_mutex_);
+  queries_->clearCache();  // room ids may name other rooms now
+  return summary;
+}
+
+void MappingPipeline::loadAtFirstScan(const std::string& dir) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  load_at_first_scan_ = dir;
+}
+
+std::size_t MappingPipeline::mapsLoaded() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return maps_loaded_;
 }
 
 void MappingPipeline::writeOutputDirectory(const std::string& dir) const {

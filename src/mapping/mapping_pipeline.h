@@ -149,6 +149,21 @@ class MappingPipeline {
   /// room.
   void writeOutputDirectory(const std::string& dir) const;
 
+  // ---- save and restore (issue 12 item 7, docs/hybrid_map.md "Save and restore") --------
+  /// ~save: the whole hybrid map into `dir` (hybrid_mapper/map_store.h), atomically, under
+  /// the mapping lock; returns a one-line summary. std::runtime_error (the previous
+  /// directory kept) before the first scan or when the write fails.
+  std::string saveMap(const std::string& dir);
+  /// ~load: replaces the whole map by the one saved in `dir`; returns a one-line summary.
+  /// hybrid_map::MapFormatError naming the file (the current map kept) for a missing,
+  /// partial or corrupt directory; std::runtime_error before the first scan (the SLAM
+  /// needs the first scan's geometry: use loadAtFirstScan).
+  std::string loadMap(const std::string& dir);
+  /// ~load_on_start: `dir` is loaded right after the first scan set the filter up, before
+  /// that scan is mapped; a refusal is logged and the node starts a new map.
+  void loadAtFirstScan(const std::string& dir);
+  std::size_t mapsLoaded() const;
+
   std::size_t scans() const { return scans_; }
   std::size_t clouds() const { return clouds_; }
   std::size_t visionResults() const { return visions_; }
@@ -171,6 +186,8 @@ class MappingPipeline {
   std::mutex queries_mutex_;  // the service computations (and their attribute cache)
   std::unique_ptr<hybrid_mapper::MapQueries> queries_;
   std::size_t queries_loops_ = 0;  // loops_closed_ when the cache was last valid
+  std::string load_at_first_scan_;  // ~load_on_start's directory, until the first scan
+  std::size_t maps_loaded_ = 0;
   std::size_t beams_ = 0;
   double angle_min_ = 0.0, angle_increment_ = 0.0, range_max_ = 0.0, no_return_range_ = 0.0;
   bool upside_down_ = false;
