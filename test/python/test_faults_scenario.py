@@ -190,3 +190,19 @@ def test_load_errors(tmp_path):
     with pytest.raises(FaultScenarioError) as err:
         load_scenario(str(bad))
     assert str(err.value).startswith("%s: faults[0]: missing field(s) duration" % bad)
+
+
+def test_check_command(tmp_path, capsys):
+    from active_object_search.faults.scenario import main
+    assert main(SHIPPED) == 0
+    out = capsys.readouterr().out
+    assert "nan_scan: 1 faults (1 message, 0 driver)" in out
+    assert "  [0] 60-70 s nan_burst scan value=nan first=200 last=466" in out
+    assert "  [0] at 120 s kill_node (driver) node=/mapping_node" in out
+    assert "  [0] 60 s to the end odom_jump dx=0.3 dy=0.1 dyaw_deg=10.0" in out
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("faults: [{kind: x, start: 1}]\n")
+    assert main([str(bad), SHIPPED[0]]) == 1
+    cap = capsys.readouterr()
+    assert cap.err.startswith("error: %s: faults[0].kind: unknown kind 'x'" % bad)
+    assert main([]) == 2

@@ -417,3 +417,40 @@ def load_scenario(path: str) -> Scenario:
         raise FaultScenarioError("scenario file %s is not UTF-8 text: %s"
                                  % (path, err)) from err
     return scenario_from_dict(data, path)
+
+
+def describe(scenario: Scenario) -> str:
+    """One line per fault: when, what, where and its parameters."""
+    lines = ["%s: %d faults (%d message, %d driver)%s" % (
+        scenario.name, len(scenario.faults), len(scenario.message_faults),
+        len(scenario.driver_actions),
+        " - " + scenario.description if scenario.description else "")]
+    for f in scenario.faults:
+        window = ("at %g s" % f.start if f.end == f.start else
+                  "%g s to the end" % f.start if math.isinf(f.end) else
+                  "%g-%g s" % (f.start, f.end))
+        params = " ".join("%s=%s" % (k, v) for k, v in f.params.items() if v is not None)
+        lines.append("  [%d] %s %s%s%s %s" % (f.index, window, f.kind,
+                                             " " + f.topic if f.topic else "",
+                                             " (driver)" if f.driver else "", params))
+    return "\n".join(lines)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``python -m active_object_search.faults FILE...``: validate scenario
+    files, print each one's faults; exit status 1 (the error naming the field) when one
+    does not validate."""
+    import sys
+    files = list(sys.argv[1:] if argv is None else argv)
+    if not files:
+        print("usage: python -m active_object_search.faults FILE...",
+              file=sys.stderr)
+        return 2
+    status = 0
+    for path in files:
+        try:
+            print(describe(load_scenario(path)))
+        except FaultScenarioError as err:
+            print("error: %s" % err, file=sys.stderr)
+            status = 1
+    return status
