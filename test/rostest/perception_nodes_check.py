@@ -100,10 +100,10 @@ class PerceptionNodes(unittest.TestCase):
     def test_1_filter_and_costmap(self):
         self.wait_connections(self.pub_scan, 2)   # scan_filter, scan_costmap
         self.wait_connections(self.pub_cloud, 1)
-        # a cloud in base_footprint: one obstacle point at (1.11, 0.01, 0.5) -> grid
-        # cell centre (1.125, 0.025) -> (1.025, 0.015) in the laser frame: a 2.5 cm disc
-        # at bearing atan(0.015 / 1.025) = 0.84 deg, half width asin(0.025 / 1.025) =
-        # 1.40 deg, covers the beams at 0, 1 and 2 deg
+        # a cloud in base_footprint: one obstacle point at (1.11, 0.01, 0.5), kept as the
+        # point of its grid cell nearest the robot -> (1.01, 0.0) in the laser frame: a
+        # 2.5 cm disc at bearing 0 deg, half width asin(0.025 / 1.01) = 1.42 deg, covers
+        # the beams at -1, 0 and 1 deg
         odom = transform("odom", "base_footprint", 0.0, 0.0, 0.0, self.now)
         self.tf.sendTransform(odom)
         header = Header(stamp=self.now, frame_id="base_footprint")
@@ -140,14 +140,14 @@ class PerceptionNodes(unittest.TestCase):
         last = self.costmap[-1]
         self.assertEqual(len(last.ranges), N)
         zero = 50                                               # the beam at 0 deg
-        for k in (0, 1, 2):
+        for k in (-1, 0, 1):
             a = math.radians(k)
-            rho, phi = math.hypot(1.025, 0.015), math.atan2(0.015, 1.025)
+            rho, phi = 1.01, 0.0
             lateral = rho * math.sin(phi - a)
             expect = rho * math.cos(phi - a) - math.sqrt(0.025 ** 2 - lateral ** 2)
             self.assertAlmostEqual(last.ranges[zero + k], expect, places=3)
-        self.assertAlmostEqual(last.ranges[zero - 1], 3.0, places=5)
-        self.assertAlmostEqual(last.ranges[zero + 3], 3.0, places=5)
+        self.assertAlmostEqual(last.ranges[zero - 2], 3.0, places=5)
+        self.assertAlmostEqual(last.ranges[zero + 2], 3.0, places=5)
         # the invalid beam at -10 deg (index 40) stays invalid: no camera point there
         self.assertTrue(math.isinf(last.ranges[40]))
 
