@@ -54,11 +54,12 @@ class FaultInjectorCheck(unittest.TestCase):
     def setUpClass(cls):
         cls.lock = threading.Lock()
         cls.scans, cls.tfs, cls.clocks, cls.events, cls.diags = [], [], [], [], []
-        rospy.Subscriber("/scan", LaserScan, cls.on_scan, queue_size=200)
-        rospy.Subscriber("/tf", TFMessage, cls.on_tf, queue_size=200)
-        rospy.Subscriber("/clock", Clock, cls.on_clock, queue_size=200)
-        rospy.Subscriber("/fault_injector/events", String, cls.on_event, queue_size=50)
-        rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diag, queue_size=50)
+        cls.subs = [
+            rospy.Subscriber("/scan", LaserScan, cls.on_scan, queue_size=200),
+            rospy.Subscriber("/tf", TFMessage, cls.on_tf, queue_size=200),
+            rospy.Subscriber("/clock", Clock, cls.on_clock, queue_size=200),
+            rospy.Subscriber("/fault_injector/events", String, cls.on_event, queue_size=50),
+            rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diag, queue_size=50)]
         cls.pub_clock = rospy.Publisher("/sim_raw/clock", Clock, queue_size=50)
         cls.pub_scan = rospy.Publisher("/sim_raw/scan", LaserScan, queue_size=50)
         cls.pub_tf = rospy.Publisher("/sim_raw/tf", TFMessage, queue_size=50)
@@ -97,7 +98,8 @@ class FaultInjectorCheck(unittest.TestCase):
     def connect(cls):
         """Cycle the raw clock through 0.1 .. 0.9 s (before every fault; a clock going
         back makes the node check its subscriptions again) until the node relays it and
-        has subscribed to the raw scan for our /scan subscriber."""
+        has subscribed to the raw scan for our /scan subscriber, and every output we
+        listen to is connected."""
         deadline = time.monotonic() + 60.0
         k = 0
         while time.monotonic() < deadline:
@@ -106,11 +108,12 @@ class FaultInjectorCheck(unittest.TestCase):
             time.sleep(0.05)
             with cls.lock:
                 relayed = bool(cls.clocks)
-            if (relayed and cls.pub_scan.get_num_connections() > 0
+            if (relayed and all(sub.get_num_connections() > 0 for sub in cls.subs)
+                    and cls.pub_scan.get_num_connections() > 0
                     and cls.pub_tf.get_num_connections() > 0):
                 time.sleep(0.5)
                 with cls.lock:
-                    cls.clocks = []
+                    cls.clocks, cls.diags = [], []
                 return
         raise AssertionError("fault_injector did not connect within 60 s")
 
