@@ -3,10 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <string>
+
+#include <unistd.h>
 
 #include <sensor_msgs/point_cloud2_iterator.h>
 
+#include "active_object_search/hybrid_map/map_io.h"
 #include "mapping_pipeline.h"
 
 namespace aos {
@@ -215,6 +221,63 @@ TEST_F(PipelineTest, BadInputsAreCountedDrops) {
   const nav_msgs::OccupancyGrid nav = pipeline.navigationMap(ros::Time(1.0));
   ASSERT_GT(nav.data.size(), 0u);
   for (std::int8_t v : nav.data) EXPECT_TRUE(v == -1 || v == 0 || v == 100);
+}
+
+// ~save, ~load and ~load_on_start through the pipeline (docs/mapping.md): a map saved by one
+// pipeline is loaded by another at its first scan ("respawn") and answers the same; a
+// corrupt directory is refused by loadMap (the map kept) and at the first scan (a new map).
+TEST_F(PipelineTest, SavedMapLoadsAtTheFirstScanOfAnotherPipeline) {
+  std::string tmpl = (std::filesystem::temp_directory_path() / "aos_pipeline_map_XXXXXX").string();
+  ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+  const std::string dir = tmpl + "/map", bad = tmpl + "/bad";
+  EXPECT_THROW(pipeline.saveMap(dir), std::runtime_error);  // nothing before the first scan
+  EXPECT_THROW(pipeline.loadMap(dir), std::runtime_error);
+  ASSERT_TRUE(pipeline.handleScan(scan(0.0), tf));
+  auto job = pipeline.prepareCloud(cloud(0.5, 4, 3, 1.0f), tf);
+  ASSERT_TRUE(job);
+  pipeline.integrateCloud(*job);
+  ASSERT_TRUE(pipeline.handleVision(vision(1.0, 61, 60), tf));
+  const auto before = pipeline.answerTopologicalMap(25);
+  ASSERT_TRUE(before.ok) << before.message;
+  EXPECT_NE(pipeline.saveMap(dir).find("saved 1 rooms"), std::string::npos);
+
+  MappingPipeline respawned(defaults());
+  respawned.loadAtFirstScan(dir);
+  ASSERT_TRUE(respawned.handleScan(scan(0.0), tf));  // the robot where it was at the save
+  EXPECT_EQ(respawned.mapsLoaded(), 1u);
+  const auto after = respawned.answerTopologicalMap(25);
+  ASSERT_TRUE(after.ok) << after.message;
+  ASSERT_EQ(after.rooms.size(), before.rooms.size());
+  EXPECT_EQ(after.rooms[0].room_type_probabilities.size(), 60u);  // the vision result's cone
+  EXPECT_FLOAT_EQ(after.rooms[0].object_probability, before.rooms[0].object_probability);
+  EXPECT_FLOAT_EQ(after.rooms[0].search_time, before.rooms[0].search_time);
+  EXPECT_FLOAT_EQ(after.rooms[0].expected_search_time, before.rooms[0].expected_search_time);
+  // without the load, the same first scan gives another map (no camera data)
+  MappingPipeline fresh(defaults());
+  ASSERT_TRUE(fresh.handleScan(scan(0.0), tf));
+  EXPECT_TRUE(fresh.answerTopologicalMap(25).rooms[0].room_type_probabilities.empty());
+
+  // a corrupt copy: refused by loadMap naming the file (the map kept), and at a first scan
+  std::filesystem::copy(dir, bad, std::filesystem::copy_options::recursive);
+  {
+    std::fstream f(bad + "/room_0/room_types.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(40);
+    f.put('\x7f');
+  }
+  try {
+    respawned.loadMap(bad);
+    ADD_FAILURE() << "a corrupt directory was loaded";
+  } catch (const hybrid_map::MapFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("room_0/room_types.bin"), std::string::npos) << e.what();
+  }
+  EXPECT_FLOAT_EQ(respawned.answerTopologicalMap(25).rooms[0].object_probability,
+                  before.rooms[0].object_probability);
+  MappingPipeline refused(defaults());
+  refused.loadAtFirstScan(bad);
+  ASSERT_TRUE(refused.handleScan(scan(0.0), tf));
+  EXPECT_EQ(refused.mapsLoaded(), 0u);  // a new map instead
+  std::error_code ec;
+  std::filesystem::remove_all(tmpl, ec);
 }
 
 }  // namespace
