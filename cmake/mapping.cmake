@@ -85,6 +85,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_mapping_pipeline
     test/cpp/mapping/test_mapping_pipeline.cpp
+    test/cpp/mapping/test_mapping_pipeline_tf.cpp
     test/cpp/slam/test_main.cpp)
   if(TARGET test_mapping_pipeline)
     target_compile_definitions(test_mapping_pipeline PRIVATE

@@ -364,9 +364,13 @@ void MappingNode::autosave(const ros::TimerEvent&) {
 }
 
 void MappingNode::publishTransform(const ros::TimerEvent&) {
-  if (ros::Time::now().isZero() || !pipeline_.initialized()) return;  // before /clock
+  if (ros::Time::now().isZero()) return;  // before /clock
+  // never waits on the mapper: a stopped map -> odom made move_base_server drop one scan
+  // in ten (no tf at the scan's stamp) during whole searches
+  const std::optional<slam::Pose2> map_to_odom = pipeline_.mapToOdomNonBlocking();
+  if (!map_to_odom) return;  // before the first scan
   geometry_msgs::TransformStamped t;
-  t.transform = slam::toTransform(pipeline_.mapToOdom());
+  t.transform = slam::toTransform(*map_to_odom);
   t.header.frame_id = options_.map_frame;
   t.child_frame_id = options_.odom_frame;
   t.header.stamp = ros::Time::now() + ros::Duration(options_.tf_delay);

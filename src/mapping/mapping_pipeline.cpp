@@ -578,6 +578,13 @@ slam::Pose2 MappingPipeline::mapToOdom() const {
   return mapper_->mapToOdom();
 }
 
+std::optional<slam::Pose2> MappingPipeline::mapToOdomNonBlocking() const {
+  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+  std::lock_guard<std::mutex> cache(tf_cache_mutex_);
+  if (lock.owns_lock() && mapper_ && mapper_->initialized()) tf_cache_ = mapper_->mapToOdom();
+  return tf_cache_;
+}
+
 nav_msgs::OccupancyGrid MappingPipeline::navigationMap(const ros::Time& stamp) const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!mapper_ || !mapper_->initialized()) return {};

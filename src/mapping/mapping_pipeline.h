@@ -140,6 +140,11 @@ class MappingPipeline {
 
   bool initialized() const;
   slam::Pose2 mapToOdom() const;
+  /// map -> odom for the tf timer, never waiting on the mapper (a cloud integrated into 30
+  /// particles' OctoMaps holds it for up to a second under load, and map -> odom stopped
+  /// meanwhile: slam_gmapping #86): the current value when the mapper is free, else the
+  /// last one read; nullopt before the first scan initialised it.
+  std::optional<slam::Pose2> mapToOdomNonBlocking() const;
   nav_msgs::OccupancyGrid navigationMap(const ros::Time& stamp) const;
   nav_msgs::OccupancyGrid slamMap(const ros::Time& stamp) const;
   /// poses[i] = topological doorway i in the current room's frame (facing out of it);
@@ -195,6 +200,9 @@ class MappingPipeline {
   std::size_t scans_ = 0, clouds_ = 0, visions_ = 0, doorway_msgs_ = 0;
   mutable std::mutex drops_mutex_;
   std::map<std::string, std::size_t> drops_, info_;
+  friend class MappingPipelineTestPeer;  // the tests hold mutex_ to stand for a busy mapper
+  mutable std::mutex tf_cache_mutex_;  // taken after mutex_ (try_lock), never before it
+  mutable std::optional<slam::Pose2> tf_cache_;
 };
 
 }  // namespace mapping
