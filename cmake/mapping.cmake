@@ -57,6 +57,7 @@ endforeach()
 # target is resolved at generation time) and answers with the hybrid map's ros_conversion
 add_library(aos_mapping_ros
   src/mapping/mapping_pipeline.cpp
+  src/mapping/hybrid_report.cpp
   src/slam/ros_conversion.cpp
   src/hybrid_map/ros_conversion.cpp)
 target_include_directories(aos_mapping_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/slam
@@ -86,6 +87,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_mapping_pipeline
     test/cpp/mapping/test_mapping_pipeline.cpp
     test/cpp/mapping/test_mapping_pipeline_tf.cpp
+    test/cpp/mapping/test_hybrid_report.cpp
     test/cpp/slam/test_main.cpp)
   if(TARGET test_mapping_pipeline)
     target_compile_definitions(test_mapping_pipeline PRIVATE

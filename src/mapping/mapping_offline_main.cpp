@@ -4,14 +4,22 @@
 // odom -> base is known at their stamp; one thread processes everything in bag order.
 //
 //   mapping_offline --bag FILE --out DIR [--particles N] [--seed S] [--params YAML]
-//                   [--detection-ranges YAML]
+//                   [--detection-ranges YAML] [--hybrid-report K]
+//
+// --hybrid-report K: after the replay, the hybrid-map figures of issue 12 (hybrid_report.h):
+// the TopologicalMap and, per visited room, the ObjectProbabilityMap of spoon (id 25)
+// answered K times each and timed, a save + load into a fresh pipeline compared with the
+// answer before; its line is printed last.
+#include <stdlib.h>
 #include <sys/resource.h>
 #include <time.h>
 
 #include <chrono>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <geometry_msgs/PoseArray.h>
@@ -23,6 +31,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "active_object_search/VisionResult.h"
+#include "hybrid_report.h"
 #include "mapping_pipeline.h"
 
 using namespace aos::mapping;
@@ -44,7 +53,7 @@ double peakRssMb() {
 int usage(const std::string& why) {
   std::cerr << "mapping_offline: " << why
             << "\nusage: mapping_offline --bag FILE --out DIR [--particles N] [--seed S] "
-               "[--params YAML] [--detection-ranges YAML]\n";
+               "[--params YAML] [--detection-ranges YAML] [--hybrid-report K]\n";
   return 2;
 }
 
@@ -59,7 +68,8 @@ int main(int argc, char** argv) {
   ros::Time::init();  // no master: the throttled log messages read the wall clock
   std::string bag_path, out, params;
   std::string ranges = std::string(AOS_SOURCE_DIR) + "/config/detection_ranges.yaml";
-  int particles = -1;
+  int particles = -1, hybrid_repeats = 0;
+  constexpr int kReportObject = 25;  // spoon (data/coco_classes.txt)
   long seed = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -72,12 +82,14 @@ int main(int argc, char** argv) {
       else if (a == "--detection-ranges") ranges = v;
       else if (a == "--particles") particles = std::stoi(v);
       else if (a == "--seed") seed = std::stol(v);
+      else if (a == "--hybrid-report") hybrid_repeats = std::stoi(v);
       else return usage("unknown option " + a);
     } catch (const std::exception&) {
       return usage("bad value for " + a + ": " + v);
     }
   }
   if (bag_path.empty() || out.empty()) return usage("--bag and --out are required");
+  if (hybrid_repeats < 0) return usage("--hybrid-report must be >= 0");
   MappingNodeOptions options;
   options.room_type_model = std::string(AOS_SOURCE_DIR) + "/data/kb/room_type_sensor_model.csv";
   std::unique_ptr<MappingPipeline> pipeline;
@@ -111,10 +123,12 @@ int main(int argc, char** argv) {
   std::deque<Pending> pending;
   double first = -1.0, last = -1.0;
   std::size_t skipped_topics = 0;
+  std::optional<sensor_msgs::LaserScan> first_scan;  // sets up the pipeline a saved map loads into
   const std::string odom = options.odom_frame, base = options.base_frame;
   auto process = [&](const Pending& p) {
     if (auto m = p.msg.instantiate<sensor_msgs::LaserScan>()) {
-      pipeline->handleScan(*m, tf);
+      if (pipeline->handleScan(*m, tf) && !first_scan) first_scan = *m;
+      pipeline->takeRoomTransitions();  // as mapping_node does after a scan: counts the switch
     } else if (auto m = p.msg.instantiate<sensor_msgs::PointCloud2>()) {
       if (auto job = pipeline->prepareCloud(*m, tf)) pipeline->integrateCloud(*job);
     } else if (auto m = p.msg.instantiate<active_object_search::VisionResult>()) {
@@ -189,6 +203,32 @@ int main(int argc, char** argv) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double cpu = cpuSeconds() - cpu0;
+  std::string report_line;
+  if (hybrid_repeats > 0) {
+    if (!first_scan) {
+      std::cerr << "mapping_offline: --hybrid-report: no scan was mapped\n";
+      return 1;
+    }
+    std::string tmpl = (std::filesystem::temp_directory_path() / "mapping_offline_map_XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) {
+      std::cerr << "mapping_offline: --hybrid-report: cannot create a temporary directory\n";
+      return 1;
+    }
+    try {
+      const HybridReport r = hybridReport(*pipeline, *first_scan, tf, tmpl + "/map",
+                                          kReportObject, hybrid_repeats);
+      std::printf("%s\n", r.detailLine().c_str());
+      if (!r.save_load_identical) std::printf("save_load_difference: %s\n", r.difference.c_str());
+      report_line = r.line();
+    } catch (const std::exception& e) {
+      std::cerr << "mapping_offline: " << e.what() << "\n";
+      std::error_code ec;
+      std::filesystem::remove_all(tmpl, ec);
+      return 1;
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(tmpl, ec);
+  }
   const double sim = last > first ? last - first : 0.0;
   std::string d = "drops:";
   for (const auto& kv : pipeline->drops()) d += " " + kv.first + "=" + std::to_string(kv.second);
@@ -202,5 +242,6 @@ int main(int argc, char** argv) {
               options.mapping.particles, pipeline->scans(), pipeline->clouds(),
               pipeline->visionResults(), pipeline->doorwayMessages(), sim, wall,
               wall > 0 ? sim / wall : 0.0, peakRssMb());
+  if (!report_line.empty()) std::printf("%s\n", report_line.c_str());
   return 0;
 }

@@ -752,6 +752,11 @@ active_object_search::ObjectProbabilityMap::Response MappingPipeline::answerObje
   }
 }
 
+void MappingPipeline::clearAnswerCache() {
+  std::lock_guard<std::mutex> lock(queries_mutex_);
+  queries_->clearCache();
+}
+
 std::string MappingPipeline::saveMap(const std::string& dir) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!mapper_ || !mapper_->initialized())

@@ -131,6 +131,9 @@ class MappingPipeline {
   active_object_search::TopologicalMap::Response answerTopologicalMap(int object_id);
   active_object_search::ObjectProbabilityMap::Response answerObjectProbabilityMap(int room_id,
                                                                                  int object_id);
+  /// Forgets the services' per-room attribute cache, so that the next answer recomputes
+  /// every room (mapping_offline --hybrid-report times both).
+  void clearAnswerCache();
 
   /// Counts a drop; returns the new total of that reason.
   std::size_t drop(const std::string& reason, std::size_t n = 1);

@@ -47,6 +47,10 @@ FAKE_RUNNER = textwrap.dedent("""\
     open(os.path.join(out, "trajectory.csv"), "w").write("stamp,x,y,yaw\\n1.1,0,0,0\\n")
     print("particles=%s scans=10 clouds=5 vision_results=2 doorway_msgs=3 sim_s=1.5 "
           "wall_s=0.5 realtime_factor=3.0 peak_rss_mb=42.5" % args.get("--particles", "12"))
+    if "--hybrid-report" in args:
+        print("hybrid_map: topo_calls=%s" % args["--hybrid-report"])
+        print("rooms=3 doorways=2 switches=4 topo_srv_ms_p95=12.50 opm_srv_ms_p95=3.25 "
+              "save_load_identical=1")
 """)
 
 
@@ -141,3 +145,26 @@ def test_bag_is_recorded_once_then_reused(tmp_path, capsys):
     # a recording of another world is refused
     assert main(["--world", "lab"] + args[2:]) == 1
     assert "was recorded in world home, not lab" in capsys.readouterr().err
+
+
+def test_tour_ends_with_the_hybrid_map_line(tmp_path, capsys):
+    runner = executable(tmp_path / "r", FAKE_RUNNER.format(python=sys.executable))
+    assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+                 "--max-time", "1.2", "--tour"]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[-1] == ("rooms=3 doorways=2 switches=4 topo_srv_ms_p95=12.50 "
+                       "opm_srv_ms_p95=3.25 save_load_identical=1")
+    assert out[-2].startswith("table_top_recall=")
+    assert "  mapping_offline: hybrid_map: topo_calls=20" in out
+    # 1.2 s standing at the start: no room but the first entered, nothing crossed
+    assert "tour: crossings none" in out
+    assert any(ln.startswith("tour: WARNING rooms not entered: ") for ln in out)
+
+
+def test_tour_without_the_runners_line_fails(tmp_path, capsys):
+    runner = executable(tmp_path / "r", FAKE_RUNNER.format(python=sys.executable).replace(
+        'if "--hybrid-report" in args:', "if False:"))
+    assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+                 "--max-time", "1.2", "--tour"]) == 1
+    assert one_error_line(capsys).startswith(
+        "mapping_benchmark: mapping_offline --hybrid-report printed no line with rooms, ")

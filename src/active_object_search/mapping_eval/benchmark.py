@@ -8,8 +8,16 @@ node's code, as fast as it can), scores its output directory against the world
     table_top_recall=X object_auc=X room_type_accuracy=X doorways=N/N particles=N \
 realtime_factor=X peak_rss_mb=X
 
-(``realtime_factor`` and ``peak_rss_mb`` are the runner's). ``record_mapping_bag``
-records the bag alone (for the mapping node's rostest).
+(``realtime_factor`` and ``peak_rss_mb`` are the runner's). With ``--tour`` it checks
+that the drive entered every room and crossed each room-to-room passage both ways (the
+recorder's drive visits every room and returns to the start, which in a home without
+loops crosses each doorway out and back), has the runner answer the hybrid map's
+services after the replay (``mapping_offline --hybrid-report 20``) and ends with the
+runner's line of issue 12 instead::
+
+    rooms=N doorways=N switches=N topo_srv_ms_p95=X opm_srv_ms_p95=X save_load_identical=B
+
+``record_mapping_bag`` records the bag alone (for the mapping node's rostest).
 """
 from __future__ import annotations
 
@@ -23,10 +31,13 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Dict, Optional, Sequence
+from typing import Dict, List, Optional, Sequence, Tuple
 
 RUNNER = "mapping_offline"
 SUMMARY_KEYS = ("particles", "realtime_factor", "peak_rss_mb")
+HYBRID_KEYS = ("rooms", "doorways", "switches", "topo_srv_ms_p95", "opm_srv_ms_p95",
+               "save_load_identical")
+HYBRID_REPEATS = 20
 
 
 class BenchmarkError(RuntimeError):
@@ -69,9 +80,41 @@ def parse_summary(stdout: str) -> Dict[str, str]:
     raise BenchmarkError("%s printed no summary line with %s" % (RUNNER, ", ".join(SUMMARY_KEYS)))
 
 
+def hybrid_line(stdout: str) -> Optional[str]:
+    """The runner's ``rooms=... save_load_identical=...`` line (``--hybrid-report``), or
+    None."""
+    for line in reversed(stdout.strip().splitlines()):
+        keys = [kv.split("=", 1)[0] for kv in line.split() if "=" in kv]
+        if tuple(keys) == HYBRID_KEYS:
+            return line.strip()
+    return None
+
+
+def room_crossings(rooms: Sequence[Optional[str]]) -> Dict[Tuple[str, str], int]:
+    """How often a drive went from one room into another, from the room of each pose in
+    order (None: outside every room polygon, e.g. in a door opening; skipped)."""
+    out: Dict[Tuple[str, str], int] = {}
+    last: Optional[str] = None
+    for r in rooms:
+        if r is None:
+            continue
+        if last is not None and r != last:
+            out[(last, r)] = out.get((last, r), 0) + 1
+        last = r
+    return out
+
+
+def not_crossed_back(crossings: Dict[Tuple[str, str], int]) -> List[Tuple[str, str]]:
+    """Room-to-room crossings without one the other way, sorted."""
+    return sorted(k for k in crossings if (k[1], k[0]) not in crossings)
+
+
 def run_runner(runner: str, bag: Path, out: Path, particles: Optional[int], seed: int,
-               params: Optional[str]) -> Dict[str, str]:
+               params: Optional[str], hybrid_repeats: int = 0) -> Tuple[Dict[str, str], str]:
+    """Runs the runner; its summary pairs and its whole stdout."""
     cmd = [runner, "--bag", str(bag), "--out", str(out), "--seed", str(seed)]
+    if hybrid_repeats:
+        cmd += ["--hybrid-report", str(hybrid_repeats)]
     if particles is not None:
         cmd += ["--particles", str(particles)]
     if params:
@@ -89,7 +132,7 @@ def run_runner(runner: str, bag: Path, out: Path, particles: Optional[int], seed
     if proc.returncode != 0:
         err = (proc.stderr.strip().splitlines() or ["(no message)"])[-1]
         raise BenchmarkError("%s failed (exit %d): %s" % (RUNNER, proc.returncode, err))
-    return parse_summary(proc.stdout)
+    return parse_summary(proc.stdout), proc.stdout
 
 
 def _load_world(name: str):
@@ -176,9 +219,26 @@ def benchmark(args: argparse.Namespace) -> int:
              ", ".join("%s %d" % (k, v) for k, v in summary.messages.items())))
     if summary.rooms_unreachable:
         print("rooms not reachable on the planned tour: %s" % ", ".join(summary.rooms_unreachable))
+    if args.tour:
+        room_of = [world.room_at(x, y) for _, x, y, _ in summary.truth]
+        crossings = room_crossings([r.name if r is not None else None for r in room_of])
+        missing = [r.name for r in world.rooms if r.name not in summary.rooms_visited]
+        print("tour: crossings %s" % (", ".join("%s->%s %d" % (a, b, n) for (a, b), n
+                                                 in sorted(crossings.items())) or "none"))
+        if missing or not_crossed_back(crossings):
+            print("tour: WARNING rooms not entered: %s; not crossed back: %s" % (
+                ", ".join(missing) or "none",
+                ", ".join("%s->%s" % k for k in not_crossed_back(crossings)) or "none"))
+        else:
+            print("tour: every room entered, every crossing made both ways")
     t0 = time.monotonic()
-    runner_summary = run_runner(runner, bag, maps, args.particles, args.seed, args.params)
+    runner_summary, runner_out = run_runner(runner, bag, maps, args.particles, args.seed,
+                                            args.params, HYBRID_REPEATS if args.tour else 0)
     print("%s: %.0f s wall" % (RUNNER, time.monotonic() - t0))
+    hybrid = hybrid_line(runner_out) if args.tour else None
+    if args.tour and hybrid is None:
+        raise BenchmarkError("%s --hybrid-report printed no line with %s"
+                             % (RUNNER, ", ".join(HYBRID_KEYS)))
     try:
         output = read_output(maps)
     except ContractError as err:
@@ -212,6 +272,8 @@ def benchmark(args: argparse.Namespace) -> int:
           % (_fmt(s.table_top_recall), _fmt(s.object_auc), _fmt(s.room_type_accuracy),
              s.doorways_found, s.doorways_total, runner_summary["particles"],
              runner_summary["realtime_factor"], runner_summary["peak_rss_mb"]))
+    if hybrid is not None:
+        print(hybrid)
     return 0
 
 
@@ -235,6 +297,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     "else recorded there and kept")
     ap.add_argument("--max-time", type=float, help="stop the drive after this many "
                     "simulated seconds (a smoke test; the scores then cover less)")
+    ap.add_argument("--tour", action="store_true", help="check the drive entered every "
+                    "room and crossed back, and end with the hybrid map's line (rooms, "
+                    "doorways, switches, service times, save + load; docs/mapping.md)")
     args = ap.parse_args(argv)
     if args.particles is not None and args.particles < 1:
         ap.error("--particles must be >= 1")

@@ -1,0 +1,140 @@
+// mapping_offline --hybrid-report on a hand-made two-room input (hybrid_report.h): one
+// visited room and the unvisited room behind the one doorway found in it; the counts, the
+// save + load comparison, the field-by-field difference and the percentile.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
+#include "hybrid_report.h"
+
+namespace aos {
+namespace mapping {
+namespace {
+
+const std::string kSource = AOS_SOURCE_DIR;
+
+MappingNodeOptions twoParticles() {
+  MappingNodeOptions o;
+  o.room_type_model = kSource + "/data/kb/room_type_sensor_model.csv";
+  applyYaml(readFlatYaml(kSource + "/config/mapping.yaml"), &o);
+  o.mapping.particles = 2;
+  return o;
+}
+
+geometry_msgs::TransformStamped planar(const std::string& parent, const std::string& child,
+                                       double x, double z, double stamp) {
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.header.stamp = ros::Time(stamp);
+  t.transform.translation.x = x;
+  t.transform.translation.z = z;
+  t.transform.rotation.w = 1.0;
+  return t;
+}
+
+sensor_msgs::LaserScan scanAt(double stamp) {
+  sensor_msgs::LaserScan s;
+  s.header.frame_id = "laser";
+  s.header.stamp = ros::Time(stamp);
+  s.angle_min = -1.5;
+  s.angle_increment = 0.01;
+  s.range_min = 0.02;
+  s.range_max = 4.0;
+  s.ranges.assign(301, 2.0f);
+  return s;
+}
+
+class HybridReportTest : public ::testing::Test {
+ protected:
+  HybridReportTest() : pipeline(twoParticles()), tf(ros::Duration(100.0)) {
+    ros::Time::init();
+    tf.setTransform(planar("base_footprint", "laser", 0, 0.15, 0), "test", true);
+    for (int i = 0; i <= 20; ++i)
+      tf.setTransform(planar("odom", "base_footprint", 0.01 * i, 0, 0.1 * i), "test");
+    dir_ = (std::filesystem::temp_directory_path() / "aos_hybrid_report_XXXXXX").string();
+    if (::mkdtemp(dir_.data()) == nullptr) dir_.clear();
+  }
+  ~HybridReportTest() override {
+    std::error_code ec;
+    if (!dir_.empty()) std::filesystem::remove_all(dir_, ec);
+  }
+  /// Room 0 mapped from one scan, one doorway 2 m ahead: room 1 behind it, unvisited.
+  void twoRooms() {
+    ASSERT_TRUE(pipeline.handleScan(scanAt(0.0), tf));
+    geometry_msgs::PoseArray doors;
+    doors.header.frame_id = "base_footprint";
+    doors.header.stamp = ros::Time(1.0);
+    doors.poses.resize(1);
+    doors.poses[0].position.x = 2.0;
+    doors.poses[0].orientation.w = 1.0;
+    ASSERT_TRUE(pipeline.handleDoorways(doors, tf));
+  }
+  MappingPipeline pipeline;
+  tf2::BufferCore tf;
+  std::string dir_;
+};
+
+TEST(HybridReportPercentile, NearestRank) {
+  std::vector<double> v;
+  for (int i = 20; i >= 1; --i) v.push_back(i);
+  EXPECT_DOUBLE_EQ(percentile(v, 95), 19.0);  // 19 of 20 values at or below 19
+  EXPECT_DOUBLE_EQ(percentile(v, 100), 20.0);
+  EXPECT_DOUBLE_EQ(percentile(v, 50), 10.0);
+  EXPECT_DOUBLE_EQ(percentile({7.0}, 95), 7.0);
+  EXPECT_TRUE(std::isnan(percentile({}, 95)));
+}
+
+TEST_F(HybridReportTest, RefusedWithoutAMap) {
+  ASSERT_FALSE(dir_.empty());
+  EXPECT_THROW(hybridReport(pipeline, scanAt(0.0), tf, dir_ + "/map", 25, 3), std::runtime_error);
+}
+
+TEST_F(HybridReportTest, TwoRoomsOneDoorwayNoSwitchAndTheLoadedMapAnswersTheSame) {
+  ASSERT_FALSE(dir_.empty());
+  twoRooms();
+  const HybridReport r = hybridReport(pipeline, scanAt(0.0), tf, dir_ + "/map", 25, 5);
+  EXPECT_EQ(r.rooms, 2);
+  EXPECT_EQ(r.visited_rooms, 1);
+  EXPECT_EQ(r.doorways, 1);
+  EXPECT_EQ(r.switches, 0u);
+  EXPECT_EQ(r.topo_calls, 5u);
+  EXPECT_EQ(r.opm_calls, 5u);  // the visited room only
+  EXPECT_GT(r.topo_wall_ms_p95, 0.0);
+  EXPECT_GT(r.opm_wall_ms_p95, 0.0);
+  EXPECT_TRUE(r.save_load_identical) << r.difference;
+  EXPECT_TRUE(std::filesystem::exists(dir_ + "/map/topology.yaml"));
+  const std::string line = r.line();
+  EXPECT_EQ(line.rfind("rooms=2 doorways=1 switches=0 topo_srv_ms_p95=", 0), 0u) << line;
+  EXPECT_NE(line.find(" save_load_identical=1"), std::string::npos) << line;
+}
+
+TEST_F(HybridReportTest, DifferenceNamesTheFirstDifferingField) {
+  twoRooms();
+  const auto a = pipeline.answerTopologicalMap(25);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_EQ(a.rooms.size(), 2u);
+  ASSERT_EQ(a.doorways.size(), 1u);
+  EXPECT_EQ(topologicalMapDifference(a, a), "");
+  auto b = a;
+  b.rooms[1].search_time += 1e-6f * (1.0f + std::fabs(b.rooms[1].search_time));
+  EXPECT_EQ(topologicalMapDifference(a, b).rfind("rooms[1].search_time: ", 0), 0u)
+      << topologicalMapDifference(a, b);
+  b = a;
+  b.doorways[0].door2_pose.position.y += 0.01;
+  EXPECT_EQ(topologicalMapDifference(a, b).rfind("doorways[0].door2_pose", 0), 0u);
+  b = a;
+  b.rooms.pop_back();
+  EXPECT_EQ(topologicalMapDifference(a, b), "rooms: 2 vs 1");
+  b = a;
+  b.current_room = 1;
+  EXPECT_EQ(topologicalMapDifference(a, b).rfind("current_room", 0), 0u);
+}
+
+}  // namespace
+}  // namespace mapping
+}  // namespace aos
