@@ -14,19 +14,20 @@
 
 namespace aos {
 namespace hybrid_map {
-namespace {
 
-constexpr const char* kFormat = "aos_hybrid_map_topology";
-constexpr int kVersion = 1;
-
-std::uint64_t fnv1a64(const std::string& s) {
+std::uint64_t fnv1a64(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
+  for (unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ull;
   }
   return h;
 }
+
+namespace {
+
+constexpr const char* kFormat = "aos_hybrid_map_topology";
+constexpr int kVersion = 1;
 
 std::string number(double v) {
   char buf[40];

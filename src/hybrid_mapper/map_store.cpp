@@ -23,6 +23,7 @@
 namespace aos {
 namespace hybrid_mapper {
 namespace fs = std::filesystem;
+using hybrid_map::fnv1a64;
 
 namespace {
 
@@ -30,15 +31,6 @@ constexpr char kMagic[8] = {'A', 'O', 'S', 'H', 'M', 'A', 'P', '\0'};
 constexpr std::uint32_t kContainerVersion = 1;
 constexpr const char* kManifestFormat = "aos_hybrid_map_directory";
 constexpr int kManifestVersion = 1;
-
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 std::string hex64(std::uint64_t v) {
   char b[17];

@@ -311,44 +311,38 @@ std::string MappingNode::mapDirectory(const std::string& requested) const {
 
 bool MappingNode::saveService(active_object_search::MapDirectory::Request& req,
                               active_object_search::MapDirectory::Response& res) {
-  const std::string dir = mapDirectory(req.directory);
-  if (dir.empty()) {
-    res.success = false;
-    res.message = "no directory: give one or set ~map_dir";
-    return true;
-  }
-  try {
-    res.message = pipeline_.saveMap(dir);
-    res.success = true;
-    ROS_INFO("mapping_node: %s", res.message.c_str());
-  } catch (const std::exception& e) {
-    res.success = false;
-    res.message = std::string("not saved (the previous map directory is kept): ") + e.what();
-    ROS_ERROR("mapping_node: %s", res.message.c_str());
-  }
+  directoryService(req, res, "not saved (the previous map directory is kept): ",
+                   [this](const std::string& dir) { return pipeline_.saveMap(dir); });
   return true;
 }
 
 bool MappingNode::loadService(active_object_search::MapDirectory::Request& req,
                               active_object_search::MapDirectory::Response& res) {
+  if (directoryService(req, res, "not loaded (the current map is kept): ",
+                       [this](const std::string& dir) { return pipeline_.loadMap(dir); }))
+    publishMapsNow();  // the loaded room's /map, /mapping/slam_map and /mapping/doorways
+  return true;
+}
+
+bool MappingNode::directoryService(const active_object_search::MapDirectory::Request& req,
+                                   active_object_search::MapDirectory::Response& res,
+                                   const std::string& failed,
+                                   const std::function<std::string(const std::string&)>& action) {
   const std::string dir = mapDirectory(req.directory);
+  res.success = false;
   if (dir.empty()) {
-    res.success = false;
     res.message = "no directory: give one or set ~map_dir";
-    return true;
+    return false;
   }
   try {
-    res.message = pipeline_.loadMap(dir);
+    res.message = action(dir);
     res.success = true;
     ROS_INFO("mapping_node: %s", res.message.c_str());
   } catch (const std::exception& e) {
-    res.success = false;
-    res.message = std::string("not loaded (the current map is kept): ") + e.what();
+    res.message = failed + e.what();
     ROS_ERROR("mapping_node: %s", res.message.c_str());
-    return true;
   }
-  publishMapsNow();  // the loaded room's /map, /mapping/slam_map and /mapping/doorways
-  return true;
+  return res.success;
 }
 
 void MappingNode::autosave(const ros::TimerEvent&) {

@@ -7,6 +7,7 @@
 
 #include <condition_variable>
 #include <map>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -75,6 +76,11 @@ class MappingNode {
                    active_object_search::MapDirectory::Response& res);
   bool loadService(active_object_search::MapDirectory::Request& req,
                    active_object_search::MapDirectory::Response& res);
+  /// ~save / ~load: runs `action` on the request's directory (or ~map_dir), fills `res`
+  /// (`failed` + the error when it throws); true when it succeeded.
+  bool directoryService(const active_object_search::MapDirectory::Request& req,
+                        active_object_search::MapDirectory::Response& res, const std::string& failed,
+                        const std::function<std::string(const std::string&)>& action);
   std::string mapDirectory(const std::string& requested) const;
   void autosave(const ros::TimerEvent&);
   void publishTransform(const ros::TimerEvent&);

@@ -4,6 +4,7 @@
 // atomically and protected by a checksum so a partial or corrupt file is refused.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,10 @@ std::string serializeTopology(const TopologicalMap& map);
 /// MapFormatError for anything but a complete, unmodified, consistent document.
 TopologicalMap parseTopology(const std::string& text, const std::string& name,
                              const TopologyOptions& options = TopologyOptions());
+
+/// FNV-1a 64-bit hash of `bytes`: the checksum of the topology file and of the saved map
+/// directory's manifest and files (hybrid_mapper/map_store.h).
+std::uint64_t fnv1a64(const std::string& bytes);
 
 /// Writes `text` to `path` atomically: a temporary file in the same directory, flushed to
 /// disk, then renamed over `path`; on failure the temporary is removed, `path` keeps its
