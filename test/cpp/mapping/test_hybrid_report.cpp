@@ -10,48 +10,23 @@
 #include <unistd.h>
 
 #include "hybrid_report.h"
+#include "pipeline_test_support.h"
 
 namespace aos {
 namespace mapping {
 namespace {
 
-const std::string kSource = AOS_SOURCE_DIR;
-
-MappingNodeOptions twoParticles() {
-  MappingNodeOptions o;
-  o.room_type_model = kSource + "/data/kb/room_type_sensor_model.csv";
-  applyYaml(readFlatYaml(kSource + "/config/mapping.yaml"), &o);
-  o.mapping.particles = 2;
-  return o;
-}
+using test_support::laserScan;
+using test_support::twoParticleOptions;
 
 geometry_msgs::TransformStamped planar(const std::string& parent, const std::string& child,
                                        double x, double z, double stamp) {
-  geometry_msgs::TransformStamped t;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.header.stamp = ros::Time(stamp);
-  t.transform.translation.x = x;
-  t.transform.translation.z = z;
-  t.transform.rotation.w = 1.0;
-  return t;
-}
-
-sensor_msgs::LaserScan scanAt(double stamp) {
-  sensor_msgs::LaserScan s;
-  s.header.frame_id = "laser";
-  s.header.stamp = ros::Time(stamp);
-  s.angle_min = -1.5;
-  s.angle_increment = 0.01;
-  s.range_min = 0.02;
-  s.range_max = 4.0;
-  s.ranges.assign(301, 2.0f);
-  return s;
+  return test_support::planarTransform(parent, child, x, 0.0, z, stamp);
 }
 
 class HybridReportTest : public ::testing::Test {
  protected:
-  HybridReportTest() : pipeline(twoParticles()), tf(ros::Duration(100.0)) {
+  HybridReportTest() : pipeline(twoParticleOptions()), tf(ros::Duration(100.0)) {
     ros::Time::init();
     tf.setTransform(planar("base_footprint", "laser", 0, 0.15, 0), "test", true);
     for (int i = 0; i <= 20; ++i)
@@ -65,7 +40,7 @@ class HybridReportTest : public ::testing::Test {
   }
   /// Room 0 mapped from one scan, one doorway 2 m ahead: room 1 behind it, unvisited.
   void twoRooms() {
-    ASSERT_TRUE(pipeline.handleScan(scanAt(0.0), tf));
+    ASSERT_TRUE(pipeline.handleScan(laserScan(0.0), tf));
     geometry_msgs::PoseArray doors;
     doors.header.frame_id = "base_footprint";
     doors.header.stamp = ros::Time(1.0);
@@ -91,13 +66,13 @@ TEST(HybridReportPercentile, NearestRank) {
 
 TEST_F(HybridReportTest, RefusedWithoutAMap) {
   ASSERT_FALSE(dir_.empty());
-  EXPECT_THROW(hybridReport(pipeline, scanAt(0.0), tf, dir_ + "/map", 25, 3), std::runtime_error);
+  EXPECT_THROW(hybridReport(pipeline, laserScan(0.0), tf, dir_ + "/map", 25, 3), std::runtime_error);
 }
 
 TEST_F(HybridReportTest, TwoRoomsOneDoorwayNoSwitchAndTheLoadedMapAnswersTheSame) {
   ASSERT_FALSE(dir_.empty());
   twoRooms();
-  const HybridReport r = hybridReport(pipeline, scanAt(0.0), tf, dir_ + "/map", 25, 5);
+  const HybridReport r = hybridReport(pipeline, laserScan(0.0), tf, dir_ + "/map", 25, 5);
   EXPECT_EQ(r.rooms, 2);
   EXPECT_EQ(r.visited_rooms, 1);
   EXPECT_EQ(r.doorways, 1);

@@ -14,6 +14,7 @@
 
 #include "active_object_search/hybrid_map/map_io.h"
 #include "mapping_pipeline.h"
+#include "pipeline_test_support.h"
 
 namespace aos {
 namespace mapping {
@@ -21,13 +22,7 @@ namespace {
 
 const std::string kSource = AOS_SOURCE_DIR;
 
-MappingNodeOptions defaults() {
-  MappingNodeOptions o;
-  o.room_type_model = kSource + "/data/kb/room_type_sensor_model.csv";
-  applyYaml(readFlatYaml(kSource + "/config/mapping.yaml"), &o);
-  o.mapping.particles = 2;
-  return o;
-}
+MappingNodeOptions defaults() { return test_support::twoParticleOptions(); }
 
 TEST(MappingParameters, ShippedYamlLoads) {
   MappingNodeOptions o;

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "mapping_pipeline.h"
+#include "pipeline_test_support.h"
 
 namespace aos {
 namespace mapping {
@@ -21,38 +22,16 @@ class MappingPipelineTestPeer {
 
 namespace {
 
-const std::string kSource = AOS_SOURCE_DIR;
-
-geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child,
-                                          double x, double z, double stamp) {
-  geometry_msgs::TransformStamped t;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.header.stamp = ros::Time(stamp);
-  t.transform.translation.x = x;
-  t.transform.translation.z = z;
-  t.transform.rotation.w = 1.0;
-  return t;
-}
+using test_support::planarTransform;
 
 TEST(PipelineTf, MapToOdomForTfNeverWaitsOnTheMapper) {
   ros::Time::init();
-  MappingNodeOptions o;
-  o.room_type_model = kSource + "/data/kb/room_type_sensor_model.csv";
-  applyYaml(readFlatYaml(kSource + "/config/mapping.yaml"), &o);
-  o.mapping.particles = 2;
-  MappingPipeline pipeline(o);
+  MappingPipeline pipeline(test_support::twoParticleOptions());
   tf2::BufferCore tf(ros::Duration(100.0));
-  tf.setTransform(transform("base_footprint", "laser", 0, 0.15, 0), "test", true);
+  tf.setTransform(planarTransform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
   for (int i = 0; i <= 20; ++i)
-    tf.setTransform(transform("odom", "base_footprint", 0.01 * i, 0, 0.1 * i), "test");
-  sensor_msgs::LaserScan scan;
-  scan.header.frame_id = "laser";
-  scan.angle_min = -1.5;
-  scan.angle_increment = 0.01;
-  scan.range_min = 0.02;
-  scan.range_max = 4.0;
-  scan.ranges.assign(301, 2.0f);
+    tf.setTransform(planarTransform("odom", "base_footprint", 0.01 * i, 0, 0, 0.1 * i), "test");
+  const sensor_msgs::LaserScan scan = test_support::laserScan(0.0);
 
   EXPECT_FALSE(pipeline.mapToOdomNonBlocking());  // before the first scan: nothing to publish
   ASSERT_TRUE(pipeline.handleScan(scan, tf));
