@@ -94,39 +94,18 @@ TEST(MappingParameters, BadValuesNameTheParameter) {
   }
 }
 
-geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child,
-                                          double x, double y, double z, double stamp) {
-  geometry_msgs::TransformStamped t;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.header.stamp = ros::Time(stamp);
-  t.transform.translation.x = x;
-  t.transform.translation.y = y;
-  t.transform.translation.z = z;
-  t.transform.rotation.w = 1.0;
-  return t;
-}
+using test_support::planarTransform;
 
 class PipelineTest : public ::testing::Test {
  protected:
   PipelineTest() : pipeline(defaults()), tf(ros::Duration(100.0)) {
     ros::Time::init();  // the throttled log messages read the clock
-    tf.setTransform(transform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
-    tf.setTransform(transform("base_footprint", "camera", 0, 0, 1.0, 0), "test", true);
+    tf.setTransform(planarTransform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
+    tf.setTransform(planarTransform("base_footprint", "camera", 0, 0, 1.0, 0), "test", true);
     for (int i = 0; i <= 20; ++i)
-      tf.setTransform(transform("odom", "base_footprint", 0.01 * i, 0, 0, 0.1 * i), "test");
+      tf.setTransform(planarTransform("odom", "base_footprint", 0.01 * i, 0, 0, 0.1 * i), "test");
   }
-  sensor_msgs::LaserScan scan(double stamp) const {
-    sensor_msgs::LaserScan s;
-    s.header.frame_id = "laser";
-    s.header.stamp = ros::Time(stamp);
-    s.angle_min = -1.5;
-    s.angle_increment = 0.01;
-    s.range_min = 0.02;
-    s.range_max = 4.0;
-    s.ranges.assign(301, 2.0f);
-    return s;
-  }
+  sensor_msgs::LaserScan scan(double stamp) const { return test_support::laserScan(stamp); }
   sensor_msgs::PointCloud2 cloud(double stamp, int w, int h, float value) const {
     sensor_msgs::PointCloud2 c;
     c.header.frame_id = "camera";
