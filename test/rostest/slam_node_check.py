@@ -124,7 +124,9 @@ class SlamNodeBagTest(unittest.TestCase):
     def test_relations_of_the_stretch(self):
         rel = np.loadtxt(rospy.get_param("~relations"), ndmin=2)
         self.assertGreater(len(rel), 20)
-        errs, _ = relation_errors(self.buffer, rel, "map")
+        # map -> odom holds its value between updates; its last sample can lie a tick
+        # before a relation's end (14 ms once, ExtrapolationException): held="odom"
+        errs, _ = relation_errors(self.buffer, rel, "map", held="odom")
         rospy.loginfo("online relation error on the stretch: %.3f +- %.3f m",
                       np.mean(errs), np.std(errs))
         # (odometry alone scores 0.018 m here: these relations are short; the check is that
