@@ -35,6 +35,7 @@ if(CATKIN_ENABLE_TESTING)
     test/cpp/slam/test_tiled_grid.cpp
     test/cpp/slam/test_scan_matcher.cpp
     test/cpp/slam/test_rbpf_slam.cpp
+    test/cpp/slam/test_carmen_log.cpp
     test/cpp/slam/test_main.cpp)
   if(TARGET test_slam_core)
     target_link_libraries(test_slam_core aos_slam)

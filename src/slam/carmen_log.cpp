@@ -14,6 +14,28 @@
 namespace aos {
 namespace slam {
 
+FlaserBeamLayout flaserBeamLayout(std::size_t beams) {
+  constexpr double kDeg = M_PI / 180.0;
+  FlaserBeamLayout l;
+  l.known = true;
+  switch (beams) {
+    case 180: case 181: l.angle_increment = 1.0 * kDeg; break;
+    case 360: case 361: l.angle_increment = 0.5 * kDeg; break;
+    case 540: case 541:
+      l.angle_increment = 0.5 * kDeg;
+      l.angle_min = -135.0 * kDeg;
+      break;
+    case 682: case 683: case 769:
+      l.angle_increment = 360.0 / 1024.0 * kDeg;
+      l.angle_min = -0.5 * static_cast<double>(beams - 1) * l.angle_increment;
+      break;
+    default:
+      l.known = false;
+      l.angle_increment = beams > 1 ? M_PI / static_cast<double>(beams - 1) : 0.0;
+  }
+  return l;
+}
+
 bool parseFlaserLine(const std::string& line, CarmenScan* out) {
   if (line.compare(0, 7, "FLASER ") != 0) return false;
   const char* p = line.c_str() + 7;
@@ -29,9 +51,9 @@ bool parseFlaserLine(const std::string& line, CarmenScan* out) {
   };
   out->scan.ranges.resize(static_cast<std::size_t>(n));
   for (long i = 0; i < n; ++i) out->scan.ranges[static_cast<std::size_t>(i)] = next("range");
-  out->scan.angle_min = -M_PI / 2.0;
-  out->scan.angle_increment = n > 1 ? M_PI / static_cast<double>(n) : 0.0;
-  if (n == 180 || n == 181) out->scan.angle_increment = M_PI / 180.0;
+  const FlaserBeamLayout layout = flaserBeamLayout(static_cast<std::size_t>(n));
+  out->scan.angle_min = layout.angle_min;
+  out->scan.angle_increment = layout.angle_increment;
   out->odometry.x = next("x");
   out->odometry.y = next("y");
   out->odometry.theta = next("theta");

@@ -3,10 +3,13 @@
 // online pose estimate, and the final map. Used by scripts/slam_benchmark.
 //
 //   slam_offline --log LOG[.gz] [--seed S] [--trajectory FILE] [--online FILE]
-//                [--map FILE.pgm] [--refined FILE] [--occ-thresh 0.25] [--angle-min-deg -90]
-//                [--angle-increment-deg 1] [--initial-x X --initial-y Y --initial-theta T]
+//                [--map FILE.pgm] [--refined FILE] [--occ-thresh 0.25] [--angle-min-deg DEG]
+//                [--angle-increment-deg DEG] [--initial-x X --initial-y Y --initial-theta T]
 //                [--NAME VALUE ...]
-// where NAME is a slam_gmapping parameter (particles, delta, maxUrange, srr, ...).
+// where NAME is a slam_gmapping parameter (particles, delta, maxUrange, srr, ...). The beam
+// angles follow from the FLASER beam count (flaserBeamLayout: 180/181 beams 1 deg apart,
+// 360/361 0.5 deg apart from -90 deg, ...); --angle-min-deg / --angle-increment-deg
+// override them.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +17,7 @@
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -44,8 +48,9 @@ int run(int argc, char** argv) {
   double refine_s = 0.0;
   double refine_sigma = -1.0;  // < 0: the filter's sigma
   double occ_thresh = 0.25;
-  double angle_increment_deg = -1.0;  // < 0: the reader's FLASER convention (1 deg)
-  double angle_min_deg = -90.0;       // FLASER: first beam at -90 deg
+  // NaN: the layout inferred from the beam count (flaserBeamLayout)
+  double angle_increment_deg = std::numeric_limits<double>::quiet_NaN();
+  double angle_min_deg = std::numeric_limits<double>::quiet_NaN();
   Pose2 initial;                      // map-frame pose of the first scan
   aos::slam::SlamOptions options;
   // The Intel log's SICK reports 81.83 m for "no return": readings above maxRange are
@@ -77,13 +82,32 @@ int run(int argc, char** argv) {
 
   const auto t_read = std::chrono::steady_clock::now();
   std::vector<aos::slam::CarmenScan> scans = aos::slam::readCarmenLog(log);
-  for (auto& s : scans) {
-    if (angle_increment_deg > 0.0) s.scan.angle_increment = angle_increment_deg * M_PI / 180.0;
-    s.scan.angle_min = angle_min_deg * M_PI / 180.0;
-  }
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
   if (scans.empty()) throw std::runtime_error("no FLASER lines in " + log);
+  const std::size_t beams = scans.front().scan.ranges.size();
+  for (const auto& s : scans)
+    if (s.scan.ranges.size() != beams)
+      throw std::runtime_error(log + ": a FLASER line has " + std::to_string(s.scan.ranges.size()) +
+                               " beams, the first had " + std::to_string(beams));
+  if (!(std::isnan(angle_increment_deg) || angle_increment_deg > 0.0) ||
+      !(std::isnan(angle_min_deg) || std::isfinite(angle_min_deg)))
+    throw std::invalid_argument("--angle-increment-deg must be > 0 and --angle-min-deg finite");
+  const aos::slam::FlaserBeamLayout layout = aos::slam::flaserBeamLayout(beams);
+  const double angle_min =
+      std::isnan(angle_min_deg) ? layout.angle_min : angle_min_deg * M_PI / 180.0;
+  const double angle_increment = std::isnan(angle_increment_deg)
+                                     ? layout.angle_increment
+                                     : angle_increment_deg * M_PI / 180.0;
+  if (!layout.known && (std::isnan(angle_min_deg) || std::isnan(angle_increment_deg)))
+    std::cerr << "slam_offline: warning: " << beams << " beams is no known FLASER layout; "
+              << "assumed 180 deg from -90 deg (" << angle_increment * 180.0 / M_PI
+              << " deg apart); pass --angle-min-deg and --angle-increment-deg if that is wrong"
+              << std::endl;
+  for (auto& s : scans) {
+    s.scan.angle_min = angle_min;
+    s.scan.angle_increment = angle_increment;
+  }
 
   std::vector<Pose2> online(scans.size());
   std::vector<char> processed(scans.size(), 0);
@@ -186,7 +210,9 @@ int run(int argc, char** argv) {
   std::cout << "scans=" << scans.size() << " processed=" << slam.processedScans()
             << " resamplings=" << slam.resamplings() << " particles=" << options.particles
             << " read_s=" << read_s << " processing_wall_s=" << wall_s
-            << " processing_cpu_s=" << cpu_s << " refine_s=" << refine_s << " best_switches=" << best_switches << " tile_refs=" << tiles
+            << " processing_cpu_s=" << cpu_s << " beams=" << beams
+            << " angle_min_deg=" << angle_min * 180.0 / M_PI
+            << " angle_increment_deg=" << angle_increment * 180.0 / M_PI << " refine_s=" << refine_s << " best_switches=" << best_switches << " tile_refs=" << tiles
             << " unshared_tile_refs=" << unique_tiles << std::endl;
   return 0;
 }

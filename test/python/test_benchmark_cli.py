@@ -81,13 +81,16 @@ def rectangle_ranges(x: float, y: float, th: float, angles: np.ndarray,
     return np.minimum(tx, ty)
 
 
-def write_tiny_log(folder: Path, n: int = 40) -> tuple[Path, Path, np.ndarray, np.ndarray]:
-    """A CARMEN log of a robot in an 8 x 6 m box: 181 beams over 180 degrees (FLASER's
-    layout), 0.25 m forward and 0.05 rad left per scan, odometry with a drift of 2 %;
-    relations between consecutive true poses. Returns the paths, stamps and true poses."""
+def write_tiny_log(folder: Path, n: int = 40, beams: int = 181, w: float = 8.0, h: float = 6.0,
+                   start: tuple[float, float, float] = (2.0, 2.0, 0.0),
+                   name: str = "tiny") -> tuple[Path, Path, np.ndarray, np.ndarray]:
+    """A CARMEN log of a robot in a w x h box (default 8 x 6 m): `beams` beams (181 or 361)
+    over 180 degrees, -90..+90 inclusive (1 or 0.5 deg apart, as a SICK writes them), 0.25 m
+    forward and 0.05 rad left per scan from `start`, odometry with a drift of 2 %; relations
+    between consecutive true poses. Returns the paths, stamps and true poses."""
     from active_object_search.slam_eval.poses import compose, relative
-    angles = np.radians(np.arange(-90.0, 90.5, 1.0))
-    truth = [np.array([2.0, 2.0, 0.0])]
+    angles = np.radians(np.linspace(-90.0, 90.0, beams))
+    truth = [np.array(start, dtype=float)]
     for _ in range(n - 1):
         truth.append(compose(truth[-1], np.array([0.25, 0.0, 0.05])))
     truth = np.asarray(truth)
@@ -95,13 +98,13 @@ def write_tiny_log(folder: Path, n: int = 40) -> tuple[Path, Path, np.ndarray, n
     for a, b in zip(truth[:-1], truth[1:]):
         odom.append(compose(odom[-1], relative(a, b) * np.array([1.02, 1.0, 1.0])))
     stamps = 100.0 + 0.5 * np.arange(n)
-    log = folder / "tiny.clf"
+    log = folder / f"{name}.clf"
     with open(log, "w") as f:
         for t, p, o in zip(stamps, truth, odom):
-            r = " ".join(f"{v:.3f}" for v in rectangle_ranges(*p, angles))
-            f.write(f"FLASER 181 {r} {o[0]:.5f} {o[1]:.5f} {o[2]:.5f} {o[0]:.5f} {o[1]:.5f} "
+            r = " ".join(f"{v:.3f}" for v in rectangle_ranges(*p, angles, w, h))
+            f.write(f"FLASER {beams} {r} {o[0]:.5f} {o[1]:.5f} {o[2]:.5f} {o[0]:.5f} {o[1]:.5f} "
                     f"{o[2]:.5f} {t:.3f} sim {t:.3f}\n")
-    rel = folder / "tiny.relations"
+    rel = folder / f"{name}.relations"
     with open(rel, "w") as f:
         for i in range(n - 1):
             d = relative(truth[i], truth[i + 1])
@@ -228,6 +231,71 @@ def test_slam_benchmark_log_figures_come_from_its_trajectory(tmp_path, capsys):
     if wall > 0.05:  # printed with two decimals
         assert float(s["real_time_factor"]) == pytest.approx(duration / wall, rel=0.15)
     assert (out / "slam_map.png").stat().st_size > 0
+
+
+def wall_precision(pgm: Path, start: np.ndarray, w: float, h: float) -> tuple[float, int]:
+    """Share of a slam_offline map's occupied cells whose centre lies within 0.05 m (one cell)
+    of a wall of the [0, w] x [0, h] room, and their count. The map frame is the first scan's
+    pose, which is `start` in the room."""
+    from active_object_search.slam_eval.plot import read_pgm_map
+    from active_object_search.slam_eval.poses import compose
+    img, res, ox, oy = read_pgm_map(pgm)
+    rows, cols = np.nonzero(img == 0)
+    cells = np.column_stack([ox + (cols + 0.5) * res, oy + (img.shape[0] - 1 - rows + 0.5) * res,
+                             np.zeros(len(rows))])
+    room = compose(np.tile(start, (len(cells), 1)), cells)
+    d = np.min(np.abs(np.column_stack([room[:, 0], w - room[:, 0], room[:, 1], h - room[:, 1]])),
+               axis=1)
+    return float(np.mean(d <= 0.05)), len(d)
+
+
+def test_slam_offline_reads_a_361_beam_log_with_straight_walls(tmp_path):
+    """A 361-beam FLASER log (0.5 deg over 180 deg, the MIT CSAIL layout) of an analytic
+    20 x 12 m hall: read with the inferred layout the mapped walls are single and straight
+    (every occupied cell on a true wall); read 180/361 deg apart, as the reader did before,
+    the long beams miss the walls by up to 0.5 deg and the walls come out thick."""
+    from active_object_search.slam_eval.benchmark import find_runner, parse_runner_output
+    start = (4.0, 3.0, 0.0)
+    log, _, _, _ = write_tiny_log(tmp_path, beams=361, w=20.0, h=12.0, start=start, name="hall")
+    results = {}
+    for label, extra in (("inferred", []), ("pi_over_n", ["--angle-increment-deg", str(180 / 361)])):
+        pgm = tmp_path / f"{label}.pgm"
+        proc = subprocess.run([find_runner(None), "--log", str(log), "--map", str(pgm),
+                               "--particles", "3", *extra],
+                              capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        s = parse_runner_output(proc.stdout)
+        results[label] = (s, wall_precision(pgm, np.array(start), 20.0, 12.0))
+    s, (share, count) = results["inferred"]
+    assert (s["beams"], s["angle_min_deg"], s["angle_increment_deg"]) == ("361", "-90", "0.5")
+    assert count > 500 and share > 0.99, (share, count)
+    s_old, (share_old, _) = results["pi_over_n"]
+    assert float(s_old["angle_increment_deg"]) == pytest.approx(180 / 361, abs=1e-5)
+    assert share_old < share - 0.05, (share_old, share)
+
+
+def test_slam_benchmark_without_relations_reports_trajectory_map_and_speed(tmp_path, capsys):
+    from active_object_search.slam_eval.benchmark import main
+    log, _, stamps, _ = write_tiny_log(tmp_path, beams=361)
+    out = tmp_path / "out"
+    assert main(["--log", str(log), "--particles", "3", "--out-dir", str(out)]) == 0
+    text = capsys.readouterr().out
+    s = summary(text)
+    assert set(s) == {"scans", "processed", "real_time_factor", "particles"}
+    assert s["particles"] == "3" and int(s["scans"]) == len(stamps)
+    assert "361 beams from -90 deg, 0.5 deg apart" in text and "no relations" in text
+    traj = np.loadtxt(out / "slam_trajectory.txt", ndmin=2)
+    np.testing.assert_allclose(traj[:, 1], stamps, atol=1e-6)
+    assert int(traj[:, 5].sum()) == int(s["processed"])
+    wall = float(re.search(r"processing ([\d.]+) s wall", text).group(1))
+    if wall > 0.05:  # printed with two decimals
+        assert float(s["real_time_factor"]) == pytest.approx((stamps[-1] - stamps[0]) / wall,
+                                                             rel=0.15)
+    assert (out / "slam_map.png").stat().st_size > 0
+    # the override flags reach the runner
+    assert main(["--log", str(log), "--particles", "1", "--out-dir", str(out),
+                 "--angle-min-deg", "-90", "--angle-increment-deg", "0.25"]) == 0
+    assert "361 beams from -90 deg, 0.25 deg apart" in capsys.readouterr().out
 
 
 def test_slam_benchmark_sim_world_names_the_unreachable_room(tmp_path, capsys):

@@ -41,6 +41,26 @@ def test_carmen_reader_names_a_malformed_line(tmp_path):
         carmen.read_carmen(p)
 
 
+def test_beam_layout_follows_the_beam_count(tmp_path):
+    """The same table as the C++ reader (CarmenLog.BeamLayoutFollowsTheBeamCount)."""
+    def first_last_step(n):
+        lay = carmen.beam_layout(n)
+        return (math.degrees(lay.angle_min), math.degrees(lay.angle_min + (n - 1) * lay.angle_increment),
+                math.degrees(lay.angle_increment), lay.known)
+    assert first_last_step(180) == pytest.approx((-90.0, 89.0, 1.0, True))   # Intel
+    assert first_last_step(181) == pytest.approx((-90.0, 90.0, 1.0, True))
+    assert first_last_step(360) == pytest.approx((-90.0, 89.5, 0.5, True))
+    assert first_last_step(361) == pytest.approx((-90.0, 90.0, 0.5, True))   # MIT CSAIL
+    assert first_last_step(541) == pytest.approx((-135.0, 135.0, 0.5, True))
+    assert first_last_step(769) == pytest.approx((-135.0, 135.0, 360 / 1024, True))
+    assert first_last_step(683) == pytest.approx((-341 * 360 / 1024, 341 * 360 / 1024,
+                                                  360 / 1024, True))
+    assert first_last_step(100) == pytest.approx((-90.0, 90.0, 180 / 99, False))
+    p = tmp_path / "csail.clf"
+    p.write_text(_flaser([2.0] * 361, 0, 0, 0, 1.0))
+    assert math.degrees(carmen.read_carmen(p).layout.angle_increment) == pytest.approx(0.5)
+
+
 def test_pose_helpers_invert_each_other():
     a = np.array([1.0, 2.0, math.pi / 2])
     b = np.array([0.5, 0.0, 0.1])

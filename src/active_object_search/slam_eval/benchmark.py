@@ -5,7 +5,11 @@ Runs the C++ offline runner (``slam_offline``, the same core the node uses) once
 the poses of the scans the filter did not process (forward and blended, see fill_in), and
 prints the errors, the particle count and the real-time factor (log duration / the runner's
 processing wall time). Writes the corrected trajectory (every scan, blended fill-in) and a
-PNG of the final map (the best particle's scans re-registered along its path).
+PNG of the final map (the best particle's scans re-registered along its path). Without
+``--relations`` (a log nobody has relations for) it writes the same files and prints the
+real-time factor but no errors. The beam angles follow from the FLASER beam count (180/181
+beams 1 deg apart, 360/361 0.5 deg apart from -90 deg, ...: carmen.beam_layout);
+``--angle-min-deg`` / ``--angle-increment-deg`` override them.
 """
 from __future__ import annotations
 
@@ -176,6 +180,12 @@ def main(argv: list[str] | None = None) -> int:
                     help="score sigma of the refinement matcher [m^2] (the filter's is 0.05)")
     ap.add_argument("--max-dt", type=float, default=0.1,
                     help="largest relation-to-scan time gap [s]")
+    ap.add_argument("--angle-min-deg", type=float, default=None,
+                    help="with --log: the first beam's angle [deg] (default: inferred from "
+                         "the beam count, -90 for 180/181/360/361 beams)")
+    ap.add_argument("--angle-increment-deg", type=float, default=None,
+                    help="with --log: the angle between beams [deg] (default: inferred from "
+                         "the beam count: 1 for 180/181 beams, 0.5 for 360/361, ...)")
     args = ap.parse_args(argv)
 
     params: dict[str, str] = {}
@@ -200,8 +210,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.sim_world or args.homes:
             return sim_benchmark(args, params)
-        if not args.log or not args.relations:
-            ap.error("--log and --relations are required (or --sim-world / --homes)")
+        if not args.log:
+            ap.error("--log is required (or --sim-world / --homes)")
         return log_benchmark(args, params, lin, ang)
     except (OSError, ValueError, SimBenchmarkError) as err:
         # a bad world, an unreachable start, a missing or malformed file: one line, exit 1
@@ -212,10 +222,10 @@ def main(argv: list[str] | None = None) -> int:
 def log_benchmark(args, params: dict[str, str], lin: float, ang: float) -> int:
     """The relation-metric benchmark over a CARMEN log (see the module's docstring)."""
     for name, path in (("--log", args.log), ("--relations", args.relations)):
-        if not os.path.isfile(path):
+        if path is not None and not os.path.isfile(path):
             raise FileNotFoundError(f"{name} {path}: no such file")
     log = carmen.read_carmen(args.log)
-    rel = relations.read_relations(args.relations)
+    rel = relations.read_relations(args.relations) if args.relations else None
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     runner = find_runner(args.runner)
@@ -225,6 +235,10 @@ def log_benchmark(args, params: dict[str, str], lin: float, ang: float) -> int:
                "--online", str(online_f), "--map", str(map_f)]
         for k, v in params.items():
             cmd += [f"--{k}", v]
+        for flag, value in (("--angle-min-deg", args.angle_min_deg),
+                            ("--angle-increment-deg", args.angle_increment_deg)):
+            if value is not None:
+                cmd += [flag, repr(value)]
         refined_f = Path(tmp) / "refined.txt"
         if args.refine:
             cmd += ["--refined", str(refined_f), "--refine-sigma", str(args.refine_sigma)]
@@ -243,14 +257,15 @@ def log_benchmark(args, params: dict[str, str], lin: float, ang: float) -> int:
             raise SystemExit(f"runner saw {len(online)} scans, the Python reader {len(log.stamps)}")
         forward = fill_in.fill_forward(log.odometry, idx, processed_poses)
         blended = fill_in.fill_blended(log.odometry, idx, processed_poses, lin, ang)
-        e_blend = relations.relation_errors(log.stamps, blended, rel, args.max_dt)
-        e_fwd = relations.relation_errors(log.stamps, forward, rel, args.max_dt)
-        e_online = relations.relation_errors(log.stamps, online[:, 2:5], rel, args.max_dt)
-        e_odom = relations.relation_errors(log.stamps, log.odometry, rel, args.max_dt)
         e_refined = None
-        if args.refine:
-            refined = np.loadtxt(refined_f, ndmin=2)[:, 2:5]
-            e_refined = relations.relation_errors(log.stamps, refined, rel, args.max_dt)
+        if rel is not None:
+            e_blend = relations.relation_errors(log.stamps, blended, rel, args.max_dt)
+            e_fwd = relations.relation_errors(log.stamps, forward, rel, args.max_dt)
+            e_online = relations.relation_errors(log.stamps, online[:, 2:5], rel, args.max_dt)
+            e_odom = relations.relation_errors(log.stamps, log.odometry, rel, args.max_dt)
+            if args.refine:
+                refined = np.loadtxt(refined_f, ndmin=2)[:, 2:5]
+                e_refined = relations.relation_errors(log.stamps, refined, rel, args.max_dt)
         traj_out = out / "slam_trajectory.txt"
         np.savetxt(traj_out, np.column_stack([np.arange(len(blended)), log.stamps, blended,
                                               np.isin(np.arange(len(blended)), idx)]),
@@ -261,13 +276,20 @@ def log_benchmark(args, params: dict[str, str], lin: float, ang: float) -> int:
 
     wall = float(summary["processing_wall_s"])
     rtf = log.duration / wall if wall > 0 else float("inf")
-    print(f"log: {args.log}: {len(log.stamps)} scans over {log.duration:.1f} s; "
-          f"{len(rel.t1)} relations")
+    beams = (f"{summary.get('beams', '?')} beams from {summary.get('angle_min_deg', '?')} deg, "
+             f"{summary.get('angle_increment_deg', '?')} deg apart")
+    print(f"log: {args.log}: {len(log.stamps)} scans over {log.duration:.1f} s ({beams}); "
+          + (f"{len(rel.t1)} relations" if rel is not None else "no relations (no errors)"))
     print(f"filter: {summary['processed']} scans processed, {summary['resamplings']} resamplings, "
           f"best particle changed lineage {summary.get('best_switches', '?')} times, "
           f"{args.particles} particles, seed {args.seed}, params {params}")
     print(f"time: processing {wall:.2f} s wall ({float(summary['processing_cpu_s']):.2f} s CPU, "
           f"one thread), runner total {runner_wall:.2f} s incl. reading")
+    if rel is None:
+        print(f"wrote {traj_out} and {png_out}")
+        print(f"scans={len(log.stamps)} processed={summary['processed']} "
+              f"real_time_factor={rtf:.1f} particles={args.particles}")
+        return 0
     named = [("blended", e_blend), ("forward", e_fwd), ("online", e_online), ("odometry", e_odom)]
     if e_refined is not None:
         named.insert(2, ("refined", e_refined))

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .carmen import read_carmen
+from .carmen import BeamLayout, read_carmen
 from .relations import read_relations
 
 
@@ -46,6 +46,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", required=True)
     ap.add_argument("--no-return", type=float, default=81.0)
     ap.add_argument("--range-max", type=float, default=50.0)
+    ap.add_argument("--angle-min-deg", type=float, default=None,
+                    help="first beam's angle (default: inferred from the beam count)")
+    ap.add_argument("--angle-increment-deg", type=float, default=None,
+                    help="angle between beams (default: inferred from the beam count)")
     args = ap.parse_args(argv)
 
     log = read_carmen(args.log)
@@ -53,6 +57,12 @@ def main(argv: list[str] | None = None) -> int:
     orig = log.stamps[:n]
     stamps = monotonic_stamps(orig)
     beams = log.ranges.shape[1]
+    layout = log.layout  # from the beam count: 180 -> 1 deg apart from -90 deg, ...
+    if args.angle_min_deg is not None or args.angle_increment_deg is not None:
+        layout = BeamLayout(
+            layout.angle_min if args.angle_min_deg is None else math.radians(args.angle_min_deg),
+            layout.angle_increment if args.angle_increment_deg is None
+            else math.radians(args.angle_increment_deg), True)
     with rosbag.Bag(args.out, "w", compression=rosbag.Compression.BZ2) as bag:
         static = TransformStamped()
         static.header.stamp = rospy.Time.from_sec(stamps[0])
@@ -76,8 +86,8 @@ def main(argv: list[str] | None = None) -> int:
             scan.header.stamp = t
             scan.header.frame_id = "laser"
             scan.header.seq = i
-            scan.angle_min = -math.pi / 2
-            scan.angle_increment = math.pi / 180
+            scan.angle_min = layout.angle_min
+            scan.angle_increment = layout.angle_increment
             scan.angle_max = scan.angle_min + (beams - 1) * scan.angle_increment
             scan.range_min = 0.0
             scan.range_max = args.range_max
