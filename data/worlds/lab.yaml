@@ -75,7 +75,9 @@ furniture:
   - {name: chair_lab4_1, kind: chair, class: chair, center: [6.75, 11.2], size: [0.5, 0.5, 0.95], color: [40, 40, 45]}
   - {name: chair_lab4_2, kind: chair, class: chair, center: [5.0, 11.75], size: [0.5, 0.5, 0.95], yaw: 90, color: [40, 40, 45]}
   - {name: shelf_lab4, kind: shelf, center: [4.24, 10.4], size: [0.35, 1.2, 1.9]}
-  - {name: sofa_lab4, kind: box, class: couch, center: [7.0, 9.55], size: [1.6, 0.8, 0.8], color: [80, 110, 80]}
+  # the sofa keeps the doorway's passage free (it stood 0.2 m into it, x 6.2-7.8: the
+  # passage was 0.6 m wide beside it and the laser check of the doorway saw the sofa)
+  - {name: sofa_lab4, kind: box, class: couch, center: [7.22, 9.55], size: [1.4, 0.8, 0.8], color: [80, 110, 80]}
   # --- lab3 corridor
   - {name: corridor_cabinet, kind: box, center: [4.5, 8.75], size: [1.8, 0.4, 1.2], color: [200, 200, 205]}
   - {name: corridor_bench, kind: box, class: bench, center: [10.5, 8.75], size: [1.4, 0.4, 0.45], color: [140, 100, 60]}

@@ -181,7 +181,7 @@ def test_benchmark_evaluation_hand_case():
     assert max_yaw == pytest.approx(0.1)
 
 
-def test_every_doorway_of_home_found_along_the_scripted_route(capsys):
+def test_every_doorway_of_home_found_along_the_planned_route(capsys):
     """The simulator's own door camera and laser (ray cast, with noise) through both
     doorways of `home` and back, straight and 35 deg off the normals: each found within
     10 cm, no false doorway."""
@@ -202,20 +202,106 @@ def _one_door_world():
         "start_poses": {"1": [2.0, 2.0, 90]}})
 
 
-def test_benchmark_route_crosses_at_the_angle_from_the_robots_side():
-    from active_object_search.perception.door_benchmark import route
-    world = _one_door_world()
-    # doorway yaw 0 (wall along x), normal +y; 35 deg off it from below: the first point
-    # 0.8 m back along (cos 125, sin 125) deg, i.e. at (2 + 0.8 sin 35, 4 - 0.8 cos 35)
-    a, b, back = route(world, (2.0, 2.0), 0.8, angle_deg=35.0)
+def _planner(world, start):
+    """The benchmark's planner over the world's ground-truth footprint map."""
+    from active_object_search.perception.door_benchmark import simulator_options
+    from active_object_search.sim.simulator import Simulator
+    from active_object_search.slam_eval.sim_drive import FreeSpace
+    sim = Simulator(world, simulator_options(0, False), start)
+    body, origin = sim.ground_truth_map("footprint")
+    return FreeSpace(body, origin, sim.options.map_resolution, 0.35,
+                     min_clearance=sim.options.drive.robot_radius + 0.05)
+
+
+def test_benchmark_crossing_points_at_the_angle():
+    from active_object_search.perception.door_benchmark import crossing_points
+    door = _one_door_world().doorways[0]
+    # the wall runs along x (the doorway's yaw 0 or 180 deg, by the outline it was found
+    # on): 35 deg off the normal the ends lie 0.8 m from the centre along
+    # +-(cos 125, sin 125) deg (yaw 0) or +-(cos -55, sin -55) deg (yaw 180): the same line
+    a, b = crossing_points(door, 0.8, angle_deg=35.0)
     s, c = math.sin(math.radians(35)), math.cos(math.radians(35))
-    assert a == pytest.approx((2.0 + 0.8 * s, 4.0 - 0.8 * c))
-    assert b == pytest.approx((2.0 - 0.8 * s, 4.0 + 0.8 * c))
-    assert back == a
-    # from the other room the first point is on that side, although the far point is
-    # nearer to a start 1 m to the left (the nearer point used to be taken: through walls)
-    a, b, _ = route(world, (1.0, 6.0), 0.8, angle_deg=35.0)
-    assert a == pytest.approx((2.0 - 0.8 * s, 4.0 + 0.8 * c))
+    ends = sorted([tuple(a), tuple(b)])
+    assert ends[0] == pytest.approx((2.0 - 0.8 * s, 4.0 + 0.8 * c))
+    assert ends[1] == pytest.approx((2.0 + 0.8 * s, 4.0 - 0.8 * c))
+
+
+def test_benchmark_route_starts_on_the_robots_side_by_path_length():
+    from active_object_search.perception.door_benchmark import plan_route
+    world = _one_door_world()
+    space = _planner(world, world.start("1"))
+    for start, near_y in (((2.0, 2.0), 4.0 - 0.8), ((1.0, 6.0), 4.0 + 0.8)):
+        route = plan_route(world, space, start, 0.8)
+        kinds = [(w.door, w.kind) for w in route.waypoints]
+        assert kinds == [(0, "near"), (0, "far"), (0, "back")]
+        near, far, back = (w.xy for w in route.waypoints)
+        # the cells standing in for the crossing's ends: within half a cell of them
+        assert near == pytest.approx((2.0, near_y), abs=0.04)
+        assert far == pytest.approx((2.0, 8.0 - near_y), abs=0.04)
+        assert np.array_equal(back, near)
+
+
+def test_benchmark_route_in_lab_is_planned_through_free_space():
+    """lab from start 1 (lab1): the scripted straight-line route went first to lab2's
+    doorway, nearest in a straight line but behind lab1's wall, and jammed on a chair.
+    The planned route takes lab1's own doorway first, each next doorway is the one whose
+    nearer side is nearest along the planned path from where the robot is, every leg is
+    a path over cells the robot's clearance away from the footprint map's obstacles, and
+    each doorway is crossed there and back."""
+    from active_object_search.perception.door_benchmark import _length, plan_route
+    from active_object_search.sim.world import load_world
+    world = load_world("lab")
+    start = world.start("1")
+    space = _planner(world, start)
+    route = plan_route(world, space, (start.x, start.y), 0.8)
+    names = [world.doorways[i].name for i in route.order]
+    assert names == ["door_lab1_lab3", "door_lab4_lab3", "door_lab2_lab3",
+                     "door_lab5_lab3"]
+    assert route.unreachable == {}
+    assert [w.kind for w in route.waypoints] == ["near", "far", "back"] * 4
+    pos = space.snap((start.x, start.y))
+    legs = []
+    for k, i in enumerate(route.order):
+        near, far, back = route.waypoints[3 * k: 3 * k + 3]
+        door = world.doorways[i]
+        normal = np.array([-math.sin(door.yaw), math.cos(door.yaw)])
+        # the two ends on opposite sides of the wall, 0.8 m from it (a cell's rounding)
+        vn, vf = (near.xy - door.center) @ normal, (far.xy - door.center) @ normal
+        assert vn * vf < 0 and abs(vn) == pytest.approx(0.8, abs=0.04)
+        assert np.array_equal(back.xy, near.xy)
+        # greedy by path length: no doorway left had a nearer side nearer along the path
+        for j in route.order[k + 1:]:
+            for wp in route.waypoints:
+                if wp.door == j:
+                    other = _length(space.path(pos, wp.cell))
+                    assert route.lengths[k] <= other + 1e-9
+        legs += [space.path(pos, near.cell), space.path(near.cell, far.cell),
+                 space.path(far.cell, near.cell)]
+        pos = near.cell
+    h, w = space.usable.shape
+    for leg in legs:
+        assert leg is not None and len(leg) > 1
+        cells = np.floor((leg - space.centres[0] + 0.025) / 0.05).astype(int)
+        assert space.dist[cells[:, 1], cells[:, 0]].min() >= space.min_clearance - 1e-9
+        steps = np.hypot(*np.diff(leg, axis=0).T)
+        assert steps.max() <= 0.05 * math.sqrt(2) + 1e-9       # 8-connected
+
+
+def test_benchmark_miss_reasons():
+    from active_object_search.perception.door_benchmark import DoorChecker, miss_reason
+    world = _one_door_world()
+    checker = DoorChecker(None, world.doorways, OPTS, None)
+    checker.closest[0] = 2.5
+    assert miss_reason(0, checker, ["near timeout at (2.00, 2.00)"], None, OPTS) == \
+        "never reached: closest approach 2.50 m; skipped: near timeout at (2.00, 2.00)"
+    assert miss_reason(0, checker, [], "no cell", OPTS) == "never reached: no cell"
+    checker.closest[0] = 0.3
+    assert miss_reason(0, checker, [], None, OPTS).startswith("never under the lintel")
+    checker.seen[0] += [("size", 2.3, 0.12, -1, -1), ("clipped", 1.2, 0.12, -1, -1),
+                        ("laser", 0.8, 0.12, 9, 40), ("laser", 0.8, 0.12, 6, 12)]
+    assert miss_reason(0, checker, [], None, OPTS) == (
+        "lintel seen but rejected: size 1 (w up to 2.30 > max_width 2.00 m); clipped 1 "
+        "(w 1.20-1.20 m seen); laser 2 (red 6-9, needs < 5; green 12-40, needs > 30)")
 
 
 def test_benchmark_no_noise_turns_odometry_drift_off():
@@ -223,13 +309,12 @@ def test_benchmark_no_noise_turns_odometry_drift_off():
     from active_object_search.perception.door_benchmark import run_case
     world = _one_door_world()
     start = world.start("1")
-    found, false, err, _, drift, _ = run_case(world, start, 0.0, 0.10, seed=0, noise=False,
-                                              verbose=False)
-    assert drift < 1e-9          # exact up to rounding (the same increments)
-    assert found.tolist() == [True] and false == 0 and err < 0.05
-    *_, noisy_drift, _ = run_case(world, start, 0.0, 0.10, seed=0, noise=True,
-                                  verbose=False)
-    assert noisy_drift > 0.0
+    case = run_case(world, start, 0.0, 0.10, seed=0, noise=False, verbose=False)
+    assert case.drift < 1e-9          # exact up to rounding (the same increments)
+    assert case.found.tolist() == [True] and case.false == 0 and case.max_err < 0.05
+    assert case.reasons == {}
+    noisy = run_case(world, start, 0.0, 0.10, seed=0, noise=True, verbose=False)
+    assert noisy.drift > 0.0
 
 
 def _sim_views(robot_x):

@@ -310,3 +310,24 @@ def test_endpoint_precision_counts_endpoints_near_obstacles():
     p = endpoint_precision(np.array([[0.4, 0.3, 0.0]]), ranges, angles, valid, gt,
                            np.zeros(2), 0.1)
     assert p == pytest.approx(2 / 3)
+
+
+def test_drive_hands_every_step_on_and_stops_after_backing_off_from_a_contact():
+    """A path straight into a wall: the pursuit touches it, backs off 0.5 s and, with
+    stop_on_collision, stops there (collided, not completed); on_step saw every step."""
+    from active_object_search.sim.options import SimulatorOptions
+    from active_object_search.sim.simulator import Simulator
+    from active_object_search.sim.world import world_from_dict
+    from active_object_search.slam_eval.sim_drive import drive
+    world = world_from_dict({"name": "box", "rooms": [
+        {"name": "a", "room_type": "kitchen", "polygon": [[0, 0], [3, 0], [3, 3], [0, 3]]}],
+        "start_poses": {"1": [1.5, 1.5, 0]}})
+    sim = Simulator(world, SimulatorOptions(), world.start("1"))
+    sim.enabled.update(main=False, door=False)
+    steps = []
+    path = np.array([[1.5, 1.5], [2.5, 1.5], [3.5, 1.5]])
+    log = drive(sim, path, max_time=60.0, on_step=steps.append, stop_on_collision=True)
+    assert log.collided and not log.completed and sim.collisions == 1
+    assert len(steps) == sim.step_count
+    assert sim.pose.x < 3.0 - 0.06 - sim.options.drive.robot_radius   # backed off
+    assert sim.time < 30.0

@@ -1,14 +1,25 @@
-"""Doorway-detection benchmark: drive the simulated robot along a scripted route through
-every doorway of a world (there and back) and run the doorway detection on every door
-camera frame, as the door_detection node does (same core, same movement gate, the scan
-of the same instant, the sensor mounts the simulator uses).
+"""Doorway-detection benchmark: drive the simulated robot through every doorway of a world
+(there and back) on a route planned over the ground truth's free space and run the
+doorway detection on every door camera frame, as the door_detection node does (same core,
+same movement gate, the scan of the same instant, the sensor mounts the simulator uses).
 
 Run it offline, with no ROS master, from the simulator's ROS-free core (Cartographer's
 ``offline_node`` idea); the last line is a ``key=value`` summary::
 
     scripts/ros_env rosrun active_object_search door_benchmark --world home
-    # ... doorways_found=4/4 false_doorways=0 max_error_m=0.009 found_at_0deg=2/2
-    #     found_at_35deg=2/2 odom_drift_m=0.012
+    # ... doorways_found=4/4 false_doorways=0 max_error_m=0.013 found_at_0deg=2/2
+    #     found_at_35deg=2/2 odom_drift_m=0.652
+
+The route (:func:`plan_route`) uses the planner of ``slam_eval/sim_drive`` on the
+footprint map (everything the robot's body can hit) with its clearance (0.35 m preferred,
+down to the robot's radius + 0.05 m in narrow places): from where the robot is, the
+doorway whose nearer side is nearest along the planned path comes next, and is crossed
+from that side to a point as far behind it and back. Each waypoint is reached by pure
+pursuit along a path planned from the robot's pose (``sim_drive.drive``); after a contact
+(backed off) or when the robot stops progressing or runs out of time, the waypoint is
+skipped. Every missed doorway gets a line saying why: never reached (closest approach),
+never under the lintel (no band rectangle near it in any frame), or its lintel seen but
+rejected, by which check (size, clipped, laser) and how often.
 
 Each case of ``--angles`` (default 0 and 35 deg) drives the route with a fresh simulator,
 crossing every doorway along a line that far off its normal; ``doorways_found`` counts
@@ -22,10 +33,11 @@ distance between the odometry's dead reckoning and the true pose seen in any cas
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 import time
-from typing import List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -59,26 +71,82 @@ def simulator_options(seed: int, noise: bool):
     return from_dict(SimulatorOptions, cfg, prefix="simulator")
 
 
-def route(world, start: Tuple[float, float], approach: float,
-          angle_deg: float = 0.0) -> List[Tuple[float, float]]:
-    """Waypoints: for each doorway (nearest first), a point ``approach`` m before it (on
-    the side the robot is), one as far behind it, and back, on the line through its
-    centre ``angle_deg`` off its normal."""
-    out: List[Tuple[float, float]] = []
-    pos = np.asarray(start, dtype=float)
-    left = list(world.doorways)
+def crossing_points(door, approach: float, angle_deg: float = 0.0
+                    ) -> Tuple[np.ndarray, np.ndarray]:
+    """The two ends of a crossing: ``approach`` m before and behind the doorway's centre
+    on the line through it ``angle_deg`` off its normal (the first on the -normal side)."""
+    heading = door.yaw + math.pi / 2 + math.radians(angle_deg)
+    n = np.array([math.cos(heading), math.sin(heading)])
+    return door.center - approach * n, door.center + approach * n
+
+
+@dataclasses.dataclass
+class Waypoint:
+    door: int            # index into world.doorways
+    kind: str            # "near" (the side nearer along the path), "far", "back" (near)
+    xy: np.ndarray       # the reachable cell that stands in for the crossing's end
+    cell: int            # its flat index in the planner's grid
+
+
+@dataclasses.dataclass
+class Route:
+    waypoints: List[Waypoint]
+    order: List[int]                  # doorway indices in visiting order
+    lengths: List[float]              # planned path [m] to each doorway's near side
+    unreachable: Dict[int, str]       # doorway index -> why it has no waypoints
+
+
+def plan_route(world, space, start: Sequence[float], approach: float,
+               angle_deg: float = 0.0) -> Route:
+    """Waypoints through every doorway there and back, planned over ``space`` (a
+    :class:`~active_object_search.slam_eval.sim_drive.FreeSpace` on the ground truth's
+    free space with the robot's clearance): from where the robot is, the doorway whose
+    nearer crossing end is nearest along the planned path comes next; its waypoints are
+    that end, the far end (through the doorway) and the near end again. Each end is the
+    cell reachable from the start nearest to :func:`crossing_points` (within the planner's
+    ``max_snap``); a doorway with an end no such cell stands in for is ``unreachable``."""
+    doors = list(world.doorways)
+    route = Route([], [], [], {})
+    pos = space.snap(start)
+    if pos is None:
+        route.unreachable = {i: "the start (%.2f, %.2f) has no cell %.2f m clear within "
+                             "%.2f m" % (start[0], start[1], space.min_clearance,
+                                         space.max_snap)
+                             for i in range(len(doors))}
+        return route
+    reach = np.flatnonzero(np.isfinite(space.search(pos)[0]))
+    ends: Dict[int, Tuple[int, int]] = {}
+    for i, door in enumerate(doors):
+        a, b = crossing_points(door, approach, angle_deg)
+        ca, cb = space.snap(a, reach), space.snap(b, reach)
+        if ca is None or cb is None:
+            side = " and ".join(n for n, c in (("before", ca), ("behind", cb)) if c is None)
+            route.unreachable[i] = ("no cell %.2f m clear within %.2f m of the point %.1f m "
+                                    "%s it is reachable from the start"
+                                    % (space.min_clearance, space.max_snap, approach, side))
+        else:
+            ends[i] = (ca, cb)
+    left = sorted(ends)
     while left:
-        door = min(left, key=lambda d: float(np.linalg.norm(d.center - pos)))
-        left.remove(door)
-        normal = np.array([math.cos(door.yaw + math.pi / 2), math.sin(door.yaw + math.pi / 2)])
-        heading = door.yaw + math.pi / 2 + math.radians(angle_deg)
-        n = np.array([math.cos(heading), math.sin(heading)])
-        a, b = door.center - approach * n, door.center + approach * n
-        if np.dot(pos - door.center, normal) > 0.0:   # the robot is on the +normal side
-            a, b = b, a
-        out += [tuple(a), tuple(b), tuple(a)]
-        pos = a
-    return out
+        best = None
+        for i in left:
+            for near, far in (ends[i], ends[i][::-1]):
+                cells = space.path_cells(pos, near)
+                length = _length(space.centres[np.asarray(cells)])
+                if best is None or length < best[0] - 1e-9:
+                    best = (length, i, near, far)
+        length, i, near, far = best
+        left.remove(i)
+        route.order.append(i)
+        route.lengths.append(length)
+        for kind, cell in (("near", near), ("far", far), ("back", near)):
+            route.waypoints.append(Waypoint(i, kind, space.centres[cell].copy(), cell))
+        pos = near
+    return route
+
+
+def _length(xy: np.ndarray) -> float:
+    return float(np.sum(np.hypot(*np.diff(xy, axis=0).T))) if len(xy) > 1 else 0.0
 
 
 def evaluate(detections: Sequence[Tuple[float, float, float]], doorways,
@@ -104,75 +172,232 @@ def evaluate(detections: Sequence[Tuple[float, float, float]], doorways,
     return found, false, max_err, max_yaw
 
 
+#: [m] a doorway the robot never came this close to (its centre) was never reached
+REACHED_M = 1.0
+#: [m] a band rectangle this close to a doorway's centre is that doorway's lintel
+LINTEL_M = 0.5
+
+
+class DoorChecker:
+    """The door_detection node's work on each step of a drive (the movement gate on
+    odom, the scan of the same instant, the core) and, per doorway, what the benchmark
+    needs to say why one was missed: the robot's closest approach and the band
+    rectangles seen near it with the check that decided each."""
+
+    def __init__(self, sim, doorways, options: DoorDetectionOptions, gate: MotionGate,
+                 verbose: bool = False):
+        self.sim, self.options, self.gate, self.verbose = sim, options, gate, verbose
+        self.centres = np.array([d.center for d in doorways]).reshape(-1, 2)
+        self.closest = np.full(len(self.centres), np.inf)
+        self.seen: List[List[Tuple[str, float, float, int, int]]] = [[] for _ in doorways]
+        self.detections: List[Tuple[float, float, float]] = []
+        self.last_scan: Optional[np.ndarray] = None
+        self.frames = 0
+        self.t_detect = 0.0
+        self.drift = 0.0
+
+    def __call__(self, ev) -> None:
+        sim = self.sim
+        truth = sim.pose
+        if len(self.centres):
+            d = np.hypot(self.centres[:, 0] - truth.x, self.centres[:, 1] - truth.y)
+            np.minimum(self.closest, d, out=self.closest)
+        dead = sim.odometry.pose        # dead reckoning from the known start
+        self.drift = max(self.drift, math.hypot(dead.x - truth.x, dead.y - truth.y))
+        if ev.scan is not None:
+            self.last_scan = ev.scan
+        if ev.door_frame is None or self.last_scan is None:
+            return
+        odom = sim.odom_pose            # what the node's gate sees on tf odom
+        if not self.gate.check((odom.x, odom.y, odom.yaw)):
+            return
+        self.frames += 1
+        cam, lidar = sim.door_camera, sim.lidar
+        pts = ev.door_frame.points.astype(np.float64) @ cam.r_base_optical.T + cam.mount
+        xy, _ = scan_points(self.last_scan, lidar.angle_min, lidar.angle_increment,
+                            lidar.options.range_min, lidar.options.range_max)
+        xy = xy + lidar.mount[:2]
+        t0 = time.perf_counter()
+        result = detect_doorways(pts, xy, self.options)
+        self.t_detect += time.perf_counter() - t0
+        c, s = math.cos(truth.yaw), math.sin(truth.yaw)
+        for cand in result.checked:
+            r = cand.rect
+            wx = truth.x + c * r.center[0] - s * r.center[1]
+            wy = truth.y + s * r.center[0] + c * r.center[1]
+            if cand.verdict == "doorway":
+                yaw = truth.yaw + math.atan2(r.normal[1], r.normal[0])
+                self.detections.append((wx, wy, yaw))
+                if self.verbose:
+                    print("t=%.1f detection at (%.3f, %.3f) yaw %.1f deg"
+                          % (sim.time, wx, wy, math.degrees(yaw)))
+            if len(self.centres):
+                dist = np.hypot(self.centres[:, 0] - wx, self.centres[:, 1] - wy)
+                i = int(np.argmin(dist))
+                if dist[i] <= LINTEL_M:
+                    self.seen[i].append((cand.verdict, r.width, r.depth, cand.red_points,
+                                         cand.green_points))
+
+
+def miss_reason(i: int, checker: DoorChecker, skipped: Sequence[str],
+                unreachable: Optional[str], options: DoorDetectionOptions) -> str:
+    """Why doorway ``i`` was missed: never reached, never under the lintel, or its lintel
+    seen but rejected (by which check, how often), or detected too far off."""
+    tail = "; skipped: " + ", ".join(skipped) if skipped else ""
+    if unreachable:
+        return "never reached: %s" % unreachable
+    seen = checker.seen[i]
+    closest = float(checker.closest[i])
+    if not seen:
+        if closest > REACHED_M:
+            return "never reached: closest approach %.2f m%s" % (closest, tail)
+        return ("never under the lintel: no band rectangle within %.1f m of its centre "
+                "(closest approach %.2f m)%s" % (LINTEL_M, closest, tail))
+    parts = []
+    by = {}
+    for v, w, d, red, green in seen:
+        by.setdefault(v, []).append((w, d, red, green))
+    if "doorway" in by:
+        parts.append("detected %d times but every one over the tolerance"
+                     % len(by["doorway"]))
+    if "size" in by:
+        ws = [w for w, _, _, _ in by["size"]]
+        ds = [d for _, d, _, _ in by["size"]]
+        rules = []
+        if max(ws) > options.max_width:
+            rules.append("w up to %.2f > max_width %.2f m" % (max(ws), options.max_width))
+        if min(ws) < options.min_width:
+            rules.append("w down to %.2f < min_width %.2f m" % (min(ws), options.min_width))
+        if max(ds) > options.max_depth:
+            rules.append("d up to %.2f > max_depth %.2f m" % (max(ds), options.max_depth))
+        if min(ds) < options.min_depth:
+            rules.append("d down to %.2f < min_depth %.2f m" % (min(ds), options.min_depth))
+        parts.append("size %d (%s)" % (len(ws), ", ".join(rules)))
+    if "clipped" in by:
+        ws = [w for w, _, _, _ in by["clipped"]]
+        parts.append("clipped %d (w %.2f-%.2f m seen)" % (len(ws), min(ws), max(ws)))
+    if "laser" in by:
+        reds = [red for _, _, red, _ in by["laser"]]
+        greens = [g for _, _, _, g in by["laser"]]
+        parts.append("laser %d (red %d-%d, needs < %d; green %d-%d, needs > %d)"
+                     % (len(reds), min(reds), max(reds), options.max_red_points,
+                        min(greens), max(greens), options.min_green_points))
+    return "lintel seen but rejected: %s%s" % ("; ".join(parts), tail)
+
+
+@dataclasses.dataclass
+class CaseResult:
+    found: np.ndarray              # (D,) bool per doorway
+    false: int
+    max_err: float
+    max_yaw: float
+    drift: float
+    lines: List[str]
+    reasons: Dict[int, str]        # doorway index -> why it was missed
+
+
 def run_case(world, start_pose, angle_deg: float, tolerance: float, seed: int,
-             noise: bool, verbose: bool):
-    """One drive of the route at ``angle_deg``: (found flags, false count, max error m,
-    max yaw error rad, max odometry drift m, text lines)."""
+             noise: bool, verbose: bool, clearance: float = 0.35,
+             approach: float = 0.8) -> CaseResult:
+    """One drive of the planned route (:func:`plan_route`) at ``angle_deg``: a fresh
+    simulator, each waypoint reached by pure pursuit along a path planned from where the
+    robot is (sim_drive's planner and drive); after a contact (backed off) or when the
+    robot makes no progress or runs out of time the waypoint is skipped."""
     from active_object_search.sim.simulator import Simulator
+    from active_object_search.slam_eval.sim_drive import FreeSpace, drive
 
     sim = Simulator(world, simulator_options(seed, noise), start_pose)
     sim.enabled.update({"main": False, "scan": True, "door": True})
     cfg = config_path("perception.yaml")
     door_opts = options_from(DoorDetectionOptions, cfg, "door_detection", {})
     gate = MotionGate(options_from(MotionGateOptions, cfg, "door_gate", {}))
-    cam, lidar = sim.door_camera, sim.lidar
-
-    waypoints = route(world, (start_pose.x, start_pose.y), approach=0.8,
-                      angle_deg=angle_deg)
-    detections: List[Tuple[float, float, float]] = []
-    last_scan: Optional[np.ndarray] = None
-    frames = 0
-    t_detect = 0.0
-    drift = 0.0
-    for gx, gy in waypoints:
-        t_end = sim.time + 60.0
-        while sim.time < t_end:
-            p = sim.pose
-            dist = math.hypot(gx - p.x, gy - p.y)
-            if dist < 0.05:
-                break
-            err = math.atan2(gy - p.y, gx - p.x) - p.yaw
-            err = math.atan2(math.sin(err), math.cos(err))
-            w = max(-0.5, min(0.5, 1.5 * err))
-            v = 0.0 if abs(err) > 0.3 else min(0.3, dist)
-            sim.command(v, w)
-            ev = sim.step()
-            dead = sim.odometry.pose        # dead reckoning from the known start
-            drift = max(drift, math.hypot(dead.x - sim.pose.x, dead.y - sim.pose.y))
-            if ev.scan is not None:
-                last_scan = ev.scan
-            if ev.door_frame is None or last_scan is None:
-                continue
-            odom = sim.odom_pose          # what the node's gate sees on tf odom
-            if not gate.check((odom.x, odom.y, odom.yaw)):
-                continue
-            frames += 1
-            pts = ev.door_frame.points.astype(np.float64) @ cam.r_base_optical.T + cam.mount
-            xy, _ = scan_points(last_scan, lidar.angle_min, lidar.angle_increment,
-                                lidar.options.range_min, lidar.options.range_max)
-            xy = xy + lidar.mount[:2]
-            t0 = time.perf_counter()
-            result = detect_doorways(pts, xy, door_opts)
-            t_detect += time.perf_counter() - t0
-            truth = sim.pose
-            c, s = math.cos(truth.yaw), math.sin(truth.yaw)
-            for d in result.doorways:
-                wx = truth.x + c * d.x - s * d.y
-                wy = truth.y + s * d.x + c * d.y
-                detections.append((wx, wy, truth.yaw + d.yaw))
-                if verbose:
-                    print("t=%.1f detection at (%.3f, %.3f) yaw %.1f deg"
-                          % (sim.time, wx, wy, math.degrees(truth.yaw + d.yaw)))
+    body, origin = sim.ground_truth_map("footprint")
+    space = FreeSpace(body, origin, sim.options.map_resolution, clearance,
+                      min_clearance=sim.options.drive.robot_radius + 0.05)
+    plan = plan_route(world, space, (start_pose.x, start_pose.y), approach, angle_deg)
+    checker = DoorChecker(sim, world.doorways, door_opts, gate, verbose)
+    skipped: Dict[int, List[str]] = {}
+    planned = 0.0
+    for wp in plan.waypoints:
+        p = sim.pose
+        here = space.snap((p.x, p.y))
+        path = space.path(here, wp.cell) if here is not None else None
+        why = None
+        if path is None:
+            why = "no path from (%.2f, %.2f)" % (p.x, p.y)
+        else:
+            path = np.vstack([[p.x, p.y], path])
+            length = _length(path)
+            planned += length
+            log = drive(sim, path, max_time=sim.time + 30.0 + 3.0 * length / 0.3,
+                        stall_s=15.0, on_step=checker, stop_on_collision=True)
+            if log.collided:
+                why = "collision at (%.2f, %.2f)" % (sim.pose.x, sim.pose.y)
+            elif not log.completed:
+                why = "timeout at (%.2f, %.2f)" % (sim.pose.x, sim.pose.y)
+        if why:
+            skipped.setdefault(wp.door, []).append("%s %s" % (wp.kind, why))
+            if verbose:
+                print("t=%.1f %s: %s waypoint skipped, %s"
+                      % (sim.time, world.doorways[wp.door].name, wp.kind, why))
     sim.command(0.0, 0.0)
-    found, false, max_err, max_yaw = evaluate(detections, world.doorways, tolerance)
-    lines = ["%-24s centre (%.2f, %.2f)  %s" % (door.name, door.center[0], door.center[1],
-                                                "found" if ok else "MISSED")
-             for door, ok in zip(world.doorways, found)]
-    lines.append("route: %d waypoints, %.1f s simulated, %d collisions; %d door frames "
-                 "checked, %d detections, %.2f ms per check; max odometry drift %.3f m"
-                 % (len(waypoints), sim.time, sim.collisions, frames, len(detections),
-                    1e3 * t_detect / max(frames, 1), drift))
-    return found, false, max_err, max_yaw, drift, lines
+    found, false, max_err, max_yaw = evaluate(checker.detections, world.doorways, tolerance)
+    reasons = {i: miss_reason(i, checker, skipped.get(i, []), plan.unreachable.get(i),
+                              door_opts)
+               for i in range(len(found)) if not found[i]}
+    lines = ["%-24s centre (%.2f, %.2f) w %.2f  %s"
+             % (door.name, door.center[0], door.center[1], door.width,
+                "found" if found[i] else "MISSED: " + reasons[i])
+             for i, door in enumerate(world.doorways)]
+    n_skip = sum(len(v) for v in skipped.values())
+    lines.append("route: %d doorways in planned-path order, %d waypoints (%d skipped), "
+                 "%.1f m planned, %.1f s simulated, %d collisions; %d door frames checked, "
+                 "%d detections, %.2f ms per check; max odometry drift %.3f m"
+                 % (len(plan.order), len(plan.waypoints), n_skip, planned, sim.time,
+                    sim.collisions, checker.frames, len(checker.detections),
+                    1e3 * checker.t_detect / max(checker.frames, 1), checker.drift))
+    return CaseResult(found, false, max_err, max_yaw, checker.drift, lines, reasons)
+
+
+@dataclasses.dataclass
+class WorldResult:
+    name: str
+    found: int
+    doorways: int
+    false: int
+    max_err: float
+    max_yaw: float
+    drift: float
+    per_angle: List[str]
+    missed: List[str]              # "name at A deg: reason"
+
+
+def run_world(world, start: Optional[str], tolerance: float, seed: int, noise: bool,
+              verbose: bool, angles: Sequence[float] = (0.0, 35.0),
+              stream=None) -> WorldResult:
+    """Every case of ``angles`` on one loaded world; prints each case's lines."""
+    stream = stream if stream is not None else sys.stdout
+    start_pose = world.start(start) if start else next(iter(world.start_poses.values()))
+    found_all: List[bool] = []
+    per_angle: List[str] = []
+    missed: List[str] = []
+    false = 0
+    max_err = max_yaw = drift = 0.0
+    for angle in angles:
+        case = run_case(world, start_pose, angle, tolerance, seed, noise, verbose)
+        print("--- crossing %g deg off the doorway normals" % angle, file=stream)
+        for line in case.lines:
+            print(line, file=stream)
+        found_all += case.found.tolist()
+        per_angle.append("found_at_%gdeg=%d/%d" % (angle, int(case.found.sum()),
+                                                  len(case.found)))
+        missed += ["%s at %g deg: %s" % (world.doorways[i].name, angle, r)
+                   for i, r in sorted(case.reasons.items())]
+        false += case.false
+        max_err, max_yaw = max(max_err, case.max_err), max(max_yaw, case.max_yaw)
+        drift = max(drift, case.drift)
+    return WorldResult(world.name, sum(found_all), len(found_all), false, max_err, max_yaw,
+                       drift, per_angle, missed)
 
 
 def run(world_name: str, start: Optional[str], tolerance: float, seed: int,
@@ -180,25 +405,11 @@ def run(world_name: str, start: Optional[str], tolerance: float, seed: int,
     from active_object_search.sim.world import load_world
 
     world = load_world(world_name)
-    start_pose = world.start(start) if start else next(iter(world.start_poses.values()))
-    found_all: List[bool] = []
-    per_angle: List[str] = []
-    false = 0
-    max_err = max_yaw = drift = 0.0
-    for angle in angles:
-        found, f, err, yaw, d, lines = run_case(world, start_pose, angle, tolerance, seed,
-                                                noise, verbose)
-        print("--- crossing %g deg off the doorway normals" % angle)
-        for line in lines:
-            print(line)
-        found_all += found.tolist()
-        per_angle.append("found_at_%gdeg=%d/%d" % (angle, int(found.sum()), len(found)))
-        false += f
-        max_err, max_yaw, drift = max(max_err, err), max(max_yaw, yaw), max(drift, d)
-    print("max_yaw_error_deg=%.1f" % math.degrees(max_yaw))
+    r = run_world(world, start, tolerance, seed, noise, verbose, angles)
+    print("max_yaw_error_deg=%.1f" % math.degrees(r.max_yaw))
     print("doorways_found=%d/%d false_doorways=%d max_error_m=%.3f %s odom_drift_m=%.3f"
-          % (sum(found_all), len(found_all), false, max_err, " ".join(per_angle), drift))
-    return 0 if all(found_all) and false == 0 else 1
+          % (r.found, r.doorways, r.false, r.max_err, " ".join(r.per_angle), r.drift))
+    return 0 if r.found == r.doorways and r.false == 0 else 1
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

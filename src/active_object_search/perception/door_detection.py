@@ -91,6 +91,17 @@ class Doorway:
 
 
 @dataclasses.dataclass
+class Candidate:
+    """One rectangle of the filtered image and the check that decided it: ``"doorway"``
+    (passed every check), ``"size"``, ``"clipped"`` or ``"laser"``; the laser counts are
+    -1 where the laser check was not reached."""
+    rect: Rectangle
+    verdict: str
+    red_points: int = -1
+    green_points: int = -1
+
+
+@dataclasses.dataclass
 class DoorDetectionResult:
     doorways: List[Doorway]
     candidates: int                      # rectangles found in the filtered image
@@ -99,6 +110,7 @@ class DoorDetectionResult:
     rejected_clipped: int
     band_image: np.ndarray = dataclasses.field(repr=False)
     filtered_image: np.ndarray = dataclasses.field(repr=False)
+    checked: List[Candidate] = dataclasses.field(default_factory=list, repr=False)
 
 
 def projection_images(points: np.ndarray, options: DoorDetectionOptions
@@ -228,20 +240,22 @@ def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
     border = border_band_points(cloud_robot, options) if options.reject_clipped \
         else np.zeros((0, 2))
     doorways: List[Doorway] = []
-    bad_size = bad_laser = bad_clip = 0
+    checked: List[Candidate] = []
     for rect in rects:
         if not size_ok(rect, options):
-            bad_size += 1
+            checked.append(Candidate(rect, "size"))
             continue
         if clipped(rect, border, options):
-            bad_clip += 1
+            checked.append(Candidate(rect, "clipped"))
             continue
         red, green = laser_counts(rect, laser_xy_robot, options)
         if red >= options.max_red_points or green <= options.min_green_points:
-            bad_laser += 1
+            checked.append(Candidate(rect, "laser", red, green))
             continue
+        checked.append(Candidate(rect, "doorway", red, green))
         doorways.append(Doorway(float(rect.center[0]), float(rect.center[1]),
                                 math.atan2(rect.normal[1], rect.normal[0]),
                                 rect.width, rect.depth, red, green))
-    return DoorDetectionResult(doorways, len(rects), bad_size, bad_laser, bad_clip, band,
-                               image)
+    count = {v: sum(c.verdict == v for c in checked) for v in ("size", "laser", "clipped")}
+    return DoorDetectionResult(doorways, len(rects), count["size"], count["laser"],
+                               count["clipped"], band, image, checked)

@@ -14,7 +14,7 @@ import math
 import subprocess
 import tempfile
 from pathlib import Path
-from typing import Any, List, Optional, Sequence, Tuple
+from typing import Any, Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 import scipy.ndimage as ndi
@@ -79,6 +79,55 @@ def _free_graph(gt: np.ndarray, res: float, clearance: float, min_clearance: flo
     return dist, usable, graph.tocsr()
 
 
+class FreeSpace:
+    """The planner of :func:`tour_through` kept for many queries on one map: the graph
+    over the cells at least ``min_clearance`` clear of the ternary map ``gt``'s non-free
+    cells, edges into cells closer than ``clearance`` costing ``narrow_cost`` times more.
+    Points stand in by their nearest usable cell within ``max_snap`` [m]."""
+
+    def __init__(self, gt: np.ndarray, origin: np.ndarray, res: float, clearance: float,
+                 min_clearance: Optional[float] = None, narrow_cost: float = 10.0,
+                 max_snap: float = 0.5):
+        lo = clearance if min_clearance is None else min(min_clearance, clearance)
+        self.clearance, self.min_clearance, self.max_snap = clearance, lo, max_snap
+        self.dist, self.usable, self.graph = _free_graph(gt, res, clearance, lo, narrow_cost)
+        self.centres = _cell_centres(self.usable.shape, np.asarray(origin, float), res)
+        self._fidx = np.flatnonzero(self.usable.ravel())
+        self._search: dict = {}
+
+    def snap(self, xy, among: Optional[np.ndarray] = None) -> Optional[int]:
+        """The usable cell (flat index) nearest to ``xy`` within ``max_snap``, only among
+        the flat indices ``among`` when given; None when there is none."""
+        ks = self._fidx if among is None else np.asarray(among)
+        if len(ks) == 0:
+            return None
+        d2 = np.sum((self.centres[ks] - np.asarray(xy, float)) ** 2, axis=1)
+        i = int(np.argmin(d2))
+        return int(ks[i]) if d2[i] <= self.max_snap ** 2 else None
+
+    def search(self, cell: int):
+        """(costs [cells], predecessors) of the shortest paths from ``cell`` (cached)."""
+        if cell not in self._search:
+            self._search[cell] = dijkstra(self.graph, indices=cell, return_predecessors=True)
+        return self._search[cell]
+
+    def path_cells(self, a: int, b: int) -> Optional[List[int]]:
+        """Flat cell indices of the shortest path from cell ``a`` to cell ``b``, both
+        included; None when ``b`` cannot be reached from ``a``."""
+        cost, pred = self.search(a)
+        if not np.isfinite(cost[b]):
+            return None
+        seg = [b]
+        while seg[-1] != a:
+            seg.append(int(pred[seg[-1]]))
+        return seg[::-1]
+
+    def path(self, a: int, b: int) -> Optional[np.ndarray]:
+        """World xy (K, 2) of :meth:`path_cells`; None when ``b`` cannot be reached."""
+        cells = self.path_cells(a, b)
+        return None if cells is None else self.centres[np.asarray(cells)]
+
+
 def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.ndarray,
                  clearance: float, *, names: Optional[Sequence[str]] = None,
                  regions: Optional[Sequence[Optional[np.ndarray]]] = None,
@@ -103,19 +152,15 @@ def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.n
         raise ValueError(f"{len(names)} names for {len(waypoints)} waypoints")
     if regions is not None and len(regions) != len(waypoints):
         raise ValueError(f"{len(regions)} regions for {len(waypoints)} waypoints")
-    lo = clearance if min_clearance is None else min(min_clearance, clearance)
-    dist, usable, graph = _free_graph(gt, res, clearance, lo, narrow_cost)
+    fs = FreeSpace(gt, origin, res, clearance, min_clearance, narrow_cost, max_snap)
+    dist, usable, centres = fs.dist, fs.usable, fs.centres
     h, w = usable.shape
     if not usable.any():
         raise UnreachableWaypoints(names)
-    centres = _cell_centres((h, w), origin, res)
-    flat_usable = usable.ravel()
-    fidx = np.flatnonzero(flat_usable)
-    d0 = np.sum((centres[fidx] - waypoints[0]) ** 2, axis=1)
-    if d0.min() > max_snap ** 2:  # the start itself is boxed in: nothing is reachable
+    start = fs.snap(waypoints[0])
+    if start is None:  # the start itself is boxed in: nothing is reachable
         return Tour(waypoints[:0], waypoints[:0], [], list(names), 0.0)
-    start = int(fidx[int(np.argmin(d0))])
-    cost, pred = dijkstra(graph, indices=start, return_predecessors=True)
+    cost, _ = fs.search(start)
     reach = np.isfinite(cost)
     reach_open = reach & (dist.ravel() >= clearance)
     nodes, visited, unreachable = [start], [names[0]], []
@@ -137,16 +182,10 @@ def tour_through(gt: np.ndarray, origin: np.ndarray, res: float, waypoints: np.n
             continue
         nodes.append(int(ks[int(np.argmin(d2))]))
         visited.append(names[i])
-    path: List[int] = []
-    preds = {start: pred}  # the tour returns to its start: one search per distinct source
+    path: List[int] = []  # the tour returns to its start: one search per distinct source
     for a, b in zip(nodes[:-1], nodes[1:]):
-        if a not in preds:
-            preds[a] = dijkstra(graph, indices=a, return_predecessors=True)[1]
-        pred = preds[a]
-        seg = [b]
-        while seg[-1] != a:
-            seg.append(int(pred[seg[-1]]))
-        path.extend(seg[::-1][1:] if path else seg[::-1])
+        seg = fs.path_cells(a, b)
+        path.extend(seg[1:] if path else seg)
     cells = np.asarray(path if path else nodes[:1])
     xy = centres[cells]
     narrow = dist.ravel()[cells] < clearance
@@ -205,14 +244,18 @@ class DriveLog:
     odometry: np.ndarray  # (N, 3)
     ranges: np.ndarray    # (N, B)
     completed: bool = True  # False: stopped by max_time or a stall before the path's end
+    collided: bool = False  # stopped after backing off from a contact (stop_on_collision)
 
 
 def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
-          max_time: float = 900.0, stall_s: Optional[float] = None) -> DriveLog:
+          max_time: float = 900.0, stall_s: Optional[float] = None,
+          on_step: Optional[Callable[[Any], None]] = None,
+          stop_on_collision: bool = False) -> DriveLog:
     """Pure pursuit along the path; records every scan with true pose and odometry.
     Stops at the path's end, at ``max_time`` (simulated) or, with ``stall_s``, when the
     pursuit has not advanced along the path for that long (``DriveLog.completed`` says
-    which)."""
+    which). A contact backs the robot off for 0.5 s; with ``stop_on_collision`` the drive
+    then stops (``DriveLog.collided``). ``on_step`` gets every step's sensor events."""
     stamps, truth, odom, ranges = [], [], [], []
     k = 0
     turn = 0.0
@@ -220,7 +263,11 @@ def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
     completed = False
     k_best, t_best = 0, sim.time
 
+    collided = False
+
     def record(ev) -> None:
+        if on_step is not None:
+            on_step(ev)
         if ev.scan is not None:
             q, o = sim.pose, sim.odometry.pose
             stamps.append(sim.time)
@@ -249,6 +296,9 @@ def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
             sim.command(-0.1, 0.0)
             ev = sim.step()
             record(ev)
+            if backing == 0 and stop_on_collision:
+                collided = True
+                break
             continue
         if abs(err) > 1.2:
             # turn in place, keeping the turn's sense (a target straight behind flips sign)
@@ -261,7 +311,7 @@ def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
         sim.command(v, w)
         record(sim.step())
     return DriveLog(np.asarray(stamps), np.asarray(truth), np.asarray(odom), np.asarray(ranges),
-                    completed)
+                    completed, collided)
 
 
 def write_carmen(log: DriveLog, path: Path) -> None:
