@@ -14,8 +14,8 @@
 detection_ranges:
   default: {near: 3.5, far: 3.5}
   spoon: {near: 1.0, far: 1.6}
-  fork: {near: 0.5, far: 1.2}
-  knife: {near: 0.5, far: 1.2}
+  fork: {near: 1.0, far: 1.6}
+  knife: {near: 1.0, far: 1.6}
   cell phone: {near: 1.2, far: 2.5}
   wine glass: {near: 1.0, far: 2.5}
   scissors: {near: 0.8, far: 1.8}
@@ -34,8 +34,8 @@ detection_ranges:
 detection_rates:
   default: 0.85
   spoon: 0.6
-  fork: 0.45
-  knife: 0.45
+  fork: 0.6
+  knife: 0.6
   cell phone: 0.6
   wine glass: 0.5
   scissors: 0.5

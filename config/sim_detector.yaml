@@ -18,10 +18,15 @@ sim_detector:
     # a robot stands at a dining table with chairs, ~1 m: the thesis' robot found the
     # spoon on the table in five of six runs, mostly from the first view poses (7.3.2,
     # fig. 7.27); 0.6 / 1.4 m made it unfindable from any pose it can reach in `home`
-    # (docs/evaluation.md, runs 13 and 18)
+    # (docs/evaluation.md, runs 13 and 18). Knives and forks, named with spoons in 7.1.1,
+    # take the same numbers: with 0.5 / 1.2 m, p_max 0.45 and c_max 0.8 the knives at the
+    # back of home's counter (behind bottles, figure 7.21; the nearest camera position is
+    # 0.8 m away) gave at most 0.10 per image and a typical confidence of 0.37, never the
+    # 0.9 of a high-confidence report, and setting 5 ran 656 views without one detection;
+    # the thesis chose "reliable detected objects" for table 7.3 and found the knives
     spoon: {near: 1.0, far: 1.6, p_max: 0.6, c_max: 0.95}
-    fork: {near: 0.5, far: 1.2, p_max: 0.45, c_max: 0.8}
-    knife: {near: 0.5, far: 1.2, p_max: 0.45, c_max: 0.8}
+    fork: {near: 1.0, far: 1.6, p_max: 0.6, c_max: 0.95}
+    knife: {near: 1.0, far: 1.6, p_max: 0.6, c_max: 0.95}
     # "remotes and especially mouses were detected most of the time with high
     # confidence, even from some distance" (fig. 7.7 a)
     remote: {near: 2.5, far: 4.5, p_max: 0.85, c_max: 0.97}
