@@ -364,3 +364,51 @@ def test_simulated_doorway_found_when_whole_and_skipped_when_clipped():
     assert len(loose.doorways) == 1
     assert loose.doorways[0].width < 0.7
     assert math.hypot(loose.doorways[0].x - 0.25, loose.doorways[0].y - 0.6) > 0.04
+
+
+def _one_door_dict():
+    return {"name": "door", "rooms": [
+        {"name": "a", "room_type": "kitchen", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]},
+        {"name": "b", "room_type": "office", "polygon": [[0, 4], [4, 4], [4, 8], [0, 8]]}],
+        "doorways": [{"name": "d", "rooms": ["a", "b"], "center": [2.0, 4.0],
+                      "width": 0.8}],
+        "start_poses": {"1": [2.0, 2.0, 90]}}
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_benchmark_homes_mode_one_line_per_world_and_a_summary(tmp_path, capsys, jobs):
+    """--homes: the world files of a folder sorted by name (summary.yaml left out), one
+    line per world, a world that does not load reported and counted, and the summary
+    line of issue 20 over the others."""
+    import yaml
+    from active_object_search.perception.door_benchmark import main
+    (tmp_path / "a_door.yaml").write_text(yaml.safe_dump(_one_door_dict()))
+    bad = dict(_one_door_dict(), doorways=[{"name": "d", "rooms": ["a", "nowhere"],
+                                             "center": [2.0, 4.0], "width": 0.8}])
+    (tmp_path / "b_bad.yaml").write_text(yaml.safe_dump(bad))
+    (tmp_path / "c_door.yaml").write_text(yaml.safe_dump(_one_door_dict()))
+    (tmp_path / "summary.yaml").write_text("imported: 3\n")
+    rc = main(["--homes", str(tmp_path), "--limit", "2", "--angles", "0",
+               "--jobs", str(jobs)])
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert rc == 1                                        # one world failed
+    assert lines[0].startswith("world a_door: doorways_found=1/1 false_doorways=0")
+    assert lines[1].startswith("world b_bad: failed: ") and "nowhere" in lines[1]
+    assert not any("c_door" in ln for ln in lines)        # --limit 2
+    assert lines[-2].startswith("worlds_failed=1 ")
+    last = lines[-1].split()
+    assert last[:3] == ["homes=1", "doorways_found=1/1", "false_doorways=0"]
+    assert last[3].startswith("max_error_m=") and float(last[3].split("=")[1]) < 0.05
+
+
+def test_benchmark_reason_kinds():
+    from active_object_search.perception.door_benchmark import reason_kinds
+    assert reason_kinds("never reached: closest approach 2.50 m") == ["never reached"]
+    assert reason_kinds("never under the lintel: no band rectangle within 0.5 m of its "
+                        "centre (closest approach 0.30 m); skipped: far timeout") == \
+        ["never under the lintel"]
+    assert reason_kinds("lintel seen but rejected: size 1 (w up to 2.30 > max_width 2.00 "
+                        "m); laser 2 (red 6-9, needs < 5; green 12-40, needs > 30); "
+                        "skipped: near collision at (1.00, 2.00)") == ["size", "laser"]
+    assert reason_kinds("lintel seen but rejected: clipped 3 (w 1.20-1.40 m seen)") == \
+        ["clipped"]

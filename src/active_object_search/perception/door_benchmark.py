@@ -35,6 +35,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import sys
 import time
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -402,9 +403,10 @@ def run_world(world, start: Optional[str], tolerance: float, seed: int, noise: b
 
 def run(world_name: str, start: Optional[str], tolerance: float, seed: int,
         noise: bool, verbose: bool, angles: Sequence[float] = (0.0, 35.0)) -> int:
-    from active_object_search.sim.world import load_world
-
-    world = load_world(world_name)
+    world, why = _load(world_name, start)
+    if world is None:
+        print("door_benchmark: %s" % why, file=sys.stderr)
+        return 1
     r = run_world(world, start, tolerance, seed, noise, verbose, angles)
     print("max_yaw_error_deg=%.1f" % math.degrees(r.max_yaw))
     print("doorways_found=%d/%d false_doorways=%d max_error_m=%.3f %s odom_drift_m=%.3f"
@@ -412,9 +414,123 @@ def run(world_name: str, start: Optional[str], tolerance: float, seed: int,
     return 0 if r.found == r.doorways and r.false == 0 else 1
 
 
+def _load(world_name: str, start: Optional[str]):
+    """(world, None), or (None, why in one line) when it does not load or lacks the start
+    pose (or has none)."""
+    from active_object_search.sim.world import load_world
+    try:
+        world = load_world(world_name)
+        if start:
+            world.start(start)
+        elif not world.start_poses:
+            return None, "world %s: no start pose" % world.name
+    except (ValueError, KeyError, OSError) as err:
+        msg = str(err.args[0] if isinstance(err, KeyError) and err.args else err)
+        return None, (msg.strip().splitlines() or [type(err).__name__])[0]
+    return world, None
+
+
+#: the kinds of miss reasons the --homes summary counts (a reason naming several checks
+#: counts for each)
+REASON_KINDS = ("never reached", "never under the lintel", "size", "clipped", "laser",
+                "over the tolerance")
+
+
+def reason_kinds(reason: str) -> List[str]:
+    if reason.startswith("lintel seen but rejected"):
+        body = reason.split("; skipped:")[0]
+        out = [k for k in ("size", "clipped", "laser") if " %s " % k in " " + body
+               .replace(":", " ").replace(";", " ") + " "]
+        return out + (["over the tolerance"] if "over the tolerance" in body else [])
+    return [k for k in REASON_KINDS[:2] if reason.startswith(k)]
+
+
+def _home_job(job):
+    """One world of --homes (in a worker process with --jobs): (name, result or None,
+    why, printed lines)."""
+    import io
+    path, start, tolerance, seed, noise, angles = job
+    name = os.path.splitext(os.path.basename(path))[0]
+    world, why = _load(path, start)
+    if world is None:
+        return name, None, why, ""
+    out = io.StringIO()
+    try:
+        r = run_world(world, start, tolerance, seed, noise, False, angles, stream=out)
+    except (ValueError, RuntimeError) as err:   # one bad home is reported, not fatal
+        return name, None, "%s: %s" % (type(err).__name__, str(err).splitlines()[0]), ""
+    return name, r, None, out.getvalue()
+
+
+def run_homes(folder: str, limit: Optional[int], start: Optional[str], tolerance: float,
+              seed: int, noise: bool, angles: Sequence[float], jobs: int = 1,
+              quiet: bool = False) -> int:
+    """``--homes``: every world file of ``folder`` (navigation.benchmark.world_files, as
+    nav_benchmark --homes), one line per world (its missed doorways and why below it
+    unless ``quiet``), then one summary line. The benchmark is ROS-free, so each world
+    runs in this process (or in a pool of ``jobs`` worker processes)."""
+    from active_object_search.navigation.benchmark import world_files
+    try:
+        files = world_files(folder, limit)
+    except OSError as err:
+        print("door_benchmark: %s" % err, file=sys.stderr)
+        return 1
+    t0 = time.time()
+    jobs_in = [(f, start, tolerance, seed, noise, tuple(angles)) for f in files]
+    if jobs > 1:
+        import multiprocessing
+        with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+            results = pool.imap(_home_job, jobs_in)
+            rows = _report_homes(results, quiet)
+    else:
+        rows = _report_homes(map(_home_job, jobs_in), quiet)
+    ok = [r for r in rows if r is not None]
+    failed = len(rows) - len(ok)
+    kinds = {k: 0 for k in REASON_KINDS}
+    for r in ok:
+        for m in r.missed:
+            for k in reason_kinds(m.split(": ", 1)[1]):
+                kinds[k] += 1
+    print("missed doorway crossings by reason: " + " ".join(
+        "%s=%d" % (k.replace(" ", "_"), n) for k, n in kinds.items()))
+    print("worlds_failed=%d wall_s=%.0f" % (failed, time.time() - t0))
+    found, total = sum(r.found for r in ok), sum(r.doorways for r in ok)
+    false = sum(r.false for r in ok)
+    max_err = max([r.max_err for r in ok], default=0.0)
+    print("homes=%d doorways_found=%d/%d false_doorways=%d max_error_m=%.3f"
+          % (len(ok), found, total, false, max_err))
+    return 0 if ok and not failed and found == total and false == 0 else 1
+
+
+def _report_homes(results, quiet: bool) -> List[Optional[WorldResult]]:
+    rows: List[Optional[WorldResult]] = []
+    for name, r, why, _text in results:
+        if r is None:
+            print("world %s: failed: %s" % (name, why), flush=True)
+            rows.append(None)
+            continue
+        print("world %s: doorways_found=%d/%d false_doorways=%d max_error_m=%.3f %s"
+              % (name, r.found, r.doorways, r.false, r.max_err, " ".join(r.per_angle)),
+              flush=True)
+        if not quiet:
+            for m in r.missed:
+                print("  missed %s" % m, flush=True)
+        rows.append(r)
+    return rows
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--world", default="home", help="built-in world name or file")
+    parser.add_argument("--homes", metavar="DIR",
+                        help="every world file of DIR (import_floorplans' output) in turn, "
+                             "a line per world and one summary line")
+    parser.add_argument("--limit", type=int, default=None,
+                        help="with --homes: only the first N world files (sorted by name)")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="with --homes: worlds run in this many processes at once")
+    parser.add_argument("--quiet", action="store_true",
+                        help="with --homes: no line per missed doorway")
     parser.add_argument("--start", default=None, help="named start pose (default: first)")
     parser.add_argument("--tolerance", type=float, default=0.10, help="metres")
     parser.add_argument("--seed", type=int, default=0)
@@ -430,6 +546,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         parser.error("--angles: expected comma-separated numbers, got %r" % args.angles)
     if not angles or any(not math.isfinite(a) or abs(a) >= 80.0 for a in angles):
         parser.error("--angles: each angle must be finite and below 80 deg in size")
+    if args.limit is not None and args.limit < 1:
+        parser.error("--limit must be at least 1, got %d" % args.limit)
+    if args.jobs < 1:
+        parser.error("--jobs must be at least 1, got %d" % args.jobs)
+    if (args.limit is not None or args.jobs != 1 or args.quiet) and not args.homes:
+        parser.error("--limit, --jobs and --quiet need --homes")
+    if args.homes:
+        return run_homes(args.homes, args.limit, args.start, args.tolerance, args.seed,
+                         not args.no_noise, angles, args.jobs, args.quiet)
     return run(args.world, args.start, args.tolerance, args.seed, not args.no_noise,
                args.verbose, angles)
 
