@@ -238,3 +238,61 @@ def test_receptacle_in_a_kitchen_area_carries_kitchen_things():
         assert len(counter) == 1 and counter[0].room == left.name
         assert {o.coco for o in furn.objects if o.support == counter[0].name} == \
             {"spoon", "knife"}
+
+
+def _passage_plan():
+    """home_plan with the living room - kitchen door 1.75 m wide (px y 40-110 on x 200)
+    and a washing basin drawn 0.55 m into the bathroom door's passage: basin px 310-350 x
+    166-190 -> x 7.75-8.75, y (300-190)*S = 2.75 .. 3.35 m; the bathroom door x 7.5-8.3
+    on the wall y = 3.5 m."""
+    text = home_plan().replace("200 60 200 92 door 1 1", "200 40 200 110 door 1 1")
+    return text + "310 166 350 190 washing_basin 1 1\n"
+
+
+def _passages(world, opts):
+    """Each doorway's passage as a quad: its width by the wall and door_passage on each
+    side."""
+    out = []
+    for d in world.doorways:
+        size = (d.width, opts.wall_thickness + 2 * opts.door_passage)
+        out.append((d.name, _corners(d.center, size, d.yaw)))
+    return out
+
+
+def test_furniture_and_fixtures_keep_out_of_doorway_passages():
+    """Issue 20 item 4: no furniture and no plan fixture within 0.5 m in front of or
+    behind a doorway, across its whole width; the basin drawn into the bathroom door's
+    passage is cut back to its part beside the door: x 8.3 (the door's edge) .. 8.75,
+    y 2.75 .. 3.35 (the cut across x keeps 0.45 x 0.6 m, the one across y 1.0 x 0.19 m)."""
+    text = _passage_plan()
+    for seed in range(4):
+        r = import_plan(text, "passage_%d" % seed, FIXED, seed=seed)
+        wide = [d for d in r.loaded.doorways if d.width > 1.5]
+        assert len(wide) == 1 and wide[0].width == pytest.approx(1.75, abs=0.05)
+        basins = [f for f in r.loaded.furniture if f.name.startswith("sink")]
+        assert len(basins) == 1
+        assert basins[0].center == pytest.approx([8.525, 3.05], abs=0.03)
+        assert basins[0].size[:2] == pytest.approx([0.45, 0.6], abs=0.04)
+        assert any("cut back out of a doorway's passage" in n for n in r.notes)
+        for f in r.loaded.furniture:
+            quad = _corners(f.center, f.size, f.yaw)
+            for name, passage in _passages(r.loaded, FIXED):
+                assert not _overlap(quad, passage), (seed, f.name, name)
+
+
+def test_passage_rule_is_what_keeps_the_wide_doorway_free():
+    """The same plan with door_passage 0: furniture stands in the 1.75 m doorway's
+    passage for some seed (the 0.9 m door_clearance square covers only the middle of
+    it) and the basin is not cut, so the test above can fail."""
+    import dataclasses
+    loose = dataclasses.replace(FIXED, door_passage=0.0)
+    text = _passage_plan()
+    hits = 0
+    for seed in range(4):
+        r = import_plan(text, "passage_%d" % seed, loose, seed=seed)
+        basin = [f for f in r.loaded.furniture if f.name.startswith("sink")][0]
+        assert basin.size[0] == pytest.approx(1.0, abs=0.04)
+        for f in r.loaded.furniture:
+            quad = _corners(f.center, f.size, f.yaw)
+            hits += any(_overlap(quad, p) for _, p in _passages(r.loaded, FIXED))
+    assert hits > 0

@@ -12,7 +12,9 @@ Per room of a type the priors know (kitchen, living_room, bedroom, shower):
    category where the receptacle stands (the area's, in a room with two labels), so no
    spoon in a bedroom.
 A piece is placed only where its footprint is free (no overlap, half a wall off the
-outline, doorway clearance kept) and where the room stays navigable for the robot:
+outline, doorway clearance kept, out of every doorway's passage: its width by
+``door_passage`` beyond the wall; the plan's fixtures are cut back out of it, see
+layout.clear_of_passages) and where the room stays navigable for the robot:
 every doorway of the room stays in one connected region of cells farther than the
 robot radius from any obstacle (scipy.ndimage.distance_transform_edt / label).
 """
@@ -93,12 +95,19 @@ class _RoomGrid:
         self.keep_clear = np.zeros_like(self.free)  # doorway clearance squares
         self.robot_radius = opts.robot_radius
         self.door_cells: List[Tuple[int, int]] = []
-        for center, inward in doors:
+        for center, inward, width in doors:
             probe = center + inward * (opts.wall_thickness / 2.0 + opts.robot_radius + 0.05)
             self.door_cells.append(self.cell(probe))
             c = center + inward * opts.door_clearance / 2.0
             self.keep_clear |= (np.abs(self.gx - c[0]) <= opts.door_clearance / 2.0) & \
                                (np.abs(self.gy - c[1]) <= opts.door_clearance / 2.0)
+            # the doorway's passage: its width, door_passage beyond the wall's face
+            du, dv = self.gx - center[0], self.gy - center[1]
+            u = np.abs(-inward[1] * du + inward[0] * dv)
+            v = inward[0] * du + inward[1] * dv
+            self.keep_clear |= (u <= width / 2.0) & \
+                (v <= opts.wall_thickness / 2.0 + opts.door_passage) & \
+                (v >= -opts.wall_thickness / 2.0)
 
     def cell(self, xy: np.ndarray) -> Tuple[int, int]:
         i = int(np.clip((xy[0] - self.origin[0]) // self.res, 0, self.w - 1))
@@ -144,8 +153,9 @@ class _RoomGrid:
         return True
 
 
-def _room_doors(layout: Layout, room: RoomShape) -> List[Tuple[np.ndarray, np.ndarray]]:
-    """(centre, inward unit normal) of each doorway of ``room``."""
+def _room_doors(layout: Layout, room: RoomShape
+                ) -> List[Tuple[np.ndarray, np.ndarray, float]]:
+    """(centre, inward unit normal, width) of each doorway of ``room``."""
     out = []
     path = MplPath(room.polygon)
     for d in layout.doorways:
@@ -154,7 +164,7 @@ def _room_doors(layout: Layout, room: RoomShape) -> List[Tuple[np.ndarray, np.nd
         n = np.array([-math.sin(d.yaw), math.cos(d.yaw)])
         if not path.contains_point(d.center + 0.2 * n):
             n = -n
-        out.append((d.center, n))
+        out.append((d.center, n, d.width))
     return out
 
 

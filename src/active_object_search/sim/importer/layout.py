@@ -255,7 +255,8 @@ def build_layout(plan: Plan, labels: LabelMap, opts: ImportOptions) -> Layout:
     doorways, door_widths = _doorways(plan, frame, regions, room_of_region, rooms, thick,
                                       opts, notes)
     rooms, doorways = _reachable(rooms, doorways, notes)
-    fixtures = _fixtures(plan, frame, room_masks, {r.name for r in rooms}, opts, notes)
+    fixtures = _fixtures(plan, frame, room_masks, {r.name for r in rooms}, opts, notes,
+                         [passage_bounds(d, opts) for d in doorways])
     return Layout(plan.name, scale, rooms, doorways, fixtures, notes, door_widths)
 
 
@@ -445,9 +446,52 @@ def _reachable(rooms: List[RoomShape], doorways: List[DoorwayShape], notes: List
             [d for d in doorways if not (set(d.rooms) & gone)])
 
 
+def passage_bounds(door: DoorwayShape, opts: ImportOptions) -> Tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) world bounds of a doorway's passage: its width along the wall, the wall
+    and ``opts.door_passage`` on each side (axis-aligned; the bounding box of it for a
+    doorway in a slanted wall)."""
+    half_u = door.width / 2.0
+    half_v = opts.wall_thickness / 2.0 + opts.door_passage
+    c, s = abs(math.cos(door.yaw)), abs(math.sin(door.yaw))
+    ext = np.array([c * half_u + s * half_v, s * half_u + c * half_v])
+    return door.center - ext, door.center + ext
+
+
+def clear_of_passages(lo: np.ndarray, hi: np.ndarray,
+                      passages: List[Tuple[np.ndarray, np.ndarray]]
+                      ) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+    """The box [lo, hi] cut back out of every passage box it overlaps, by the one cut
+    (one side moved to the passage's edge) that keeps most of its area; None when a
+    passage covers it whole."""
+    lo, hi = np.array(lo, float), np.array(hi, float)
+    for plo, phi in passages:
+        if np.any(hi <= plo) or np.any(lo >= phi):
+            continue
+        best = None
+        for axis in (0, 1):
+            for side in ("hi", "lo"):
+                a, b = lo.copy(), hi.copy()
+                if side == "hi":
+                    b[axis] = plo[axis]
+                else:
+                    a[axis] = phi[axis]
+                if b[axis] <= a[axis]:
+                    continue
+                area = float(np.prod(b - a))
+                if best is None or area > best[0]:
+                    best = (area, a, b)
+        if best is None:
+            return None
+        lo, hi = best[1], best[2]
+    return lo, hi
+
+
 def _fixtures(plan: Plan, frame: _Frame, room_masks: Dict[str, np.ndarray], kept: set,
-              opts: ImportOptions, notes: List[str]) -> List[FixtureShape]:
-    """R2V fixture boxes clipped to their room's inside (half a wall off the outline)."""
+              opts: ImportOptions, notes: List[str],
+              passages: Optional[List[Tuple[np.ndarray, np.ndarray]]] = None
+              ) -> List[FixtureShape]:
+    """R2V fixture boxes clipped to their room's inside (half a wall off the outline)
+    and cut back out of the doorways' ``passages`` (:func:`passage_bounds`)."""
     out: List[FixtureShape] = []
     margin = int(math.ceil((opts.wall_thickness / 2.0 + 0.02) / RASTER_CELL))
     inner = {name: ndimage.binary_erosion(m, iterations=margin)
@@ -473,6 +517,15 @@ def _fixtures(plan: Plan, frame: _Frame, room_masks: Dict[str, np.ndarray], kept
         hi = frame.cell_to_world(np.array([[cols.max() + c0[0], rows.min() + c0[1]]]))[0]
         lo, hi = lo - RASTER_CELL / 2.0, hi + RASTER_CELL / 2.0
         lo, hi = _clamp_fixture(box.category, lo, hi, dist[best], frame)
+        cut = clear_of_passages(lo, hi, passages or [])
+        if cut is None or (cut[1] - cut[0]).min() < 0.2:
+            notes.append("%s fixture stands in a doorway's passage in %s; dropped"
+                         % (box.category, best))
+            continue
+        if not (np.allclose(cut[0], lo) and np.allclose(cut[1], hi)):
+            notes.append("%s fixture cut back out of a doorway's passage in %s"
+                         % (box.category, best))
+        lo, hi = cut
         size = hi - lo
         if size.min() < 0.2:
             notes.append("%s fixture thinner than 0.2 m inside %s; dropped" % (box.category, best))
