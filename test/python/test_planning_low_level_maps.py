@@ -81,6 +81,43 @@ def test_robot_next_to_a_wall_starts_from_the_nearest_accessible_cell():
     assert acc.accessible.sum() == 112
 
 
+def two_rooms_map():
+    """Two free 1.5 x 1.2 m rooms, west (x 0.05-1.55) and east (x 1.65-3.15), at 0.05 m,
+    walled round, the wall between them (column 32, x 1.60-1.65) open for 0.9 m (rows
+    6-23, y 0.30-1.20): a doorway at (1.625, 0.75) facing +x."""
+    d = np.full((26, 65), 100, dtype=np.int8)
+    d[1:25, 1:32] = 0
+    d[1:25, 33:64] = 0
+    d[6:24, 32] = 0
+    return GridMap(d, 0.05)
+
+
+def test_robot_under_a_blocked_doorway_keeps_to_the_side_it_came_from():
+    # The robot stands 0.05 m east of the doorway's centre (under the lintel when the
+    # doorway was reported), in column 33; the virtual wall (OpenCV's 2-thick line at
+    # column 32 covers columns 31-33) dilated by the 0.1 m radius (2 cells) leaves
+    # columns 28 and 36 as the nearest not-forbidden cells on each side, 0.25 and 0.15 m
+    # away: without came_from the east room is chosen and the west room lost.
+    g, door = two_rooms_map(), Pose2D(1.625, 0.75, 0.0)
+    robot = Pose2D(1.675, 0.775, 0.0)
+    east = A.compute_accessibility(g, robot, 0.1, doorways=[door], door_half_width=0.6)
+    west_cells = east.accessible[:, :32].sum()
+    assert west_cells == 0 and east.accessible[:, 33:].sum() > 0
+    west = A.compute_accessibility(g, robot, 0.1, doorways=[door], door_half_width=0.6,
+                                   escape_radius=0.3, came_from=Pose2D(0.9, 0.8, 0.0))
+    assert west.accessible[:, 33:].sum() == 0
+    # every not-forbidden cell of the west room: rows 3..22, columns 3..28 (the free
+    # rows 1-24 and columns 1-31 less the two cells the walls' dilation takes, and the
+    # virtual wall from column 31 dilated to column 29)
+    assert west.accessible[:, :32].sum() == 20 * 26
+    assert west.start_cell == (15, 28)
+    # a robot off the doorway is not moved: came_from changes nothing
+    inside = A.compute_accessibility(g, Pose2D(2.5, 0.8, 0.0), 0.1, doorways=[door],
+                                     came_from=Pose2D(0.9, 0.8, 0.0))
+    assert inside.start_cell == (16, 50)
+    assert inside.accessible[:, :32].sum() == 0
+
+
 def test_exploration_goal_nearest_with_border_penalty():
     # robot at cell (5, 3); possible goals: columns 13..15 (within 0.2 m of the
     # frontier); column 15 is within 0.1 m of the border (penalty 0.5); the cheapest is

@@ -120,6 +120,9 @@ class LowLevelPlanner:
         self.drops = DropCounter("low_level_planner", DROP_REASONS)
 
         self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        # recent robot poses (x, y, map frame), for the side of a doorway the robot
+        # came from (compute_accessibility's came_from)
+        self.trail = collections.deque(maxlen=200)
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.explored_pub = rospy.Publisher("exploration_finished", Int16, queue_size=1,
@@ -198,10 +201,29 @@ class LowLevelPlanner:
             rospy.loginfo_throttle(10.0, "low_level_planner: no robot pose (%s)" % err)
             return None
         try:
-            return transform_msg_to_2d(tf.transform)
+            pose = transform_msg_to_2d(tf.transform)
         except ValueError as err:
             self.drops.drop("nan_pose", err)
             return None
+        if stamp is None:
+            last = self.trail[-1] if self.trail else None
+            if last is None or last[2] != frame or \
+                    math.hypot(pose.x - last[0], pose.y - last[1]) >= 0.05:
+                self.trail.append((pose.x, pose.y, frame))
+        return pose
+
+    def came_from(self, pose: Optional[Pose2D], frame: str,
+                  distance: float = 0.6) -> Optional[Pose2D]:
+        """The latest recorded robot position in ``frame`` at least ``distance`` from
+        ``pose``: where the robot came from (None without one)."""
+        if pose is None:
+            return None
+        for x, y, f in reversed(self.trail):
+            if f != frame:
+                break
+            if math.hypot(x - pose.x, y - pose.y) >= distance:
+                return Pose2D(x, y, 0.0)
+        return None
 
     def tick(self, rate: rospy.Rate) -> None:
         """One control period on sim time; raises Preempted."""
@@ -525,7 +547,8 @@ class LowLevelPlanner:
             if replan:
                 seq = map_seq
                 acc = compute_accessibility(grid, pose, radius, self._blocked_doorways(),
-                                            self.opts.door_block_half_width)
+                                            self.opts.door_block_half_width,
+                                            came_from=self.came_from(pose, grid.frame_id))
                 target = exploration_goal(
                     grid, acc, pose, robot_radius=self.robot_opts.radius,
                     goal_distance=self.opts.frontier_goal_distance,
@@ -718,7 +741,8 @@ class LowLevelPlanner:
     def _next_view(self, grid, pose, radius, grid3, own, seen, prev, model):
         s = self.search_opts
         acc = compute_accessibility(grid, pose, radius, self._blocked_doorways(),
-                                    self.opts.door_block_half_width)
+                                    self.opts.door_block_half_width,
+                                    came_from=self.came_from(pose, grid.frame_id))
         border = border_map(acc.accessible, s.border_dilation, grid.resolution)
         direction = direction_map(acc.accessible, s.border_dilation, grid.resolution,
                                   grid.origin.theta)

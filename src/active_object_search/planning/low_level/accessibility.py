@@ -75,6 +75,12 @@ class Accessibility:
     start_cell: Optional[Tuple[int, int]]   # flood-fill seed (robot cell or nearest)
 
 
+def _inside(mask: np.ndarray, cell: Tuple[int, int], value: bool) -> bool:
+    """``cell`` lies on ``mask`` and ``mask`` there is ``value``."""
+    r, c = cell
+    return 0 <= r < mask.shape[0] and 0 <= c < mask.shape[1] and bool(mask[r, c]) == value
+
+
 def nearest_cell(mask: np.ndarray, cell: Tuple[int, int],
                  max_cells: float) -> Optional[Tuple[int, int]]:
     """``cell`` if set in ``mask``, else the nearest set cell within ``max_cells``."""
@@ -93,11 +99,20 @@ def nearest_cell(mask: np.ndarray, cell: Tuple[int, int],
 
 def compute_accessibility(grid: GridMap, robot: Pose2D, robot_radius: float,
                           doorways: Iterable[Pose2D] = (), door_half_width: float = 0.6,
-                          escape_radius: float = 0.3) -> Accessibility:
+                          escape_radius: float = 0.3,
+                          came_from: Optional[Pose2D] = None) -> Accessibility:
     """Figure 6.11 (a)-(h) with ``robot_radius`` as the kernel's radius (the thesis'
     kernel diameter is the robot diameter). The flood fill starts at the robot's cell,
     or at the nearest not-forbidden cell within ``escape_radius`` when the robot stands
-    closer to an obstacle than its radius."""
+    closer to an obstacle than its radius.
+
+    ``came_from`` (package addition): a pose the robot passed before this one. A doorway
+    is reported while the robot stands under its lintel, and its virtual wall then runs
+    through the robot: the nearest not-forbidden cell may lie on either side, and on the
+    new room's side the room's EXPLORE ended at once with "no frontier left" and its
+    SEARCH with no view pose (task_benchmark, the robot 0.13 m from the doorway). With
+    ``came_from`` the seed is the nearest cell, within ``escape_radius``, of the region
+    holding the not-forbidden cell nearest to ``came_from``: the side it came from."""
     free, occupied, unknown = classify(grid)
     occupied = block_doorways(occupied, grid, doorways, door_half_width)
     kernel = disk_kernel(robot_radius, grid.resolution)
@@ -106,11 +121,19 @@ def compute_accessibility(grid: GridMap, robot: Pose2D, robot_radius: float,
     dilated_unknown = cv2.dilate(unknown, np.ones((3, 3), np.uint8))
     not_forbidden = (filtered_free & (1 - dilated_occupied)).astype(np.uint8)
     cell = grid.world_to_cell(np.array([[robot.x, robot.y]]))[0]
-    start = nearest_cell(not_forbidden, (int(cell[0]), int(cell[1])),
-                         escape_radius / grid.resolution)
+    robot_cell = (int(cell[0]), int(cell[1]))
+    _, labels = cv2.connectedComponents(not_forbidden, connectivity=8)
+    start = None
+    if came_from is not None and not _inside(not_forbidden, robot_cell, True):
+        back = grid.world_to_cell(np.array([[came_from.x, came_from.y]]))[0]
+        before = nearest_cell(not_forbidden, (int(back[0]), int(back[1])), math.inf)
+        if before is not None:
+            start = nearest_cell((labels == labels[before]).astype(np.uint8), robot_cell,
+                                 escape_radius / grid.resolution)
+    if start is None:
+        start = nearest_cell(not_forbidden, robot_cell, escape_radius / grid.resolution)
     accessible = np.zeros_like(not_forbidden)
     if start is not None:
-        _, labels = cv2.connectedComponents(not_forbidden, connectivity=8)
         accessible = (labels == labels[start]).astype(np.uint8)
     return Accessibility(free, occupied, unknown, filtered_free, dilated_occupied,
                          dilated_unknown, not_forbidden, accessible, start)
