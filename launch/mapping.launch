@@ -12,10 +12,12 @@
   <arg name="detection_ranges" default="$(find active_object_search)/config/detection_ranges.yaml"/>
   <!-- save and restore (docs/mapping.md): a directory for ~save / ~load; when it holds a
        saved map, the node loads it at its first scan; autosave_period > 0 saves it there
-       every that many seconds -->
+       every that many seconds. The node is respawned when it dies (respawn="true", issue
+       17): with map_dir set the new process goes on in the last saved map -->
   <arg name="map_dir" default=""/>
   <arg name="autosave_period" default="0"/>
-  <node pkg="active_object_search" type="mapping_node" name="mapping_node" output="screen">
+  <node pkg="active_object_search" type="mapping_node" name="mapping_node" output="screen"
+        respawn="true" respawn_delay="1">
     <rosparam file="$(arg config)" command="load"/>
     <rosparam file="$(arg detection_ranges)" command="load"/>
     <remap from="scan_filtered" to="$(arg scan)"/>

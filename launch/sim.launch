@@ -38,6 +38,10 @@
   <arg name="vision" default="true"/>
   <arg name="config" default="$(find active_object_search)/config/simulator.yaml"/>
   <arg name="faults" default=""/>
+  <!-- map_dir, autosave_period: passed to mapping.launch (the map saved every
+       autosave_period s into map_dir and loaded by a respawned mapping node) -->
+  <arg name="map_dir" default=""/>
+  <arg name="autosave_period" default="0"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -79,5 +83,7 @@
   <include if="$(eval slam and not mapping)" file="$(find active_object_search)/launch/slam.launch"/>
   <include if="$(arg mapping)" file="$(find active_object_search)/launch/mapping.launch">
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="map_dir" value="$(arg map_dir)"/>
+    <arg name="autosave_period" value="$(arg autosave_period)"/>
   </include>
 </launch>

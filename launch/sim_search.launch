@@ -13,6 +13,9 @@
          debug_dir: when set, the low-level planner writes one npz per view-pose
                     decision there (docs/low_level_planner.md, "Reading a search") and
                     the navigation server one npz per recovery start
+         map_dir, autosave_period: the mapping node saves its map into map_dir every
+                 autosave_period s (0, the default: never) and a respawned node loads it
+                 (docs/mapping.md); passed to sim.launch
          faults: a fault scenario file (docs/reliability.md; empty, the default: none),
                  passed to sim.launch
          headless: true keeps the simulator's optional debug output off (no GUI exists;
@@ -25,6 +28,8 @@
   <arg name="seed" default="0"/>
   <arg name="debug_dir" default=""/>
   <arg name="faults" default=""/>
+  <arg name="map_dir" default=""/>
+  <arg name="autosave_period" default="0"/>
 
   <include file="$(find active_object_search)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -37,6 +42,8 @@
     <arg name="mapping" value="true"/>
     <arg name="nav_debug_dir" value="$(arg debug_dir)"/>
     <arg name="faults" value="$(arg faults)"/>
+    <arg name="map_dir" value="$(arg map_dir)"/>
+    <arg name="autosave_period" value="$(arg autosave_period)"/>
   </include>
 
   <node pkg="active_object_search" type="high_level_planner" name="high_level_planner"

@@ -16,12 +16,13 @@ import sys
 from pathlib import Path
 from typing import Optional, Sequence
 
-from active_object_search.evaluation.episode import (STRATEGIES, EpisodeSpec, run_episode,
-                                                     spec_for_setting)
+from active_object_search.evaluation.episode import (STRATEGIES, UNTIL, EpisodeSpec,
+                                                     run_episode, spec_for_setting)
 
 RESULT_KEYS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
                "collisions", "detections", "high_confidence", "realtime_factor", "wall_s",
                "outcome")
+FAULT_KEYS = ("scenario", "completed", "crashes", "map_loss", "task_s")
 
 
 def result_line(row) -> str:
@@ -29,7 +30,8 @@ def result_line(row) -> str:
         if isinstance(v, float):
             return "nan" if math.isnan(v) else "%g" % v
         return str(v)
-    return " ".join("%s=%s" % (k, fmt(row.get(k, ""))) for k in RESULT_KEYS)
+    keys = RESULT_KEYS + (FAULT_KEYS if "scenario" in row else ())
+    return " ".join("%s=%s" % (k, fmt(row.get(k, ""))) for k in keys)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
@@ -50,6 +52,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--found-radius", type=float, default=0.5,
                     help="[m] a find farther than this from every object of the class "
                     "is outcome wrong_position, found=0")
+    ap.add_argument("--faults", default="", help="a fault scenario file "
+                    "(config/faults/*.yaml, docs/reliability.md): the stack runs with the "
+                    "fault_injector, driver faults are executed by this episode, and the "
+                    "result line adds completed, crashes, map_loss, task_s")
+    ap.add_argument("--autosave-period", type=float, default=0.0,
+                    help="[s] the mapping node saves its map into OUT/map this often "
+                    "(0: never); a respawned node loads it")
+    ap.add_argument("--until", default="result", choices=UNTIL,
+                    help="result: the search's own end; all_rooms: also end once every "
+                    "room of the world was entered (fault_benchmark's short task)")
     ap.add_argument("--debug-views", action="store_true",
                     help="the low-level planner writes one npz per view-pose decision "
                     "into OUT/views (docs/low_level_planner.md)")
@@ -61,7 +73,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         world = load_world(args.world)
         common = dict(strategy=args.strategy, seed=args.seed, rate_factor=args.rate_factor,
                       time_limit=args.time_limit, wall_limit=args.wall_limit,
-                      debug_views=args.debug_views, found_radius=args.found_radius)
+                      debug_views=args.debug_views, found_radius=args.found_radius,
+                      faults=args.faults, autosave_period=args.autosave_period,
+                      until=args.until)
+        if args.faults:
+            from active_object_search.faults.scenario import load_scenario
+            load_scenario(args.faults)
         if args.setting:
             spec = spec_for_setting(world, args.setting, world_name=args.world, **common)
         else:
@@ -72,6 +89,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             spec = EpisodeSpec(world=args.world, object_class=args.object,
                                start=args.start, **common)
     except (OSError, WorldFormatError, UnknownNameError, ValueError) as e:
+        # (FaultScenarioError is a ValueError naming the file and field)
         print("search_episode: %s" % e, file=sys.stderr)
         return 2
 

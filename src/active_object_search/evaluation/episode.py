@@ -22,6 +22,7 @@ import dataclasses
 import json
 import math
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -34,6 +35,7 @@ from typing import Callable, Dict, List, Optional, Tuple
 from active_object_search.evaluation.trajectory import TrajectoryLog, plot_trajectory
 
 STRATEGIES = ("intelligent", "uninformed")
+UNTIL = ("result", "all_rooms")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,6 +53,14 @@ class EpisodeSpec:
     debug_views: bool = False       # low-level planner's view-decision dumps in OUT/views
     found_radius: float = 0.5       # [m] a find farther from every object of the class
                                     # is a wrong find (issue 15's rostest criterion)
+    faults: str = ""                # fault scenario file (docs/reliability.md): the
+                                    # stack runs with the fault_injector and the driver
+                                    # kinds are executed here (fault_driver)
+    autosave_period: float = 0.0    # [s] the mapping node saves its map into OUT/map
+                                    # this often (0: no map_dir, nothing saved)
+    until: str = "result"           # "result": the search's own end; "all_rooms": also
+                                    # ends (the goal cancelled) once every room of the
+                                    # world was entered (fault_benchmark's short task)
 
     def __post_init__(self):
         if self.strategy not in STRATEGIES:
@@ -61,6 +71,11 @@ class EpisodeSpec:
                 raise ValueError("%s must be > 0, got %r" % (name, getattr(self, name)))
         if self.rate_factor < 0:
             raise ValueError("rate_factor must be >= 0, got %r" % self.rate_factor)
+        if not (self.autosave_period >= 0 and math.isfinite(self.autosave_period)):
+            raise ValueError("autosave_period must be >= 0, got %r" % self.autosave_period)
+        if self.until not in UNTIL:
+            raise ValueError("until must be one of %s, got %r"
+                             % (", ".join(UNTIL), self.until))
 
 
 def spec_for_setting(world, setting: str, world_name: Optional[str] = None,
@@ -119,14 +134,24 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
            "rate_factor:=%g" % spec.rate_factor, "seed:=%d" % spec.seed, "headless:=true"]
     if spec.debug_views:
         cmd.append("debug_dir:=%s" % (out_dir.resolve() / "views"))
+    if spec.faults:
+        cmd.append("faults:=%s" % Path(spec.faults).resolve())
+    if spec.autosave_period > 0:
+        # a map left by an earlier episode in OUT would be loaded at the first scan
+        shutil.rmtree(out_dir / "map", ignore_errors=True)
+        cmd += ["map_dir:=%s" % (out_dir.resolve() / "map"),
+                "autosave_period:=%g" % spec.autosave_period]
     wall0 = time.monotonic()
     # SIGTERM (kill, a benchmark's timeout) must stop the stack too: the launch runs in
     # its own session, and Python's default SIGTERM ends the process without `finally`
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _terminate)
     with open(log_path, "w") as log:
+        # the C++ nodes' log lines in order with the rest, and not lost in a buffer when
+        # a node is killed (the fault episodes read the log)
+        env = dict(os.environ, ROSCONSOLE_STDOUT_LINE_BUFFERED="1")
         launch = subprocess.Popen(_with_default_sigint(cmd), stdout=log,
-                                  stderr=subprocess.STDOUT, start_new_session=True)
+                                  stderr=subprocess.STDOUT, start_new_session=True, env=env)
         try:
             row = _follow(spec, world, launch, out_dir, progress or (lambda s: None))
         finally:
@@ -136,6 +161,18 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
     with open(out_dir / "result.json", "w") as f:
         json.dump(row, f, indent=1, sort_keys=True)
     return row
+
+
+def _wait_done(client, seconds: float) -> bool:
+    """Whether the goal has its result, waiting up to ``seconds`` of wall time (not
+    ``wait_for_result``: it waits on sim time, which a clock jump back stretches)."""
+    import actionlib
+    end = time.monotonic() + seconds
+    while client.simple_state != actionlib.SimpleGoalState.DONE:
+        if time.monotonic() >= end:
+            return False
+        time.sleep(0.05)
+    return True
 
 
 def _terminate(signum, frame) -> None:
@@ -253,18 +290,38 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
             progress("t=%6.1f s  task=%-20s room=%d  rooms_entered=%d"
                      % (fb.elapsed, fb.current_task, fb.current_room, len(state["rooms"])))
 
+    goal = SearchObjectGoal(object_class=spec.object_class, time_limit=spec.time_limit)
+    driver = None
+    if spec.faults:
+        from active_object_search.evaluation.fault_driver import FaultDriver
+        from active_object_search.faults.scenario import load_scenario
+        driver = FaultDriver(load_scenario(spec.faults), spec, client, goal, on_feedback,
+                             target, progress)
+        driver.start()
     sim0 = rospy.Time.now().to_sec()
     wall0 = time.monotonic()
-    client.send_goal(SearchObjectGoal(object_class=spec.object_class,
-                                      time_limit=spec.time_limit), feedback_cb=on_feedback)
+    client.send_goal(goal, feedback_cb=on_feedback)
     wall_deadline = wall0 + spec.wall_limit
-    finished = False
+    finished = all_rooms = False
+    n_rooms = len(world.rooms)
     while time.monotonic() < wall_deadline and launch.poll() is None:
-        if client.wait_for_result(rospy.Duration(0.5)):
+        done = _wait_done(client, 0.5)
+        if driver is not None:
+            over = driver.poll(done)
+            if done and not over:
+                time.sleep(0.1)    # a preempted search waits to be sent again
+            done = over
+        if done:
             finished = True
+            break
+        if spec.until == "all_rooms" and len(state["rooms"]) >= n_rooms:
+            all_rooms = True
             break
         if rospy.Time.now().to_sec() - sim0 > spec.time_limit + 60.0:
             break  # the planner should have ended the search at its time limit
+    end_raw = driver.now() if driver is not None else math.nan
+    if all_rooms:
+        client.cancel_goal()
     with traj_lock:
         # no pose is appended while the log is measured, written and drawn (a pose
         # arriving in between left the figure one label short)
@@ -276,7 +333,12 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     row["detections"], row["high_confidence"] = seen.detections, seen.high_confidence
     row["rooms_visited"] = len(state["rooms"])
     row["path_m"] = round(traj.path_length(), 2)
-    if not finished:
+    if all_rooms:
+        row["outcome"] = "all_rooms_entered"
+        row["message"] = "every room of %s entered (%d); search cancelled" % (
+            world.name, n_rooms)
+        row["search_s"] = round(sim_s, 1)
+    elif not finished:
         client.cancel_goal()
         row["outcome"] = "crashed" if launch.poll() is not None else "wall_timeout"
         row["message"] = ("the stack ended during the search" if launch.poll() is not None
@@ -285,6 +347,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     else:
         result = client.get_result()
         status = client.get_state()
+        row["status"] = int(status)
         row["message"] = result.message if result else client.get_goal_status_text()
         row["search_s"] = round(result.search_time, 1) if result else round(sim_s, 1)
         if result and result.found:
@@ -299,6 +362,10 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
             row["outcome"] = {GoalStatus.PREEMPTED: "preempted",
                               GoalStatus.ABORTED: "aborted",
                               GoalStatus.REJECTED: "rejected"}.get(status, "not_found")
+    if driver is not None:
+        driver.stop()
+        _judge_faults(row, driver, launch, out_dir / "launch.log", end_raw, finished,
+                      all_rooms)
     traj.write_csv(out_dir / "trajectory.csv")
     (out_dir / "search_status.log").write_text("".join(line + "\n" for line in status_lines))
     try:
@@ -311,6 +378,43 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
         row["message"] += " (trajectory figure failed: %s)" % e
     rospy.signal_shutdown("episode over")
     return row
+
+
+def _judge_faults(row, driver, launch, log_path: Path, end_raw: float,
+                  finished: bool, all_rooms: bool) -> None:
+    """The fault episode's row fields (docs/reliability.md, "fault_benchmark"): read
+    while the stack still runs (the nodes must answer, the log is the search's)."""
+    from actionlib_msgs.msg import GoalStatus
+    from active_object_search.evaluation import reliability
+    missing = driver.missing_nodes() if launch.poll() is None else []
+    text = log_path.read_text(errors="replace") if log_path.is_file() else ""
+    events, tracebacks = reliability.launch_log_events(text)
+    crashes, reasons = reliability.count_crashes(events, tracebacks, driver.kill_counts,
+                                                 missing, launch.poll() is not None)
+    report = driver.report(end_raw)
+    losses = list(report["map_losses"])
+    restarts = [ev.line for ev in events
+                if ev.kind == "restarted" and ev.node == "mapping_node"]
+    for k, ok in enumerate(reliability.restores_after(text, restarts)):
+        if not ok:
+            losses.append("mapping_node restart %d (log line %d) did not load its saved "
+                          "map" % (k + 1, restarts[k] + 1))
+    searched = finished and row.get("status") == GoalStatus.SUCCEEDED
+    unknown_ok = driver.unknown_class_ok()
+    reached = not report["faults_missed"]
+    row.update({
+        "scenario": driver.scenario.name,
+        "task_s": round(end_raw - driver.raw0, 1) if math.isfinite(end_raw)
+        and driver.raw0 is not None and math.isfinite(driver.raw0) else math.nan,
+        "completed": int((searched or all_rooms) and reached and unknown_ok is not False),
+        "crashes": crashes, "crash_reasons": reasons,
+        "map_loss": int(bool(losses)), "map_losses": losses,
+        "faults_reached": int(reached),
+    })
+    for key in ("map_before", "map_after", "restart_s", "cancelled_move_goals",
+                "preempted_states", "unknown_class", "faults_missed", "samples",
+                "sample_errors", "notes"):
+        row[key] = report[key]
 
 
 def map_point_to_world(point_xy, robot_in_map, robot_in_world) -> tuple:

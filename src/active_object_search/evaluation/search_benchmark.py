@@ -35,6 +35,7 @@ from active_object_search.evaluation.episode import STRATEGIES
 EPISODE_FILES = ("result.json", "trajectory.csv", "trajectory.png", "launch.log",
                  "search_status.log")
 MAX_LOG_BYTES = 2_000_000
+JOB_KEYS = ("world", "setting", "object", "start", "strategy", "run", "seed")
 
 
 def parse_settings(text: str, available: Sequence[str]) -> List[str]:
@@ -89,6 +90,11 @@ def run_episode_job(job: Dict) -> Tuple[Dict, Dict[str, bytes]]:
                "--strategy", job["strategy"], "--seed", str(job["seed"]),
                "--time-limit", str(job["time_limit"]), "--wall-limit", str(job["wall_limit"]),
                "--rate-factor", str(job["rate_factor"]), "--out", tmp]
+        # fault_benchmark's jobs (docs/reliability.md): the scenario and its settings
+        for key, flag in (("faults", "--faults"), ("autosave_period", "--autosave-period"),
+                          ("until", "--until")):
+            if job.get(key):
+                cmd += [flag, str(job[key])]
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 start_new_session=True)
         try:
@@ -111,8 +117,10 @@ def run_episode_job(job: Dict) -> Tuple[Dict, Dict[str, bytes]]:
                    "rooms_visited": 0, "realtime_factor": math.nan, "outcome": "crashed",
                    "message": "episode exited %s without a result: %s"
                               % (proc.returncode, tail[0])}
-    for key in ("world", "setting", "object", "start", "strategy", "run", "seed"):
+    for key in JOB_KEYS:
         row[key] = job[key]
+    if "scenario" in job:
+        row["scenario"] = job["scenario"]
     return row, files
 
 
@@ -132,8 +140,10 @@ def run_jobs(jobs: Sequence[Dict], client, job_fn: Callable = run_episode_job,
             row, files = {"found": 0, "search_s": math.nan, "path_m": math.nan,
                           "rooms_visited": 0, "realtime_factor": math.nan,
                           "outcome": "crashed", "message": "worker failed: %s" % e}, {}
-            for key in ("world", "setting", "object", "start", "strategy", "run", "seed"):
+            for key in JOB_KEYS:
                 row[key] = job[key]
+            if "scenario" in job:
+                row["scenario"] = job["scenario"]
         row["name"] = job["name"]
         rows.append(row)
         if on_done:
