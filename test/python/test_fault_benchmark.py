@@ -17,16 +17,16 @@ from active_object_search.faults.scenario import load_scenario, scenario_from_di
 LOG = """\
 process[mapping_node-8]: started with pid [27201]
 [INFO] [1797.1, 1.0]: mapping_node: first scan processed
-\x1b[31m[mapping_node-8] process has died [pid 27201, exit code -9, cmd /x/mapping_node __name:=mapping_node].
-log file: /root/.ros/log/x/mapping_node-8*.log
+\x1b[31m[mapping_node-8] process has died [pid 27201, exit code -9, cmd bin/mapping_node __name:=mapping_node].
+log file: log/mapping_node-8*.log
 [mapping_node-8] restarting process
 \x1b[1mprocess[mapping_node-8]: started with pid [27300]
-[INFO] [1797.5, 33.0]: mapping: saved map /tmp/out/map loaded: 2 rooms, current room 1
+[INFO] [1797.5, 33.0]: mapping: saved map run/map loaded: 2 rooms, current room 1
 [vision-7] process has finished cleanly
 [ERROR] [1797.9, 40.0]: bad callback: <bound method X.cb>
 Traceback (most recent call last):
   File "x.py", line 1, in cb
-[move_base-3] process has died [pid 27195, exit code 1, cmd /x/move_base_server].
+[move_base-3] process has died [pid 27195, exit code 1, cmd bin/move_base_server].
 """
 
 
@@ -63,10 +63,10 @@ def test_restores_after_each_restart():
     events, _ = rel.launch_log_events(LOG)
     restarts = [e.line for e in events if e.kind == "restarted"]
     assert rel.restores_after(LOG, restarts) == [True]
-    fresh = LOG.replace("mapping: saved map /tmp/out/map loaded: 2 rooms",
-                        "mapping_node: no saved map in /tmp/out/map yet: a new map")
+    fresh = LOG.replace("mapping: saved map run/map loaded: 2 rooms",
+                        "mapping_node: no saved map in run/map yet: a new map")
     assert rel.restores_after(fresh, restarts) == [False]
-    refused = LOG.replace("mapping: saved map /tmp/out/map loaded: 2 rooms, current room 1",
+    refused = LOG.replace("mapping: saved map run/map loaded: 2 rooms, current room 1",
                           "mapping: saved map refused, starting a new map: truncated")
     assert rel.restores_after(refused, restarts) == [False]
     # two restarts, the map loaded after the first only

@@ -4,7 +4,7 @@ simulator, K runs each and a fault-free baseline (issue 17 item 3; docs/reliabil
 
     scripts/ros_env rosrun active_object_search fault_benchmark --runs 2
     scripts/ros_env rosrun active_object_search fault_benchmark --runs 1 \\
-        --scenarios kill_mapping,nan_scan --out /tmp/fb
+        --scenarios kill_mapping,nan_scan --out fb_out
 
 Each run is one episode of ``search_episode`` (the episode driver of
 ``evaluation.episode``, through the Dask path of ``search_benchmark``: a job per run, a
