@@ -33,3 +33,16 @@ def test_no_pose_keeps_counting_and_the_first_pose_becomes_the_reference():
     assert w.stuck(5.5)                 # no pose since the reset: still counting
     w.update(6.0, Pose2D(1.0, 1.0, 0.0))
     assert not w.stuck(10.0) and w.stuck(11.5)
+
+
+def test_a_move_goal_ended_by_someone_else_is_a_failed_goal():
+    # issue 17's goal_never_succeeds fault cancels move_base goals from outside: they end
+    # PREEMPTED (or RECALLED while pending); the loops must count them as failed goals
+    from actionlib_msgs.msg import GoalStatus
+    from active_object_search.planning.low_level.stuck import move_goal_failed
+    for state in (GoalStatus.ABORTED, GoalStatus.REJECTED, GoalStatus.PREEMPTED,
+                  GoalStatus.RECALLED, GoalStatus.LOST):
+        assert move_goal_failed(state), state
+    for state in (GoalStatus.PENDING, GoalStatus.ACTIVE, GoalStatus.SUCCEEDED,
+                  GoalStatus.PREEMPTING, GoalStatus.RECALLING):
+        assert not move_goal_failed(state), state

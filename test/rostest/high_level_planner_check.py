@@ -164,7 +164,7 @@ class HighLevelPlannerTest(unittest.TestCase):
 class WithMapping(HighLevelPlannerTest):
     def test_1_unknown_class(self):
         state, result = self.search("spooon")
-        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertEqual(state, GoalStatus.REJECTED)   # refused before it could preempt
         self.assertIn("unknown object class 'spooon'", result.message)
         self.assertIn("spoon", self.client.get_goal_status_text())
         self.assertIn("wine glass", result.message)
@@ -228,6 +228,31 @@ class WithMapping(HighLevelPlannerTest):
         self.assertTrue(self.fakes.preempt_seen, "HighLevelTask was not cancelled")
         self.assertIn("preempted", self.client.get_result().message)
 
+    def test_4a_unknown_class_during_a_search_leaves_it_running(self):
+        # issue 17's unknown_class fault: the refusal comes before the simple action
+        # server would preempt the running search for the new goal
+        self.fakes.mode = "hang"
+        other = actionlib.SimpleActionClient("search_object", SearchObjectAction)
+        self.assertTrue(other.wait_for_server(rospy.Duration(100.0)))
+        try:
+            self.client.send_goal(SearchObjectGoal(object_class="spoon"))
+            deadline = time.time() + 20.0
+            while time.time() < deadline and not self.fakes.tasks:
+                time.sleep(0.02)
+            self.assertTrue(self.fakes.tasks, "no task reached the low-level planner")
+            other.send_goal(SearchObjectGoal(object_class="spork"))
+            self.assertTrue(other.wait_for_result(rospy.Duration(100.0)))
+            self.assertEqual(other.get_state(), GoalStatus.REJECTED)
+            self.assertIn("valid classes", other.get_result().message)
+            time.sleep(0.5)   # 5 s of sim time
+            self.assertEqual(self.client.get_state(), GoalStatus.ACTIVE)
+            self.assertFalse(self.fakes.preempt_seen, "the running task was cancelled")
+            self.client.cancel_goal()
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(100.0)))
+        finally:
+            self.fakes.mode = "normal"
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+
     def test_5_time_limit(self):
         self.fakes.mode = "hang"
         try:
@@ -242,6 +267,30 @@ class WithMapping(HighLevelPlannerTest):
         self.assertGreaterEqual(result.search_time, 3.0)
         self.assertLess(result.search_time, 10.0)
 
+
+    def test_5a_time_limit_across_a_clock_jump_back(self):
+        # issue 17's clock_jump (a looped bag): /clock goes back 50 s during the search;
+        # the search time goes on counting (no "node shut down" from rospy.sleep's
+        # ROSTimeMovedBackwardsException, no 50 s added to the time limit)
+        self.fakes.mode = "hang"
+        try:
+            self.client.send_goal(SearchObjectGoal(object_class="spoon", time_limit=4.0))
+            deadline = time.time() + 20.0
+            while time.time() < deadline and not self.fakes.tasks:
+                time.sleep(0.02)
+            self.assertTrue(self.fakes.tasks, "no task reached the low-level planner")
+            self.fakes.t -= 50.0
+            start = time.time()
+            while time.time() < start + 60.0 and \
+                    self.client.simple_state != actionlib.SimpleGoalState.DONE:
+                time.sleep(0.02)
+        finally:
+            self.fakes.mode = "normal"
+        result = self.client.get_result()
+        self.assertEqual(self.client.get_state(), GoalStatus.ABORTED, result.message)
+        self.assertIn("time limit of 4.0 s", result.message)
+        self.assertGreaterEqual(result.search_time, 4.0)
+        self.assertLess(result.search_time, 10.0)     # not 54 s, nor negative
 
     def test_6_cli_prints_progress_and_result(self):
         proc = subprocess.run(["rosrun", "active_object_search", "search_object", "spoon",

@@ -28,11 +28,13 @@ from std_msgs.msg import String
 
 from active_object_search import config_path
 from active_object_search.core.options import HighLevelPlannerOptions
+from active_object_search.core.steady_clock import SteadyClock
 from active_object_search.core.vocab import UnknownNameError, objects
 from active_object_search.msg import (HighLevelTaskAction, HighLevelTaskGoal,
                                       SearchObjectAction, SearchObjectFeedback,
                                       SearchObjectResult)
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.options import options_from
 from active_object_search.planning.high_level.session import Finished, SearchSession
 from active_object_search.planning.high_level.state import TaskResult
@@ -49,7 +51,7 @@ STATUS_NAMES = {getattr(GoalStatus, n): n for n in (
     "PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED", "REJECTED", "PREEMPTING",
     "RECALLING", "RECALLED", "LOST")}
 DROP_REASONS = ("bad_topological_map", "map_service_error", "bad_odom", "task_failed",
-                "room_state_realigned")
+                "room_state_realigned", "goal_rejected", "clock_jump")
 
 
 def _pose_tuple(p) -> tuple:
@@ -108,6 +110,47 @@ class PathLength:
             self.last = (x, y)
 
 
+def goal_error(vocab, goal) -> Optional[str]:
+    """Why a SearchObject goal cannot be searched (an unknown class, a bad time limit),
+    or None."""
+    try:
+        vocab.object_id(goal.object_class)
+    except UnknownNameError as err:
+        return str(err)
+    t = float(goal.time_limit)
+    if not math.isfinite(t) or t < 0.0:
+        return "time_limit must be >= 0 (0: none), got %r" % goal.time_limit
+    return None
+
+
+class SearchActionServer(SteadySimpleActionServer):
+    """A SimpleActionServer that refuses a goal it cannot search (``check(goal)`` gives
+    a reason) REJECTED when it arrives, before the simple server would preempt the
+    running search for it: a mistyped class sent during a search costs that search
+    nothing (issue 17, the unknown_class fault). Steady across clock jumps back
+    (steady_actionlib)."""
+
+    def __init__(self, name, action, execute_cb, check: Callable[[object], Optional[str]],
+                 on_reject: Callable[[str], None]):
+        self._check = check
+        self._on_reject = on_reject
+        super().__init__(name, action, execute_cb=execute_cb, auto_start=False)
+
+    def internal_goal_callback(self, goal) -> None:
+        try:
+            reason = self._check(goal.get_goal())
+        except Exception as err:  # a goal that cannot even be read is refused too
+            reason = "unreadable goal: %r" % err
+        if reason is not None:
+            result = SearchObjectResult()
+            result.position.header.frame_id = "map"
+            result.message = reason
+            goal.set_rejected(result, reason)
+            self._on_reject(reason)
+            return
+        super().internal_goal_callback(goal)
+
+
 class Aborted(Exception):
     """The search cannot go on (the message says why)."""
 
@@ -127,6 +170,7 @@ class HighLevelPlannerNode:
         rospy.loginfo("high_level_planner: %s", self.options)
         self.vocab = objects()
         self.session = SearchSession(self.options)
+        self.steady = SteadyClock()
         self.drops = DropCounter("high_level_planner", DROP_REASONS)
         self.path = PathLength()
         self.status_pub = rospy.Publisher("/search/status", String, queue_size=10,
@@ -141,9 +185,9 @@ class HighLevelPlannerNode:
                          self.on_task_status, queue_size=1)
         self.map_proxy = rospy.ServiceProxy(self.map_service, TopologicalMapSrv)
         self.client = actionlib.SimpleActionClient(self.task_action, HighLevelTaskAction)
-        self.server = actionlib.SimpleActionServer("search_object", SearchObjectAction,
-                                                   execute_cb=self.execute,
-                                                   auto_start=False)
+        self.server = SearchActionServer("search_object", SearchObjectAction, self.execute,
+                                         lambda g: goal_error(self.vocab, g),
+                                         self.on_rejected)
         self.publish_idle()
         self.status("idle: send a goal to search_object (rosrun active_object_search "
                     "search_object <class>)")
@@ -160,6 +204,10 @@ class HighLevelPlannerNode:
     def on_task_status(self, _msg: GoalStatusArray) -> None:
         self.last_task_status = rospy.Time.now()
 
+    def on_rejected(self, reason: str) -> None:
+        self.drops.drop("goal_rejected", reason)
+        self.status("rejected: %s" % reason)
+
     def status(self, text: str) -> None:
         self.status_pub.publish(String(data=text))
 
@@ -171,8 +219,26 @@ class HighLevelPlannerNode:
         idle.pose.orientation.w = 1.0
         self.task_pub.publish(idle)
 
+    def now(self) -> float:
+        """[s] sim time made steady across jumps back (each one counted
+        ``clock_jump``): the search time and the time limit go on counting."""
+        jumps = self.steady.jumps
+        t = self.steady(rospy.Time.now().to_sec())
+        if self.steady.jumps != jumps:
+            self.drops.drop("clock_jump", "sim time went back (%.1f s in all); the search "
+                            "time goes on counting" % self.steady.offset)
+        return t
+
     def elapsed(self) -> float:
-        return (rospy.Time.now() - self.t0).to_sec()
+        return self.now() - self.t0
+
+    def sleep(self, seconds: float) -> None:
+        """rospy.sleep on sim time; a jump back ends it early instead of raising (the
+        next reading of :meth:`now` counts the jump)."""
+        try:
+            rospy.sleep(seconds)
+        except rospy.exceptions.ROSTimeMovedBackwardsException:
+            self.now()
 
     def check_goal(self) -> None:
         """Raise Preempted / Aborted for a cancelled goal or a spent time limit."""
@@ -189,7 +255,7 @@ class HighLevelPlannerNode:
             if (rospy.Time.now() - start).to_sec() > self.options.wait_timeout:
                 raise Aborted("%s not available after %.1f s sim time"
                               % (what, self.options.wait_timeout))
-            rospy.sleep(POLL)
+            self.sleep(POLL)
 
     def service_up(self) -> bool:
         try:
@@ -252,7 +318,7 @@ class HighLevelPlannerNode:
             if (rospy.Time.now() - start).to_sec() > self.options.wait_timeout:
                 raise rospy.ServiceException("no answer within %.1f s sim time"
                                              % self.options.wait_timeout)
-            rospy.sleep(POLL)
+            self.sleep(POLL)
         if "err" in box:
             raise box["err"]
         return box["resp"]
@@ -266,17 +332,18 @@ class HighLevelPlannerNode:
         self.client.send_goal(task_goal(task), feedback_cb=self.on_task_feedback)
         try:
             # DONE only once the result arrived (the status topic can say SUCCEEDED first)
-            last_feedback = self.last_task_status = rospy.Time.now()
+            self.last_task_status = rospy.Time.now()
+            last_feedback = self.now()
             while self.client.simple_state != actionlib.SimpleGoalState.DONE:
                 self.check_goal()
-                rospy.sleep(POLL)
+                self.sleep(POLL)
                 silent = (rospy.Time.now() - self.last_task_status).to_sec()
                 if silent > self.options.wait_timeout:
                     raise Aborted("low-level planner action %s lost during %s: no status "
                                   "for %.1f s sim time" % (self.task_action,
                                                            task.describe(), silent))
-                if (rospy.Time.now() - last_feedback).to_sec() >= FEEDBACK_PERIOD:
-                    last_feedback = rospy.Time.now()
+                if self.now() - last_feedback >= FEEDBACK_PERIOD:
+                    last_feedback = self.now()
                     self.feedback(task)
             state = self.client.get_state()
         except (Preempted, Aborted):
@@ -285,7 +352,7 @@ class HighLevelPlannerNode:
             start = rospy.Time.now()
             while (self.client.simple_state != actionlib.SimpleGoalState.DONE
                    and (rospy.Time.now() - start).to_sec() < CANCEL_WAIT):
-                rospy.sleep(POLL)
+                self.sleep(POLL)
             raise
         finally:
             self.publish_idle()
@@ -320,7 +387,7 @@ class HighLevelPlannerNode:
 
     # -- the action ------------------------------------------------------------------
     def execute(self, goal) -> None:
-        self.t0 = rospy.Time.now()
+        self.t0 = self.now()
         result = SearchObjectResult()
         result.position.header.frame_id = "map"
         try:

@@ -40,6 +40,7 @@ from active_object_search.msg import (HighConfidenceObjects, HighLevelTaskAction
                                       HighLevelTaskResult, RoomTransition, VisionResult)
 from active_object_search.navigation.grid import GridMap
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.msg_conversion import apply, transform_to_matrix
 from active_object_search.planning.low_level import probability_2d as prob2d
 from active_object_search.planning.low_level.accessibility import compute_accessibility
@@ -58,7 +59,7 @@ from active_object_search.planning.low_level.peek import PeekTask
 from active_object_search.planning.low_level.search_maps import border_map, direction_map
 from active_object_search.planning.low_level.search_object_map import SearchObjectMap
 from active_object_search.planning.low_level.seen_maps import PreviousPoses, SeenMaps
-from active_object_search.planning.low_level.stuck import StuckWatchdog
+from active_object_search.planning.low_level.stuck import StuckWatchdog, move_goal_failed
 from active_object_search.planning.low_level.view_value import search_finished
 
 N_OBJECTS = 61
@@ -138,7 +139,7 @@ class LowLevelPlanner:
         rospy.Subscriber("vision/high_confidence_objects", HighConfidenceObjects,
                          self.on_detections, queue_size=10)
         rospy.Subscriber("vision/result", VisionResult, self.on_vision, queue_size=5)
-        self.server = actionlib.SimpleActionServer("high_level_task", HighLevelTaskAction,
+        self.server = SteadySimpleActionServer("high_level_task", HighLevelTaskAction,
                                                    execute_cb=self.execute,
                                                    auto_start=False)
         self.server.start()
@@ -224,6 +225,12 @@ class LowLevelPlanner:
             if math.hypot(x - pose.x, y - pose.y) >= distance:
                 return Pose2D(x, y, 0.0)
         return None
+
+    def _rate(self) -> rospy.Rate:
+        """The control period; reset when sim time jumps back (a looped bag, issue 17's
+        clock_jump), which a plain Rate raises as a ROSInterruptException that ended the
+        task as preempted."""
+        return rospy.Rate(self.opts.control_rate, reset=True)
 
     def tick(self, rate: rospy.Rate) -> None:
         """One control period on sim time; raises Preempted."""
@@ -360,7 +367,7 @@ class LowLevelPlanner:
 
     # ---- move through doorway (5.7.1, 6.7.1)
     def move_through_doorway(self, goal, start):
-        rate = rospy.Rate(self.opts.control_rate)
+        rate = self._rate()
         try:
             door = pose_to_2d(goal.pose)
         except ValueError as err:
@@ -426,7 +433,7 @@ class LowLevelPlanner:
                     return R.SUCCEEDED, "through doorway %d%s" % (
                         door_id, "" if task.switched else " (no room switch seen)"), None
                 sent = None
-            elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
+            elif sent is not None and move_goal_failed(state):
                 text = ("no motion for %.0f s" % self.opts.stuck_timeout) if stuck else \
                     self.move_base.get_goal_status_text()
                 if retries >= self.opts.move_retries:
@@ -472,7 +479,7 @@ class LowLevelPlanner:
 
     # ---- peek (5.7.2, 6.7.2)
     def peek(self, goal, start):
-        rate = rospy.Rate(self.opts.control_rate)
+        rate = self._rate()
         # the turn is tracked in the odometry frame: smooth, no SLAM corrections
         odom_pose = lambda: self.robot_pose(frame=self.odom_frame)  # noqa: E731
         pose = self.wait_for("robot pose (tf %s -> %s)" % (self.odom_frame,
@@ -503,7 +510,7 @@ class LowLevelPlanner:
             return list(self.doorways.values()) if self.strategy == "informed" else []
 
     def explore(self, goal, start):
-        rate = rospy.Rate(self.opts.control_rate)
+        rate = self._rate()
         self._need_map_and_pose(rate)
         radius = self.robot_opts.radius + self.opts.clearance
         excluded: list = []
@@ -531,7 +538,7 @@ class LowLevelPlanner:
             state = self.move_state()
             if sent is not None and state == GoalStatus.SUCCEEDED:
                 sent, replan, failures = None, True, 0
-            elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
+            elif sent is not None and move_goal_failed(state):
                 failures += 1
                 excluded.append((sent.x, sent.y))
                 rospy.loginfo("low_level_planner: exploration goal failed (%s)",
@@ -637,7 +644,7 @@ class LowLevelPlanner:
         return stamp
 
     def search(self, goal, start):
-        rate = rospy.Rate(self.opts.control_rate)
+        rate = self._rate()
         s = self.search_opts
         target = goal.target_obj
         self._need_map_and_pose(rate)
@@ -702,7 +709,7 @@ class LowLevelPlanner:
                 # tolerance but in the next block, and the pose must not come back
                 prev.add(sent.x, sent.y, sent.theta)
                 reached_at, sent, failures = now, None, 0
-            elif sent is not None and state in (GoalStatus.ABORTED, GoalStatus.REJECTED):
+            elif sent is not None and move_goal_failed(state):
                 failures += 1
                 prev.add(sent.x, sent.y, sent.theta)      # never choose it again
                 if failures > 5 * max(1, self.opts.move_retries):

@@ -37,6 +37,7 @@ from active_object_search.navigation.navigator import (NavigationOptions, Naviga
                                                        Outcome, merge_overrides)
 from active_object_search.navigation.scan import camera_beams, scan_endpoints
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 
 _FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance", "trace",
               "debug_dir"}
@@ -113,7 +114,7 @@ class MoveBaseServer:
             self.nav.on_recovery = self._dump_recovery
         self.goal_pub = rospy.Publisher("move_base/goal", MoveBaseActionGoal, queue_size=1)
 
-        self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction,
+        self.server = SteadySimpleActionServer("move_base", MoveBaseAction,
                                                    auto_start=False)
         self.server.register_goal_callback(self.on_goal)
         self.server.register_preempt_callback(self.on_preempt)
@@ -126,7 +127,9 @@ class MoveBaseServer:
         rospy.Service("~make_plan", GetPlan, self.on_make_plan)
         self.server.start()
         period = 1.0 / self.options.server.controller_frequency
-        self.timer = rospy.Timer(rospy.Duration(period), self.on_timer)
+        # reset: a sim clock that jumps back (a looped bag, issue 17's clock_jump) would
+        # otherwise end the timer's thread, and with it all control
+        self.timer = rospy.Timer(rospy.Duration(period), self.on_timer, reset=True)
         rospy.loginfo("move_base_server: ready (%s, max_vel_x %.2f m/s, max_vel_theta "
                       "%.2f rad/s)", path, self.options.controller.max_vel_x,
                       self.options.controller.max_vel_theta)
@@ -312,7 +315,10 @@ class MoveBaseServer:
         end = rospy.Time.now() + rospy.Duration(self.options.server.planner_patience)
         pose = self.robot_pose()
         while pose is None and rospy.Time.now() < end and not rospy.is_shutdown():
-            rospy.sleep(0.05)
+            try:
+                rospy.sleep(0.05)
+            except rospy.exceptions.ROSTimeMovedBackwardsException:
+                end = rospy.Time.now() + rospy.Duration(self.options.server.planner_patience)
             pose = self.robot_pose()
         return pose
 

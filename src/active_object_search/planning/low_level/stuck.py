@@ -32,3 +32,17 @@ class StuckWatchdog:
 
     def stuck(self, now: float) -> bool:
         return now - self._since > self.timeout
+
+
+#: how a move_base goal that the planner did not cancel can end without success: aborted
+#: or rejected by move_base, cancelled by someone else (PREEMPTED while active, RECALLED
+#: while pending; issue 17's goal_never_succeeds fault cancels them on /move_base/cancel),
+#: or LOST with the server (actionlib_msgs/GoalStatus numbers). Each is a failed goal
+#: (excluded, the next one tried); before, a goal preempted from outside was waited on
+#: for ever in MOVE_THROUGH_DOORWAY, whose stuck check needs an active goal.
+MOVE_FAILED_STATES = (4, 5, 2, 8, 9)   # ABORTED, REJECTED, PREEMPTED, RECALLED, LOST
+
+
+def move_goal_failed(state: int) -> bool:
+    """Whether a move_base goal the planner sent (and did not cancel) ended failed."""
+    return state in MOVE_FAILED_STATES
