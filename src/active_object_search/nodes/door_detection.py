@@ -13,7 +13,9 @@ Dropped clouds are counted per reason on ``/diagnostics`` (status ``door_detecti
 with a throttled warning), never fatal: ``odom_tf`` (no robot pose in odom at the
 cloud's stamp), ``malformed_cloud`` (no x/y/z field, truncated), ``empty_cloud`` (no
 points), ``no_scan`` (none within ``~max_scan_offset``), ``sensor_tf`` (no camera or
-laser tf).
+laser tf). ``malformed_cloud`` and ``empty_cloud`` are checked before the movement gate
+(the header only; cheap), so they are counted while the robot stands too; the gate then
+skips clouds of a robot that has not moved enough, uncounted (that is no fault).
 """
 from __future__ import annotations
 
@@ -34,7 +36,8 @@ from active_object_search.perception.door_detection import (DoorDetectionOptions
                                                             detect_doorways)
 from active_object_search.perception.gating import MotionGate, MotionGateOptions
 from active_object_search.perception.options import options_from
-from active_object_search.perception.msg_conversion import (apply, cloud_to_array,
+from active_object_search.perception.msg_conversion import (apply, check_cloud_layout,
+                                                            cloud_to_array,
                                                             transform_to_matrix,
                                                             yaw_of_matrix)
 from active_object_search.perception.scan_filter import scan_points
@@ -93,15 +96,22 @@ class DoorDetectionNode:
         except tf2_ros.TransformException as err:
             self.drops.drop("odom_tf", err)
             return
+        # bad input is counted whether or not the robot moved: checked before the gate
+        # (a standing robot's empty clouds were skipped uncounted, issue 17)
+        try:
+            check_cloud_layout(msg)
+        except ValueError as err:
+            self.drops.drop("malformed_cloud", err)
+            return
+        if msg.width * msg.height == 0:            # no points: nothing can be checked
+            self.drops.drop("empty_cloud", "%dx%d points" % (msg.width, msg.height))
+            return
         if not self.gate.moved_enough(pose):
             return
         try:
             cloud = cloud_to_array(msg)            # organized: the border rows matter
-        except ValueError as err:
-            self.drops.drop("malformed_cloud", err)
-            return
-        if cloud.size == 0:                        # no points: nothing was checked
-            self.drops.drop("empty_cloud", "%dx%d points" % (msg.width, msg.height))
+        except ValueError as err:                  # what the header check cannot see
+            self.drops.drop("malformed_cloud", err)   # (a field beyond point_step)
             return
         try:
             scan = self._nearest_scan(stamp)

@@ -15,26 +15,22 @@ _NP_TYPES = {PointField.INT8: "i1", PointField.UINT8: "u1", PointField.INT16: "i
              PointField.FLOAT32: "f4", PointField.FLOAT64: "f8"}
 
 
-def cloud_to_array(msg: PointCloud2) -> np.ndarray:
-    """x, y, z of a PointCloud2 as float32 (height, width, 3) (NaN kept), in one
-    vectorised read of the buffer through a structured dtype."""
+def check_cloud_layout(msg: PointCloud2) -> None:
+    """Raise ValueError when the cloud's header cannot describe its data (no x / y / z
+    field or one of an unsupported type, steps that do not fit the width, fewer bytes
+    than height x row_step): the checks of :func:`cloud_to_array` without reading the
+    points, cheap enough for every message (door_detection runs it before its motion
+    gate, so a bad cloud is counted while the robot stands)."""
     fields = {f.name: f for f in msg.fields}
     missing = [n for n in "xyz" if n not in fields]
     if missing:
         raise ValueError("point cloud has no %s field(s) (fields: %s)"
                          % (", ".join(missing), ", ".join(fields) or "none"))
-    order = ">" if msg.is_bigendian else "<"
-    names, formats, offsets = [], [], []
     for n in "xyz":
         f = fields[n]
         if f.datatype not in _NP_TYPES or f.count != 1:
             raise ValueError("point field %s: unsupported datatype %d / count %d"
                              % (n, f.datatype, f.count))
-        names.append(n)
-        formats.append(order + _NP_TYPES[f.datatype])
-        offsets.append(f.offset)
-    dtype = np.dtype({"names": names, "formats": formats, "offsets": offsets,
-                      "itemsize": msg.point_step})
     h, w = int(msg.height), int(msg.width)
     if msg.point_step <= 0 or msg.row_step < w * msg.point_step:
         raise ValueError("point cloud with point_step %d, row_step %d for width %d"
@@ -43,6 +39,25 @@ def cloud_to_array(msg: PointCloud2) -> np.ndarray:
     if len(msg.data) < need:
         raise ValueError("point cloud data has %d bytes, %d x %d points need %d"
                          % (len(msg.data), h, w, need))
+
+
+def cloud_to_array(msg: PointCloud2) -> np.ndarray:
+    """x, y, z of a PointCloud2 as float32 (height, width, 3) (NaN kept), in one
+    vectorised read of the buffer through a structured dtype; ValueError as
+    :func:`check_cloud_layout`."""
+    check_cloud_layout(msg)
+    fields = {f.name: f for f in msg.fields}
+    order = ">" if msg.is_bigendian else "<"
+    names, formats, offsets = [], [], []
+    for n in "xyz":
+        f = fields[n]
+        names.append(n)
+        formats.append(order + _NP_TYPES[f.datatype])
+        offsets.append(f.offset)
+    dtype = np.dtype({"names": names, "formats": formats, "offsets": offsets,
+                      "itemsize": msg.point_step})
+    h, w = int(msg.height), int(msg.width)
+    need = msg.row_step * h
     rows = np.frombuffer(bytes(msg.data[:need]), dtype=np.uint8).reshape(h, msg.row_step)
     packed = np.ascontiguousarray(rows[:, :w * msg.point_step]).view(dtype).reshape(h, w)
     out = np.empty((h, w, 3), np.float32)
