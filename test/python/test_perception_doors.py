@@ -357,10 +357,17 @@ def test_simulated_doorway_found_when_whole_and_skipped_when_clipped():
     # 0.83 m (band bottom 1.5 m above the camera): the 0.62 m seen would still pass the
     # size rule, with its centre 0.05 m off
     cloud, laser = _sim_views(2.6)
-    res = detect_doorways(cloud, laser, OPTS)
-    assert res.doorways == [] and res.rejected_clipped == 1
     import dataclasses
-    loose = detect_doorways(cloud, laser, dataclasses.replace(OPTS, reject_clipped=False))
+    no_jambs = dataclasses.replace(OPTS, laser_jambs=False)
+    res = detect_doorways(cloud, laser, no_jambs)
+    assert res.doorways == [] and res.rejected_clipped == 1
+    # clipped at one end only: that end is taken from the jamb the laser sees (at robot
+    # y 0.6 + 0.4 = 1.0 m), the other from the image: the whole doorway, centre (0.25, 0.6)
+    res = detect_doorways(cloud, laser, OPTS)
+    assert len(res.doorways) == 1 and res.rejected_clipped == 0
+    d = res.doorways[0]
+    assert math.hypot(d.x - 0.25, d.y - 0.6) < 0.03 and d.width == pytest.approx(0.8, abs=0.04)
+    loose = detect_doorways(cloud, laser, dataclasses.replace(no_jambs, reject_clipped=False))
     assert len(loose.doorways) == 1
     assert loose.doorways[0].width < 0.7
     assert math.hypot(loose.doorways[0].x - 0.25, loose.doorways[0].y - 0.6) > 0.04
@@ -412,3 +419,100 @@ def test_benchmark_reason_kinds():
                         "skipped: near collision at (1.00, 2.00)") == ["size", "laser"]
     assert reason_kinds("lintel seen but rejected: clipped 3 (w 1.20-1.40 m seen)") == \
         ["clipped"]
+
+
+def test_benchmark_expects_no_doorway_at_an_opening_without_lintel():
+    """An opening with lintel_height = wall_height is a passage: no lintel in the band,
+    nothing detected, and the benchmark does not count it (0 of 0, no false doorway)."""
+    from active_object_search.perception.door_benchmark import run_case
+    from active_object_search.sim.world import world_from_dict
+    data = _one_door_dict()
+    data["doorways"][0]["lintel_height"] = 2.5
+    world = world_from_dict(data)
+    case = run_case(world, world.start("1"), 0.0, 0.10, seed=0, noise=False, verbose=False)
+    assert case.found.tolist() == [] and case.false == 0 and case.reasons == {}
+    assert "no lintel (a passage; not expected)" in case.lines[0]
+
+
+def _organized(xs, ys, z_of):
+    """An organized (H, W, 3) cloud in the robot frame: one point straight above each
+    floor position (x along columns, y along rows) at the height z_of(x, y) gives: what
+    an upward camera sees there (a lintel's underside 2.0 m, a wall 1.0 m: below the
+    band, the ceiling 2.5 m)."""
+    X, Y = np.meshgrid(xs, ys)
+    return np.stack([X, Y, z_of(X, Y)], axis=2)
+
+
+def _line(a, b, step=0.01):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    n = max(2, int(round(np.linalg.norm(b - a) / step)) + 1)
+    return a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
+
+
+@pytest.mark.parametrize("wall_x", [0.3, 0.0, -0.3])
+def test_lintel_wider_than_the_frame_in_three_frames(wall_x):
+    """A 1.8 m lintel (robot y -0.8 .. 1.0, centre 0.1; wall 0.12 m thick at robot x
+    wall_x) seen in three frames of a drive through it, each frame covering robot y
+    -0.6 .. 0.6 only: both ends run out of every frame. The jambs come from the laser
+    (the wall faces beyond y -0.8 and 1.0, the jamb faces): the doorway at (wall_x, 0.1),
+    1.8 m wide, in each frame; without laser_jambs every frame is rejected as clipped."""
+    import dataclasses
+    half_t = 0.06
+    xs = np.arange(-0.445, 0.45, 0.01)
+    ys = np.arange(-0.595, 0.6, 0.01)
+
+    def z_of(X, Y):
+        in_wall = np.abs(X - wall_x) <= half_t
+        lintel = in_wall & (Y >= -0.8) & (Y <= 1.0)
+        return np.where(lintel, 2.0, np.where(in_wall, 1.0, 2.5))
+
+    cloud = _organized(xs, ys, z_of)
+    laser = np.concatenate(
+        [_line((wall_x + s, -3.0), (wall_x + s, -0.8)) for s in (-half_t, half_t)]
+        + [_line((wall_x + s, 1.0), (wall_x + s, 3.0)) for s in (-half_t, half_t)]
+        + [_line((wall_x - half_t, y), (wall_x + half_t, y)) for y in (-0.8, 1.0)])
+    res = detect_doorways(cloud, laser, OPTS)
+    assert len(res.doorways) == 1
+    d = res.doorways[0]
+    assert d.x == pytest.approx(wall_x, abs=0.02) and d.y == pytest.approx(0.1, abs=0.03)
+    assert d.width == pytest.approx(1.8, abs=0.04) and abs(d.yaw) < math.radians(2)
+    off = detect_doorways(cloud, laser, dataclasses.replace(OPTS, laser_jambs=False))
+    assert off.doorways == [] and off.rejected_clipped == 1
+
+
+def test_l_shaped_lintel_blob_is_split_per_wall_direction():
+    """Two doorways meeting at a corner: wall A along robot y at x = 0.5 (door A from y 0
+    to the corner at y 0.8), wall B along x at y = 0.8 (door B from the corner at x 0.5
+    to x 1.3), both 0.12 m thick: their lintels and the corner square above both form one
+    L-shaped blob, whose 0.86 x 0.86 m rectangle fails the size rule (d > 0.5 m). Split
+    per wall direction (the corner to neither arm): door A at (0.5, 0.37) facing +x
+    (true centre 0.4: the arm ends at B's face, 0.06 m short of the corner's centre
+    line), door B at (0.93, 0.8) facing +y (true 0.9)."""
+    import dataclasses
+    h = 0.06
+    xs = np.arange(-0.495, 2.0, 0.01)
+    ys = np.arange(-0.995, 1.6, 0.01)
+
+    def z_of(X, Y):
+        wall_a = np.abs(X - 0.5) <= h
+        wall_b = (np.abs(Y - 0.8) <= h) & (X >= 0.5 - h)
+        lintel = (wall_a & (Y >= 0.0) & (Y <= 0.8 + h)) | (wall_b & (X <= 1.3))
+        wall = (wall_a & (Y < 0.0)) | (wall_b & (X > 1.3))
+        return np.where(lintel, 2.0, np.where(wall, 1.0, 2.5))
+
+    cloud = _organized(xs, ys, z_of)
+    laser = np.concatenate(
+        [_line((0.5 + s, -1.0), (0.5 + s, 0.0)) for s in (-h, h)]
+        + [_line((0.5 - h, 0.0), (0.5 + h, 0.0))]
+        + [_line((1.3, 0.8 + s), (2.5, 0.8 + s)) for s in (-h, h)]
+        + [_line((1.3, 0.8 - h), (1.3, 0.8 + h))])
+    res = detect_doorways(cloud, laser, OPTS)
+    got = sorted(res.doorways, key=lambda d: d.x)
+    assert len(got) == 2
+    a, b = got
+    assert (a.x, a.y) == pytest.approx((0.5, 0.37), abs=0.03) and abs(a.yaw) < 0.05
+    assert (b.x, b.y) == pytest.approx((0.93, 0.8), abs=0.03)
+    assert b.yaw == pytest.approx(math.pi / 2, abs=0.05)
+    assert a.width == pytest.approx(0.74, abs=0.04) and b.width == pytest.approx(0.74, abs=0.04)
+    whole = detect_doorways(cloud, laser, dataclasses.replace(OPTS, split_bends=False))
+    assert whole.doorways == [] and whole.rejected_size == 1

@@ -296,3 +296,22 @@ def test_passage_rule_is_what_keeps_the_wide_doorway_free():
             quad = _corners(f.center, f.size, f.yaw)
             hits += any(_overlap(quad, p) for _, p in _passages(r.loaded, FIXED))
     assert hits > 0
+
+
+def test_openings_wider_than_max_lintel_width_get_no_lintel():
+    """Issue 20 item 2: the living room - kitchen opening drawn 2.2 m wide (px y 30-118)
+    is a passage inside one room (lintel_height = wall_height, no lintel box in the
+    scene); the 0.8 m doors keep their lintel at 2.0 m."""
+    from active_object_search.sim.scene import build_primitives
+    text = home_plan().replace("200 60 200 92 door 1 1", "200 30 200 118 door 1 1")
+    r = import_plan(text, "arch", FIXED, seed=0)
+    w = r.loaded
+    wide = [d for d in w.doorways if d.width > FIXED.max_lintel_width]
+    assert len(wide) == 1 and wide[0].width == pytest.approx(2.2, abs=0.05)
+    assert wide[0].lintel_height == w.wall_height == 2.5
+    assert sorted(d.lintel_height for d in w.doorways if d is not wide[0]) == [2.0, 2.0]
+    owners, prims = build_primitives(w)
+    lintels = {o.name for o in owners if o.kind == "lintel"}
+    boxes = [owners[b.owner].name for b in prims if owners[b.owner].kind == "lintel"]
+    assert wide[0].name in lintels and wide[0].name not in boxes
+    assert len(set(boxes)) == 2   # each doorway's lintel in each room's wall through it

@@ -286,9 +286,17 @@ def miss_reason(i: int, checker: DoorChecker, skipped: Sequence[str],
     return "lintel seen but rejected: %s%s" % ("; ".join(parts), tail)
 
 
+def has_lintel(world, i: int) -> bool:
+    """Whether doorway ``i`` has a lintel (one from lintel_height up to the wall height,
+    scene.py); one without is an open passage the detection cannot and must not
+    report, so the benchmark expects only the others (a detection at a passage is a
+    false doorway)."""
+    return world.doorways[i].lintel_height < world.wall_height
+
+
 @dataclasses.dataclass
 class CaseResult:
-    found: np.ndarray              # (D,) bool per doorway
+    found: np.ndarray              # (D,) bool per doorway with a lintel
     false: int
     max_err: float
     max_yaw: float
@@ -342,13 +350,18 @@ def run_case(world, start_pose, angle_deg: float, tolerance: float, seed: int,
                 print("t=%.1f %s: %s waypoint skipped, %s"
                       % (sim.time, world.doorways[wp.door].name, wp.kind, why))
     sim.command(0.0, 0.0)
-    found, false, max_err, max_yaw = evaluate(checker.detections, world.doorways, tolerance)
+    expected = [i for i in range(len(world.doorways)) if has_lintel(world, i)]
+    found, false, max_err, max_yaw = evaluate(checker.detections,
+                                              [world.doorways[i] for i in expected],
+                                              tolerance)
     reasons = {i: miss_reason(i, checker, skipped.get(i, []), plan.unreachable.get(i),
                               door_opts)
-               for i in range(len(found)) if not found[i]}
+               for k, i in enumerate(expected) if not found[k]}
+    verdict = {i: "found" if found[k] else "MISSED: " + reasons[i]
+               for k, i in enumerate(expected)}
     lines = ["%-24s centre (%.2f, %.2f) w %.2f  %s"
              % (door.name, door.center[0], door.center[1], door.width,
-                "found" if found[i] else "MISSED: " + reasons[i])
+                verdict.get(i, "no lintel (a passage; not expected)"))
              for i, door in enumerate(world.doorways)]
     n_skip = sum(len(v) for v in skipped.values())
     lines.append("route: %d doorways in planned-path order, %d waypoints (%d skipped), "

@@ -6,11 +6,16 @@ figures 5.7, 6.3, 6.4).
    but also the walls beside it) and points with ``z < band_low`` (the walls).
 2. band - below, then a closing (fill holes) and an opening (remove stray pixels).
 3. Contours and minimum-area rectangles (OpenCV); a rectangle is ruled out when its depth
-   d (short side) is < 0.05 m or > 0.5 m or its width w (long side) is < 0.6 m.
+   d (short side) is < 0.05 m or > 0.5 m or its width w (long side) is < 0.6 m. A blob
+   too deep that bends (two lintels at a corner, an L) is first split into one rectangle
+   per wall direction (this package's addition, ``split_bends``).
 4. Laser check (figure 6.4) with the scan nearest in time, in the robot frame at the
    cloud's stamp: fewer than 5 points in the red area (inside the doorway and in front of
    and behind it: the passage must be free), more than 30 in the green areas (beside it:
    there must be a wall).
+   A rectangle clipped by the view only at its ends (a lintel wider than the view at
+   the band's height) takes those ends from the jambs the laser sees (this package's
+   addition, ``laser_jambs``), then faces the size rule and the laser check.
 5. Pose at the rectangle centre, oriented along the short axis, pointing in the robot's
    positive x direction (out of the room the robot is driving out of).
 """
@@ -18,7 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -63,6 +68,22 @@ class DoorDetectionOptions:
                                  doc="organized clouds: skip a rectangle that band points "
                                      "from the image border fall into (the lintel runs "
                                      "out of the camera's view, so its centre is wrong)")
+    laser_jambs: bool = param(True, section="",
+                              doc="a rectangle clipped only at its ends (a lintel wider "
+                                  "than the view) takes its clipped ends from the jambs "
+                                  "the laser sees, then faces the size and laser checks")
+    clip_end_margin: float = param(0.25, "m", lo=0.0, hi=2.0, section="",
+                                   doc="clipped only at its ends: every border band point "
+                                       "inside the rectangle lies this close to one of "
+                                       "its ends (an image border crossing the lintel at "
+                                       "35 deg spans d / tan 35 deg = 0.17 m of it)")
+    split_bends: bool = param(True, section="",
+                              doc="a blob too deep for a doorway that bends (two lintels "
+                                  "meeting at a corner) is split into one rectangle per "
+                                  "wall direction")
+    jamb_points: int = param(3, "points", lo=1, section="",
+                             doc="laser points of the wall needed within 0.1 m beyond a "
+                                 "jamb")
 
     def __post_init__(self) -> None:
         if self.band_low >= self.band_high:
@@ -104,7 +125,7 @@ class Candidate:
 @dataclasses.dataclass
 class DoorDetectionResult:
     doorways: List[Doorway]
-    candidates: int                      # rectangles found in the filtered image
+    candidates: int                      # rectangles checked (a split blob's arms for it)
     rejected_size: int
     rejected_laser: int
     rejected_clipped: int
@@ -179,6 +200,45 @@ def rectangles(image: np.ndarray, options: DoorDetectionOptions) -> List[Rectang
     return out
 
 
+def split_bends(image: np.ndarray, rect: Rectangle, options: DoorDetectionOptions
+                ) -> List[Rectangle]:
+    """The rectangles of a blob that bends (two lintels meeting at a corner: an L whose
+    minimum-area rectangle is too deep for a doorway), one per wall direction: the blob
+    (the filtered image's component under ``rect``'s centre region) opened with a line
+    of ``min_width / 2`` along each side of its minimum-area rectangle keeps the arm
+    along that direction; the corner both arms keep goes to neither. Empty when the
+    blob has no two such arms."""
+    e, res = options.half_extent, options.resolution
+    n, labels = cv2.connectedComponents(image, connectivity=8)
+    if n <= 1:
+        return []
+    # the component whose pixels the rectangle's centre region covers most
+    c = ((rect.center + e) / res - 0.5)
+    half = int(max(rect.width, rect.depth) / res / 2.0) + 1
+    r0, r1 = max(0, int(c[1]) - half), min(image.shape[0], int(c[1]) + half + 1)
+    c0, c1 = max(0, int(c[0]) - half), min(image.shape[1], int(c[0]) + half + 1)
+    sub = labels[r0:r1, c0:c1]
+    ids = np.bincount(sub[sub > 0].ravel(), minlength=n)
+    if ids.max() == 0:
+        return []
+    blob = (labels == int(ids.argmax())).astype(np.uint8) * 255
+    length = max(3, int(round(options.min_width / 2.0 / res)))
+    arms = []
+    for axis in (rect.axis, rect.normal):
+        kernel = np.zeros((2 * length + 1, 2 * length + 1), np.uint8)
+        a = np.round(axis * length).astype(int)
+        cv2.line(kernel, (length - a[0], length - a[1]), (length + a[0], length + a[1]), 1)
+        arms.append(cv2.morphologyEx(blob, cv2.MORPH_OPEN, kernel))
+    both = cv2.bitwise_and(arms[0], arms[1])
+    out: List[Rectangle] = []
+    for arm in arms:
+        only = cv2.subtract(arm, both)
+        if not only.any():
+            return []
+        out += rectangles(only, options)
+    return out
+
+
 def size_ok(rect: Rectangle, options: DoorDetectionOptions) -> bool:
     """Section 6.3 size rule: ruled out if d < 0.05 m or d > 0.5 m or w < 0.6 m."""
     return not (rect.depth < options.min_depth or rect.depth > options.max_depth
@@ -220,14 +280,73 @@ def border_band_points(cloud_robot: np.ndarray, options: DoorDetectionOptions
 def clipped(rect: Rectangle, border_xy: np.ndarray, options: DoorDetectionOptions) -> bool:
     """True when band points from the image border lie inside the rectangle: the lintel
     continues beyond the camera's view, so its size and centre are not measured."""
+    return len(_border_in(rect, border_xy, options)) > 0
+
+
+def _border_in(rect: Rectangle, border_xy: np.ndarray, options: DoorDetectionOptions
+               ) -> np.ndarray:
+    """u (along the rectangle's axis, from its centre) of the border band points inside
+    it: within its length (the rectangle spans its end pixels whole, so a point anywhere
+    in an end pixel counts; half a pixel in from the ends, as it was, missed the border
+    points in the outer half of the end pixel and let a clipped lintel through as a
+    doorway) and a pixel beyond its faces."""
     if len(border_xy) == 0:
-        return False
+        return np.zeros(0)
     d = border_xy - rect.center
-    u = np.abs(d @ rect.axis)
+    u = d @ rect.axis
     v = np.abs(d @ rect.normal)
     res = options.resolution
-    return bool(((u < rect.width / 2.0 - res / 2.0)
-                 & (v < rect.depth / 2.0 + res)).any())
+    inside = (np.abs(u) < rect.width / 2.0) & (v < rect.depth / 2.0 + res)
+    return u[inside]
+
+
+def clipped_ends(rect: Rectangle, border_xy: np.ndarray, options: DoorDetectionOptions
+                 ) -> Optional[Tuple[bool, bool]]:
+    """Which ends (-u, +u) of a clipped rectangle run out of the view, when the view
+    cuts it only there (every border band point inside it within ``clip_end_margin`` of
+    an end); None when the border runs along it (its depth is not measured either)."""
+    u = _border_in(rect, border_xy, options)
+    if len(u) == 0:
+        return (False, False)
+    reach = rect.width / 2.0 - options.clip_end_margin
+    if np.any(np.abs(u) < reach) or reach <= 0.0:
+        return None
+    return bool((u < 0).any()), bool((u > 0).any())
+
+
+def jambs_from_laser(rect: Rectangle, ends: Tuple[bool, bool], laser_xy: np.ndarray,
+                     options: DoorDetectionOptions) -> Optional[Rectangle]:
+    """The rectangle with each clipped end (``ends``: -u, +u) moved to the jamb the laser
+    sees: the nearest wall point (within the lintel's depth + ``green_tolerance`` of its
+    centre line) beyond the visible lintel on that side, with ``jamb_points`` wall points
+    within 0.1 m beyond it; None when a clipped end has no such jamb. An end the image
+    saw whole moves to a jamb found within 0.1 m beyond it (the image's ends lie up to a
+    camera pixel and the morphology inside the lintel), else stays."""
+    p = np.asarray(laser_xy, dtype=np.float64).reshape(-1, 2)
+    p = p[np.isfinite(p).all(axis=1)]
+    d = p - rect.center
+    u = d @ rect.axis
+    v = np.abs(d @ rect.normal)
+    wall = np.sort(u[v <= rect.depth / 2.0 + options.green_tolerance])
+    half = rect.width / 2.0
+    lo, hi = -half, half
+    for side, is_clipped in ((-1.0, ends[0]), (1.0, ends[1])):
+        # beyond the visible part on this side (a point inside it is in the passage:
+        # the red area rules on that)
+        beyond = np.sort(side * wall[side * wall >= half - options.resolution])
+        if len(beyond) < options.jamb_points or \
+                beyond[options.jamb_points - 1] > beyond[0] + 0.1:
+            if is_clipped:
+                return None
+            continue
+        if not is_clipped and beyond[0] > half + 0.1:
+            continue
+        if side < 0:
+            lo = -beyond[0]
+        else:
+            hi = beyond[0]
+    center = rect.center + rect.axis * (lo + hi) / 2.0
+    return Rectangle(center, hi - lo, rect.depth, rect.axis, rect.normal)
 
 
 def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
@@ -241,13 +360,29 @@ def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
         else np.zeros((0, 2))
     doorways: List[Doorway] = []
     checked: List[Candidate] = []
-    for rect in rects:
+    queue = [(r, True) for r in rects]
+    while queue:
+        rect, may_split = queue.pop(0)
         if not size_ok(rect, options):
+            arms = split_bends(image, rect, options) \
+                if options.split_bends and may_split and rect.depth > options.max_depth \
+                else []
+            if arms:   # each arm faces every check on its own (and is not split again)
+                queue = [(a, False) for a in arms] + queue
+                continue
             checked.append(Candidate(rect, "size"))
             continue
         if clipped(rect, border, options):
-            checked.append(Candidate(rect, "clipped"))
-            continue
+            ends = clipped_ends(rect, border, options) if options.laser_jambs else None
+            whole = jambs_from_laser(rect, ends, laser_xy_robot, options) \
+                if ends is not None else None
+            if whole is None:
+                checked.append(Candidate(rect, "clipped"))
+                continue
+            rect = whole
+            if not size_ok(rect, options):
+                checked.append(Candidate(rect, "size"))
+                continue
         red, green = laser_counts(rect, laser_xy_robot, options)
         if red >= options.max_red_points or green <= options.min_green_points:
             checked.append(Candidate(rect, "laser", red, green))
@@ -257,5 +392,5 @@ def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
                                 math.atan2(rect.normal[1], rect.normal[0]),
                                 rect.width, rect.depth, red, green))
     count = {v: sum(c.verdict == v for c in checked) for v in ("size", "laser", "clipped")}
-    return DoorDetectionResult(doorways, len(rects), count["size"], count["laser"],
+    return DoorDetectionResult(doorways, len(checked), count["size"], count["laser"],
                                count["clipped"], band, image, checked)

@@ -69,10 +69,20 @@ def world_dict(name: str, layout: Layout, furn: Furnishing, opts: ImportOptions,
         "wall_height": opts.wall_height, "wall_thickness": opts.wall_thickness,
         "lintel_height": opts.lintel_height,
         "rooms": rooms,
-        "doorways": [{"name": d.name, "rooms": list(d.rooms), "center": _pt(d.center),
-                      "width": _r(d.width)} for d in layout.doorways],
+        "doorways": [_doorway_entry(d, opts) for d in layout.doorways],
         "furniture": furniture, "objects": objects,
     }
+
+
+def _doorway_entry(d, opts: ImportOptions) -> Dict[str, Any]:
+    """A doorway of the world file; one wider than ``max_lintel_width`` has no lintel
+    (lintel_height = wall_height: an open passage, which the doorway detection must not
+    report and the benchmark does not expect)."""
+    e: Dict[str, Any] = {"name": d.name, "rooms": list(d.rooms), "center": _pt(d.center),
+                         "width": _r(d.width)}
+    if d.width > opts.max_lintel_width:
+        e["lintel_height"] = opts.wall_height
+    return e
 
 
 def _likely(coco: str) -> List[str]:

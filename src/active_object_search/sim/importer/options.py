@@ -26,6 +26,13 @@ class ImportOptions:
     lintel_height: float = param(2.0, "m", lo=1.8, hi=2.4, section="")
     max_door_width: float = param(2.4, "m", lo=0.6, hi=3.0, section="",
                                   doc="wider R2V openings (open-plan arches) are clamped")
+    max_lintel_width: float = param(1.9, "m", lo=0.3, hi=3.0, section="",
+                                    doc="a wider opening gets no lintel (lintel_height = "
+                                        "wall_height): a passage inside one room (thesis "
+                                        "5.5.3: a kitchen and a living room often share "
+                                        "one), not a doorway; below the doorway "
+                                        "detection's max_width (2 m) by its measuring "
+                                        "error")
     # --- room reconstruction on the pixel raster
     raster_wall: float = param(0.06, "m", lo=0.01, hi=0.3, section="",
                                doc="thickness the wall and door segments are drawn with "
