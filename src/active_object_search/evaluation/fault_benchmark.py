@@ -146,7 +146,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     help="[s] the mapping node's autosave period in every run")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--time-limit", type=float, default=600.0, help="[s] sim time")
-    ap.add_argument("--wall-limit", type=float, default=420.0, help="[s] wall time a run")
+    ap.add_argument("--wall-limit", type=float, default=600.0, help="[s] wall time a run "
+                    "(the task takes 150-420 s of wall time on a loaded two-core machine)")
     ap.add_argument("--rate-factor", type=float, default=0.0)
     ap.add_argument("--workers", type=int, default=0, help="LocalCluster workers "
                     "(default: one per two cores)")
