@@ -454,8 +454,11 @@ def test_lintel_wider_than_the_frame_in_three_frames(wall_x):
     """A 1.8 m lintel (robot y -0.8 .. 1.0, centre 0.1; wall 0.12 m thick at robot x
     wall_x) seen in three frames of a drive through it, each frame covering robot y
     -0.6 .. 0.6 only: both ends run out of every frame. The jambs come from the laser
-    (the wall faces beyond y -0.8 and 1.0, the jamb faces): the doorway at (wall_x, 0.1),
-    1.8 m wide, in each frame; without laser_jambs every frame is rejected as clipped."""
+    (the wall faces beyond y -0.8 and 1.0, the jamb faces; the beams between the lintel's
+    visible ends and the jambs reach the far walls 2 m off): the doorway at (wall_x, 0.1),
+    1.8 m wide, in each frame; without laser_jambs every frame is rejected as clipped,
+    and so is every frame but the one with the laser under the lintel (wall_x 0, which
+    sees the jamb faces along the wall) when the laser saw nothing through the gap."""
     import dataclasses
     half_t = 0.06
     xs = np.arange(-0.445, 0.45, 0.01)
@@ -470,7 +473,9 @@ def test_lintel_wider_than_the_frame_in_three_frames(wall_x):
     laser = np.concatenate(
         [_line((wall_x + s, -3.0), (wall_x + s, -0.8)) for s in (-half_t, half_t)]
         + [_line((wall_x + s, 1.0), (wall_x + s, 3.0)) for s in (-half_t, half_t)]
-        + [_line((wall_x - half_t, y), (wall_x + half_t, y)) for y in (-0.8, 1.0)])
+        + [_line((wall_x - half_t, y), (wall_x + half_t, y)) for y in (-0.8, 1.0)]
+        # the rooms' far walls 2 m off: what the beams through the doorway reach
+        + [_line((wall_x + s, -6.0), (wall_x + s, 6.0)) for s in (-2.0, 2.0)])
     res = detect_doorways(cloud, laser, OPTS)
     assert len(res.doorways) == 1
     d = res.doorways[0]
@@ -478,6 +483,9 @@ def test_lintel_wider_than_the_frame_in_three_frames(wall_x):
     assert d.width == pytest.approx(1.8, abs=0.04) and abs(d.yaw) < math.radians(2)
     off = detect_doorways(cloud, laser, dataclasses.replace(OPTS, laser_jambs=False))
     assert off.doorways == [] and off.rejected_clipped == 1
+    blind = laser[np.abs(laser[:, 0] - wall_x) < 1.0]      # no far walls
+    unseen = detect_doorways(cloud, blind, OPTS)
+    assert len(unseen.doorways) == (1 if wall_x == 0.0 else 0)
 
 
 def test_l_shaped_lintel_blob_is_split_per_wall_direction():

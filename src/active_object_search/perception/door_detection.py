@@ -341,12 +341,47 @@ def jambs_from_laser(rect: Rectangle, ends: Tuple[bool, bool], laser_xy: np.ndar
             continue
         if not is_clipped and beyond[0] > half + 0.1:
             continue
+        if is_clipped and not _gap_seen(rect, side * half, side * beyond[0], p, options):
+            return None
         if side < 0:
             lo = -beyond[0]
         else:
             hi = beyond[0]
     center = rect.center + rect.axis * (lo + hi) / 2.0
     return Rectangle(center, hi - lo, rect.depth, rect.axis, rect.normal)
+
+
+def _gap_seen(rect: Rectangle, u_end: float, u_jamb: float, laser_xy: np.ndarray,
+              options: DoorDetectionOptions, max_gap_deg: float = 2.0) -> bool:
+    """Whether the laser (at the robot frame's origin) saw through the wall line from the
+    lintel's visible end ``u_end`` to the jamb ``u_jamb``: the beams between those two
+    directions leave no gap over ``max_gap_deg`` and each reaches the wall line (the
+    first wall point beyond a stretch the laser did not see, in its blind sector or
+    behind something, is no jamb). A laser inside the wall's band sees along the line
+    and the jamb face directly: true."""
+    o_v = float(-rect.center @ rect.normal)
+    half_d = rect.depth / 2.0
+    if abs(o_v) <= half_d + options.resolution:
+        return True
+    ends = [rect.center + rect.axis * u for u in (u_end, u_jamb)]
+    a = [math.atan2(q[1], q[0]) for q in ends]
+    span = math.atan2(math.sin(a[1] - a[0]), math.cos(a[1] - a[0]))
+    if abs(span) < 1e-6:
+        return True
+    phi = np.arctan2(laser_xy[:, 1], laser_xy[:, 0])
+    rel = np.arctan2(np.sin(phi - a[0]), np.cos(phi - a[0])) / span   # 0 .. 1 inside
+    inside = (rel >= 0.0) & (rel <= 1.0)
+    t = np.sort(np.concatenate([[0.0, 1.0], rel[inside]]))
+    if np.max(np.diff(t)) * abs(span) > math.radians(max_gap_deg):
+        return False
+    # each of those beams reaches the wall line (less half its depth)
+    dirs = np.column_stack([np.cos(phi[inside]), np.sin(phi[inside])])
+    along = dirs @ rect.normal
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_line = (rect.center @ rect.normal) / along
+    reach = np.hypot(laser_xy[inside, 0], laser_xy[inside, 1])
+    need = t_line - half_d / np.maximum(np.abs(along), 1e-6)
+    return bool(np.all(reach >= need - 0.02))
 
 
 def detect_doorways(cloud_robot: np.ndarray, laser_xy_robot: np.ndarray,
