@@ -524,3 +524,18 @@ def test_l_shaped_lintel_blob_is_split_per_wall_direction():
     assert a.width == pytest.approx(0.74, abs=0.04) and b.width == pytest.approx(0.74, abs=0.04)
     whole = detect_doorways(cloud, laser, dataclasses.replace(OPTS, split_bends=False))
     assert whole.doorways == [] and whole.rejected_size == 1
+
+
+def test_benchmark_detection_options_over_the_config():
+    """--detection NAME=VALUE reaches the detection: with min_width 0.9 the 0.8 m doorway
+    is missed by the size rule (and named so); a name that is no option is refused."""
+    from active_object_search.perception.door_benchmark import main, run_case
+    world = _one_door_world()
+    case = run_case(world, world.start("1"), 0.0, 0.10, seed=0, noise=False, verbose=False,
+                    detection={"min_width": 0.9})
+    assert case.found.tolist() == [False]
+    assert case.reasons[0].startswith("lintel seen but rejected: size ")
+    assert "< min_width 0.90 m" in case.reasons[0]
+    with pytest.raises(SystemExit) as exc:
+        main(["--detection", "no_such_option=1"])
+    assert exc.value.code == 2

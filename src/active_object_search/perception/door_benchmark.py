@@ -307,7 +307,7 @@ class CaseResult:
 
 def run_case(world, start_pose, angle_deg: float, tolerance: float, seed: int,
              noise: bool, verbose: bool, clearance: float = 0.35,
-             approach: float = 0.8) -> CaseResult:
+             approach: float = 0.8, detection: Optional[dict] = None) -> CaseResult:
     """One drive of the planned route (:func:`plan_route`) at ``angle_deg``: a fresh
     simulator, each waypoint reached by pure pursuit along a path planned from where the
     robot is (sim_drive's planner and drive); after a contact (backed off) or when the
@@ -318,7 +318,7 @@ def run_case(world, start_pose, angle_deg: float, tolerance: float, seed: int,
     sim = Simulator(world, simulator_options(seed, noise), start_pose)
     sim.enabled.update({"main": False, "scan": True, "door": True})
     cfg = config_path("perception.yaml")
-    door_opts = options_from(DoorDetectionOptions, cfg, "door_detection", {})
+    door_opts = options_from(DoorDetectionOptions, cfg, "door_detection", detection or {})
     gate = MotionGate(options_from(MotionGateOptions, cfg, "door_gate", {}))
     body, origin = sim.ground_truth_map("footprint")
     space = FreeSpace(body, origin, sim.options.map_resolution, clearance,
@@ -388,7 +388,7 @@ class WorldResult:
 
 def run_world(world, start: Optional[str], tolerance: float, seed: int, noise: bool,
               verbose: bool, angles: Sequence[float] = (0.0, 35.0),
-              stream=None) -> WorldResult:
+              stream=None, detection: Optional[dict] = None) -> WorldResult:
     """Every case of ``angles`` on one loaded world; prints each case's lines."""
     stream = stream if stream is not None else sys.stdout
     start_pose = world.start(start) if start else next(iter(world.start_poses.values()))
@@ -398,7 +398,8 @@ def run_world(world, start: Optional[str], tolerance: float, seed: int, noise: b
     false = 0
     max_err = max_yaw = drift = 0.0
     for angle in angles:
-        case = run_case(world, start_pose, angle, tolerance, seed, noise, verbose)
+        case = run_case(world, start_pose, angle, tolerance, seed, noise, verbose,
+                        detection=detection)
         print("--- crossing %g deg off the doorway normals" % angle, file=stream)
         for line in case.lines:
             print(line, file=stream)
@@ -415,12 +416,14 @@ def run_world(world, start: Optional[str], tolerance: float, seed: int, noise: b
 
 
 def run(world_name: str, start: Optional[str], tolerance: float, seed: int,
-        noise: bool, verbose: bool, angles: Sequence[float] = (0.0, 35.0)) -> int:
+        noise: bool, verbose: bool, angles: Sequence[float] = (0.0, 35.0),
+        detection: Optional[dict] = None) -> int:
     world, why = _load(world_name, start)
     if world is None:
         print("door_benchmark: %s" % why, file=sys.stderr)
         return 1
-    r = run_world(world, start, tolerance, seed, noise, verbose, angles)
+    r = run_world(world, start, tolerance, seed, noise, verbose, angles,
+                  detection=detection)
     print("max_yaw_error_deg=%.1f" % math.degrees(r.max_yaw))
     print("doorways_found=%d/%d false_doorways=%d max_error_m=%.3f %s odom_drift_m=%.3f"
           % (r.found, r.doorways, r.false, r.max_err, " ".join(r.per_angle), r.drift))
@@ -462,14 +465,15 @@ def _home_job(job):
     """One world of --homes (in a worker process with --jobs): (name, result or None,
     why, printed lines)."""
     import io
-    path, start, tolerance, seed, noise, angles = job
+    path, start, tolerance, seed, noise, angles, detection = job
     name = os.path.splitext(os.path.basename(path))[0]
     world, why = _load(path, start)
     if world is None:
         return name, None, why, ""
     out = io.StringIO()
     try:
-        r = run_world(world, start, tolerance, seed, noise, False, angles, stream=out)
+        r = run_world(world, start, tolerance, seed, noise, False, angles, stream=out,
+                      detection=detection)
     except (ValueError, RuntimeError) as err:   # one bad home is reported, not fatal
         return name, None, "%s: %s" % (type(err).__name__, str(err).splitlines()[0]), ""
     return name, r, None, out.getvalue()
@@ -477,7 +481,7 @@ def _home_job(job):
 
 def run_homes(folder: str, limit: Optional[int], start: Optional[str], tolerance: float,
               seed: int, noise: bool, angles: Sequence[float], jobs: int = 1,
-              quiet: bool = False) -> int:
+              quiet: bool = False, detection: Optional[dict] = None) -> int:
     """``--homes``: every world file of ``folder`` (navigation.benchmark.world_files, as
     nav_benchmark --homes), one line per world (its missed doorways and why below it
     unless ``quiet``), then one summary line. The benchmark is ROS-free, so each world
@@ -489,7 +493,7 @@ def run_homes(folder: str, limit: Optional[int], start: Optional[str], tolerance
         print("door_benchmark: %s" % err, file=sys.stderr)
         return 1
     t0 = time.time()
-    jobs_in = [(f, start, tolerance, seed, noise, tuple(angles)) for f in files]
+    jobs_in = [(f, start, tolerance, seed, noise, tuple(angles), detection) for f in files]
     if jobs > 1:
         import multiprocessing
         with multiprocessing.get_context("spawn").Pool(jobs) as pool:
@@ -551,8 +555,28 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                         help="noise-free sensors and odometry")
     parser.add_argument("--angles", default="0,35",
                         help="comma-separated crossing angles off the doorway normals [deg]")
+    parser.add_argument("--detection", action="append", default=[], metavar="NAME=VALUE",
+                        help="a door_detection option over config/perception.yaml's "
+                             "(e.g. laser_jambs=true); repeatable")
     parser.add_argument("--verbose", action="store_true")
     args = parser.parse_args(argv)
+    detection = {}
+    names = {f.name for f in dataclasses.fields(DoorDetectionOptions)}
+    for item in args.detection:
+        key, sep, value = item.partition("=")
+        if not sep or key not in names:
+            parser.error("--detection %s: expected NAME=VALUE with NAME an option of "
+                         "door_detection (%s)" % (item, ", ".join(sorted(names))))
+        import yaml
+        try:
+            detection[key] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            parser.error("--detection %s: the value is not a YAML scalar" % item)
+    try:
+        options_from(DoorDetectionOptions, config_path("perception.yaml"), "door_detection",
+                     detection)
+    except (TypeError, ValueError) as err:
+        parser.error("--detection: %s" % err)
     try:
         angles = [float(a) for a in args.angles.split(",")]
     except ValueError:
@@ -567,9 +591,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         parser.error("--limit, --jobs and --quiet need --homes")
     if args.homes:
         return run_homes(args.homes, args.limit, args.start, args.tolerance, args.seed,
-                         not args.no_noise, angles, args.jobs, args.quiet)
+                         not args.no_noise, angles, args.jobs, args.quiet, detection)
     return run(args.world, args.start, args.tolerance, args.seed, not args.no_noise,
-               args.verbose, angles)
+               args.verbose, angles, detection)
 
 
 if __name__ == "__main__":
