@@ -57,6 +57,12 @@ MatchScore ScanMatcher::evaluateImpl(const TiledGrid& grid, const Pose2& pose,
   const double thr = options_.fullness_threshold;
   const int k = options_.kernel_size;
   const double res = grid.resolution();
+  const bool any_hit = options_.match_any_hit;
+  const bool free_test = options_.free_cell_test;
+  // An obstacle cell for matching (hits > 0 implies visits > 0).
+  auto obstacle = [&](const Cell* c) {
+    return c != nullptr && c->hits > 0 && (any_hit || c->hits > thr * c->visits);
+  };
   MatchScore out;
   for (const PreparedScan::Beam& b : scan.beams) {
     if (!b.match) continue;
@@ -72,11 +78,15 @@ MatchScore ScanMatcher::evaluateImpl(const TiledGrid& grid, const Pose2& pose,
       for (int xx = -k; xx <= k; ++xx) {
         const int cx = ih.x + xx, cy = ih.y + yy;
         const Cell* cell = grid.cell(cx, cy);
-        // occupancy > thr, written without a division (visits > 0 follows from hits > 0)
-        if (cell == nullptr || !(cell->hits > thr * cell->visits) || cell->hits == 0) continue;
-        const Cell* fcell = grid.cell(cx + dfx, cy + dfy);
-        if (fcell != nullptr && fcell->visits > 0 && !(fcell->hits < thr * fcell->visits))
-          continue;
+        // occupancy > thr, written without a division
+        if (!obstacle(cell)) continue;
+        if (free_test) {
+          const Cell* fcell = grid.cell(cx + dfx, cy + dfy);
+          // free or unknown: occupancy < thr (hits-only maps: never hit)
+          if (fcell != nullptr && fcell->hits > 0 &&
+              (any_hit || !(fcell->hits < thr * fcell->visits)))
+            continue;
+        }
         const double mx = (cx + 0.5) * res + cell->sum_dx / cell->hits;
         const double my = (cy + 0.5) * res + cell->sum_dy / cell->hits;
         const double d2 = (hx - mx) * (hx - mx) + (hy - my) * (hy - my);

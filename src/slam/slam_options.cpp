@@ -13,6 +13,7 @@ struct Field {
   bool integer;
   double* (*get)(SlamOptions*);
   int* (*get_int)(SlamOptions*);
+  bool* (*get_bool)(SlamOptions*) = nullptr;  ///< a 0/1 switch
 };
 
 const std::vector<Field>& fields() {
@@ -38,6 +39,8 @@ const std::vector<Field>& fields() {
       {"temporalUpdate", false, [](SlamOptions* o) { return &o->temporal_update; }, nullptr},
       {"resampleThreshold", false, [](SlamOptions* o) { return &o->resample_threshold; }, nullptr},
       {"minimumScore", false, [](SlamOptions* o) { return &o->minimum_score; }, nullptr},
+      {"matchAnyHit", true, nullptr, nullptr, [](SlamOptions* o) { return &o->matcher.match_any_hit; }},
+      {"freeCellTest", true, nullptr, nullptr, [](SlamOptions* o) { return &o->matcher.free_cell_test; }},
   };
   return f;
 }
@@ -71,7 +74,13 @@ void setSlamOption(SlamOptions* options, const std::string& name, double value) 
     if (value < static_cast<double>(std::numeric_limits<int>::min()) ||
         value > static_cast<double>(std::numeric_limits<int>::max()))
       throw std::invalid_argument("SLAM option '" + name + "' is out of the integer range");
-    *f.get_int(options) = static_cast<int>(value);
+    if (f.get_bool != nullptr) {
+      if (value != 0.0 && value != 1.0)
+        throw std::invalid_argument("SLAM option '" + name + "' must be 0 or 1");
+      *f.get_bool(options) = value != 0.0;
+    } else {
+      *f.get_int(options) = static_cast<int>(value);
+    }
   } else {
     *f.get(options) = value;
   }
@@ -80,6 +89,7 @@ void setSlamOption(SlamOptions* options, const std::string& name, double value) 
 double getSlamOption(const SlamOptions& options, const std::string& name) {
   const Field& f = find(name);
   SlamOptions copy = options;
+  if (f.get_bool != nullptr) return *f.get_bool(&copy) ? 1.0 : 0.0;
   return f.integer ? static_cast<double>(*f.get_int(&copy)) : *f.get(&copy);
 }
 

@@ -31,6 +31,18 @@ struct ScanMatcherOptions {
   double max_range = 80.0;    ///< readings above are no reading [m] (maxRange)
   double max_urange = 80.0;   ///< usable range: longer readings only clear space (maxUrange)
   double fullness_threshold = 0.1;  ///< a cell with occupancy above this is an obstacle
+  /// Which cells the score and likelihood may match an endpoint to. true (GMapping's
+  /// behaviour, the default: slam_gmapping builds its particle maps with generateMap off, so
+  /// they hold the beam endpoints only and every cell ever hit has occupancy 1): any cell
+  /// with a hit. false (this package before issue 19): cells with occupancy hits / visits
+  /// above fullness_threshold, visits counted along the beams as registerScan does.
+  bool match_any_hit = true;
+  /// The free-cell test: an obstacle cell counts only when the cell free_cell_ratio cells
+  /// back along the beam is free or unknown. GMapping writes this test but it never acts
+  /// (it turns the back offset into a map index with world2map, which adds the map centre's
+  /// index, so the tested cell lies about half a map away, unknown, always "free"), so the
+  /// default is off, as GMapping behaves; true: the test as this package did before issue 19.
+  bool free_cell_test = false;
   double free_cell_ratio = 1.41421356237;  ///< free test this many cells before the endpoint
   double null_likelihood = -0.5;           ///< log-likelihood (x 1/lsigma) of a beam without match
   Pose2 laser_pose;           ///< laser mount in the robot (base) frame
@@ -69,7 +81,7 @@ class ScanMatcher {
   PreparedScan prepare(const RangeScan& scan, double resolution) const;
 
   /// Scan-to-map fit of the robot pose: for each beam, the nearest obstacle cell mean in the
-  /// kernel window whose cell before it (along the beam) is free.
+  /// kernel window (with free_cell_test: whose cell before it along the beam is free).
   MatchScore evaluate(const TiledGrid& grid, const Pose2& pose, const PreparedScan& scan) const;
 
   /// Hill climbing from `initial` over +-x, +-y, +-theta, halving the steps `iterations`

@@ -11,7 +11,8 @@ namespace slam {
 
 /// The numeric filter parameters, by slam_gmapping name: particles delta maxRange maxUrange
 /// sigma kernelSize lstep astep iterations lsigma ogain lskip srr srt str stt linearUpdate
-/// angularUpdate temporalUpdate resampleThreshold minimumScore.
+/// angularUpdate temporalUpdate resampleThreshold minimumScore, and this package's matcher
+/// switches matchAnyHit freeCellTest (0 or 1; see ScanMatcherOptions).
 const std::vector<std::string>& slamOptionNames();
 
 /// Sets the named option; throws std::invalid_argument for an unknown name (the message

@@ -186,6 +186,15 @@ TEST(SlamOptions, SlamGmappingNamesAndErrors) {
   EXPECT_THROW(setSlamOption(&o, "lskip", -3e9), std::invalid_argument);
   EXPECT_EQ(o.particles, 30);
   EXPECT_THROW(setSlamOption(&o, "no_such", 1.0), std::invalid_argument);
+  // The two matcher switches (this package's names) take 0 or 1 only.
+  setSlamOption(&o, "freeCellTest", 0);
+  setSlamOption(&o, "matchAnyHit", 1);
+  EXPECT_FALSE(o.matcher.free_cell_test);
+  EXPECT_TRUE(o.matcher.match_any_hit);
+  EXPECT_EQ(getSlamOption(o, "freeCellTest"), 0.0);
+  EXPECT_EQ(getSlamOption(o, "matchAnyHit"), 1.0);
+  EXPECT_THROW(setSlamOption(&o, "matchAnyHit", 2), std::invalid_argument);
+  EXPECT_THROW(setSlamOption(&o, "freeCellTest", 0.5), std::invalid_argument);
   SlamOptions bad;
   bad.particles = 0;
   EXPECT_THROW(RbpfSlam{bad}, std::invalid_argument);

@@ -79,7 +79,12 @@ TEST(ScanMatcher, ScoreAndLikelihoodOfAKnownEndpointDistance) {
 }
 
 TEST(ScanMatcher, ObstacleCellCountsOnlyWhenTheCellBeforeItAlongTheBeamIsFree) {
-  ScanMatcher m(ScanMatcherOptions{});  // kernelSize 1, sigma 0.05, lsigma 0.075
+  // The free-cell test and the occupancy rule as this package had them before issue 19
+  // (GMapping's defaults now: WithoutTheFreeCellTestAWallSeenFromBehindMatches).
+  ScanMatcherOptions o;  // kernelSize 1, sigma 0.05, lsigma 0.075
+  o.free_cell_test = true;
+  o.match_any_hit = false;
+  ScanMatcher m(o);
   TiledGrid g(0.05);
   // Two beams from (0.025, 0.025) along +x: 1.0 m ends at the centre of cell 20 (x 1.025),
   // 1.05 m at the centre of cell 21 (x 1.075). Cell 20: 1 hit / 2 visits, cell 21: 1 / 1,
@@ -136,4 +141,52 @@ TEST(ScanMatcher, LskipUsesEveryOtherBeam) {
   const PreparedScan p = m.prepare(s, 0.05);
   EXPECT_EQ(p.beams.size(), 10u);  // all still map
   EXPECT_EQ(p.matchable, 5u);
+}
+
+TEST(ScanMatcher, GMappingMatchesAnyCellEverHit) {
+  // slam_gmapping's particle maps hold endpoints only (generateMap off), so a cell hit once
+  // is an obstacle however many beams crossed it later. Cell 20: one beam of 1.0 m ends there
+  // (1 hit), then 19 beams of 2.0 m cross it: occupancy 1/20 = 0.05, below fullnessThreshold.
+  ScanMatcherOptions o;
+  o.match_any_hit = false;  // first the occupancy rule
+  TiledGrid g(0.05);
+  ScanMatcher m(o);
+  m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  for (int i = 0; i < 19; ++i) m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(2.0), 0.05));
+  ASSERT_EQ(g.cell(20, 0)->hits, 1);
+  ASSERT_EQ(g.cell(20, 0)->visits, 20);
+  // A 1.0 m beam from 1 cm further +y: its endpoint lies 0.01 m from cell 20's mean. The
+  // window (cells 19..21 x -1..1) holds no other hit cell (cell 40 is far away).
+  const Pose2 probe{0.025, 0.035, 0.0};
+  const MatchScore by_occupancy = m.evaluate(g, probe, m.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(by_occupancy.matched, 0);
+  EXPECT_NEAR(by_occupancy.log_likelihood, -0.5 / 0.075, 1e-9);
+  o.match_any_hit = true;  // GMapping's (the default)
+  EXPECT_TRUE(ScanMatcherOptions{}.match_any_hit);
+  const ScanMatcher gm(o);
+  const MatchScore any_hit = gm.evaluate(g, probe, gm.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(any_hit.matched, 1);
+  EXPECT_NEAR(any_hit.score, std::exp(-0.0001 / 0.05), 1e-6);
+  EXPECT_NEAR(any_hit.log_likelihood, -0.0001 / 0.075, 1e-6);
+}
+
+TEST(ScanMatcher, WithoutTheFreeCellTestAWallSeenFromBehindMatches) {
+  // The map of ObstacleCellCountsOnlyWhenTheCellBeforeItAlongTheBeamIsFree: cells 20 and 21
+  // occupied. GMapping's free-cell test never acts, so from the far side the endpoint on
+  // cell 20's mean matches it (d = 0, score 1) although the cell behind it (21) is occupied.
+  ScanMatcherOptions o;  // GMapping's: no free-cell test, any hit cell matches
+  EXPECT_FALSE(o.free_cell_test);
+  ScanMatcher m(o);
+  TiledGrid g(0.05);
+  m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  m.registerScan(&g, {0.025, 0.025, 0.0}, m.prepare(oneBeam(1.05), 0.05));
+  const MatchScore far = m.evaluate(g, {2.025, 0.025, M_PI}, m.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(far.matched, 1);
+  EXPECT_NEAR(far.score, 1.0, 1e-6);
+  EXPECT_NEAR(far.log_likelihood, 0.0, 1e-6);
+  // Two cells behind the wall (endpoint in cell 22, 0.05 m beyond cell 21's mean): cell 21
+  // now matches, score exp(-0.0025 / 0.05); with the test it did not match at all.
+  const MatchScore behind = m.evaluate(g, {0.125, 0.025, 0.0}, m.prepare(oneBeam(1.0), 0.05));
+  EXPECT_EQ(behind.matched, 1);
+  EXPECT_NEAR(behind.score, std::exp(-0.0025 / 0.05), 1e-6);
 }
