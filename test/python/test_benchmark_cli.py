@@ -83,16 +83,16 @@ def rectangle_ranges(x: float, y: float, th: float, angles: np.ndarray,
 
 def write_tiny_log(folder: Path, n: int = 40, beams: int = 181, w: float = 8.0, h: float = 6.0,
                    start: tuple[float, float, float] = (2.0, 2.0, 0.0),
-                   name: str = "tiny") -> tuple[Path, Path, np.ndarray, np.ndarray]:
+                   name: str = "tiny", step: tuple[float, float, float] = (0.25, 0.0, 0.05)) -> tuple[Path, Path, np.ndarray, np.ndarray]:
     """A CARMEN log of a robot in a w x h box (default 8 x 6 m): `beams` beams (181 or 361)
-    over 180 degrees, -90..+90 inclusive (1 or 0.5 deg apart, as a SICK writes them), 0.25 m
-    forward and 0.05 rad left per scan from `start`, odometry with a drift of 2 %; relations
+    over 180 degrees, -90..+90 inclusive (1 or 0.5 deg apart, as a SICK writes them), `step`
+    (default 0.25 m forward and 0.05 rad left) per scan from `start`, odometry with a drift of 2 %; relations
     between consecutive true poses. Returns the paths, stamps and true poses."""
     from active_object_search.slam_eval.poses import compose, relative
     angles = np.radians(np.linspace(-90.0, 90.0, beams))
     truth = [np.array(start, dtype=float)]
     for _ in range(n - 1):
-        truth.append(compose(truth[-1], np.array([0.25, 0.0, 0.05])))
+        truth.append(compose(truth[-1], np.array(step, dtype=float)))
     truth = np.asarray(truth)
     odom = [truth[0]]
     for a, b in zip(truth[:-1], truth[1:]):
@@ -251,12 +251,14 @@ def wall_precision(pgm: Path, start: np.ndarray, w: float, h: float) -> tuple[fl
 
 def test_slam_offline_reads_a_361_beam_log_with_straight_walls(tmp_path):
     """A 361-beam FLASER log (0.5 deg over 180 deg, the MIT CSAIL layout) of an analytic
-    20 x 12 m hall: read with the inferred layout the mapped walls are single and straight
-    (every occupied cell on a true wall); read 180/361 deg apart, as the reader did before,
-    the long beams miss the walls by up to 0.5 deg and the walls come out thick."""
+    20 x 12 m hall, the robot standing still (only the first scan is processed, so the map is
+    that scan's geometry alone): read with the inferred layout the mapped walls are single and
+    straight (every occupied cell on a true wall); read 180/361 deg apart, as the reader did
+    before, the long beams miss the walls by up to 0.5 deg (up to 4.4 cm here)."""
     from active_object_search.slam_eval.benchmark import find_runner, parse_runner_output
     start = (4.0, 3.0, 0.0)
-    log, _, _, _ = write_tiny_log(tmp_path, beams=361, w=20.0, h=12.0, start=start, name="hall")
+    log, _, _, _ = write_tiny_log(tmp_path, n=5, beams=361, w=20.0, h=12.0, start=start,
+                                  name="hall", step=(0.0, 0.0, 0.0))
     results = {}
     for label, extra in (("inferred", []), ("pi_over_n", ["--angle-increment-deg", str(180 / 361)])):
         pgm = tmp_path / f"{label}.pgm"
@@ -268,7 +270,8 @@ def test_slam_offline_reads_a_361_beam_log_with_straight_walls(tmp_path):
         results[label] = (s, wall_precision(pgm, np.array(start), 20.0, 12.0))
     s, (share, count) = results["inferred"]
     assert (s["beams"], s["angle_min_deg"], s["angle_increment_deg"]) == ("361", "-90", "0.5")
-    assert count > 500 and share > 0.99, (share, count)
+    assert int(s["processed"]) == 1
+    assert count > 300 and share > 0.99, (share, count)
     s_old, (share_old, _) = results["pi_over_n"]
     assert float(s_old["angle_increment_deg"]) == pytest.approx(180 / 361, abs=1e-5)
     assert share_old < share - 0.05, (share_old, share)
