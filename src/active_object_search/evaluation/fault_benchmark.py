@@ -28,7 +28,6 @@ import argparse
 import csv
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -178,16 +177,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                       args.seed, args.time_limit, args.wall_limit, args.rate_factor,
                       args.autosave_period, args.until)
 
-    from distributed import Client, LocalCluster
-    from active_object_search.evaluation.search_benchmark import git_revision, run_jobs
+    from active_object_search.evaluation.search_benchmark import (dask_client, git_revision,
+                                                                  run_jobs)
     revision = git_revision()
-    if args.scheduler:
-        client, cluster = Client(args.scheduler), None
-    else:
-        workers = args.workers or max(1, (os.cpu_count() or 2) // 2)
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
+    client, cluster = dask_client(args.scheduler, args.workers)
     print("fault_benchmark: %d scenarios + baseline x %d runs = %d episodes (setting %s, "
           "until %s, faults from %g s) on %s, revision %s" % (
               len(names), args.runs, len(jobs), args.setting, args.until, args.fault_at,

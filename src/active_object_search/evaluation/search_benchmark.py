@@ -153,6 +153,19 @@ def run_jobs(jobs: Sequence[Dict], client, job_fn: Callable = run_episode_job,
     return rows
 
 
+def dask_client(scheduler: Optional[str], workers: Optional[int]):
+    """(client, cluster): a Client of the Dask scheduler at ``scheduler`` (cluster None),
+    or of a LocalCluster of ``workers`` single-threaded worker processes (default: half
+    the cores, at least one)."""
+    from distributed import Client, LocalCluster
+    if scheduler:
+        return Client(scheduler), None
+    n = workers or max(1, (os.cpu_count() or 2) // 2)
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=None)
+    return Client(cluster), cluster
+
+
 def git_revision() -> str:
     root = Path(__file__).resolve().parents[3]
     try:
@@ -200,14 +213,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                         args.time_limit, args.wall_limit, args.rate_factor)
     revision = git_revision()
 
-    from distributed import Client, LocalCluster
-    if args.scheduler:
-        client, cluster = Client(args.scheduler), None
-    else:
-        workers = args.workers or max(1, (os.cpu_count() or 2) // 2)
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
-        client = Client(cluster)
+    client, cluster = dask_client(args.scheduler, args.workers)
     print("search_benchmark: %d episodes on %s, revision %s" % (
         len(jobs), args.scheduler or "a LocalCluster of %d" % len(cluster.workers),
         revision or "?"), flush=True)
