@@ -25,6 +25,7 @@ from active_object_search.msg import (DoorwayMsg, HighLevelTaskAction, HighLevel
                                       HighLevelTaskResult, RoomMsg, SearchObjectAction,
                                       SearchObjectGoal)
 from active_object_search.srv import TopologicalMap, TopologicalMapResponse
+from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 
 MOVE, PEEK, EXPLORE, SEARCH = 0, 1, 2, 3
 
@@ -46,7 +47,10 @@ class Fakes:
         if mapping:
             rospy.Service("/mapping/topological_map", TopologicalMap, self._map)
         if low_level:
-            self.server = actionlib.SimpleActionServer(
+            # the package's low-level planner serves with the clock-jump-proof server
+            # (test_5a jumps the clock back; a plain server then cancels every later
+            # task on arrival: its stamp lies before the last cancel)
+            self.server = SteadySimpleActionServer(
                 "/high_level_task", HighLevelTaskAction, execute_cb=self._task,
                 auto_start=False)
             self.server.start()
