@@ -70,13 +70,21 @@ long nearestPassable(const PathGrid& g, double x, double y, double max_radius) {
   return best;
 }
 
-std::vector<double> pathLengths(const PathGrid& g, long source) {
+namespace {
+
+// Dijkstra from `source`; with `targets` (a flag per cell, `left` of them set) it stops
+// when the last one is settled.
+std::vector<double> dijkstra(const PathGrid& g, long source, std::vector<std::uint8_t>* targets,
+                             std::size_t left) {
   const std::size_t n = g.passable.size();
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   if (source < 0 || static_cast<std::size_t>(source) >= n) return dist;
   const double straight = g.resolution, diagonal = g.resolution * std::sqrt(2.0);
   using Item = std::pair<double, long>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  std::vector<Item> storage;
+  storage.reserve(1024);
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue(std::greater<Item>(),
+                                                                         std::move(storage));
   dist[static_cast<std::size_t>(source)] = 0.0;
   queue.emplace(0.0, source);
   const int w = g.width, h = g.height;
@@ -84,6 +92,10 @@ std::vector<double> pathLengths(const PathGrid& g, long source) {
     const auto [d, i] = queue.top();
     queue.pop();
     if (d > dist[static_cast<std::size_t>(i)]) continue;
+    if (targets && (*targets)[static_cast<std::size_t>(i)]) {
+      (*targets)[static_cast<std::size_t>(i)] = 0;
+      if (--left == 0) break;
+    }
     const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
@@ -100,6 +112,29 @@ std::vector<double> pathLengths(const PathGrid& g, long source) {
       }
   }
   return dist;
+}
+
+}  // namespace
+
+std::vector<double> pathLengths(const PathGrid& g, long source) {
+  return dijkstra(g, source, nullptr, 0);
+}
+
+std::vector<double> pathLengths(const PathGrid& g, long source, const std::vector<long>& targets) {
+  std::vector<std::uint8_t> flag(g.passable.size(), 0);
+  std::size_t left = 0;
+  for (long t : targets)
+    if (t >= 0 && static_cast<std::size_t>(t) < flag.size() && !flag[static_cast<std::size_t>(t)]) {
+      flag[static_cast<std::size_t>(t)] = 1;
+      ++left;
+    }
+  if (left == 0) {  // nothing asked for: the source alone
+    std::vector<double> dist(g.passable.size(), std::numeric_limits<double>::infinity());
+    if (source >= 0 && static_cast<std::size_t>(source) < dist.size())
+      dist[static_cast<std::size_t>(source)] = 0.0;
+    return dist;
+  }
+  return dijkstra(g, source, &flag, left);
 }
 
 }  // namespace hybrid_map

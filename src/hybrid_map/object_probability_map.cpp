@@ -116,11 +116,14 @@ double fuseObjectProbability(double p_room_type, double p_object_map) {
   return z > 0.0 ? num / z : 0.5;
 }
 
-ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
-                                                 const RoomRegion& region,
-                                                 const RoomObjectMatrix& kb_star, int object,
-                                                 const ObjectProbabilityOptions& options) {
-  const std::string who = "Object-Probability-Map of room " + std::to_string(room.room_id);
+namespace {
+
+std::string mapName(int room_id) {
+  return "Object-Probability-Map of room " + std::to_string(room_id);
+}
+
+void checkObject(const RoomSnapshot& room, int object) {
+  const std::string who = mapName(room.room_id);
   if (object < 0 || object >= kNumObjects)
     throw std::invalid_argument(who + ": object id " + std::to_string(object) +
                                 " outside [0, " + std::to_string(kNumObjects) + ")");
@@ -128,6 +131,14 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
     throw std::invalid_argument(who + ": the snapshot holds the Object-Map of object " +
                                 std::to_string(room.object_id) + ", not " +
                                 std::to_string(object));
+}
+
+}  // namespace
+
+ObjectProbabilityBase computeObjectProbabilityBase(const RoomSnapshot& room,
+                                                   const RoomRegion& region,
+                                                   const ObjectProbabilityOptions& options) {
+  const std::string who = mapName(room.room_id);
   const slam::TernaryMap& nav = room.navigation;
   const std::size_t ncells = nav.data.size();
   if (region.in_room.size() != ncells)
@@ -147,15 +158,13 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
   if (geo.numVoxels() > std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument(who + ": voxel grid too large for 32-bit indexes");
 
-  ObjectProbabilityMap out;
+  ObjectProbabilityBase out;
   out.room_id = room.room_id;
-  out.object_id = object;
   out.geometry = geo;
   const std::size_t nv = geo.numVoxels(), ncol = geo.numColumns();
-  out.data.assign(nv, 0.0f);
   out.update_counts.assign(nv, 0);
-  out.data_2d.assign(ncol, 0.0f);
   out.explored_columns.assign(ncol, 0);
+  out.candidate_start.push_back(0);
 
   // Eq. 5.10 over the room's camera-seen cells.
   std::vector<std::uint8_t> camera_in_room(ncells, 0);
@@ -179,16 +188,6 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
     ground[v.index] = v.ground ? 1 : 0;
     out.update_counts[v.index] = v.updates;
   }
-  std::vector<float> p_obj(nv, static_cast<float>(options.object_prior));
-  for (const ObjectVoxel& v : room.object_map) {
-    if (v.index >= nv)
-      throw std::invalid_argument(who + ": object voxel index " + std::to_string(v.index) +
-                                  " outside the grid of " + std::to_string(nv));
-    if (!(v.p >= 0.0f && v.p <= 1.0f))
-      throw std::invalid_argument(who + ": object voxel " + std::to_string(v.index) +
-                                  " has probability " + std::to_string(v.p));
-    p_obj[v.index] = v.p;
-  }
 
   // 2D layers sampled at the column centres.
   const int sx = static_cast<int>(geo.size_x), sy = static_cast<int>(geo.size_y);
@@ -211,6 +210,7 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
       nav_cell[col] = static_cast<std::int64_t>(c);
       out.explored_columns[col] = 1;
       ++out.num_explored_columns;
+      out.columns.push_back(static_cast<std::uint32_t>(col));
       if (nav.data[c] == 100) ++out.num_occupied_columns;
       if (any_camera && room.camera_seen[c]) {
         cam_col[col] = 1;
@@ -224,59 +224,100 @@ ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
   const std::vector<double> estimated =
       estimateRoomTypes(sx, sy, rt_col, cam_col, out.average_room_type,
                         options.gaussian_sigma / geo.resolution, want);
-
-  // Eq. 5.13 per explored column.
-  std::vector<double> a_col(ncol, 0.0);
-  std::vector<double> p_room(kNumRoomTypes);
-  for (std::size_t col = 0; col < ncol; ++col) {
-    if (!out.explored_columns[col]) continue;
-    const double* pr;
+  // P(R_c) per explored column: the camera's (float, exactly as a double) or the estimate.
+  out.room_types.resize(out.columns.size() * kNumRoomTypes);
+  for (std::size_t k = 0; k < out.columns.size(); ++k) {
+    const std::size_t col = out.columns[k];
+    double* dst = &out.room_types[k * kNumRoomTypes];
     if (cam_col[col]) {
-      for (int r = 0; r < kNumRoomTypes; ++r) p_room[static_cast<std::size_t>(r)] =
-          rt_col[col * kNumRoomTypes + static_cast<std::size_t>(r)];
-      pr = p_room.data();
+      for (int r = 0; r < kNumRoomTypes; ++r)
+        dst[r] = rt_col[col * kNumRoomTypes + static_cast<std::size_t>(r)];
     } else {
-      pr = &estimated[col * kNumRoomTypes];
-    }
-    a_col[col] = roomTypeObjectProbability(pr, kb_star, object);
-  }
-  // Candidate voxels (post-processing of 5.5.5), layer by layer for memory locality: the
-  // 3D map's band below robot_height (above it points only clear, nothing is ever
-  // occupied), never over a free navigation cell ("if there would be an object, the
-  // robot would not be able to drive there"), not known free, not ground.
-  std::vector<int> candidates(ncol, 0);
-  for (std::uint32_t z = 0; z < geo.size_z; ++z) {
-    const double zc = geo.origin_z + (z + 0.5) * geo.resolution;
-    if (zc >= options.robot_height) break;
-    for (std::size_t col = 0; col < ncol; ++col) {
-      if (!out.explored_columns[col]) continue;
-      const std::size_t i = col + ncol * z;
-      const bool known = p_occ[i] >= 0.0f;
-      const bool is_free = known && p_occ[i] < options.occupancy_threshold;
-      const bool drivable = nav.data[static_cast<std::size_t>(nav_cell[col])] == 0;
-      if ((known && ground[i]) || is_free || drivable) continue;
-      out.data[i] = -1.0f;  // mark as candidate
-      ++candidates[col];
+      std::copy_n(&estimated[col * kNumRoomTypes], kNumRoomTypes, dst);
     }
   }
-  // a_c spread over the candidates, fused with the Object-Map (Eq. 5.14), floored.
-  std::vector<double> a_v(ncol, 0.0), log_none(ncol, 0.0);
-  for (std::size_t col = 0; col < ncol; ++col)
-    if (candidates[col] > 0) a_v[col] = 1.0 - std::pow(1.0 - a_col[col], 1.0 / candidates[col]);
-  for (std::uint32_t z = 0; z < geo.size_z; ++z)
-    for (std::size_t col = 0; col < ncol; ++col) {
-      const std::size_t i = col + ncol * z;
-      if (out.data[i] != -1.0f) continue;
-      const double occ = p_occ[i] >= 0.0f ? p_occ[i] : options.unknown_occupancy;
-      const double b = unconditionalObjectProbability(p_obj[i], occ);  // Eq. 5.6
-      const double p = std::max(fuseObjectProbability(a_v[col], b),    // Eq. 5.14
-                                options.min_probability_factor * a_v[col]);
-      out.data[i] = static_cast<float>(p);
-      log_none[col] += std::log1p(-std::min(p, 1.0 - 1e-12));
-    }
-  for (std::size_t col = 0; col < ncol; ++col)
-    if (candidates[col] > 0) out.data_2d[col] = static_cast<float>(-std::expm1(log_none[col]));
+  // Candidate voxels (post-processing of 5.5.5) per explored column, bottom up: the 3D
+  // map's band below robot_height (above it points only clear, nothing is ever occupied),
+  // never over a free navigation cell ("if there would be an object, the robot would not
+  // be able to drive there"), not known free, not ground.
+  std::uint32_t nz = 0;
+  while (nz < geo.size_z && geo.origin_z + (nz + 0.5) * geo.resolution < options.robot_height) ++nz;
+  for (const std::uint32_t col : out.columns) {
+    const bool drivable = nav.data[static_cast<std::size_t>(nav_cell[col])] == 0;
+    if (!drivable)
+      for (std::uint32_t z = 0; z < nz; ++z) {
+        const std::size_t i = col + ncol * z;
+        const bool known = p_occ[i] >= 0.0f;
+        const bool is_free = known && p_occ[i] < options.occupancy_threshold;
+        if ((known && ground[i]) || is_free) continue;
+        out.candidates.push_back(static_cast<std::uint32_t>(i));
+        out.candidate_occupancy.push_back(p_occ[i]);
+      }
+    out.candidate_start.push_back(static_cast<std::uint32_t>(out.candidates.size()));
+  }
   return out;
+}
+
+ObjectProbabilityMap objectProbabilityMapFromBase(const ObjectProbabilityBase& base,
+                                                  const RoomSnapshot& room,
+                                                  const RoomObjectMatrix& kb_star, int object,
+                                                  const ObjectProbabilityOptions& options) {
+  checkObject(room, object);
+  const std::string who = mapName(room.room_id);
+  ObjectProbabilityMap out;
+  out.room_id = base.room_id;
+  out.object_id = object;
+  out.geometry = base.geometry;
+  const std::size_t nv = base.geometry.numVoxels(), ncol = base.geometry.numColumns();
+  out.data.assign(nv, 0.0f);
+  out.update_counts = base.update_counts;
+  out.data_2d.assign(ncol, 0.0f);
+  out.explored_columns = base.explored_columns;
+  out.num_explored_columns = base.num_explored_columns;
+  out.num_occupied_columns = base.num_occupied_columns;
+  out.average_room_type = base.average_room_type;
+  out.camera_cells = base.camera_cells;
+  if (nv == 0) return out;
+  std::vector<float> p_obj(nv, static_cast<float>(options.object_prior));
+  for (const ObjectVoxel& v : room.object_map) {
+    if (v.index >= nv)
+      throw std::invalid_argument(who + ": object voxel index " + std::to_string(v.index) +
+                                  " outside the grid of " + std::to_string(nv));
+    if (!(v.p >= 0.0f && v.p <= 1.0f))
+      throw std::invalid_argument(who + ": object voxel " + std::to_string(v.index) +
+                                  " has probability " + std::to_string(v.p));
+    p_obj[v.index] = v.p;
+  }
+  for (std::size_t k = 0; k < base.columns.size(); ++k) {
+    const std::uint32_t b = base.candidate_start[k], e = base.candidate_start[k + 1];
+    if (b == e) continue;
+    // Eq. 5.13, spread over the column's candidates: the column keeps a_c
+    const double a_col =
+        roomTypeObjectProbability(&base.room_types[k * kNumRoomTypes], kb_star, object);
+    const double a_v = 1.0 - std::pow(1.0 - a_col, 1.0 / static_cast<int>(e - b));
+    double log_none = 0.0;
+    for (std::uint32_t c = b; c < e; ++c) {
+      const std::size_t i = base.candidates[c];
+      const float po = base.candidate_occupancy[c];
+      const double occ = po >= 0.0f ? po : options.unknown_occupancy;
+      const double v = unconditionalObjectProbability(p_obj[i], occ);   // Eq. 5.6
+      const double p = std::max(fuseObjectProbability(a_v, v),           // Eq. 5.14
+                                options.min_probability_factor * a_v);
+      out.data[i] = static_cast<float>(p);
+      log_none += std::log1p(-std::min(p, 1.0 - 1e-12));
+    }
+    out.data_2d[base.columns[k]] = static_cast<float>(-std::expm1(log_none));
+  }
+  return out;
+}
+
+ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room,
+                                                 const RoomRegion& region,
+                                                 const RoomObjectMatrix& kb_star, int object,
+                                                 const ObjectProbabilityOptions& options) {
+  checkObject(room, object);
+  return objectProbabilityMapFromBase(computeObjectProbabilityBase(room, region, options), room,
+                                      kb_star, object, options);
 }
 
 }  // namespace hybrid_map

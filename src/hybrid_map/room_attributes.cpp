@@ -108,14 +108,62 @@ SearchTimeDistribution expectedSearchTime(std::vector<WeightedProbability> cells
   return out;
 }
 
-RoomAttributes computeRoomAttributes(const RoomSnapshot& room, const RoomRegion& region,
-                                     const ObjectProbabilityMap& opm, bool explored,
-                                     int num_adjacent_rooms,
-                                     const std::vector<RoomDoorway>& doorways,
+RoomMovement computeMovementTimes(const RoomSnapshot& room, const RoomRegion& region,
+                                  const std::vector<RoomDoorway>& doorways,
+                                  const RoomAttributeOptions& options) {
+  RoomMovement m;
+  const slam::TernaryMap& nav = room.navigation;
+  double sx = 0.0, sy = 0.0;
+  std::size_t nfree = 0;
+  for (int y = 0; y < nav.height; ++y)
+    for (int x = 0; x < nav.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * nav.width + x;
+      if (!region.in_room[i] || nav.data[i] != 0) continue;
+      sx += nav.origin_x + (x + 0.5) * nav.resolution;
+      sy += nav.origin_y + (y + 0.5) * nav.resolution;
+      ++nfree;
+    }
+  const double cx = nfree ? sx / nfree : room.robot_pose.x;
+  const double cy = nfree ? sy / nfree : room.robot_pose.y;
+  const PathGrid grid = inflatedFreeSpace(nav, options.robot_radius);
+  const long centre = nearestPassable(grid, cx, cy, 2.0);
+  std::vector<long> door_cells;
+  for (const RoomDoorway& d : doorways) {
+    m.doorways.push_back(d.id);
+    door_cells.push_back(nearestPassable(grid, d.pose.x, d.pose.y, 0.5));
+  }
+  const std::size_t k = doorways.size();
+  m.to_doorway_times.assign(k, 0.0);
+  m.traverse_times.assign(k, std::vector<double>(k, 0.0));
+  for (std::size_t i = 0; i < k; ++i) {
+    // Dijkstra from doorway i, stopped once the centre and the later doorways are settled
+    std::vector<long> targets{centre};
+    for (std::size_t j = i + 1; j < k; ++j) targets.push_back(door_cells[j]);
+    const std::vector<double> dist =
+        door_cells[i] >= 0 ? pathLengths(grid, door_cells[i], targets) : std::vector<double>();
+    auto length = [&](long cell, double x, double y) {
+      if (cell >= 0 && !dist.empty() && std::isfinite(dist[static_cast<std::size_t>(cell)]))
+        return dist[static_cast<std::size_t>(cell)];
+      ++m.unreachable_paths;
+      const double straight = std::hypot(x - doorways[i].pose.x, y - doorways[i].pose.y);
+      return std::isfinite(straight) ? straight : 0.0;
+    };
+    m.to_doorway_times[i] = length(centre, cx, cy) / options.average_velocity;
+    for (std::size_t j = i + 1; j < k; ++j) {
+      const double t =
+          length(door_cells[j], doorways[j].pose.x, doorways[j].pose.y) / options.average_velocity;
+      m.traverse_times[i][j] = m.traverse_times[j][i] = t;
+    }
+  }
+  return m;
+}
+
+RoomAttributes computeRoomAttributes(const ObjectProbabilityMap& opm, const RoomMovement& movement,
+                                     int room_id, bool explored, int num_adjacent_rooms,
                                      const RoomObjectMatrix& kb_star, int object,
                                      const RoomAttributeOptions& options) {
   RoomAttributes a;
-  a.room_id = room.room_id;
+  a.room_id = room_id;
   a.visited = true;
   a.explored = explored;
   const RoomTypeDistribution& p_avg = opm.average_room_type;
@@ -138,50 +186,24 @@ RoomAttributes computeRoomAttributes(const RoomSnapshot& room, const RoomRegion&
   a.object_probability = totalObjectProbability(cells);
   a.num_occupied_2d = static_cast<double>(opm.num_occupied_columns);
   a.search_time = fullSearchTime(explored, a.num_occupied_2d, options);
-  a.expected_search_time = expectedSearchTime(cells, a.search_time, options.time_step).expected;
-
+  a.expected_search_time = expectedSearchTime(std::move(cells), a.search_time, options.time_step).expected;
   // Movement times over the navigation map.
-  const slam::TernaryMap& nav = room.navigation;
-  double sx = 0.0, sy = 0.0;
-  std::size_t nfree = 0;
-  for (int y = 0; y < nav.height; ++y)
-    for (int x = 0; x < nav.width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * nav.width + x;
-      if (!region.in_room[i] || nav.data[i] != 0) continue;
-      sx += nav.origin_x + (x + 0.5) * nav.resolution;
-      sy += nav.origin_y + (y + 0.5) * nav.resolution;
-      ++nfree;
-    }
-  const double cx = nfree ? sx / nfree : room.robot_pose.x;
-  const double cy = nfree ? sy / nfree : room.robot_pose.y;
-  const PathGrid grid = inflatedFreeSpace(nav, options.robot_radius);
-  const long centre = nearestPassable(grid, cx, cy, 2.0);
-  std::vector<long> door_cells;
-  for (const RoomDoorway& d : doorways) {
-    a.doorways.push_back(d.id);
-    door_cells.push_back(nearestPassable(grid, d.pose.x, d.pose.y, 0.5));
-  }
-  const std::size_t k = doorways.size();
-  a.to_doorway_times.assign(k, 0.0);
-  a.traverse_times.assign(k, std::vector<double>(k, 0.0));
-  for (std::size_t i = 0; i < k; ++i) {
-    const std::vector<double> dist =
-        door_cells[i] >= 0 ? pathLengths(grid, door_cells[i]) : std::vector<double>();
-    auto length = [&](long cell, double x, double y) {
-      if (cell >= 0 && !dist.empty() && std::isfinite(dist[static_cast<std::size_t>(cell)]))
-        return dist[static_cast<std::size_t>(cell)];
-      ++a.unreachable_paths;
-      const double straight = std::hypot(x - doorways[i].pose.x, y - doorways[i].pose.y);
-      return std::isfinite(straight) ? straight : 0.0;
-    };
-    a.to_doorway_times[i] = length(centre, cx, cy) / options.average_velocity;
-    for (std::size_t j = i + 1; j < k; ++j) {
-      const double t =
-          length(door_cells[j], doorways[j].pose.x, doorways[j].pose.y) / options.average_velocity;
-      a.traverse_times[i][j] = a.traverse_times[j][i] = t;
-    }
-  }
+  a.doorways = movement.doorways;
+  a.to_doorway_times = movement.to_doorway_times;
+  a.traverse_times = movement.traverse_times;
+  a.unreachable_paths = movement.unreachable_paths;
   return a;
+}
+
+RoomAttributes computeRoomAttributes(const RoomSnapshot& room, const RoomRegion& region,
+                                     const ObjectProbabilityMap& opm, bool explored,
+                                     int num_adjacent_rooms,
+                                     const std::vector<RoomDoorway>& doorways,
+                                     const RoomObjectMatrix& kb_star, int object,
+                                     const RoomAttributeOptions& options) {
+  return computeRoomAttributes(opm, computeMovementTimes(room, region, doorways, options),
+                               room.room_id, explored, num_adjacent_rooms, kb_star, object,
+                               options);
 }
 
 RoomAttributes unvisitedRoomAttributes(int room_id, int num_adjacent_rooms,

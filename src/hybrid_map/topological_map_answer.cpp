@@ -19,6 +19,43 @@ void AttributeCache::store(int room, const Key& key, const RoomAttributes& attri
   entries_[{room, key.object}] = {key, attributes};
 }
 
+RoomGeometry computeRoomGeometry(const RoomSnapshot& room, const std::vector<RoomDoorway>& doorways,
+                                 const ObjectProbabilityOptions& probability_options,
+                                 const RoomAttributeOptions& attribute_options) {
+  RoomGeometry g;
+  g.region = computeRoomRegion(room, probability_options);
+  g.base = computeObjectProbabilityBase(room, g.region, probability_options);
+  g.movement = computeMovementTimes(room, g.region, doorways, attribute_options);
+  return g;
+}
+
+std::shared_ptr<const RoomGeometry> AttributeCache::geometry(
+    int room_id, const RoomSnapshot& room, const std::vector<RoomDoorway>& doorways,
+    const ObjectProbabilityOptions& probability_options,
+    const RoomAttributeOptions& attribute_options, bool* computed) {
+  GeometryKey key;
+  key.revision = room.revision;
+  for (const RoomDoorway& d : doorways)
+    key.doorways.insert(key.doorways.end(), {static_cast<double>(d.id), d.pose.x, d.pose.y, d.pose.theta});
+  const slam::TernaryMap& nav = room.navigation;
+  const VoxelGridGeometry& v = room.voxels;
+  key.shape = {static_cast<double>(nav.width), static_cast<double>(nav.height), nav.resolution,
+               nav.origin_x, nav.origin_y, v.resolution, v.origin_x, v.origin_y, v.origin_z,
+               static_cast<double>(v.size_x), static_cast<double>(v.size_y),
+               static_cast<double>(v.size_z), static_cast<double>(room.occupancy.size()),
+               room.robot_pose.x, room.robot_pose.y, room.robot_pose.theta};
+  auto it = geometries_.find(room_id);
+  if (it != geometries_.end() && it->second.first == key) {
+    if (computed) *computed = false;
+    return it->second.second;
+  }
+  auto g = std::make_shared<const RoomGeometry>(
+      computeRoomGeometry(room, doorways, probability_options, attribute_options));
+  geometries_[room_id] = {std::move(key), g};
+  if (computed) *computed = true;
+  return g;
+}
+
 TopologicalMapAnswer answerTopologicalMap(const TopologicalMap& map,
                                           const std::vector<const RoomSnapshot*>& snapshots,
                                           const RoomObjectMatrix& kb_star, int object,
@@ -59,13 +96,21 @@ TopologicalMapAnswer answerTopologicalMap(const TopologicalMap& map,
         continue;
       }
     }
-    const RoomRegion region = computeRoomRegion(*snap, probability_options);
+    // the object-independent part from the cache while the room's maps are unchanged; the
+    // object's map and the attributes from it (the same functions, the same values)
+    std::shared_ptr<const RoomGeometry> geometry;
+    bool computed = true;
+    if (cache)
+      geometry = cache->geometry(room.id, *snap, doorways, probability_options, attribute_options, &computed);
+    else
+      geometry = std::make_shared<const RoomGeometry>(
+          computeRoomGeometry(*snap, doorways, probability_options, attribute_options));
     const ObjectProbabilityMap opm =
-        computeObjectProbabilityMap(*snap, region, kb_star, object, probability_options);
-    RoomAttributes a = computeRoomAttributes(*snap, region, opm, room.explored, adjacent,
-                                             doorways, kb_star, object, attribute_options);
-    a.room_id = room.id;
+        objectProbabilityMapFromBase(geometry->base, *snap, kb_star, object, probability_options);
+    RoomAttributes a = computeRoomAttributes(opm, geometry->movement, room.id, room.explored,
+                                             adjacent, kb_star, object, attribute_options);
     ++answer.rooms_recomputed;
+    answer.geometry_recomputed += computed ? 1 : 0;
     if (cache) cache->store(room.id, key, a);
     answer.rooms.push_back(std::move(a));
   }

@@ -82,6 +82,13 @@ const mapping::RoomMapper& HybridMapper::currentMapper() const {
 
 void HybridMapper::bump(int room) { revisions_[room] = next_revision_++; }
 
+void HybridMapper::markChanged(int room) {
+  if (roomMapper(room) == nullptr)
+    throw std::out_of_range("HybridMapper::markChanged: room " + std::to_string(room) +
+                            " has no maps");
+  bump(room);
+}
+
 std::uint64_t HybridMapper::revision(int room) const {
   const auto it = revisions_.find(room);
   return it == revisions_.end() ? 0 : it->second;
@@ -375,16 +382,52 @@ std::shared_ptr<const hybrid_map::RoomSnapshot> HybridMapper::snapshot(int room,
     }
     return true;
   };
+  cached.last_used = ++snapshot_clock_;
   if (cached.snapshot && cached.revision == rev && sameDoorways(*cached.snapshot))
     return cached.snapshot;
-  auto s = std::make_shared<hybrid_map::RoomSnapshot>(
-      makeRoomSnapshot(*m, m->bestParticleIndex(), object_id));
+  const std::size_t best = m->bestParticleIndex();
+  // another object's snapshot of the same maps: copied with the Object-Map replaced
+  for (const auto& [key, other] : snapshots_) {
+    if (key.first != room || key.second == object_id || !other.snapshot ||
+        other.revision != rev || !sameDoorways(*other.snapshot))
+      continue;
+    auto s = std::make_shared<hybrid_map::RoomSnapshot>();
+    if (!snapshotForObject(*other.snapshot, other.bounds, *m, best, object_id, s.get())) continue;
+    cached.revision = rev;
+    cached.snapshot = s;
+    cached.bounds = other.bounds;
+    keepSnapshots(room, rev);
+    return s;
+  }
+  SnapshotBounds bounds;
+  auto s = std::make_shared<hybrid_map::RoomSnapshot>(makeRoomSnapshot(*m, best, object_id, &bounds));
   s->room_id = room;
   s->revision = rev;
   for (int d : r.doorways) s->doorways.push_back({d, topology_.poseIn(d, room)});
   cached.revision = rev;
   cached.snapshot = s;
+  cached.bounds = bounds;
+  keepSnapshots(room, rev);
   return s;
+}
+
+void HybridMapper::keepSnapshots(int room, std::uint64_t revision) const {
+  std::size_t kept = 0;
+  for (auto it = snapshots_.begin(); it != snapshots_.end();) {
+    if (it->first.first == room && it->second.revision != revision)
+      it = snapshots_.erase(it);  // an older revision: never valid again
+    else
+      kept += it++->first.first == room;
+  }
+  while (kept > kSnapshotsPerRoom) {
+    auto oldest = snapshots_.end();
+    for (auto it = snapshots_.begin(); it != snapshots_.end(); ++it)
+      if (it->first.first == room &&
+          (oldest == snapshots_.end() || it->second.last_used < oldest->second.last_used))
+        oldest = it;
+    snapshots_.erase(oldest);
+    --kept;
+  }
 }
 
 MapCapture HybridMapper::capture(int object_id) const {

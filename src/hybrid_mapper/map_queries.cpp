@@ -27,15 +27,18 @@ hybrid_map::TopologicalMapAnswer MapQueries::topologicalMap(const MapCapture& c)
 }
 
 hybrid_map::ObjectProbabilityMap MapQueries::objectProbabilityMap(const MapCapture& c,
-                                                                  int room) const {
+                                                                  int room) {
   c.topology.room(room);  // std::out_of_range for an unknown room
   const std::size_t i = static_cast<std::size_t>(room);
   if (i >= c.snapshots.size() || !c.snapshots[i])
     throw std::invalid_argument("ObjectProbabilityMap: room " + std::to_string(room) +
                                 " was never visited (no maps)");
   const hybrid_map::RoomSnapshot& s = *c.snapshots[i];
-  const hybrid_map::RoomRegion region = hybrid_map::computeRoomRegion(s, probability_);
-  return hybrid_map::computeObjectProbabilityMap(s, region, kb_star_, c.object_id, probability_);
+  std::vector<hybrid_map::RoomDoorway> doorways;
+  for (int d : c.topology.room(room).doorways) doorways.push_back({d, c.topology.poseIn(d, room)});
+  const auto geometry = cache_.geometry(room, s, doorways, probability_, attributes_);
+  return hybrid_map::objectProbabilityMapFromBase(geometry->base, s, kb_star_, c.object_id,
+                                                  probability_);
 }
 
 }  // namespace hybrid_mapper

@@ -1,11 +1,13 @@
 // makeRoomSnapshot: one particle's semantic room map copied into the plain RoomSnapshot of
 // the hybrid-map layer (6.5.2 "copy the interesting data from the mapping structure").
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "active_object_search/hybrid_mapper/hybrid_mapper.h"
+#include "active_object_search/mapping/navigation_map.h"
 
 namespace aos {
 namespace hybrid_mapper {
@@ -38,12 +40,62 @@ std::vector<std::uint8_t> knownMask(const slam::TernaryMap& from, const slam::Te
 
 RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t particle,
                               int object_id) {
+  return makeRoomSnapshot(mapper, particle, object_id, nullptr);
+}
+
+namespace {
+
+void checkIds(const mapping::RoomMapper& mapper, std::size_t particle, int object_id) {
   if (particle >= mapper.particleCount())
     throw std::out_of_range("makeRoomSnapshot: particle " + std::to_string(particle) + " of " +
                             std::to_string(mapper.particleCount()));
   if (object_id < 0 || object_id >= hybrid_map::kNumObjects)
     throw std::out_of_range("makeRoomSnapshot: object id " + std::to_string(object_id) +
                             " outside [0, " + std::to_string(hybrid_map::kNumObjects) + ")");
+}
+
+// The grid bounds: `b` (maps) extended by every touched voxel of the object's map.
+void extendByObjectMap(const mapping::ObjectMap& om, int* b) {
+  om.forEach([&](const mapping::VoxelKey& k, double) {
+    b[0] = std::min(b[0], k.x), b[1] = std::min(b[1], k.y), b[2] = std::min(b[2], k.z);
+    b[3] = std::max(b[3], k.x + 1), b[4] = std::max(b[4], k.y + 1), b[5] = std::max(b[5], k.z + 1);
+  });
+}
+
+// The class's Object-Map voxels inside the grid [b0, b1) of geometry g.
+void fillObjectMap(const mapping::ObjectMap& om, const int* b, const hybrid_map::VoxelGridGeometry& g,
+                   std::vector<hybrid_map::ObjectVoxel>* out) {
+  om.forEach([&](const mapping::VoxelKey& k, double v) {
+    if (!(k.x >= b[0] && k.x < b[3] && k.y >= b[1] && k.y < b[4] && k.z >= b[2] && k.z < b[5]))
+      return;
+    out->push_back({g.index(static_cast<std::uint32_t>(k.x - b[0]),
+                            static_cast<std::uint32_t>(k.y - b[1]),
+                            static_cast<std::uint32_t>(k.z - b[2])),
+                    static_cast<float>(v)});
+  });
+}
+
+}  // namespace
+
+bool snapshotForObject(const RoomSnapshot& other, const SnapshotBounds& bounds,
+                       const mapping::RoomMapper& mapper, std::size_t particle, int object_id,
+                       RoomSnapshot* out) {
+  checkIds(mapper, particle, object_id);
+  const mapping::ObjectMap& om = mapper.maps(particle).objects.map(object_id);
+  int b[6];
+  std::copy(bounds.maps, bounds.maps + 6, b);
+  extendByObjectMap(om, b);
+  if (!std::equal(b, b + 6, bounds.grid)) return false;
+  *out = other;
+  out->object_id = object_id;
+  out->object_map.clear();
+  fillObjectMap(om, b, out->voxels, &out->object_map);
+  return true;
+}
+
+RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t particle,
+                              int object_id, SnapshotBounds* bounds) {
+  checkIds(mapper, particle, object_id);
   const mapping::ParticleMaps& maps = mapper.maps(particle);
   const mapping::MappingOptions& o = mapper.options();
   RoomSnapshot s;
@@ -52,9 +104,11 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
   s.robot_pose = mapper.slam().particle(particle).pose;
 
   // ---- 2D layers on the navigation grid ----------------------------------------------------
-  s.navigation = mapper.navigationMap(particle);
+  // (RoomMapper::navigationMap is projectDown of slamMap: the SLAM grid made ternary once)
+  const slam::TernaryMap slam_map = mapper.slamMap(particle);
+  s.navigation = mapping::projectDown(slam_map, maps.octo, o.octo.robot_height);
   const slam::TernaryMap& nav = s.navigation;
-  s.lidar_seen = knownMask(mapper.slamMap(particle), nav);
+  s.lidar_seen = knownMask(slam_map, nav);
   const std::size_t cells = static_cast<std::size_t>(nav.width) * nav.height;
   s.camera_seen.assign(cells, 0);
   const mapping::RoomTypeMapper& rt = maps.room_types;
@@ -68,12 +122,14 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
       for (int x = 0; x < nav.width; ++x) {
         const double wx = nav.origin_x + (x + 0.5) * nav.resolution;
         const int ix = static_cast<int>(std::floor(wx / rres));
-        if (ix < rx0 || ix > rx1 || rt.seenCount(ix, iy) <= 0) continue;
+        if (ix < rx0 || ix > rx1) continue;
+        int seen = 0;
+        const float* p = rt.cell(ix, iy, &seen);
+        if (seen <= 0) continue;
         const std::size_t c = static_cast<std::size_t>(y) * nav.width + x;
         if (s.room_types.empty()) s.room_types.assign(cells * hybrid_map::kNumRoomTypes, 0.0f);
         s.camera_seen[c] = 1;
-        const std::vector<float> p = rt.distribution(ix, iy);
-        std::copy(p.begin(), p.end(), s.room_types.begin() + c * hybrid_map::kNumRoomTypes);
+        std::copy(p, p + hybrid_map::kNumRoomTypes, s.room_types.begin() + c * hybrid_map::kNumRoomTypes);
       }
     }
   }
@@ -84,10 +140,24 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
   double x0 = nav.origin_x, y0 = nav.origin_y;
   double x1 = nav.origin_x + nav.width * nav.resolution, y1 = nav.origin_y + nav.height * nav.resolution;
   double z0 = 0.0, z1 = o.octo.robot_height;
-  if (tree.getNumLeafNodes() > 0) {
-    double mx, my, mz, Mx, My, Mz;
-    tree.getMetricMin(mx, my, mz);
-    tree.getMetricMax(Mx, My, Mz);
+  // The tree's leaves once (getMetricMin / getMetricMax of a const tree each walk every
+  // leaf; the same bounds: leaf centre -+ half its size).
+  struct Leaf {
+    double x, y, z, size;
+    float p;
+  };
+  std::vector<Leaf> leaves;
+  leaves.reserve(tree.size() / 2 + 1);
+  double mx = std::numeric_limits<double>::max(), my = mx, mz = mx;
+  double Mx = -std::numeric_limits<double>::max(), My = Mx, Mz = Mx;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const double size = it.getSize(), half = size / 2.0;
+    const double lx = it.getX(), ly = it.getY(), lz = it.getZ();
+    mx = std::min(mx, lx - half), my = std::min(my, ly - half), mz = std::min(mz, lz - half);
+    Mx = std::max(Mx, lx + half), My = std::max(My, ly + half), Mz = std::max(Mz, lz + half);
+    leaves.push_back({lx, ly, lz, size, static_cast<float>(it->getOccupancy())});
+  }
+  if (!leaves.empty()) {
     if (cells == 0) {
       x0 = mx, y0 = my, x1 = Mx, y1 = My;
     }
@@ -104,10 +174,11 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
     throw std::invalid_argument("makeRoomSnapshot: object map resolution " +
                                 std::to_string(om.resolution()) + " differs from the OctoMap's " +
                                 std::to_string(res));
-  om.forEach([&](const mapping::VoxelKey& k, double) {
-    kx0 = std::min(kx0, k.x), ky0 = std::min(ky0, k.y), kz0 = std::min(kz0, k.z);
-    kx1 = std::max(kx1, k.x + 1), ky1 = std::max(ky1, k.y + 1), kz1 = std::max(kz1, k.z + 1);
-  });
+  int b[6] = {kx0, ky0, kz0, kx1, ky1, kz1};
+  if (bounds) std::copy(b, b + 6, bounds->maps);
+  extendByObjectMap(om, b);
+  if (bounds) std::copy(b, b + 6, bounds->grid);
+  kx0 = b[0], ky0 = b[1], kz0 = b[2], kx1 = b[3], ky1 = b[4], kz1 = b[5];
   hybrid_map::VoxelGridGeometry& g = s.voxels;
   g.resolution = res;
   g.origin_x = kx0 * res, g.origin_y = ky0 * res, g.origin_z = kz0 * res;
@@ -122,13 +193,13 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
                    static_cast<std::uint32_t>(kz - kz0));
   };
   const double occ_thresh = o.octo.occupancy_threshold, ground_margin = o.octo.ground_margin;
-  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    const double size = it.getSize(), half = 0.5 * size;
+  for (const Leaf& leaf : leaves) {
+    const double size = leaf.size, half = 0.5 * size;
     const int n = std::max(1, static_cast<int>(std::lround(size / res)));
-    const int lx = static_cast<int>(std::lround((it.getX() - half) / res));
-    const int ly = static_cast<int>(std::lround((it.getY() - half) / res));
-    const int lz = static_cast<int>(std::lround((it.getZ() - half) / res));
-    const float p = static_cast<float>(it->getOccupancy());
+    const int lx = static_cast<int>(std::lround((leaf.x - half) / res));
+    const int ly = static_cast<int>(std::lround((leaf.y - half) / res));
+    const int lz = static_cast<int>(std::lround((leaf.z - half) / res));
+    const float p = leaf.p;
     for (int kz = lz; kz < lz + n; ++kz) {
       // a free voxel reaching below the ground margin holds the floor (ground points only
       // clear, 6.5.2)
@@ -147,10 +218,7 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
   }
 
   // ---- Object-Map of the class ---------------------------------------------------------------
-  om.forEach([&](const mapping::VoxelKey& k, double v) {
-    if (!inside(k.x, k.y, k.z)) return;
-    s.object_map.push_back({index(k.x, k.y, k.z), static_cast<float>(v)});
-  });
+  fillObjectMap(om, b, g, &s.object_map);
   return s;
 }
 

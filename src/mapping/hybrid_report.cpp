@@ -10,6 +10,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/stat.h>
+
+#include "active_object_search/hybrid_map/grid_paths.h"
+#include "active_object_search/mapping/map_export.h"
+#include "active_object_search/hybrid_map/object_probability_map.h"
+#include "active_object_search/hybrid_map/room_attributes.h"
+#include "active_object_search/hybrid_map/room_region.h"
+
 namespace aos {
 namespace mapping {
 
@@ -120,14 +128,235 @@ std::string HybridReport::line() const {
 }
 
 std::string HybridReport::detailLine() const {
-  char buf[320];
+  char buf[640];
   std::snprintf(buf, sizeof buf,
-                "hybrid_map: visited_rooms=%d topo_calls=%zu topo_srv_cpu_ms_p95=%.2f "
-                "topo_srv_ms_max=%.2f topo_srv_cached_ms_p95=%.2f opm_calls=%zu "
-                "opm_srv_cpu_ms_p95=%.2f",
-                visited_rooms, topo_calls, topo_cpu_ms_p95, topo_wall_ms_max,
-                topo_cached_wall_ms_p95, opm_calls, opm_cpu_ms_p95);
+                "hybrid_map: visited_rooms=%d topo_calls=%zu per pattern; TopologicalMap wall / "
+                "cpu ms p95: changed %.2f / %.2f (max %.2f), cold %.2f / %.2f, new object "
+                "%.2f / %.2f, cached %.2f; opm_calls=%zu opm_srv_cpu_ms_p95=%.2f",
+                visited_rooms, topo_calls, topo_wall_ms_p95, topo_cpu_ms_p95, topo_wall_ms_max,
+                topo_cold_wall_ms_p95, topo_cold_cpu_ms_p95, topo_object_wall_ms_p95,
+                topo_object_cpu_ms_p95, topo_cached_wall_ms_p95, opm_calls, opm_cpu_ms_p95);
   return buf;
+}
+
+std::string RoomProfile::line() const {
+  char buf[640];
+  std::snprintf(buf, sizeof buf,
+                "hybrid_profile: room=%d particles=%zu nav=%dx%d region_cells=%zu "
+                "voxels=%ux%ux%u known_voxels=%zu object_voxels=%zu explored_columns=%zu "
+                "camera_cells=%zu doorways=%d objects_same_grid=%d cpu_ms: snapshot=%.2f snapshot_other_object=%.2f "
+                "region=%.2f opm_base=%.2f (eq511=%.2f) movement=%.2f object_part=%.2f",
+                room, particles, nav_width, nav_height, region_cells, size_x, size_y, size_z,
+                known_voxels, object_voxels, explored_columns, camera_cells, doorways,
+                objects_same_grid, snapshot_ms, snapshot_object_ms, region_ms, base_ms, estimate_ms, movement_ms,
+                object_ms);
+  return buf;
+}
+
+std::vector<RoomProfile> profileRooms(MappingPipeline& pipeline, int object_id, int repeats) {
+  namespace hm = hybrid_map;
+  std::vector<RoomProfile> out;
+  const int n = std::max(1, repeats);
+  pipeline.inspectMapper([&](const hybrid_mapper::HybridMapper& mapper) {
+    const hm::TopologicalMap& topo = mapper.topology();
+    const hm::ObjectProbabilityOptions& po = mapper.options().probability;
+    const hm::RoomAttributeOptions& ao = mapper.options().attributes;
+    const hm::RoomObjectMatrix& kb_star = mapper.kbStar();
+    for (const hm::Room& room : topo.rooms()) {
+      if (!room.visited) continue;
+      const mapping::RoomMapper* m = mapper.roomMapper(room.id);
+      const auto snap = mapper.snapshot(room.id, object_id);
+      RoomProfile p;
+      p.room = room.id;
+      p.particles = m->particleCount();
+      p.nav_width = snap->navigation.width;
+      p.nav_height = snap->navigation.height;
+      p.size_x = snap->voxels.size_x, p.size_y = snap->voxels.size_y, p.size_z = snap->voxels.size_z;
+      p.known_voxels = snap->occupancy.size();
+      p.object_voxels = snap->object_map.size();
+      p.doorways = static_cast<int>(room.doorways.size());
+      std::vector<double> t_snap, t_snap_obj, t_region, t_base, t_est, t_move, t_obj;
+      std::vector<hm::RoomDoorway> doorways;
+      for (int d : room.doorways) doorways.push_back({d, topo.poseIn(d, room.id)});
+      const int adjacent = topo.numAdjacentRooms(room.id);
+      const int other_object = object_id == 0 ? 1 : 0;
+      for (int k = 0; k < n; ++k) {
+        double c0 = threadCpuMs();
+        hybrid_mapper::SnapshotBounds bounds;
+        const hm::RoomSnapshot rebuilt =
+            hybrid_mapper::makeRoomSnapshot(*m, m->bestParticleIndex(), object_id, &bounds);
+        t_snap.push_back(threadCpuMs() - c0);
+        c0 = threadCpuMs();
+        hm::RoomSnapshot copy;
+        hybrid_mapper::snapshotForObject(rebuilt, bounds, *m, m->bestParticleIndex(),
+                                         other_object, &copy);
+        t_snap_obj.push_back(threadCpuMs() - c0);
+        c0 = threadCpuMs();
+        const hm::RoomRegion region = hm::computeRoomRegion(*snap, po);
+        t_region.push_back(threadCpuMs() - c0);
+        c0 = threadCpuMs();
+        const hm::ObjectProbabilityBase base = hm::computeObjectProbabilityBase(*snap, region, po);
+        t_base.push_back(threadCpuMs() - c0);
+        c0 = threadCpuMs();
+        const hm::RoomMovement movement = hm::computeMovementTimes(*snap, region, doorways, ao);
+        t_move.push_back(threadCpuMs() - c0);
+        c0 = threadCpuMs();
+        const hm::ObjectProbabilityMap opm =
+            hm::objectProbabilityMapFromBase(base, *snap, kb_star, object_id, po);
+        const hm::RoomAttributes a = hm::computeRoomAttributes(
+            opm, movement, room.id, room.explored, adjacent, kb_star, object_id, ao);
+        t_obj.push_back(threadCpuMs() - c0);
+        // the Eq. 5.11 estimate alone, on the same inputs as in the base (every explored
+        // column the camera did not see)
+        {
+          const hm::VoxelGridGeometry& g = snap->voxels;
+          const slam::TernaryMap& nav = snap->navigation;
+          const std::size_t ncol = g.numColumns();
+          std::vector<std::uint8_t> cam(ncol, 0), want(ncol, 0);
+          std::vector<float> rt(ncol * hm::kNumRoomTypes, 0.0f);
+          for (std::uint32_t y = 0; y < g.size_y; ++y)
+            for (std::uint32_t x = 0; x < g.size_x; ++x) {
+              const std::size_t col = static_cast<std::size_t>(y) * g.size_x + x;
+              if (!base.explored_columns[col] || nav.resolution <= 0) continue;
+              int ix = 0, iy = 0;
+              hm::cellCoordinate(g.origin_x + (x + 0.5) * g.resolution, nav.origin_x, nav.resolution, &ix);
+              hm::cellCoordinate(g.origin_y + (y + 0.5) * g.resolution, nav.origin_y, nav.resolution, &iy);
+              const std::size_t c = static_cast<std::size_t>(iy) * nav.width + ix;
+              if (!snap->camera_seen.empty() && snap->camera_seen[c]) {
+                cam[col] = 1;
+                std::copy_n(&snap->room_types[c * hm::kNumRoomTypes], hm::kNumRoomTypes,
+                            &rt[col * hm::kNumRoomTypes]);
+              } else {
+                want[col] = 1;
+              }
+            }
+          c0 = threadCpuMs();
+          hm::estimateRoomTypes(static_cast<int>(g.size_x), static_cast<int>(g.size_y), rt, cam,
+                                base.average_room_type, po.gaussian_sigma / g.resolution, want);
+          t_est.push_back(threadCpuMs() - c0);
+        }
+        if (k == 0) {
+          for (int o = 0; o < hm::kNumObjects; ++o) {
+            hm::RoomSnapshot tmp;
+            p.objects_same_grid += hybrid_mapper::snapshotForObject(
+                rebuilt, bounds, *m, m->bestParticleIndex(), o, &tmp) ? 1 : 0;
+          }
+          p.region_cells = region.num_cells;
+          p.explored_columns = base.num_explored_columns;
+          p.camera_cells = base.camera_cells;
+        }
+        (void)a;
+      }
+      p.snapshot_ms = percentile(t_snap, 50);
+      p.snapshot_object_ms = percentile(t_snap_obj, 50);
+      p.region_ms = percentile(t_region, 50);
+      p.base_ms = percentile(t_base, 50);
+      p.estimate_ms = percentile(t_est, 50);
+      p.movement_ms = percentile(t_move, 50);
+      p.object_ms = percentile(t_obj, 50);
+      out.push_back(p);
+    }
+  });
+  return out;
+}
+
+int writeRoomFigureData(MappingPipeline& pipeline, const std::string& dir,
+                        const std::vector<int>& objects) {
+  namespace hm = hybrid_map;
+  if (objects.empty()) throw std::invalid_argument("room figure data: no object");
+  // the TopologicalMap answers first (they take the mapping lock themselves)
+  std::vector<active_object_search::TopologicalMap::Response> answers;
+  for (int o : objects) {
+    answers.push_back(pipeline.answerTopologicalMap(o));
+    if (!answers.back().ok)
+      throw std::runtime_error("room figure data: TopologicalMap for object " +
+                               std::to_string(o) + " refused: " + answers.back().message);
+  }
+  int written = 0;
+  std::string error;
+  ::mkdir(dir.c_str(), 0755);
+  pipeline.inspectMapper([&](const hybrid_mapper::HybridMapper& mapper) {
+    try {
+      const hm::TopologicalMap& topo = mapper.topology();
+      const hm::ObjectProbabilityOptions& po = mapper.options().probability;
+      for (const hm::Room& room : topo.rooms()) {
+        if (!room.visited) continue;
+        const std::string rd = dir + "/room_" + std::to_string(room.id);
+        ::mkdir(rd.c_str(), 0755);
+        const auto snap = mapper.snapshot(room.id, objects.front());
+        const hm::RoomRegion region = hm::computeRoomRegion(*snap, po);
+        const slam::TernaryMap& nav = snap->navigation;
+        const std::size_t H = static_cast<std::size_t>(nav.height);
+        const std::size_t W = static_cast<std::size_t>(nav.width);
+        writePgm(rd + "/navigation_map.pgm", nav);
+        writeMapYaml(rd + "/navigation_map.yaml", "navigation_map.pgm", nav);
+        writeNpy(rd + "/region.npy", region.in_room, {H, W});
+        std::vector<std::uint8_t> best(H * W, 255);
+        for (std::size_t c = 0; c < H * W && !snap->camera_seen.empty(); ++c) {
+          if (!snap->camera_seen[c]) continue;
+          const float* p = &snap->room_types[c * hm::kNumRoomTypes];
+          best[c] = static_cast<std::uint8_t>(std::max_element(p, p + hm::kNumRoomTypes) - p);
+        }
+        writeNpy(rd + "/room_type_best.npy", best, {H, W});
+        std::string y = "# per-room data of the Object-Probability-Map figures (hybrid_report.h)\n";
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "room: %d\ncurrent: %s\nexplored: %s\nrobot_pose: [%.17g, %.17g, %.17g]\n"
+                      "navigation: {resolution: %.17g, origin: [%.17g, %.17g], width: %d, "
+                      "height: %d}\n",
+                      room.id, room.id == topo.currentRoom() ? "true" : "false",
+                      room.explored ? "true" : "false", snap->robot_pose.x, snap->robot_pose.y,
+                      snap->robot_pose.theta, nav.resolution, nav.origin_x, nav.origin_y,
+                      nav.width, nav.height);
+        y += buf;
+        y += "doorways:\n";
+        for (const hm::SnapshotDoorway& d : snap->doorways) {
+          const hm::Doorway& td = topo.doorway(d.id);
+          const int other = td.room1 == room.id ? td.room2 : td.room1;
+          std::snprintf(buf, sizeof buf,
+                        "  - {id: %d, pose: [%.17g, %.17g, %.17g], other_room: %d}\n", d.id,
+                        d.pose.x, d.pose.y, d.pose.theta, other);
+          y += buf;
+        }
+        std::vector<hm::ObjectProbabilityMap> opms;
+        for (int o : objects)
+          opms.push_back(hm::computeObjectProbabilityMap(*mapper.snapshot(room.id, o), region,
+                                                         mapper.kbStar(), o, po));
+        y += "camera_cells: " + std::to_string(opms.front().camera_cells) + "\n";
+        y += "average_room_type: [";
+        for (int r = 0; r < hm::kNumRoomTypes; ++r) {
+          std::snprintf(buf, sizeof buf, "%s%.9g", r ? ", " : "",
+                        opms.front().average_room_type[static_cast<std::size_t>(r)]);
+          y += buf;
+        }
+        y += "]\nobjects:\n";
+        for (std::size_t k = 0; k < objects.size(); ++k) {
+          const int o = objects[k];
+          const hm::ObjectProbabilityMap& opm = opms[k];
+          const std::string name = "opm_" + std::to_string(o) + ".npy";
+          writeNpy(rd + "/" + name, opm.data_2d,
+                   {static_cast<std::size_t>(opm.geometry.size_y),
+                    static_cast<std::size_t>(opm.geometry.size_x)});
+          const auto& ra = answers[k].rooms[static_cast<std::size_t>(room.id)];
+          std::snprintf(buf, sizeof buf,
+                        "  - {id: %d, file: %s, object_probability: %.17g, search_time: %.17g, "
+                        "expected_search_time: %.17g, voxels: {resolution: %.17g, origin: "
+                        "[%.17g, %.17g, %.17g], size: [%u, %u, %u]}}\n",
+                        o, name.c_str(), ra.object_probability, ra.search_time,
+                        ra.expected_search_time, opm.geometry.resolution, opm.geometry.origin_x,
+                        opm.geometry.origin_y, opm.geometry.origin_z, opm.geometry.size_x,
+                        opm.geometry.size_y, opm.geometry.size_z);
+          y += buf;
+        }
+        writeFileAtomic(rd + "/room.yaml", y);
+        ++written;
+      }
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  if (!error.empty()) throw std::runtime_error("room figure data: " + error);
+  return written;
 }
 
 HybridReport hybridReport(MappingPipeline& pipeline, const sensor_msgs::LaserScan& first_scan,
@@ -138,28 +367,45 @@ HybridReport hybridReport(MappingPipeline& pipeline, const sensor_msgs::LaserSca
   pipeline.takeRoomTransitions();  // roomSwitches() counts the transitions taken
   r.switches = pipeline.roomSwitches();
   const int n = std::max(1, repeats);
-  std::vector<double> wall, cpu, cached;
   active_object_search::TopologicalMap::Response topo;
-  // every room recomputed (the cache cleared before each call): the answer after a change
-  // of every room's maps; then the same map again (every room from the cache)
-  for (int k = 0; k < 2 * n; ++k) {
-    if (k < n) pipeline.clearAnswerCache();
+  std::vector<double> wall, cpu;
+  auto call = [&](int object) {
     const double w0 = wallMs(), c0 = threadCpuMs();
-    topo = pipeline.answerTopologicalMap(object_id);
-    const double w = wallMs() - w0, c = threadCpuMs() - c0;
-    if (!topo.ok) throw std::runtime_error("hybrid report: TopologicalMap refused: " + topo.message);
-    if (k < n) {
-      wall.push_back(w);
-      cpu.push_back(c);
-    } else {
-      cached.push_back(w);
-    }
+    auto res = pipeline.answerTopologicalMap(object);
+    wall.push_back(wallMs() - w0);
+    cpu.push_back(threadCpuMs() - c0);
+    if (!res.ok) throw std::runtime_error("hybrid report: TopologicalMap refused: " + res.message);
+    return res;
+  };
+  // cold: every room recomputed (a new map)
+  for (int k = 0; k < n; ++k) {
+    pipeline.clearAnswerCache();
+    topo = call(object_id);
+  }
+  r.topo_cold_wall_ms_p95 = percentile(wall, 95);
+  r.topo_cold_cpu_ms_p95 = percentile(cpu, 95);
+  wall.clear(), cpu.clear();
+  // changed: the current room's maps changed before each call (the node after the tour)
+  for (int k = 0; k < n; ++k) {
+    pipeline.markCurrentRoomChanged();
+    topo = call(object_id);
   }
   r.topo_calls = wall.size();
   r.topo_wall_ms_max = *std::max_element(wall.begin(), wall.end());
   r.topo_wall_ms_p95 = percentile(wall, 95);
   r.topo_cpu_ms_p95 = percentile(cpu, 95);
-  r.topo_cached_wall_ms_p95 = percentile(cached, 95);
+  wall.clear(), cpu.clear();
+  // new object: another object each call, the maps unchanged
+  for (int k = 0, o = 0; k < n; ++k, ++o) {
+    if (o == object_id) ++o;
+    call(o % hybrid_map::kNumObjects);
+  }
+  r.topo_object_wall_ms_p95 = percentile(wall, 95);
+  r.topo_object_cpu_ms_p95 = percentile(cpu, 95);
+  wall.clear(), cpu.clear();
+  // cached: the same map and object again
+  for (int k = 0; k < n; ++k) topo = call(object_id);
+  r.topo_cached_wall_ms_p95 = percentile(wall, 95);
   r.rooms = static_cast<int>(topo.rooms.size());
   r.doorways = static_cast<int>(topo.doorways.size());
   wall.clear();

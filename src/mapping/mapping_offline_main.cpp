@@ -4,16 +4,27 @@
 // odom -> base is known at their stamp; one thread processes everything in bag order.
 //
 //   mapping_offline --bag FILE --out DIR [--particles N] [--seed S] [--params YAML]
-//                   [--detection-ranges YAML] [--hybrid-report K]
+//                   [--detection-ranges YAML] [--hybrid-report K] [--save-map DIR]
+//                   [--load-map DIR] [--rooms-out DIR [--rooms-objects ID,ID...]]
 //
 // --hybrid-report K: after the replay, the hybrid-map figures of issue 12 (hybrid_report.h):
 // the TopologicalMap and, per visited room, the ObjectProbabilityMap of spoon (id 25)
 // answered K times each and timed, a save + load into a fresh pipeline compared with the
-// answer before; its line is printed last.
+// answer before; its line is printed last. Before it, one `hybrid_profile:` line per visited
+// room: the sizes and the thread-CPU time of each stage of the answer (hybrid_report.h).
+// --save-map DIR: after the replay, the whole hybrid map saved into DIR (saveMap).
+// --load-map DIR: the bag is replayed only up to its first mapped scan, which sets the
+// pipeline up; then DIR (a --save-map or ~save directory) is loaded and the replay stops:
+// the output directory and --hybrid-report then describe the loaded map (profiling the
+// services without replaying the bag).
+// --rooms-out DIR: per visited room, the data of the Object-Probability-Map figures
+// (hybrid_report.h writeRoomFigureData) for the objects of --rooms-objects (class ids,
+// default 25 = spoon).
 #include <stdlib.h>
 #include <sys/resource.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -21,6 +32,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <geometry_msgs/PoseArray.h>
 #include <rosbag/bag.h>
@@ -31,6 +43,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "active_object_search/VisionResult.h"
+#include "active_object_search/hybrid_map/map_io.h"
 #include "hybrid_report.h"
 #include "mapping_pipeline.h"
 
@@ -53,7 +66,8 @@ double peakRssMb() {
 int usage(const std::string& why) {
   std::cerr << "mapping_offline: " << why
             << "\nusage: mapping_offline --bag FILE --out DIR [--particles N] [--seed S] "
-               "[--params YAML] [--detection-ranges YAML] [--hybrid-report K]\n";
+               "[--params YAML] [--detection-ranges YAML] [--hybrid-report K] [--save-map DIR] "
+               "[--load-map DIR] [--rooms-out DIR] [--rooms-objects ID,ID...]\n";
   return 2;
 }
 
@@ -66,7 +80,8 @@ struct Pending {
 
 int main(int argc, char** argv) {
   ros::Time::init();  // no master: the throttled log messages read the wall clock
-  std::string bag_path, out, params;
+  std::string bag_path, out, params, save_map, load_map, rooms_out;
+  std::vector<int> rooms_objects;
   std::string ranges = std::string(AOS_SOURCE_DIR) + "/config/detection_ranges.yaml";
   int particles = -1, hybrid_repeats = 0;
   constexpr int kReportObject = 25;  // spoon (data/coco_classes.txt)
@@ -83,6 +98,19 @@ int main(int argc, char** argv) {
       else if (a == "--particles") particles = std::stoi(v);
       else if (a == "--seed") seed = std::stol(v);
       else if (a == "--hybrid-report") hybrid_repeats = std::stoi(v);
+      else if (a == "--save-map") save_map = v;
+      else if (a == "--load-map") load_map = v;
+      else if (a == "--rooms-out") rooms_out = v;
+      else if (a == "--rooms-objects") {
+        std::size_t pos = 0;
+        while (pos <= v.size()) {
+          const std::size_t comma = std::min(v.find(',', pos), v.size());
+          const int id = std::stoi(v.substr(pos, comma - pos));
+          if (id < 0 || id > 60) return usage("--rooms-objects: class id outside 0..60: " + v);
+          rooms_objects.push_back(id);
+          pos = comma + 1;
+        }
+      }
       else return usage("unknown option " + a);
     } catch (const std::exception&) {
       return usage("bad value for " + a + ": " + v);
@@ -125,9 +153,18 @@ int main(int argc, char** argv) {
   std::size_t skipped_topics = 0;
   std::optional<sensor_msgs::LaserScan> first_scan;  // sets up the pipeline a saved map loads into
   const std::string odom = options.odom_frame, base = options.base_frame;
+  bool loaded = false;  // --load-map: loaded at the first mapped scan, the replay stops
   auto process = [&](const Pending& p) {
+    if (loaded) return;
     if (auto m = p.msg.instantiate<sensor_msgs::LaserScan>()) {
-      if (pipeline->handleScan(*m, tf) && !first_scan) first_scan = *m;
+      if (pipeline->handleScan(*m, tf) && !first_scan) {
+        first_scan = *m;
+        if (!load_map.empty()) {
+          std::printf("%s\n", pipeline->loadMap(load_map).c_str());
+          loaded = true;
+          return;
+        }
+      }
       pipeline->takeRoomTransitions();  // as mapping_node does after a scan: counts the switch
     } else if (auto m = p.msg.instantiate<sensor_msgs::PointCloud2>()) {
       if (auto job = pipeline->prepareCloud(*m, tf)) pipeline->integrateCloud(*job);
@@ -162,6 +199,7 @@ int main(int argc, char** argv) {
   try {
     rosbag::View view(bag);
     for (const rosbag::MessageInstance& m : view) {
+      if (loaded) break;
       const std::string& topic = m.getTopic();
       if (topic == "/tf" || topic == "/tf_static") {
         auto t = m.instantiate<tf2_msgs::TFMessage>();
@@ -191,8 +229,15 @@ int main(int argc, char** argv) {
       flush(false);
     }
     flush(true);
+  } catch (const aos::hybrid_map::MapFormatError& e) {
+    std::cerr << "mapping_offline: --load-map: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "mapping_offline: cannot read bag " << bag_path << ": " << e.what() << "\n";
+    return 1;
+  }
+  if (!load_map.empty() && !loaded) {
+    std::cerr << "mapping_offline: --load-map: the bag has no scan to set the pipeline up\n";
     return 1;
   }
   try {
@@ -203,6 +248,24 @@ int main(int argc, char** argv) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double cpu = cpuSeconds() - cpu0;
+  if (!rooms_out.empty()) {
+    try {
+      if (rooms_objects.empty()) rooms_objects.push_back(kReportObject);
+      const int n = writeRoomFigureData(*pipeline, rooms_out, rooms_objects);
+      std::printf("rooms_out: %d visited rooms written to %s\n", n, rooms_out.c_str());
+    } catch (const std::exception& e) {
+      std::cerr << "mapping_offline: --rooms-out: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (!save_map.empty()) {
+    try {
+      std::printf("%s\n", pipeline->saveMap(save_map).c_str());
+    } catch (const std::exception& e) {
+      std::cerr << "mapping_offline: --save-map: " << e.what() << "\n";
+      return 1;
+    }
+  }
   std::string report_line;
   if (hybrid_repeats > 0) {
     if (!first_scan) {
@@ -217,6 +280,8 @@ int main(int argc, char** argv) {
     try {
       const HybridReport r = hybridReport(*pipeline, *first_scan, tf, tmpl + "/map",
                                           kReportObject, hybrid_repeats);
+      for (const RoomProfile& p : profileRooms(*pipeline, kReportObject, hybrid_repeats))
+        std::printf("%s\n", p.line().c_str());
       std::printf("%s\n", r.detailLine().c_str());
       if (!r.save_load_identical) std::printf("save_load_difference: %s\n", r.difference.c_str());
       report_line = r.line();

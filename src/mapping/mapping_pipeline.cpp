@@ -757,6 +757,22 @@ void MappingPipeline::clearAnswerCache() {
   queries_->clearCache();
 }
 
+void MappingPipeline::markCurrentRoomChanged() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (mapper_ && mapper_->initialized()) mapper_->markChanged(mapper_->currentRoom());
+}
+
+void MappingPipeline::clearAttributeCache() {
+  std::lock_guard<std::mutex> lock(queries_mutex_);
+  queries_->clearAttributeCache();
+}
+
+void MappingPipeline::inspectMapper(
+    const std::function<void(const hybrid_mapper::HybridMapper&)>& f) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (mapper_ && mapper_->initialized()) f(*mapper_);
+}
+
 std::string MappingPipeline::saveMap(const std::string& dir) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!mapper_ || !mapper_->initialized())

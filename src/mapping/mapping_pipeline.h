@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -134,6 +135,14 @@ class MappingPipeline {
   /// Forgets the services' per-room attribute cache, so that the next answer recomputes
   /// every room (mapping_offline --hybrid-report times both).
   void clearAnswerCache();
+  /// The current room's maps marked changed, as after a mapped scan (HybridMapper::
+  /// markChanged): mapping_offline --hybrid-report's "current room changed" calls.
+  void markCurrentRoomChanged();
+  /// Forgets only the cached attributes (the per-room geometries stay).
+  void clearAttributeCache();
+  /// Runs `f` on the hybrid mapper under the mapping lock (mapping_offline --hybrid-report's
+  /// profile); nothing before the first scan.
+  void inspectMapper(const std::function<void(const hybrid_mapper::HybridMapper&)>& f) const;
 
   /// Counts a drop; returns the new total of that reason.
   std::size_t drop(const std::string& reason, std::size_t n = 1);

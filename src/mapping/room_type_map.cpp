@@ -190,6 +190,17 @@ int RoomTypeMapper::seenCount(int ix, int iy) const {
   return it->second->seen[((iy & kMask) << kBits) | (ix & kMask)];
 }
 
+const float* RoomTypeMapper::cell(int ix, int iy, int* seen) const {
+  const auto it = tiles_.find(tileKey(ix, iy));
+  if (it == tiles_.end()) {
+    *seen = 0;
+    return nullptr;
+  }
+  const int i = ((iy & kMask) << kBits) | (ix & kMask);
+  *seen = it->second->seen[static_cast<std::size_t>(i)];
+  return &it->second->p[static_cast<std::size_t>(i) * kRoomTypes];
+}
+
 bool RoomTypeMapper::bounds(int* x0, int* y0, int* x1, int* y1) const {
   if (!any_) return false;
   *x0 = x0_;

@@ -47,6 +47,30 @@ FAKE_RUNNER = textwrap.dedent("""\
     open(os.path.join(out, "trajectory.csv"), "w").write("stamp,x,y,yaw\\n1.1,0,0,0\\n")
     print("particles=%s scans=10 clouds=5 vision_results=2 doorway_msgs=3 sim_s=1.5 "
           "wall_s=0.5 realtime_factor=3.0 peak_rss_mb=42.5" % args.get("--particles", "12"))
+    if "--rooms-out" in args:  # one visited room, free, every cell in it, seen as type 3
+        room = os.path.join(args["--rooms-out"], "room_0")
+        os.makedirs(room)
+        open(os.path.join(room, "navigation_map.pgm"), "wb").write(
+            b"P5\\n%d %d\\n255\\n" % (w, h) + pix.tobytes())
+        open(os.path.join(room, "navigation_map.yaml"), "w").write(
+            "image: navigation_map.pgm\\nresolution: 0.25\\norigin: [-5.0, -5.0, 0.0]\\n"
+            "negate: 0\\noccupied_thresh: 0.65\\nfree_thresh: 0.196\\n")
+        np.save(os.path.join(room, "region.npy"), np.ones((h, w), np.uint8))
+        np.save(os.path.join(room, "room_type_best.npy"), np.full((h, w), 3, np.uint8))
+        ids = [int(i) for i in args.get("--rooms-objects", "25").split(",")]
+        objs = ""
+        for i in ids:
+            np.save(os.path.join(room, "opm_%d.npy" % i), np.full((20, 20), 1e-3, np.float32))
+            objs += ("  - {{id: %d, file: opm_%d.npy, object_probability: 0.5, search_time: 300, "
+                     "expected_search_time: 100, voxels: {{resolution: 0.5, origin: [-5, -5, 0], "
+                     "size: [20, 20, 3]}}}}\\n" % (i, i))
+        open(os.path.join(room, "room.yaml"), "w").write(
+            "room: 0\\ncurrent: true\\nexplored: false\\nrobot_pose: [0, 0, 0]\\n"
+            "navigation: {{resolution: 0.25, origin: [-5.0, -5.0], width: 40, height: 40}}\\n"
+            "doorways:\\n  - {{id: 0, pose: [-2.25, 1.95, 1.57], other_room: 1}}\\n"
+            "camera_cells: 1600\\naverage_room_type: [%s]\\nobjects:\\n%s"
+            % (", ".join(["0.9" if r == 3 else "0.001" for r in range(60)]), objs))
+        print("rooms_out: objects %s" % ",".join(map(str, ids)))
     if "--hybrid-report" in args:
         print("hybrid_map: topo_calls=%s" % args["--hybrid-report"])
         print("rooms=3 doorways=2 switches=4 topo_srv_ms_p95=12.50 opm_srv_ms_p95=3.25 "
@@ -159,6 +183,13 @@ def test_tour_ends_with_the_hybrid_map_line(tmp_path, capsys):
     # 1.2 s standing at the start: no room but the first entered, nothing crossed
     assert "tour: crossings none" in out
     assert any(ln.startswith("tour: WARNING rooms not entered: ") for ln in out)
+    assert "tour: world home has rooms=3 doorways=2 loops=0 (the true counts)" in out
+    # the per-room Object-Probability-Map figure of the settings' classes (remote, mouse,
+    # knife, spoon)
+    assert "  mapping_offline: rooms_out: objects 46,45,24,25" in out
+    png = tmp_path / "o" / "figures" / "opm_home_room0.png"
+    assert "figure room 0 (Object-Probability-Maps): %s" % png in out
+    assert png.stat().st_size > 10000
 
 
 def test_tour_without_the_runners_line_fails(tmp_path, capsys):

@@ -28,5 +28,10 @@ long nearestPassable(const PathGrid& grid, double x, double y, double max_radius
 /// resolution, diagonals sqrt(2) resolutions), +inf where unreachable.
 std::vector<double> pathLengths(const PathGrid& grid, long source);
 
+/// The same search, stopped once every cell of `targets` (indexes; -1 and cells off the
+/// grid are ignored) is settled: their lengths equal pathLengths' bit for bit (the same
+/// search up to that point); other cells may hold an upper bound or +inf.
+std::vector<double> pathLengths(const PathGrid& grid, long source, const std::vector<long>& targets);
+
 }  // namespace hybrid_map
 }  // namespace aos

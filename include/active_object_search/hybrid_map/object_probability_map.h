@@ -60,8 +60,48 @@ struct ObjectProbabilityMap {
   std::size_t camera_cells = 0;              ///< cells that average used (0: uniform)
 };
 
+/// The part of a room's Object-Probability-Map that does not depend on the object (thesis
+/// 5.5.5): which columns are explored, the room-type distribution of each (the camera's,
+/// else Eq. 5.11), Eq. 5.10's average, and each column's candidate voxels. Computed once per
+/// version of the room's maps and reused for every object (topological_map_answer.h's
+/// AttributeCache keeps it); objectProbabilityMapFromBase adds the object.
+struct ObjectProbabilityBase {
+  int room_id = -1;
+  VoxelGridGeometry geometry;
+  std::vector<std::uint8_t> explored_columns;  ///< as ObjectProbabilityMap's
+  std::size_t num_explored_columns = 0;
+  std::size_t num_occupied_columns = 0;
+  RoomTypeDistribution average_room_type{};
+  std::size_t camera_cells = 0;
+  std::vector<std::uint16_t> update_counts;    ///< as ObjectProbabilityMap's
+  std::vector<std::uint32_t> columns;          ///< the explored columns, ascending
+  /// P(R_c) of each entry of `columns` (kNumRoomTypes values each): the camera's
+  /// distribution where it saw the column's cell, else the Eq. 5.11 estimate.
+  std::vector<double> room_types;
+  /// Candidate voxels of columns[k]: candidates[candidate_start[k] .. candidate_start[k+1]),
+  /// bottom up, with their P(occ) (-1: unknown).
+  std::vector<std::uint32_t> candidate_start;
+  std::vector<std::uint32_t> candidates;
+  std::vector<float> candidate_occupancy;
+};
+
+/// The object-independent part of computeObjectProbabilityMap (same checks of the snapshot
+/// and region, the Object-Map aside). Throws std::invalid_argument on inconsistent input.
+ObjectProbabilityBase computeObjectProbabilityBase(const RoomSnapshot& room,
+                                                   const RoomRegion& region,
+                                                   const ObjectProbabilityOptions& options);
+
+/// The map of `object` from the room's base and the snapshot's Object-Map (which must be
+/// of `object`): Eq. 5.13, the spreading over the candidates, Eq. 5.14-5.15, the floor.
+/// Equal, value for value, to computeObjectProbabilityMap on the snapshot the base was
+/// computed from.
+ObjectProbabilityMap objectProbabilityMapFromBase(const ObjectProbabilityBase& base,
+                                                  const RoomSnapshot& room,
+                                                  const RoomObjectMatrix& kb_star, int object,
+                                                  const ObjectProbabilityOptions& options);
+
 /// Builds the map from a snapshot (whose object_map must be of `object`), its region and
-/// KB*. Each column (x, y) samples the 2D layers at its centre. Per column: outside the
+/// KB* (objectProbabilityMapFromBase(computeObjectProbabilityBase(...))). Each column (x, y) samples the 2D layers at its centre. Per column: outside the
 /// room or never seen -> 0; the room-type distribution from the camera, else Eq. 5.11;
 /// its probability a_c of Eq. 5.13 is spread over the column's candidate voxels (below
 /// robot_height, the 3D map's band; not over a free navigation cell; not known free, not

@@ -89,6 +89,28 @@ struct RoomDoorway {
   slam::Pose2 pose;
 };
 
+/// The movement times of a visited room (5.5.7 "Times for movement"; object-independent,
+/// so computed once per version of the room's maps): from the centre of mass of the room's
+/// free cells to each doorway and between doorway pairs, path lengths over the navigation
+/// map (inflated by robot_radius) divided by average_velocity; a pair the grid does not
+/// connect uses the straight line (counted in unreachable_paths).
+struct RoomMovement {
+  std::vector<int> doorways;                      ///< doorway ids, in the given order
+  std::vector<double> to_doorway_times;           ///< [s]
+  std::vector<std::vector<double>> traverse_times;  ///< [s] symmetric, 0 on the diagonal
+  int unreachable_paths = 0;
+};
+RoomMovement computeMovementTimes(const RoomSnapshot& room, const RoomRegion& region,
+                                  const std::vector<RoomDoorway>& doorways,
+                                  const RoomAttributeOptions& options);
+
+/// Attributes of a visited room from its Object-Probability-Map and its movement times
+/// (computeMovementTimes on the same snapshot, region and doorways).
+RoomAttributes computeRoomAttributes(const ObjectProbabilityMap& opm, const RoomMovement& movement,
+                                     int room_id, bool explored, int num_adjacent_rooms,
+                                     const RoomObjectMatrix& kb_star, int object,
+                                     const RoomAttributeOptions& options);
+
 /// Attributes of a visited room from its snapshot and its Object-Probability-Map.
 /// Movement times: path lengths over the navigation map (inflated by robot_radius) from
 /// the centre of mass of the room's free cells to each doorway and between doorway pairs,

@@ -91,6 +91,23 @@ std::size_t drawDoorwayBlocks(slam::TernaryMap* map, const std::vector<DoorwayBl
 hybrid_map::RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper,
                                           std::size_t particle, int object_id);
 
+/// The voxel bounds [k0, k1) per axis of a snapshot's 3D grid: `maps` from the navigation
+/// grid and the tree alone, `grid` after the Object-Map's voxels extended them.
+struct SnapshotBounds {
+  int maps[6] = {0, 0, 0, 0, 0, 0};  ///< kx0, ky0, kz0, kx1, ky1, kz1
+  int grid[6] = {0, 0, 0, 0, 0, 0};
+};
+/// makeRoomSnapshot, also giving the bounds.
+hybrid_map::RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t particle,
+                                          int object_id, SnapshotBounds* bounds);
+/// The snapshot of `object_id` made from `other`, a snapshot of the same particle's
+/// unchanged maps for another object (with its `bounds`): a copy with the Object-Map
+/// replaced, equal to makeRoomSnapshot's, when the object's voxels leave the 3D grid as it
+/// is; false (and *out untouched) when they would change it.
+bool snapshotForObject(const hybrid_map::RoomSnapshot& other, const SnapshotBounds& bounds,
+                       const mapping::RoomMapper& mapper, std::size_t particle, int object_id,
+                       hybrid_map::RoomSnapshot* out);
+
 /// A consistent copy of what the services read, taken under the node's lock; answered
 /// from another thread by MapQueries.
 struct MapCapture {
@@ -110,10 +127,13 @@ class MapQueries {
              const hybrid_map::RoomAttributeOptions& attributes);
   hybrid_map::TopologicalMapAnswer topologicalMap(const MapCapture& capture);
   /// Throws std::out_of_range for an unknown room, std::invalid_argument for an unvisited
-  /// one (it has no maps).
-  hybrid_map::ObjectProbabilityMap objectProbabilityMap(const MapCapture& capture, int room) const;
-  /// Room ids changed (a loop removed a room): cached attributes are dropped.
+  /// one (it has no maps). The room's object-independent part (hybrid_map::RoomGeometry)
+  /// comes from the same cache as the TopologicalMap answer's.
+  hybrid_map::ObjectProbabilityMap objectProbabilityMap(const MapCapture& capture, int room);
+  /// Room ids changed (a loop removed a room): cached attributes and geometries are dropped.
   void clearCache() { cache_.clear(); }
+  /// Only the cached attributes are dropped (the per-room geometries stay).
+  void clearAttributeCache() { cache_.clearAttributes(); }
   const hybrid_map::RoomObjectMatrix& kbStar() const { return kb_star_; }
 
  private:
@@ -179,6 +199,11 @@ class HybridMapper {
   /// Incremented whenever a map of the room changes (processed scan, cloud, vision,
   /// doorways, switch); 0 for a room without a mapper.
   std::uint64_t revision(int room) const;
+  /// Marks the room's maps changed (its revision bumped, as a processed scan does), so the
+  /// next answers rebuild its snapshot and recompute it: the service timing of
+  /// mapping_offline --hybrid-report and the tests. std::out_of_range for a room without a
+  /// mapper.
+  void markChanged(int room);
   /// Clouds, vision results and doorway messages dropped as stale (see processCloud).
   std::size_t staleDrops() const { return stale_drops_; }
 
@@ -193,7 +218,8 @@ class HybridMapper {
   // ---- services ----------------------------------------------------------------------
   /// The room's best particle maps as a RoomSnapshot with its topology doorways, robot
   /// pose (current room only; the last pose otherwise) and revision; cached per (room,
-  /// object) while nothing changed. Throws std::out_of_range for an unknown room or
+  /// object) while nothing changed; for another object of an unchanged room, a cached
+  /// snapshot's copy with the Object-Map replaced (snapshotForObject) where it can. Throws std::out_of_range for an unknown room or
   /// object, std::invalid_argument for an unvisited room.
   std::shared_ptr<const hybrid_map::RoomSnapshot> snapshot(int room, int object_id) const;
   /// Topology plus a snapshot of every visited room: hand it to a MapQueries on the
@@ -237,7 +263,15 @@ class HybridMapper {
   struct CachedSnapshot {
     std::uint64_t revision = 0;
     std::shared_ptr<const hybrid_map::RoomSnapshot> snapshot;
+    SnapshotBounds bounds;
+    std::uint64_t last_used = 0;
   };
+  /// Snapshots of one room kept for this many objects at most (the least recently used
+  /// dropped; a snapshot of an older revision is dropped at once: it never becomes valid
+  /// again). A home-sized room's snapshot holds about 10 MB (its Room-Type layer).
+  static constexpr std::size_t kSnapshotsPerRoom = 3;
+  void keepSnapshots(int room, std::uint64_t revision) const;
+  mutable std::uint64_t snapshot_clock_ = 0;
   mutable std::map<std::pair<int, int>, CachedSnapshot> snapshots_;  // (room, object)
   MapQueries queries_;
 };

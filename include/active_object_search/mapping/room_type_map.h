@@ -66,6 +66,9 @@ class RoomTypeMapper {
   std::vector<float> distribution(int ix, int iy) const;
   /// Camera updates of a cell.
   int seenCount(int ix, int iy) const;
+  /// Both at once, without a copy: the cell's kRoomTypes values (valid until the map
+  /// changes) and its camera updates; nullptr (and *seen 0) when its tile was never made.
+  const float* cell(int ix, int iy, int* seen) const;
   double resolution() const { return options_.resolution; }
   /// Bounds (inclusive) of the cells ever updated; false when none.
   bool bounds(int* x0, int* y0, int* x1, int* y1) const;

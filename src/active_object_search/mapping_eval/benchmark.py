@@ -11,9 +11,12 @@ realtime_factor=X peak_rss_mb=X
 (``realtime_factor`` and ``peak_rss_mb`` are the runner's). With ``--tour`` it checks
 that the drive entered every room and crossed each room-to-room passage both ways (the
 recorder's drive visits every room and returns to the start, which in a home without
-loops crosses each doorway out and back), has the runner answer the hybrid map's
-services after the replay (``mapping_offline --hybrid-report 20``) and ends with the
-runner's line of issue 12 instead::
+loops crosses each doorway out and back; in a home with a loop, a passage of a loop the
+drive went round is crossed one way only, and a loop not driven round is named), prints
+the world's true room and doorway counts, has the runner answer the hybrid map's
+services after the replay (``mapping_offline --hybrid-report 20``), draws the per-room
+Object-Probability-Map figures (:mod:`.opm_figures`) and ends with the runner's line of
+issue 12 instead::
 
     rooms=N doorways=N switches=N topo_srv_ms_p95=X opm_srv_ms_p95=X save_load_identical=B
 
@@ -104,17 +107,72 @@ def room_crossings(rooms: Sequence[Optional[str]]) -> Dict[Tuple[str, str], int]
     return out
 
 
-def not_crossed_back(crossings: Dict[Tuple[str, str], int]) -> List[Tuple[str, str]]:
-    """Room-to-room crossings without one the other way, sorted."""
-    return sorted(k for k in crossings if (k[1], k[0]) not in crossings)
+def not_crossed_back(crossings: Dict[Tuple[str, str], int],
+                     loops: Sequence[Sequence[str]] = ()) -> List[Tuple[str, str]]:
+    """Room-to-room crossings without one the other way, sorted; a crossing along one of
+    ``loops`` (driven round, see :func:`loops_driven`) is not counted."""
+    on_loop = set()
+    for loop in loops:
+        for a, b in zip(loop, list(loop[1:]) + [loop[0]]):
+            on_loop.add((a, b))
+    return sorted(k for k in crossings if (k[1], k[0]) not in crossings and k not in on_loop)
+
+
+def loops_driven(rooms: Sequence[Optional[str]]) -> List[List[str]]:
+    """The loops a drive went round, from the room of each pose in order (None skipped):
+    the rooms are kept on a stack; stepping back into the room below the top pops it (an
+    excursion out and back), stepping into a room deeper in the stack closes a loop
+    through the rooms above it (returned in driving order, at least three rooms), which
+    are then popped."""
+    stack: List[str] = []
+    loops: List[List[str]] = []
+    for r in rooms:
+        if r is None or (stack and stack[-1] == r):
+            continue
+        if len(stack) >= 2 and stack[-2] == r:
+            stack.pop()
+        elif r in stack:
+            k = stack.index(r)
+            if len(stack) - k >= 3:
+                loops.append(stack[k:])
+            del stack[k + 1:]
+        else:
+            stack.append(r)
+    return loops
+
+
+def world_loops(world) -> int:
+    """Independent loops of a world's room graph (rooms as nodes, doorways as edges, two
+    doorways between the same rooms included): edges - nodes + connected components."""
+    parent = {r.name: r.name for r in world.rooms}
+
+    def find(a: str) -> str:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+    edges = 0
+    for d in world.doorways:
+        a, b = d.rooms
+        if a in parent and b in parent:
+            edges += 1
+            parent[find(a)] = find(b)
+    components = len({find(r) for r in parent})
+    return edges - len(parent) + components
 
 
 def run_runner(runner: str, bag: Path, out: Path, particles: Optional[int], seed: int,
-               params: Optional[str], hybrid_repeats: int = 0) -> Tuple[Dict[str, str], str]:
+               params: Optional[str], hybrid_repeats: int = 0,
+               rooms_out: Optional[Path] = None,
+               rooms_objects: Sequence[int] = ()) -> Tuple[Dict[str, str], str]:
     """Runs the runner; its summary pairs and its whole stdout."""
     cmd = [runner, "--bag", str(bag), "--out", str(out), "--seed", str(seed)]
     if hybrid_repeats:
         cmd += ["--hybrid-report", str(hybrid_repeats)]
+    if rooms_out is not None:
+        cmd += ["--rooms-out", str(rooms_out)]
+        if rooms_objects:
+            cmd += ["--rooms-objects", ",".join(str(i) for i in rooms_objects)]
     if particles is not None:
         cmd += ["--particles", str(particles)]
     if params:
@@ -221,19 +279,41 @@ def benchmark(args: argparse.Namespace) -> int:
         print("rooms not reachable on the planned tour: %s" % ", ".join(summary.rooms_unreachable))
     if args.tour:
         room_of = [world.room_at(x, y) for _, x, y, _ in summary.truth]
-        crossings = room_crossings([r.name if r is not None else None for r in room_of])
+        names = [r.name if r is not None else None for r in room_of]
+        crossings = room_crossings(names)
+        loops = loops_driven(names)
+        n_loops = world_loops(world)
         missing = [r.name for r in world.rooms if r.name not in summary.rooms_visited]
+        print("tour: world %s has rooms=%d doorways=%d loops=%d (the true counts)"
+              % (world.name, len(world.rooms), len(world.doorways), n_loops))
         print("tour: crossings %s" % (", ".join("%s->%s %d" % (a, b, n) for (a, b), n
                                                  in sorted(crossings.items())) or "none"))
-        if missing or not_crossed_back(crossings):
-            print("tour: WARNING rooms not entered: %s; not crossed back: %s" % (
+        for loop in loops:
+            print("tour: loop driven round: %s" % " -> ".join(loop + [loop[0]]))
+        back = not_crossed_back(crossings, loops)
+        if missing or back or (n_loops and not loops):
+            print("tour: WARNING rooms not entered: %s; not crossed back: %s%s" % (
                 ", ".join(missing) or "none",
-                ", ".join("%s->%s" % k for k in not_crossed_back(crossings)) or "none"))
+                ", ".join("%s->%s" % k for k in back) or "none",
+                "; the world has a loop the drive did not go round" if n_loops and not loops
+                else ""))
         else:
-            print("tour: every room entered, every crossing made both ways")
+            print("tour: every room entered, every crossing made both ways%s"
+                  % (" or along a loop driven round" if loops else ""))
     t0 = time.monotonic()
+    rooms_dir = out / "rooms"
+    if rooms_dir.exists():
+        shutil.rmtree(rooms_dir)
+    figure_ids: List[int] = []
+    if args.tour:
+        from active_object_search.mapping_eval.opm_figures import figure_classes
+        figure_ids = figure_classes(world)
+        if args.figure_class:
+            from active_object_search.core import vocab
+            figure_ids = [int(vocab.objects().lookup(args.figure_class).object_id)]
     runner_summary, runner_out = run_runner(runner, bag, maps, args.particles, args.seed,
-                                            args.params, HYBRID_REPEATS if args.tour else 0)
+                                            args.params, HYBRID_REPEATS if args.tour else 0,
+                                            rooms_dir if args.tour else None, figure_ids)
     print("%s: %.0f s wall" % (RUNNER, time.monotonic() - t0))
     hybrid = hybrid_line(runner_out) if args.tour else None
     if args.tour and hybrid is None:
@@ -265,6 +345,11 @@ def benchmark(args: argparse.Namespace) -> int:
                            args.figure_class)
     for name, p in written.items():
         print("figure %s: %s" % (name, p))
+    if args.tour and rooms_dir.is_dir():
+        from active_object_search.mapping_eval.opm_figures import opm_figures
+        for room_id, p in sorted(opm_figures(rooms_dir, world, start, figures,
+                                             figure_ids).items()):
+            print("figure room %d (Object-Probability-Maps): %s" % (room_id, p))
     if not args.keep_bag and not args.bag:
         bag.unlink()
     print("table_top_recall=%s object_auc=%s room_type_accuracy=%s doorways=%d/%d "

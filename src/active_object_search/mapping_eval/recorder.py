@@ -7,8 +7,11 @@ planning and the pure-pursuit driving are ``slam_eval.sim_drive``'s (``plan_tour
 ``drive``), and at each room's point it turns once on the spot, slowly enough for the
 vision gate (6.4), so that the camera sees the room around it; then it looks at each
 table and desk of the room from its nearest reachable side (close enough for the small
-things on it, far enough for the top to be in view) and sweeps the camera across it. It
-ends back at the start. The simulator runs with its configured sensor and odometry noise
+things on it, far enough for the top to be in view) and sweeps the camera across it. In a
+world whose rooms form loops (a room reached through two different chains of doorways) it
+then drives round each loop of the room graph (:func:`room_loops`), through every doorway
+of the loop in turn, so the hybrid map closes it and switches into a known room through
+another doorway than the one it left by. It ends back at the start. The simulator runs with its configured sensor and odometry noise
 (config/simulator.yaml) and every sensor on; every step's output goes through the same
 cores and message conversions as the live nodes:
 
@@ -66,7 +69,9 @@ from active_object_search.perception.vision_postprocess import (PostprocessOptio
 from active_object_search.sim.render import label_point
 from active_object_search.sim.simulator import SensorEvents, Simulator
 from active_object_search.sim.world import World
-from active_object_search.slam_eval.sim_drive import drive, plan_tour, tour_through
+from active_object_search.mapping_eval.loops import loop_waypoints, room_loops
+from active_object_search.slam_eval.sim_drive import (UnreachableWaypoints, drive, plan_tour,
+                                                     tour_through)
 
 #: the topics of the contract, in the order a step writes them
 TOPIC_TF = "/tf"
@@ -106,6 +111,12 @@ class RecorderOptions:
                                doc="the camera sweeps this far to each side of a table")
     max_scan_offset: float = param(0.2, "s", lo=0.0, section="",
                                    doc="door detection: the scan must be this close")
+    drive_loops: bool = param(True, "", section="",
+                              doc="after the rooms, drive round each loop of the room graph "
+                                  "through its doorways")
+    loop_offset: float = param(0.6, "m", lo=0.1, section="",
+                               doc="a loop's waypoints lie this far before and behind each "
+                                   "of its doorways")
 
 
 @dataclasses.dataclass
@@ -119,6 +130,10 @@ class RecordSummary:
     rooms_unreachable: List[str] = dataclasses.field(default_factory=list)
     rooms_visited: List[str] = dataclasses.field(default_factory=list)
     tables_unreachable: List[str] = dataclasses.field(default_factory=list)
+    #: the loops of the room graph driven round (rooms in driving order), and those the
+    #: drive could not (a waypoint unreachable)
+    loops_driven: List[List[str]] = dataclasses.field(default_factory=list)
+    loops_not_driven: List[List[str]] = dataclasses.field(default_factory=list)
     #: object id -> most valid-depth pixels of it in one processed vision frame
     seen_pixels: Dict[int, int] = dataclasses.field(default_factory=dict)
     collisions: int = 0
@@ -512,6 +527,25 @@ class MappingRecorder:
                     stall_s=60.0)
         return log.completed
 
+    def _drive_loop(self, loop, body: np.ndarray, origin: np.ndarray, res: float,
+                    min_clearance: float) -> bool:
+        """Through each doorway of the loop in turn (loop_waypoints); False when a
+        waypoint has no reachable cell within 0.5 m or a leg stalled."""
+        for goal in loop_waypoints(self.world, loop, self.options.loop_offset):
+            if self.sim.time >= self.options.max_time:
+                return False
+            p = self.sim.pose
+            try:
+                path = plan_tour(body, origin, res, np.array([[p.x, p.y], goal]),
+                                 self.options.clearance, min_clearance=min_clearance)
+            except UnreachableWaypoints:
+                return False
+            log = drive(self.tap, path, speed=self.options.speed,
+                        max_time=self.options.max_time, stall_s=60.0)
+            if not log.completed:
+                return False
+        return True
+
     def run(self) -> RecordSummary:
         """The whole recording: start, every reachable room (turning there), back."""
         self.write_static()
@@ -529,6 +563,9 @@ class MappingRecorder:
                             regions=[None] + [self.world.room(n).polygon for n, _ in order],
                             min_clearance=min_clearance)
         self.summary.rooms_unreachable = list(tour.unreachable)
+        start_room = self.world.room_at(self.start.x, self.start.y)
+        loops = room_loops(self.world, start_room.name if start_room else None) \
+            if self.options.drive_loops else []
         for name, point in zip(tour.visited[1:], tour.points[1:]):
             if self.sim.time >= self.options.max_time:
                 break
@@ -541,6 +578,15 @@ class MappingRecorder:
                         break
                     if not self._view_table(item, body, origin, res, min_clearance):
                         self.summary.tables_unreachable.append(item.name)
+        # then round each loop of the room graph (its rooms are all known by now)
+        for loop in loops:
+            if self.sim.time >= self.options.max_time:
+                break
+            names = [r for r, _ in loop]
+            if self._drive_loop(loop, body, origin, res, min_clearance):
+                self.summary.loops_driven.append(names)
+            else:
+                self.summary.loops_not_driven.append(names)
         if self.sim.time < self.options.max_time:
             self._go(tour.points[0], body, origin, res, min_clearance)
             self._stand(self.options.stand_s)

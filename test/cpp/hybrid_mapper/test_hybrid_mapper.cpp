@@ -364,6 +364,73 @@ TEST(HybridMapper, SnapshotHoldsTheCellsAKnownCloudOccupied) {
   EXPECT_THROW(m->snapshot(0, 61), std::out_of_range);
 }
 
+TEST(HybridMapper, SnapshotOfAnotherObjectEqualsARebuiltOne) {
+  // a second object's snapshot of unchanged maps is a copy of the first with the
+  // Object-Map replaced (snapshotForObject): equal, field for field, to a rebuilt one
+  auto m = makeMapper();
+  ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+  ASSERT_TRUE(m->processDoorways({{1.5, 0.0, 0.0}}, 0.0, {0.0, 0.0, 0.0}));
+  mapping::PreparedCloud cloud;
+  cloud.origin = {0.0, 0.0, 1.0};
+  cloud.obstacles = {{1.05, 0.05, 0.55}, {1.25, -0.35, 0.25}};
+  ASSERT_TRUE(m->processCloud(cloud, 0.1, {0.0, 0.0, 0.0}));
+  mapping::VisionInput v;
+  v.base_from_camera.r = {0, 0, 1, -1, 0, 0, 0, -1, 0};
+  v.base_from_camera.t = {0.0, 0.0, 1.0};
+  v.positions = {{2.05, 0.05, 0.55}, {1.25, -0.35, 0.25}};
+  v.probabilities.assign(2 * mapping::kObjectClasses, 0.0f);
+  v.probabilities[3] = 1.0f;
+  v.probabilities[mapping::kObjectClasses + 5] = 0.8f;
+  v.room_type_probabilities.assign(mapping::kRoomTypes, 0.0);
+  v.room_type_probabilities[38] = 1.0;
+  ASSERT_TRUE(m->processVision(v, 0.2, {0.0, 0.0, 0.0}));
+  const auto s3 = m->snapshot(0, 3);
+  const auto s5 = m->snapshot(0, 5);
+  EXPECT_NE(s3.get(), s5.get());
+  EXPECT_EQ(m->snapshot(0, 5).get(), s5.get());  // cached as before
+  const mapping::RoomMapper& rm = m->currentMapper();
+  const hybrid_map::RoomSnapshot ref = makeRoomSnapshot(rm, rm.bestParticleIndex(), 5);
+  const hybrid_map::RoomSnapshot& got = *s5;
+  EXPECT_EQ(got.object_id, 5);
+  EXPECT_EQ(got.navigation.data, ref.navigation.data);
+  EXPECT_EQ(got.navigation.width, ref.navigation.width);
+  EXPECT_EQ(got.navigation.origin_x, ref.navigation.origin_x);
+  EXPECT_EQ(got.navigation.origin_y, ref.navigation.origin_y);
+  EXPECT_EQ(got.lidar_seen, ref.lidar_seen);
+  EXPECT_EQ(got.camera_seen, ref.camera_seen);
+  EXPECT_EQ(got.room_types, ref.room_types);
+  EXPECT_EQ(got.voxels.origin_x, ref.voxels.origin_x);
+  EXPECT_EQ(got.voxels.origin_z, ref.voxels.origin_z);
+  EXPECT_EQ(got.voxels.size_x, ref.voxels.size_x);
+  EXPECT_EQ(got.voxels.size_y, ref.voxels.size_y);
+  EXPECT_EQ(got.voxels.size_z, ref.voxels.size_z);
+  ASSERT_EQ(got.occupancy.size(), ref.occupancy.size());
+  for (std::size_t i = 0; i < ref.occupancy.size(); ++i) {
+    EXPECT_EQ(got.occupancy[i].index, ref.occupancy[i].index);
+    EXPECT_EQ(got.occupancy[i].p_occ, ref.occupancy[i].p_occ);
+    EXPECT_EQ(got.occupancy[i].ground, ref.occupancy[i].ground);
+  }
+  ASSERT_EQ(got.object_map.size(), ref.object_map.size());
+  ASSERT_FALSE(ref.object_map.empty());
+  for (std::size_t i = 0; i < ref.object_map.size(); ++i) {
+    EXPECT_EQ(got.object_map[i].index, ref.object_map[i].index);
+    EXPECT_EQ(got.object_map[i].p, ref.object_map[i].p);
+  }
+  EXPECT_EQ(got.doorways.size(), s3->doorways.size());
+  EXPECT_EQ(got.revision, s3->revision);
+  // an Object-Map that would change the 3D grid is not swapped in
+  SnapshotBounds b;
+  makeRoomSnapshot(rm, rm.bestParticleIndex(), 3, &b);
+  hybrid_map::RoomSnapshot out;
+  EXPECT_TRUE(snapshotForObject(*s3, b, rm, rm.bestParticleIndex(), 5, &out));
+  b.grid[3] -= 1;
+  EXPECT_FALSE(snapshotForObject(*s3, b, rm, rm.bestParticleIndex(), 5, &out));
+  // markChanged: a new revision, so a rebuilt snapshot
+  m->markChanged(0);
+  EXPECT_NE(m->snapshot(0, 5)->revision, s5->revision);
+  EXPECT_THROW(m->markChanged(1), std::out_of_range);  // unvisited: no maps
+}
+
 TEST(HybridMapper, ServicesAnswerFromSnapshotsAndRecomputeOnlyChangedRooms) {
   auto m = makeMapper();
   ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));

@@ -80,12 +80,39 @@ TEST_F(HybridReportTest, TwoRoomsOneDoorwayNoSwitchAndTheLoadedMapAnswersTheSame
   EXPECT_EQ(r.topo_calls, 5u);
   EXPECT_EQ(r.opm_calls, 5u);  // the visited room only
   EXPECT_GT(r.topo_wall_ms_p95, 0.0);
+  EXPECT_GT(r.topo_cpu_ms_p95, 0.0);
+  EXPECT_GT(r.topo_cold_wall_ms_p95, 0.0);
+  EXPECT_GT(r.topo_object_wall_ms_p95, 0.0);
   EXPECT_GT(r.opm_wall_ms_p95, 0.0);
   EXPECT_TRUE(r.save_load_identical) << r.difference;
+  EXPECT_EQ(r.detailLine().rfind("hybrid_map: visited_rooms=1 topo_calls=5 per pattern", 0), 0u)
+      << r.detailLine();
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/map/topology.yaml"));
   const std::string line = r.line();
   EXPECT_EQ(line.rfind("rooms=2 doorways=1 switches=0 topo_srv_ms_p95=", 0), 0u) << line;
   EXPECT_NE(line.find(" save_load_identical=1"), std::string::npos) << line;
+}
+
+TEST_F(HybridReportTest, ProfileAndFigureDataOfEveryVisitedRoom) {
+  ASSERT_FALSE(dir_.empty());
+  EXPECT_TRUE(profileRooms(pipeline, 25, 2).empty());  // no map: nothing
+  twoRooms();
+  const std::vector<RoomProfile> p = profileRooms(pipeline, 25, 2);
+  ASSERT_EQ(p.size(), 1u);  // the visited room
+  EXPECT_EQ(p[0].room, 0);
+  EXPECT_EQ(p[0].particles, 2u);
+  EXPECT_EQ(p[0].doorways, 1);
+  EXPECT_GT(p[0].nav_width, 0);
+  EXPECT_GT(p[0].region_cells, 0u);
+  EXPECT_EQ(p[0].objects_same_grid, 61);  // no Object-Map: every object the same grid
+  EXPECT_GE(p[0].snapshot_ms, 0.0);
+  EXPECT_EQ(p[0].line().rfind("hybrid_profile: room=0 particles=2 nav=", 0), 0u) << p[0].line();
+  EXPECT_EQ(writeRoomFigureData(pipeline, dir_ + "/rooms", {25, 44}), 1);
+  for (const char* f : {"room.yaml", "navigation_map.pgm", "navigation_map.yaml", "region.npy",
+                        "room_type_best.npy", "opm_25.npy", "opm_44.npy"})
+    EXPECT_TRUE(std::filesystem::exists(dir_ + "/rooms/room_0/" + f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/rooms/room_1"));  // unvisited: no maps
+  EXPECT_THROW(writeRoomFigureData(pipeline, dir_ + "/rooms", {}), std::invalid_argument);
 }
 
 TEST_F(HybridReportTest, DifferenceNamesTheFirstDifferingField) {
