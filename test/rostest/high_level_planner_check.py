@@ -157,6 +157,14 @@ class HighLevelPlannerTest(unittest.TestCase):
         self.fakes.preempt_seen = False
         self.feedback = []
 
+    def start_search_until_a_task(self, goal):
+        """Send ``goal`` and wait until its first task reaches the fake low-level planner."""
+        self.client.send_goal(goal)
+        deadline = time.time() + 20.0
+        while time.time() < deadline and not self.fakes.tasks:
+            time.sleep(0.02)
+        self.assertTrue(self.fakes.tasks, "no task reached the low-level planner")
+
     def search(self, name, time_limit=0.0, timeout=300.0):
         self.client.send_goal(SearchObjectGoal(object_class=name, time_limit=time_limit),
                               feedback_cb=self.feedback.append)
@@ -216,11 +224,7 @@ class WithMapping(HighLevelPlannerTest):
     def test_4_preemption_cancels_the_running_task(self):
         self.fakes.mode = "hang"
         try:
-            self.client.send_goal(SearchObjectGoal(object_class="spoon"))
-            deadline = time.time() + 20.0
-            while time.time() < deadline and not self.fakes.tasks:
-                time.sleep(0.02)
-            self.assertTrue(self.fakes.tasks, "no task reached the low-level planner")
+            self.start_search_until_a_task(SearchObjectGoal(object_class="spoon"))
             self.client.cancel_goal()
             self.assertTrue(self.client.wait_for_result(rospy.Duration(100.0)))
             deadline = time.time() + 5.0
@@ -239,11 +243,7 @@ class WithMapping(HighLevelPlannerTest):
         other = actionlib.SimpleActionClient("search_object", SearchObjectAction)
         self.assertTrue(other.wait_for_server(rospy.Duration(100.0)))
         try:
-            self.client.send_goal(SearchObjectGoal(object_class="spoon"))
-            deadline = time.time() + 20.0
-            while time.time() < deadline and not self.fakes.tasks:
-                time.sleep(0.02)
-            self.assertTrue(self.fakes.tasks, "no task reached the low-level planner")
+            self.start_search_until_a_task(SearchObjectGoal(object_class="spoon"))
             other.send_goal(SearchObjectGoal(object_class="spork"))
             self.assertTrue(other.wait_for_result(rospy.Duration(100.0)))
             self.assertEqual(other.get_state(), GoalStatus.REJECTED)
@@ -278,11 +278,7 @@ class WithMapping(HighLevelPlannerTest):
         # ROSTimeMovedBackwardsException, no 50 s added to the time limit)
         self.fakes.mode = "hang"
         try:
-            self.client.send_goal(SearchObjectGoal(object_class="spoon", time_limit=4.0))
-            deadline = time.time() + 20.0
-            while time.time() < deadline and not self.fakes.tasks:
-                time.sleep(0.02)
-            self.assertTrue(self.fakes.tasks, "no task reached the low-level planner")
+            self.start_search_until_a_task(SearchObjectGoal(object_class="spoon", time_limit=4.0))
             self.fakes.t -= 50.0
             start = time.time()
             while time.time() < start + 60.0 and \

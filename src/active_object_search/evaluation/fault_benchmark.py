@@ -38,6 +38,9 @@ import yaml
 from active_object_search import config_path
 from active_object_search.evaluation import reliability
 from active_object_search.evaluation.episode import UNTIL
+from active_object_search.evaluation.search_benchmark import (add_cluster_arguments,
+                                                              dask_client, git_revision,
+                                                              run_jobs)
 
 BASELINE = "baseline"
 ROW_KEYS = ("scenario", "run", "seed", "completed", "found", "crashes", "map_loss",
@@ -148,9 +151,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--wall-limit", type=float, default=600.0, help="[s] wall time a run "
                     "(the task takes 150-420 s of wall time on a loaded two-core machine)")
     ap.add_argument("--rate-factor", type=float, default=0.0)
-    ap.add_argument("--workers", type=int, default=0, help="LocalCluster workers "
-                    "(default: one per two cores)")
-    ap.add_argument("--scheduler", help="tcp://HOST:PORT of a Dask scheduler")
+    add_cluster_arguments(ap)
     ap.add_argument("--out", default="fault_benchmark_output")
     args = ap.parse_args(argv)
 
@@ -177,8 +178,6 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                       args.seed, args.time_limit, args.wall_limit, args.rate_factor,
                       args.autosave_period, args.until)
 
-    from active_object_search.evaluation.search_benchmark import (dask_client, git_revision,
-                                                                  run_jobs)
     revision = git_revision()
     client, cluster = dask_client(args.scheduler, args.workers)
     print("fault_benchmark: %d scenarios + baseline x %d runs = %d episodes (setting %s, "

@@ -153,6 +153,13 @@ def run_jobs(jobs: Sequence[Dict], client, job_fn: Callable = run_episode_job,
     return rows
 
 
+def add_cluster_arguments(ap) -> None:
+    """``--workers`` and ``--scheduler``, the arguments of :func:`dask_client`."""
+    ap.add_argument("--workers", type=int, default=0, help="LocalCluster workers "
+                    "(default: one per two cores, an episode's stack keeps about two busy)")
+    ap.add_argument("--scheduler", help="tcp://HOST:PORT of a Dask scheduler")
+
+
 def dask_client(scheduler: Optional[str], workers: Optional[int]):
     """(client, cluster): a Client of the Dask scheduler at ``scheduler`` (cluster None),
     or of a LocalCluster of ``workers`` single-threaded worker processes (default: half
@@ -186,9 +193,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--time-limit", type=float, default=1800.0, help="[s] sim time")
     ap.add_argument("--wall-limit", type=float, default=1500.0, help="[s] wall time")
     ap.add_argument("--rate-factor", type=float, default=0.0)
-    ap.add_argument("--workers", type=int, default=0, help="LocalCluster workers "
-                    "(default: one per two cores, an episode's stack keeps about two busy)")
-    ap.add_argument("--scheduler", help="tcp://HOST:PORT of a Dask scheduler")
+    add_cluster_arguments(ap)
     ap.add_argument("--out", default="search_benchmark_output")
     args = ap.parse_args(argv)
 
