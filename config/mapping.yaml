@@ -19,6 +19,7 @@ mapping:
   doorway_association_distance: 0.5 # 5.5.4 (choice): [m] farther detections are new doorways
   doorway_average_window: 10        # 6.5.2 (choice): poses in the running average
   doorway_block_half_width: 0.6     # 6.5.2 (choice): [m] virtual wall across a doorway
+  room_occupied_margin: 0.7         # 5.5.5 (choice): [m] furniture this deep belongs to the room (a counter's back)
   samples_per_image: 1000           # 5.4.1 (choice): depth samples per VisionResult
 
 # The C++ mapping node's own values (mapping_node, mapping_offline; docs/mapping.md):

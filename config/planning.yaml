@@ -71,3 +71,6 @@ search:
   kernel_edge_deg: 10.0             # 5.7.4 (choice): [deg] fig. 5.19, P(det) falls to 0 at the FOV edge
   border_dilation: 0.15             # 6.7.4 (choice): [m] dilation of the accessible map, fig. 6.13
   uniform_probability: 0.01         # 7.3.1 (choice): uninformed baseline, P on occupied cells
+  occlusion: true                   # beyond the thesis (choice): line of sight over seen surfaces in P(vis)
+  occlusion_transmission: 0.5       # beyond the thesis (choice): share of a view let through per hiding line sample
+  residual_p_min: 0.001             # beyond the thesis (choice): poses with P(o|p) >= this go on after B ends

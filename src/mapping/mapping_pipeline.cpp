@@ -101,6 +101,7 @@ bool setProbabilityOption(hybrid_map::ObjectProbabilityOptions* p, const std::st
                   : name == "n_v"                      ? &p->n_v
                   : name == "min_probability_factor"   ? &p->min_probability_factor
                   : name == "doorway_block_half_width" ? &p->doorway_block_half_width
+                  : name == "room_occupied_margin"     ? &p->room_occupied_margin
                                                        : nullptr;
   if (field == nullptr) return false;
   *field = toDouble(name, value);

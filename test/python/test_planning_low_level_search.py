@@ -2,6 +2,7 @@
 detection kernel and visibility model, the termination rule, the search's own
 Object-Map (Eq. 5.3-5.5) and update counts, listing 6.23, the uninformed map, seen maps,
 object-found decisions."""
+import dataclasses
 import math
 
 import numpy as np
@@ -460,3 +461,147 @@ def test_voxels_above_what_a_detecting_image_shows_are_left_out():
     u = P2.uniform_probability(grid, top, 0.01, 20, min_z=0.1, max_z=1.4287)
     assert u.tolist() == [[0.0, 0.01]]
     assert P2.uniform_probability(grid, top, 0.01, 20, min_z=0.1).tolist() == [[0.01, 0.01]]
+
+
+def test_line_of_sight_over_seen_surfaces():
+    from active_object_search.planning.low_level.visibility import (line_of_sight,
+                                                                     ray_samples)
+    # camera at 1.0 m in cell (0, 0) of a 1 x 30 strip of 0.05 m cells, the target 20
+    # cells (1.0 m) east at 0.86 m: at cell 10 (t 0.5) the line is at 0.93 m, at cell 16
+    # (t 0.8) at 0.888 m
+    cells, t, valid = ray_samples(np.array([[0, 20]]), 0.05, 0.1)
+    # samples every 0.05 m from cell 1 up to, not into, the last 0.1 m: cells 1..17
+    assert cells[0, valid[0], 1].tolist() == list(range(1, 18))
+    assert t[0, valid[0]] == pytest.approx(np.arange(1, 18) / 20.0)
+    sample_idx = cells[:, :, 1]
+
+    def mask(*voxels):
+        return sum(1 << k for k in voxels)
+
+    def visible(at, bits, tolerance=0.05, transmission=0.0):
+        levels = np.zeros(30, dtype=np.int64)
+        levels[at] = bits
+        return line_of_sight(levels, sample_idx, t, valid, 1.0, np.array([0.86]), 0.1,
+                             tolerance, transmission)[0]
+
+    bottle = mask(9, 10, 11)                   # 0.9-1.2 m
+    assert visible(10, bottle) == 0.0          # 0.93 + 0.05 m lies in voxel 9: hidden
+    assert visible(10, mask(*range(9))) == 1.0  # a counter whose top voxel is 0.8-0.9 m
+    assert visible(10, mask(15, 16, 17)) == 1.0  # a wall cabinet above the line
+    # at cell 16 the line (0.888 m) grazes a counter top in voxel 8: half a voxel of
+    # tolerance (0.938 m, voxel 9) keeps it visible, none hides it
+    assert visible(16, mask(8)) == 1.0
+    assert visible(16, mask(8), tolerance=0.0) == 0.0
+    assert visible(19, mask(*range(20))) == 1.0  # the target's own column (last 0.1 m)
+    # partly hiding surfaces: each hiding sample lets the transmission through
+    levels = np.zeros(30, dtype=np.int64)
+    levels[10:12] = bottle
+    assert line_of_sight(levels, sample_idx, t, valid, 1.0, np.array([0.86]), 0.1, 0.05,
+                         0.5)[0] == pytest.approx(0.25)
+
+
+def occlusion_setup():
+    """One object cell (30, 20) at 0.9 m and a wall of seen surface 1.2 m high at column
+    15, rows 28-32, between it and the poses west of it (all views along heading 0)."""
+    shape = (60, 60)
+    grid = GridMap(np.zeros(shape, np.int16), RES)
+    acc = np.zeros(shape, np.uint8)
+    prob = np.zeros(shape)
+    direction = np.full(shape, np.nan)
+    prob[30, 20] = 0.5
+    interest = np.zeros(shape, np.uint8)
+    interest[30, 21], direction[30, 21] = 1, 0.0
+    interest[25, 21], direction[25, 21] = 1, 0.0
+    levels = np.zeros(shape, dtype=np.int64)
+    levels[28:33, 15] = sum(1 << k for k in range(12))    # 0-1.2 m
+    target_z = np.full(shape, 0.9)
+    return grid, acc, prob, direction, interest, levels, target_z
+
+
+def test_a_hidden_object_is_not_counted_and_a_clear_view_wins():
+    grid, acc, prob, direction, interest, levels, target_z = occlusion_setup()
+    acc[30, 10] = 1
+    acc[27, 10] = 1
+    dist = np.full(grid.shape, np.inf)
+    dist[30, 10], dist[27, 10] = 0.0, 0.3
+    prev = PreviousPoses(8)
+    for cell in ((30, 10), (27, 10)):
+        for s in range(1, 8):
+            prev.add(cell[1] * RES + 0.05, cell[0] * RES + 0.05, sector_heading(s, 8))
+    robot = Pose2D(1.05, 3.05, 0.0)
+    model = dataclasses.replace(MODEL, occlusion=True, camera_height=1.0, voxel=0.1)
+    blind = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                      robot, MODEL)
+    seeing = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                       robot, model, levels=levels, target_height=target_z)
+    # without the line of sight the straight view wins: P = 0.5 (range 1 m, on its axis)
+    assert (blind.pose.x, blind.pose.y) == pytest.approx((1.05, 3.05))
+    assert blind.p_find == pytest.approx(0.5)
+    # with it the wall (surfaces 0-1.2 m; the line at 0.95 m, + 0.05 m: voxel 9 or 10)
+    # hides the object from (30, 10); from (27, 10) (offset (3, 10)) the line's sample at
+    # column 15 lies in row 28, inside the wall, too: both hidden, P 0
+    assert seeing.p_find == 0.0
+    acc[26, 12], dist[26, 12] = 1, 0.5
+    for s in range(1, 8):
+        prev.add(1.25, 2.65, sector_heading(s, 8))
+    seeing = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                       robot, model, levels=levels, target_height=target_z)
+    # from (26, 12), offset (4, 8): 0.894 m at atan(4/8) = 26.57 deg off the axis, the
+    # angle term (29 - 26.57) / 10; the line's samples every 0.1 m reach column 15 at
+    # t = 0.335, row 26 + rint(1.34) = 27: south of the wall, visible
+    bearing = math.atan2(4, 8)
+    det = (HALF_FOV - bearing) / EDGE
+    assert (seeing.pose.x, seeing.pose.y) == pytest.approx((1.25, 2.65))
+    assert seeing.p_find == pytest.approx(0.5 * det, rel=1e-6)
+
+
+def test_residual_pass_counts_poses_without_border_cells():
+    # the one-pose setup with every border cell fully viewed: the thesis' rule ends the
+    # search; the residual pass counts the pose with B = 0: value P / T
+    grid, acc, prob, direction, interest, prev, dist = one_pose_setup()
+    robot = Pose2D(0.05, 3.05, math.pi / 2)
+    none = np.zeros_like(interest)
+    gated = best_view(grid, acc, prob, direction, none, prev.visited(grid, 1), dist,
+                      robot, MODEL)
+    assert gated.value == -math.inf and search_finished(gated.p_find_left, gated.coverage)
+    residual = best_view(grid, acc, prob, direction, none, prev.visited(grid, 1), dist,
+                         robot, MODEL, require_coverage=False)
+    full = best_view(grid, acc, prob, direction, interest, prev.visited(grid, 1), dist,
+                     robot, MODEL)
+    assert residual.p_find == pytest.approx(full.p_find) and residual.p_find > 0.5
+    assert residual.coverage == 0.0
+    t = (math.pi / 2) / 0.4 + 1.0 / 0.2 + 3.0
+    assert residual.value == pytest.approx(full.p_find / t)
+    assert residual.p_find_left == pytest.approx(full.p_find)
+
+
+def test_heights_for_the_line_of_sight():
+    # column x=0 holds 0.5 at z centre 0.05 and 0.75 at 0.15: weights ln 2 and ln 4
+    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (2, 1, 2), [0.5, 0.0, 0.75, 0.0])
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    p2, z2 = P2.collapse(grid3, own, threshold=2, heights=True)
+    assert p2[0, 0] == pytest.approx(1 - 0.5 * 0.25) and p2[0, 1] == 0.0
+    assert z2[0, 0] == pytest.approx((math.log(2) * 0.05 + math.log(4) * 0.15)
+                                     / math.log(8))
+    assert np.isnan(z2[0, 1])
+    nav = GridMap(np.zeros((2, 4), np.int16), 0.05)
+    prob, target = P2.informed_probability(grid3, own, 2, nav, default_height=1.0)
+    assert target[:, :2] == pytest.approx(z2[0, 0]) and target[:, 2:] == pytest.approx(1.0)
+    assert 1 - np.prod(1 - prob[:, :2]) == pytest.approx(p2[0, 0])
+    # the search's own surfaces: samples at 0.93 and 1.17 m over (0.02, 0.02): voxels 9
+    # and 11 of that 0.1 m column, on its four 0.05 m cells; the highest centre 1.15 m
+    own.integrate(np.array([[0.02, 0.02, 0.93], [0.02, 0.02, 1.17]]), np.zeros(2))
+    levels = P2.surface_levels(own, nav)
+    assert (levels[:, :2] == (1 << 9) | (1 << 11)).all() and (levels[:, 2:] == 0).all()
+    top = P2.surface_top(own, nav)
+    assert top[:, :2] == pytest.approx(1.15) and top[:, 2:] == pytest.approx(0.0)
+
+
+def test_view_benchmark_cli(capsys):
+    from active_object_search.planning.low_level.view_benchmark import main
+    assert main(["--width", "1"]) == 2
+    assert "at least 2 m" in capsys.readouterr().err
+    assert main(["--width", "3", "--depth", "3", "--repeat", "1"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == \
+        ["variant=thesis", "variant=occlusion", "variant=occlusion_residual"]

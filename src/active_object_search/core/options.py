@@ -79,6 +79,10 @@ class MappingOptions:
     doorway_association_distance: float = param(0.5, "m", lo=0.0, section="5.5.4 (choice)")
     doorway_average_window: int = param(10, "", lo=1, section="6.5.2 (choice)")
     doorway_block_half_width: float = param(0.6, "m", lo=0.0, section="6.5.2 (choice)")
+    room_occupied_margin: float = param(
+        0.7, "m", lo=0.0, section="5.5.5 (choice)",
+        doc="occupied cells this close to the room's free space, through occupied cells, "
+            "belong to the room: a 0.6 m counter's back and the 0.1 m column over it")
     samples_per_image: int = param(1000, "", lo=1, section="5.4.1 (choice)")
 
 
@@ -213,6 +217,18 @@ class SearchOptions:
     uniform_probability: float = param(0.01, "", lo=0.0, hi=1.0, lo_open=True,
                                        section="7.3.1 (choice)",
                                        doc="uninformed baseline: P on occupied cells")
+    occlusion: bool = param(True, section="beyond the thesis (choice)",
+                            doc="P(vis) of Eq. 5.33 also needs a line of sight over the "
+                                "surfaces the search has seen")
+    occlusion_transmission: float = param(
+        0.5, "", lo=0.0, hi=1.0, hi_open=True, section="beyond the thesis (choice)",
+        doc="share of a view a seen surface on the line of sight lets through, per line "
+            "sample (0.05 m)")
+    residual_p_min: float = param(0.001, "", lo=0.0, hi=1.0,
+                                  section="beyond the thesis (choice)",
+                                  doc="after the border is fully viewed, view poses "
+                                      "whose finding probability is at least this still "
+                                      "count (0: the thesis' termination only)")
 
     def __post_init__(self):
         if self.exhaustion not in ("updates", "miss_probability"):

@@ -590,7 +590,10 @@ class LowLevelPlanner:
                          max_range=top, edge=math.radians(s.kernel_edge_deg),
                          seen_range=view, behind=behind,
                          visibility_sigma=math.radians(s.visibility_sigma_deg),
-                         v_b=s.v_b, omega=s.omega, v=s.v, t_const=s.t_const)
+                         v_b=s.v_b, omega=s.omega, v=s.v, t_const=s.t_const,
+                         occlusion=s.occlusion, camera_height=r.camera_height,
+                         voxel=self.map_opts.resolution_3d,
+                         transmission=s.occlusion_transmission)
 
     def _service_map(self, target: int, room: int) -> prob2d.ProbabilityGrid3D:
         from active_object_search.srv import ObjectProbabilityMap, ObjectProbabilityMapRequest
@@ -736,8 +739,21 @@ class LowLevelPlanner:
                 calcs += 1
                 best = self._next_view(grid, pose, radius, grid3, own, seen, prev, model)
                 if best.pose is None or search_finished(best.p_find_left, best.coverage):
-                    return R.SUCCEEDED, "room searched (P*=%.3g, B*=%.3g, %d views)" % (
-                        best.p_find_left, best.coverage, len(prev.poses)), None
+                    # the border is fully viewed: surfaces no view has shown yet (hidden
+                    # behind others) may still be seen from poses that add no coverage
+                    # (docs/low_level_planner.md, "What hides a surface")
+                    residual = None
+                    if s.residual_p_min > 0.0:
+                        residual = self._next_view(grid, pose, radius, grid3, own, seen,
+                                                   prev, model, require_coverage=False)
+                    if residual is None or residual.pose is None or \
+                            residual.p_find < s.residual_p_min:
+                        return R.SUCCEEDED, "room searched (P*=%.3g, B*=%.3g, %d views)" % (
+                            best.p_find_left, best.coverage, len(prev.poses)), None
+                    rospy.loginfo("low_level_planner: border fully viewed, residual view "
+                                  "P(o|p)=%.3g (%d views)" % (residual.p_find,
+                                                               len(prev.poses)))
+                    best = residual
                 self.send_goal(best.pose)
                 sent = best.pose
                 watchdog.reset(now.to_sec(), pose)
@@ -745,7 +761,8 @@ class LowLevelPlanner:
                           start)
             self.tick(rate)
 
-    def _next_view(self, grid, pose, radius, grid3, own, seen, prev, model):
+    def _next_view(self, grid, pose, radius, grid3, own, seen, prev, model,
+                   require_coverage=True):
         s = self.search_opts
         acc = compute_accessibility(grid, pose, radius, self._blocked_doorways(),
                                     self.opts.door_block_half_width,
@@ -759,16 +776,23 @@ class LowLevelPlanner:
         # range can be searched (docs/low_level_planner.md, "What a view can show")
         max_z = prob2d.visible_height(self.robot_opts.camera_height,
                                       self.robot_opts.camera_max_tilt_deg, model.max_range)
+        camera_h = self.robot_opts.camera_height
+        levels = prob2d.surface_levels(own, grid) if s.occlusion else None
         if grid3 is not None:
-            prob = prob2d.informed_probability(grid3, own, s.update_count_threshold, grid,
-                                               max_z=max_z)
+            prob, target_z = prob2d.informed_probability(
+                grid3, own, s.update_count_threshold, grid, max_z=max_z,
+                default_height=camera_h)
         else:
             # surfaces above the floor (voxel centres above the ground margin + half a
             # voxel) count as occupied too: table tops the LIDAR slice misses
             prob = prob2d.uniform_probability(
-                grid, own, s.uniform_probability, s.update_count_threshold,
+                grid, own, s.uniform_probability,
+                s.update_count_threshold,
                 min_z=self.map_opts.ground_margin + 0.5 * self.map_opts.resolution_3d,
                 max_z=max_z)
+            # an occupied cell's object lies on its seen surface; unseen: camera height
+            top = prob2d.surface_top(own, grid) if s.occlusion else None
+            target_z = None if top is None else np.where(top > 0.0, top, camera_h)
         if acc.start_cell is None:
             dist = np.full(grid.shape, np.inf)
         else:
@@ -776,18 +800,21 @@ class LowLevelPlanner:
         step = max(1, int(round(s.sample_spacing / grid.resolution)))
         visited = prev.visited(grid, step)
         best = best_view(grid, acc.accessible, prob, direction, interest, visited, dist,
-                         pose, model)
+                         pose, model, levels=levels, target_height=target_z,
+                         require_coverage=require_coverage)
         if self.debug_dir:
-            self._dump_view(grid, acc.accessible, prob, interest, visited, pose, best)
+            self._dump_view(grid, acc.accessible, prob, interest, visited, pose, best,
+                            levels, target_z)
         return best
 
-    def _dump_view(self, grid, accessible, prob, interest, visited, pose, best) -> None:
+    def _dump_view(self, grid, accessible, prob, interest, visited, pose, best,
+                   levels=None, target_z=None) -> None:
         """~debug_dir: one npz per view-pose decision (docs/low_level_planner.md)."""
         self.debug_count += 1
         path = os.path.join(self.debug_dir, "view_%04d.npz" % self.debug_count)
         try:
             save_view_decision(path, grid, accessible, prob, interest, visited, pose, best,
-                               rospy.Time.now().to_sec())
+                               rospy.Time.now().to_sec(), levels, target_z)
         except OSError as err:
             self.drops.drop("debug_dump", err)
 

@@ -185,6 +185,34 @@ TEST(ObjectProbabilityMap, BadInputIsAClearError) {
   EXPECT_THROW(hm::computeRoomRegion(s, o), std::invalid_argument);
 }
 
+TEST(RoomRegion, OccupiedMarginTakesACountersBack) {
+  // 2 m x 1 m at 0.05 m: a counter 0.6 m deep (columns 0-11) along the west side, free
+  // floor from column 12 on, the robot at (1.5, 0.5). The counter's column 12 - k lies k
+  // steps (8-connected) from the floor: a margin of 0.5 m (10 steps) takes columns 2-11, the
+  // shipped 0.7 m (14 steps) the whole counter, its back at 0.6 m included.
+  hm::RoomSnapshot s;
+  s.navigation.width = 40;
+  s.navigation.height = 20;
+  s.navigation.resolution = 0.05;
+  s.navigation.data.assign(800, 0);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 12; ++x) s.navigation.data[static_cast<std::size_t>(y * 40 + x)] = 100;
+  s.robot_pose = Pose2{1.5, 0.5, 0.0};
+  hm::ObjectProbabilityOptions o;
+  o.room_occupied_margin = 0.5;
+  const hm::RoomRegion narrow = hm::computeRoomRegion(s, o);
+  o.room_occupied_margin = 0.7;
+  const hm::RoomRegion deep = hm::computeRoomRegion(s, o);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 12; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y * 40 + x);
+      EXPECT_EQ(narrow.in_room[i] != 0, x >= 2) << x << "," << y;
+      EXPECT_TRUE(deep.in_room[i] != 0) << x << "," << y;
+    }
+  EXPECT_EQ(narrow.num_occupied, 200u);
+  EXPECT_EQ(deep.num_occupied, 240u);
+}
+
 TEST(RoomRegion, DoorwayBoundsTheRoom) {
   // 2 m x 2 m at 0.1 m, a wall at x = 1.0-1.1 m (column 10) with a 0.6 m opening (rows
   // 7-12) and the doorway at its centre (1.05, 1.0) facing +x. Everything seen.

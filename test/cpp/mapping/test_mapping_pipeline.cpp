@@ -35,6 +35,7 @@ TEST(MappingParameters, ShippedYamlLoads) {
   EXPECT_DOUBLE_EQ(o.mapping.object.v_hit, 0.7);
   EXPECT_DOUBLE_EQ(o.slam.matcher.max_range, 4.0);
   EXPECT_TRUE(o.max_range_set);
+  EXPECT_DOUBLE_EQ(o.probability.room_occupied_margin, 0.7);
 }
 
 TEST(MappingParameters, ShippedDetectionRangesLoad) {
@@ -84,6 +85,8 @@ TEST(MappingParameters, BadValuesNameTheParameter) {
   EXPECT_NE(message("mapping_node", "no_such_key", "1").find("no_such_key"), std::string::npos);
   EXPECT_NE(message("mapping_node", "cloud_interval", "-1").find("cloud_interval"), std::string::npos);
   EXPECT_EQ(message("mapping", "gaussian_sigma", "0.5"), "");  // a Python-side key: ignored
+  EXPECT_NE(message("mapping", "room_occupied_margin", "-0.1").find("room_occupied_margin"),
+            std::string::npos);
   MappingNodeOptions o = defaults();
   o.mapping.octo.clamp_min = 0.99;
   try {

@@ -9,6 +9,12 @@ choice) and the 2D object probability map; Eq. 5.35 counts the not-fully-viewed 
 cells whose counter the view would increase (inside the seen cone, outward direction in
 the view's sector or a neighbour); Eq. 5.32 uses the path length from the robot; Eq. 5.31
 picks the best.
+
+Beyond the thesis (docs/low_level_planner.md, "What hides a surface"): with
+``ViewModel.occlusion`` a (cell, pose) pair also needs a clear line of sight from the
+camera over the surfaces the search has seen (:func:`visibility.line_of_sight`), and with
+``require_coverage=False`` (the residual pass after the thesis' rule has ended a room's
+search) poses without border cells of interest count with B = 0 instead of -inf.
 """
 from __future__ import annotations
 
@@ -26,7 +32,8 @@ from active_object_search.planning.low_level.seen_maps import (behind_cells, sec
 from active_object_search.planning.low_level.view_value import (coverage_term,
                                                                  finding_probability,
                                                                  travel_times, view_value)
-from active_object_search.planning.low_level.visibility import visibility_probability
+from active_object_search.planning.low_level.visibility import (line_of_sight, ray_samples,
+                                                                 visibility_probability)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,6 +53,10 @@ class ViewModel:
     v: float
     t_const: float
     behind: float = 0.0        # [m] border coverage read this far behind the border
+    occlusion: bool = False    # line of sight over the seen surfaces (beyond the thesis)
+    camera_height: float = 1.0  # [m] where the line of sight starts
+    voxel: float = 0.1         # [m] the search's 3D map: its voxels (the levels)
+    transmission: float = 0.0  # of a view through one hiding line sample (0: opaque)
 
 
 @dataclasses.dataclass
@@ -80,7 +91,9 @@ class PaddedMaps:
     cell of every candidate is one flat index (no bounds checks on the hot path)."""
 
     def __init__(self, prob: np.ndarray, direction: np.ndarray, interest: np.ndarray,
-                 border_sector: np.ndarray, pad: int) -> None:
+                 border_sector: np.ndarray, pad: int,
+                 levels: Optional[np.ndarray] = None,
+                 target_height: Optional[np.ndarray] = None) -> None:
         self.pad = pad
         self.cols = prob.shape[1] + 2 * pad
         self.prob = np.pad(prob.astype(float), pad).ravel()
@@ -89,6 +102,10 @@ class PaddedMaps:
         self.interest = np.pad(interest > 0, pad).ravel()
         self.border_sector = np.pad(border_sector.astype(int), pad,
                                     constant_values=-1).ravel()
+        self.levels = None if levels is None else \
+            np.pad(np.asarray(levels, dtype=np.int64), pad).ravel()
+        self.target_height = None if target_height is None else \
+            np.pad(np.asarray(target_height, dtype=float), pad).ravel()
 
     def flat(self, cells: np.ndarray) -> np.ndarray:
         return (cells[:, 0] + self.pad) * self.cols + cells[:, 1] + self.pad
@@ -98,10 +115,12 @@ class PaddedMaps:
 
 
 def evaluate_views(cells: np.ndarray, sector: int, kernel: Kernel, cone: Kernel,
-                   maps: PaddedMaps, model: ViewModel):
+                   maps: PaddedMaps, model: ViewModel, rays=None,
+                   require_coverage: bool = True):
     """(P(o|p), |C_B_interest|) of Eq. 5.33 and 5.35 for candidate ``cells`` viewing
     along ``sector``; only kernel cells with a non-zero probability enter the product,
-    only not-fully-viewed border cells the count."""
+    only not-fully-viewed border cells the count. ``rays``: :func:`ray_samples` of the
+    kernel's cells when the line of sight counts (``maps`` then carries the levels)."""
     base = maps.flat(cells)
     cidx = base[:, None] + maps.offsets(cone.offsets)[None, :]
     rows, cols = np.nonzero(maps.interest[cidx])
@@ -110,7 +129,7 @@ def evaluate_views(cells: np.ndarray, sector: int, kernel: Kernel, cone: Kernel,
         (ks == (sector + 1) % model.sectors)
     n_interest = np.bincount(rows[near], minlength=len(cells))
     # B = -inf makes the objective -inf whatever P is: P only where B > 0
-    live = np.nonzero(n_interest > 0)[0]
+    live = np.nonzero(n_interest > 0)[0] if require_coverage else np.arange(len(cells))
     p_find = np.zeros(len(cells))
     if len(live):
         idx = base[live, None] + maps.offsets(kernel.offsets)[None, :]
@@ -118,6 +137,14 @@ def evaluate_views(cells: np.ndarray, sector: int, kernel: Kernel, cone: Kernel,
         rows, cols = np.nonzero(p > 0.0)
         vis = visibility_probability(kernel.bearings[cols], maps.direction[idx[rows, cols]],
                                      model.visibility_sigma)
+        if rays is not None and maps.levels is not None and len(rows):
+            ray_cells, ray_t, ray_valid = rays
+            samples = base[live][rows][:, None] + \
+                maps.offsets(ray_cells.reshape(-1, 2)).reshape(ray_t.shape)[cols]
+            vis = vis * line_of_sight(maps.levels, samples, ray_t[cols], ray_valid[cols],
+                                      model.camera_height,
+                                      maps.target_height[idx[rows, cols]], model.voxel,
+                                      0.5 * model.voxel, model.transmission)
         p_find[live] = finding_probability(p[rows, cols], vis, kernel.values[cols], rows,
                                            len(live))
     return p_find, n_interest
@@ -126,10 +153,15 @@ def evaluate_views(cells: np.ndarray, sector: int, kernel: Kernel, cone: Kernel,
 def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
               direction: np.ndarray, interest: np.ndarray, visited: np.ndarray,
               distances: np.ndarray, robot: Pose2D, model: ViewModel,
-              chunk: int = 256) -> BestView:
+              chunk: int = 256, levels: Optional[np.ndarray] = None,
+              target_height: Optional[np.ndarray] = None,
+              require_coverage: bool = True) -> BestView:
     """Listing 6.22 with Eq. 5.31: the best accessible, unvisited sample pose.
     ``visited`` is ``PreviousPoses.visited(grid, step)``; ``distances`` the path lengths
-    from the robot (inf where unreachable)."""
+    from the robot (inf where unreachable). With ``model.occlusion``, ``levels`` (seen
+    surface voxels per cell, :func:`probability_2d.surface_levels`) and ``target_height`` (the
+    height of each cell's probability) give the line of sight; ``require_coverage=False``
+    lets poses without border cells of interest count with B = 0."""
     step = max(1, int(round(model.sample_spacing / grid.resolution)))
     cells, blocks = sample_cells((accessible > 0) & np.isfinite(distances), step)
     border_sector = np.where((interest > 0) & np.isfinite(direction),
@@ -144,9 +176,12 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
         counted[rb, cb], shifted[rb, cb] = 1, border_sector[rows, cols]
         border_sector = shifted
     yaw0 = grid.origin.theta
+    occlude = model.occlusion and levels is not None and target_height is not None
     maps = PaddedMaps(prob, direction, counted, border_sector,
                       int(math.ceil(max(model.max_range, model.seen_range)
-                                    / grid.resolution)) + 2)
+                                    / grid.resolution)) + 2,
+                      levels=levels if occlude else None,
+                      target_height=target_height if occlude else None)
     best = BestView(None, -math.inf, 0.0, -math.inf, math.inf, 0)
     p_left = 0.0
     centres = grid.cell_to_world(cells) if len(cells) else np.zeros((0, 2))
@@ -162,17 +197,24 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
         cone = make_kernel(heading, grid.resolution, min_range=0.0,
                            full_range=model.seen_range, max_range=model.seen_range + 1e-6,
                            half_fov=model.half_fov, edge=1e-9, map_yaw=yaw0)
+        # the target's own column (one 3D voxel) does not hide it
+        rays = ray_samples(kernel.offsets, grid.resolution, model.voxel) if occlude \
+            else None
         for i in range(0, len(cs), chunk):
             part = cs[i:i + chunk]
-            p_find, n_int = evaluate_views(part, s, kernel, cone, maps, model)
+            p_find, n_int = evaluate_views(part, s, kernel, cone, maps, model, rays,
+                                           require_coverage)
             b = coverage_term(n_int, model.v_b)
+            if not require_coverage:
+                b = np.maximum(b, 0.0)
             t = travel_times(robot, xy[i:i + chunk, 0], xy[i:i + chunk, 1],
                              np.full(len(part), heading), model.omega, model.v,
                              model.t_const, distances[part[:, 0], part[:, 1]])
             value = view_value(p_find, b, t)
             best.candidates += len(part)
-            if np.any(b > 0.0):
-                p_left = max(p_left, float(np.max(p_find[b > 0.0])))
+            gate = b > 0.0 if require_coverage else np.ones(len(b), dtype=bool)
+            if np.any(gate):
+                p_left = max(p_left, float(np.max(p_find[gate])))
             j = int(np.argmax(value))
             if value[j] > best.value:
                 best = BestView(Pose2D(float(xy[i + j, 0]), float(xy[i + j, 1]), heading),
@@ -184,17 +226,24 @@ def best_view(grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
 
 def save_view_decision(path: str, grid: GridMap, accessible: np.ndarray, prob: np.ndarray,
                        interest: np.ndarray, visited: np.ndarray, robot: Pose2D,
-                       best: BestView, stamp: float) -> None:
+                       best: BestView, stamp: float, levels: Optional[np.ndarray] = None,
+                       target_height: Optional[np.ndarray] = None) -> None:
     """One view-pose decision as an npz (the low-level planner's ``~debug_dir``): the
     navigation grid (int8), its resolution and origin (x, y, theta), the accessible map,
     the probability map of Eq. 5.33 (float32), the interesting border cells, the visited
     sample poses, the robot pose, the chosen pose (NaN when none), its P(o|p), B(p) and
-    Eq. 5.31 value, and the sim time."""
+    Eq. 5.31 value, the sim time, and with the line of sight the surface voxel bit masks
+    (int64) and the probability's heights (float32)."""
     bp = best.pose or Pose2D(math.nan, math.nan, math.nan)
+    extra = {}
+    if levels is not None:
+        extra["surface_levels"] = np.asarray(levels, dtype=np.int64)
+    if target_height is not None:
+        extra["target_height"] = np.asarray(target_height, dtype=np.float32)
     np.savez_compressed(
         path, grid=np.asarray(grid.data).astype(np.int8), resolution=grid.resolution,
         origin=np.array(grid.origin.as_tuple()), accessible=np.asarray(accessible),
         probability=np.asarray(prob, dtype=np.float32), interest=np.asarray(interest),
         visited=np.asarray(visited), robot=np.array(robot.as_tuple()),
         best=np.array(bp.as_tuple()), p_find=best.p_find, coverage=best.coverage,
-        value=best.value, stamp=stamp)
+        value=best.value, stamp=stamp, **extra)

@@ -18,12 +18,15 @@ holding a voxel the search's own map has searched enough (the same rule).
 from __future__ import annotations
 
 import dataclasses
+from typing import Optional
 
 import numpy as np
 
 from active_object_search.navigation.grid import GridMap
 from active_object_search.planning.low_level.search_object_map import (SearchObjectMap,
+                                                                        key_indices,
                                                                         voxel_keys)
+from active_object_search.planning.low_level.visibility import LEVELS
 
 
 @dataclasses.dataclass
@@ -79,7 +82,7 @@ def visible_height(camera_height: float, max_tilt_deg: float, max_range: float) 
 
 
 def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
-             max_z: float = np.inf) -> np.ndarray:
+             max_z: float = np.inf, heights: bool = False):
     """Listing 6.23 on the service grid: (size_y, size_x) 1 - prod_z (1 - P) over the
     voxels the search has not seen yet.
 
@@ -99,7 +102,11 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
     column had no evidence at all, and 0.0155 of probability per 0.5 m block stayed on
     them from the first view to the last). It only acts once the top is seen
     ``threshold`` times (run 25 still viewed the counters for 240 s); the uninformed
-    map's seen test is per column too."""
+    map's seen test is per column too.
+
+    With ``heights`` also returns (size_y, size_x) the height where each column's
+    probability lies, for the line of sight (:func:`visibility.line_of_sight`): the mean
+    centre z of the kept voxels weighted by -ln(1 - P) (NaN where none is kept)."""
     sx, sy, sz = grid3.size
     p = np.clip(grid3.data, 0.0, 1.0)
     nz = np.nonzero(p > 0.0)[0]
@@ -113,8 +120,19 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
     keep = ~searched & ~hidden & (centres[:, 2] - 0.5 * grid3.resolution <= max_z)
     log_miss = np.zeros(sx * sy)
     with np.errstate(divide="ignore"):
-        np.add.at(log_miss, rest[keep], np.log1p(-p[nz][keep]))
-    return (1.0 - np.exp(log_miss)).reshape(sy, sx)
+        terms = np.log1p(-p[nz][keep])
+    np.add.at(log_miss, rest[keep], terms)
+    p2 = (1.0 - np.exp(log_miss)).reshape(sy, sx)
+    if not heights:
+        return p2
+    weight = np.minimum(-terms, 1e6)           # P = 1: a finite, dominant weight
+    wz = np.zeros(sx * sy)
+    np.add.at(wz, rest[keep], weight * centres[keep, 2])
+    w = np.zeros(sx * sy)
+    np.add.at(w, rest[keep], weight)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        z = np.where(w > 0.0, wz / w, np.nan)
+    return p2, z.reshape(sy, sx)
 
 
 def cell_centres(grid: GridMap) -> np.ndarray:
@@ -122,27 +140,84 @@ def cell_centres(grid: GridMap) -> np.ndarray:
     return grid.cell_to_world(np.stack([rows.ravel(), cols.ravel()], axis=1))
 
 
+def _service_columns(grid3: ProbabilityGrid3D, grid: GridMap, shape):
+    """Per ``grid`` cell the (iy, ix) service column over it, and which cells have one."""
+    xy = cell_centres(grid)
+    ix = np.floor((xy[:, 0] - grid3.origin[0]) / grid3.resolution).astype(int)
+    iy = np.floor((xy[:, 1] - grid3.origin[1]) / grid3.resolution).astype(int)
+    ok = (ix >= 0) & (ix < shape[1]) & (iy >= 0) & (iy < shape[0])
+    return iy, ix, ok
+
+
 def to_navigation_grid(p2: np.ndarray, grid3: ProbabilityGrid3D,
                        grid: GridMap) -> np.ndarray:
     """Sample the collapsed service map into ``grid``'s cells (same frame), with the
     per-cell exponent that keeps Eq. 5.33's product per column."""
-    xy = cell_centres(grid)
-    ix = np.floor((xy[:, 0] - grid3.origin[0]) / grid3.resolution).astype(int)
-    iy = np.floor((xy[:, 1] - grid3.origin[1]) / grid3.resolution).astype(int)
-    ok = (ix >= 0) & (ix < p2.shape[1]) & (iy >= 0) & (iy < p2.shape[0])
-    out = np.zeros(len(xy))
+    iy, ix, ok = _service_columns(grid3, grid, p2.shape)
+    out = np.zeros(len(ok))
     scale = (grid.resolution / grid3.resolution) ** 2
     out[ok] = 1.0 - np.power(1.0 - p2[iy[ok], ix[ok]], scale)
     return out.reshape(grid.shape)
 
 
+def heights_to_navigation_grid(z2: np.ndarray, grid3: ProbabilityGrid3D,
+                               grid: GridMap, default: float) -> np.ndarray:
+    """The per-column heights of :func:`collapse` on ``grid``'s cells (``default``
+    where a cell has no column or the column none)."""
+    iy, ix, ok = _service_columns(grid3, grid, z2.shape)
+    out = np.full(len(ok), float(default))
+    out[ok] = z2[iy[ok], ix[ok]]
+    return np.where(np.isfinite(out), out, default).reshape(grid.shape)
+
+
+def surface_levels(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
+    """int64 (rows, cols): per cell, bit k set when the column of the search's own map over
+    it holds a voxel k (z from k to k + 1 voxels; 0 .. 62) that the camera's samples hit, a
+    surface: what the line of sight (:func:`visibility.line_of_sight`) must not pass."""
+    out = np.zeros(grid.shape, dtype=np.int64)
+    if not len(own.keys):
+        return out
+    k = key_indices(own.keys)[:, 2]
+    ok = (k >= 0) & (k < LEVELS)
+    if not np.any(ok):
+        return out
+    col_keys = own.keys[ok] >> 21
+    cols, inv = np.unique(col_keys, return_inverse=True)
+    masks = np.zeros(len(cols), dtype=np.int64)
+    np.bitwise_or.at(masks, inv, np.left_shift(np.int64(1), k[ok]))
+    xy = cell_centres(grid)
+    cell_keys = voxel_keys(np.column_stack([xy, np.zeros(len(xy))]), own.resolution) >> 21
+    at = np.clip(np.searchsorted(cols, cell_keys), 0, len(cols) - 1)
+    found = cols[at] == cell_keys
+    out.reshape(-1)[found] = masks[at[found]]
+    return out
+
+
+def surface_top(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
+    """(rows, cols) the centre height of the highest voxel of the search's own map in the
+    column over each cell (0 where none): where an object on that surface would be."""
+    if not len(own.keys):
+        return np.zeros(grid.shape)
+    return _column_lookup(own, grid, np.ones(len(own.keys), dtype=bool),
+                          np.maximum(own.centres()[:, 2], 0.0))
+
+
 def informed_probability(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
-                         grid: GridMap, max_z: float = np.inf) -> np.ndarray:
+                         grid: GridMap, max_z: float = np.inf,
+                         default_height: Optional[float] = None):
+    """The informed 2D map on ``grid``; with ``default_height`` also the height of each
+    cell's probability (:func:`collapse`'s, ``default_height`` where none)."""
     if grid3.data.size == 0:
         # no voxels: 0 everywhere, without collapsing size_x * size_y columns (size_z 0
         # with 2^32 - 1 columns each way asked for exabytes)
-        return np.zeros(grid.shape)
-    return to_navigation_grid(collapse(grid3, own, threshold, max_z), grid3, grid)
+        empty = np.zeros(grid.shape)
+        return empty if default_height is None else \
+            (empty, np.full(grid.shape, float(default_height)))
+    if default_height is None:
+        return to_navigation_grid(collapse(grid3, own, threshold, max_z), grid3, grid)
+    p2, z2 = collapse(grid3, own, threshold, max_z, heights=True)
+    return (to_navigation_grid(p2, grid3, grid),
+            heights_to_navigation_grid(z2, grid3, grid, default_height))
 
 
 def _column_lookup(own: SearchObjectMap, grid: GridMap, select: np.ndarray,

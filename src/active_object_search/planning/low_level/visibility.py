@@ -19,3 +19,50 @@ def visibility_probability(view_bearing: np.ndarray, best_direction: np.ndarray,
     d = (np.asarray(view_bearing, dtype=float) - best + np.pi) % (2 * np.pi) - np.pi
     vis = np.where(np.abs(d) < np.pi / 2, np.exp(-d * d / (2.0 * sigma * sigma)), 0.0)
     return np.where(np.isnan(best), 1.0, vis)
+
+
+def ray_samples(offsets: np.ndarray, resolution: float, clear: float):
+    """Sample points of the straight line from the camera (the view pose's cell) to each
+    kernel cell ``offsets`` (n, 2), one per ``resolution`` of its length, leaving out the
+    last ``clear`` metres before the cell (the target's own surface and its edge).
+    Returns (n, K, 2) int cell offsets, (n, K) fractions t of the way to the cell and an
+    (n, K) bool mask of the samples that exist (K: the longest line's count)."""
+    off = np.asarray(offsets, dtype=float).reshape(-1, 2)
+    length = np.hypot(off[:, 0], off[:, 1]) * resolution
+    k_max = int(np.ceil(length.max() / resolution)) if len(off) else 0
+    k = np.arange(1, max(k_max, 1) + 1, dtype=float)
+    t = (k[None, :] * resolution) / np.maximum(length[:, None], 1e-12)
+    valid = t * length[:, None] < length[:, None] - clear
+    t = np.where(valid, t, 0.0)
+    cells = np.rint(t[:, :, None] * off[:, None, :]).astype(np.int64)
+    return cells, t, valid
+
+
+LEVELS = 63     # voxel layers a column's bit mask holds (z index 0 .. 62)
+
+
+def line_of_sight(levels: np.ndarray, sample_idx: np.ndarray, t: np.ndarray,
+                  valid: np.ndarray, camera_height: float, target_height: np.ndarray,
+                  voxel: float, tolerance: float = 0.0,
+                  transmission: float = 0.0) -> np.ndarray:
+    """Occlusion (beyond the thesis; docs/low_level_planner.md, "What hides a surface"):
+    1 where the straight line from the camera at ``camera_height`` to a target at
+    ``target_height`` (per pair) passes no voxel the search has seen a surface in, else
+    ``transmission`` to the power of the number of its samples that do (a voxel holding a
+    surface need not be full: bottles 0.08 m wide, 0.03 m apart, fill whole 0.1 m voxels,
+    so each hiding sample lets ``transmission`` of the view through; 0: any hides it).
+    A sample hides when the voxel ``tolerance`` above the line holds a surface (half a
+    voxel: a line grazing a counter's top, whose samples share the voxel the line passes,
+    must not count as hidden; a wall cabinet above the line does not hide what is under
+    it). ``levels``: flat per-cell bit masks, bit k set when the column's voxel k (z from
+    k ``voxel`` to k + 1) holds a surface; ``sample_idx`` (pairs, K) flat indices of the
+    line's samples, ``t`` their fractions of the way, ``valid`` which exist."""
+    z_line = camera_height + (np.asarray(target_height, dtype=float)[:, None]
+                              - camera_height) * t
+    k = np.floor((z_line + tolerance) / voxel).astype(np.int64)
+    inside = valid & (k >= 0) & (k < LEVELS)
+    bits = np.right_shift(levels[sample_idx], np.clip(k, 0, LEVELS - 1)) & 1
+    n = np.count_nonzero(inside & (bits == 1), axis=1)
+    if transmission <= 0.0:
+        return np.where(n > 0, 0.0, 1.0)
+    return np.power(float(transmission), n)
