@@ -73,4 +73,4 @@ search:
   uniform_probability: 0.01         # 7.3.1 (choice): uninformed baseline, P on occupied cells
   occlusion: true                   # beyond the thesis (choice): line of sight over seen surfaces in P(vis)
   occlusion_transmission: 0.5       # beyond the thesis (choice): share of a view let through per hiding line sample
-  residual_p_min: 0.001             # beyond the thesis (choice): poses with P(o|p) >= this go on after B ends
+  residual_p_min: 0.0               # beyond the thesis (choice): poses with P(o|p) >= this go on after B ends (0: off)

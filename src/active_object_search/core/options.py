@@ -224,7 +224,7 @@ class SearchOptions:
         0.5, "", lo=0.0, hi=1.0, hi_open=True, section="beyond the thesis (choice)",
         doc="share of a view a seen surface on the line of sight lets through, per line "
             "sample (0.05 m)")
-    residual_p_min: float = param(0.001, "", lo=0.0, hi=1.0,
+    residual_p_min: float = param(0.0, "", lo=0.0, hi=1.0,
                                   section="beyond the thesis (choice)",
                                   doc="after the border is fully viewed, view poses "
                                       "whose finding probability is at least this still "
