@@ -350,7 +350,11 @@ void MappingNode::autosave(const ros::TimerEvent&) {
   const std::string dir = mapDirectory("");
   if (dir.empty()) return;
   try {
-    ROS_DEBUG("mapping_node: autosave: %s", pipeline_.saveMap(dir).c_str());
+    // saved outside the logging macro: ROS_DEBUG evaluates its arguments only when debug
+    // output is on, so the map was never saved at the default level (fault_benchmark's
+    // kill_mapping run: the respawned node found no saved map)
+    const std::string summary = pipeline_.saveMap(dir);
+    ROS_DEBUG("mapping_node: autosave: %s", summary.c_str());
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(60.0, "mapping_node: autosave failed (the previous map directory is kept): %s",
                        e.what());

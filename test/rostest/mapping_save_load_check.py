@@ -179,6 +179,7 @@ class MappingSaveLoadTest(unittest.TestCase):
                 rosparam.upload_params(ns, params)
         rospy.set_param(name + "/map_dir", os.path.join(self.tmp, "home_map"))
         rospy.set_param(name + "/particles", 5)
+        rospy.set_param(name + "/autosave_period", 2.0)  # test_6: saves into map_dir
         rospy.set_param(name + "/transform_publish_period", 0.0)  # node 1 owns map -> odom
         gate = Gate([("scan_filtered", "gate2/scan_filtered", LaserScan)])  # scans only
         remaps = ["scan_filtered:=gate2/scan_filtered",
@@ -201,6 +202,24 @@ class MappingSaveLoadTest(unittest.TestCase):
         restored = topo("restored/topological_map")
         self.assertEqual(len(restored.rooms[restored.current_room].room_type_probabilities), 60)
         self.assertSameAnswer(self.before, restored, "respawned node")
+
+    def test_6_respawned_node_autosaves_into_its_map_dir(self):
+        # ~autosave_period 2 s: the node rewrites map_dir (a new manifest swapped in) at the
+        # default log level (the save once sat inside a ROS_DEBUG's arguments and never ran);
+        # the robot stood in room 0, the only visited room: topology.yaml and room_0's
+        # nine files (room_state.bin, octomap.ot, slam_grid.bin, object_maps.bin,
+        # room_types.bin, navigation_map .pgm/.yaml, slam_map .pgm/.yaml) = 10 entries
+        self.assertIsNotNone(type(self).restored, "test_5 started no node")
+        manifest = os.path.join(self.tmp, "home_map", "manifest.yaml")
+        first = os.stat(manifest).st_ino
+        deadline = time.time() + 60.0
+        while os.stat(manifest).st_ino == first and time.time() < deadline:
+            time.sleep(0.5)
+        self.assertNotEqual(os.stat(manifest).st_ino, first, "no autosave within 60 s")
+        with open(manifest) as f:
+            entries = [line for line in f if line.startswith("  - {path: ")]
+        self.assertEqual(len(entries), 10, entries)
+        self.assertTrue(any("path: room_0/octomap.ot," in e for e in entries), entries)
 
 
 if __name__ == "__main__":
