@@ -42,3 +42,33 @@ def test_sigterm_stops_the_launched_stack(tmp_path, sigint_ignored):
     while not marker.exists() and time.monotonic() < deadline:
         time.sleep(0.1)
     assert marker.read_text().strip() == "INT"     # _stop sent SIGINT to its group
+
+
+def test_a_sigterm_swallowed_by_a_ros_call_still_ends_the_episode(tmp_path, monkeypatch):
+    # rosgraph's is_master_online catches every exception with a bare except: a SIGTERM
+    # landing inside it raised SystemExit there and was swallowed, and the episode waited
+    # out its startup timeout (test_sigterm_stops_the_launched_stack failed under load)
+    import rosgraph
+    from active_object_search.evaluation import episode
+
+    calls = []
+
+    def master_online_eating_the_signal():
+        calls.append(1)
+        try:
+            episode._terminate(signal.SIGTERM, None)
+        except BaseException:                 # what rosgraph's bare except does
+            pass
+        return False
+
+    class Running:
+        def poll(self):
+            return None
+
+    monkeypatch.setattr(rosgraph, "is_master_online", master_online_eating_the_signal)
+    monkeypatch.setitem(episode._SIGNAL, "signum", None)
+    with pytest.raises(SystemExit) as stop:
+        episode._follow(episode.EpisodeSpec(startup_timeout=2.0), None, Running(), tmp_path,
+                        lambda s: None)
+    assert stop.value.code == 128 + signal.SIGTERM
+    assert len(calls) == 1

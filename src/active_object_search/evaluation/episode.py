@@ -145,6 +145,7 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
     # SIGTERM (kill, a benchmark's timeout) must stop the stack too: the launch runs in
     # its own session, and Python's default SIGTERM ends the process without `finally`
     if threading.current_thread() is threading.main_thread():
+        _SIGNAL["signum"] = None
         signal.signal(signal.SIGTERM, _terminate)
     with open(log_path, "w") as log:
         # the C++ nodes' log lines in order with the rest, and not lost in a buffer when
@@ -175,8 +176,20 @@ def _wait_done(client, seconds: float) -> bool:
     return True
 
 
+_SIGNAL = {"signum": None}    # the SIGTERM received, for loops that may have eaten it
+
+
 def _terminate(signum, frame) -> None:
+    _SIGNAL["signum"] = signum
     raise SystemExit(128 + signum)
+
+
+def _check_terminated() -> None:
+    """Raise the SIGTERM's SystemExit again: rosgraph's is_master_online (and other ROS
+    calls) catch every exception with a bare ``except``, SystemExit included, so a SIGTERM
+    arriving inside one was swallowed and the episode waited out its startup timeout."""
+    if _SIGNAL["signum"] is not None:
+        raise SystemExit(128 + _SIGNAL["signum"])
 
 
 def _with_default_sigint(cmd: List[str]) -> List[str]:
@@ -216,6 +229,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     deadline = time.monotonic() + spec.startup_timeout
     import rosgraph
     while not rosgraph.is_master_online():
+        _check_terminated()
         if launch.poll() is not None or time.monotonic() > deadline:
             row["outcome"] = "launch_failed"
             row["message"] = "sim_search.launch did not start (see the log)"
@@ -277,6 +291,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
 
     client = actionlib.SimpleActionClient("search_object", SearchObjectAction)
     while not client.wait_for_server(rospy.Duration(1.0)):
+        _check_terminated()
         if launch.poll() is not None or time.monotonic() > deadline:
             row["outcome"] = "launch_failed"
             row["message"] = "no search_object action server (see the log)"
@@ -305,6 +320,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     finished = all_rooms = False
     n_rooms = len(world.rooms)
     while time.monotonic() < wall_deadline and launch.poll() is None:
+        _check_terminated()
         done = _wait_done(client, 0.5)
         if driver is not None:
             over = driver.poll(done)
