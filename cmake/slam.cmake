@@ -36,9 +36,12 @@ if(CATKIN_ENABLE_TESTING)
     test/cpp/slam/test_scan_matcher.cpp
     test/cpp/slam/test_rbpf_slam.cpp
     test/cpp/slam/test_carmen_log.cpp
+    test/cpp/slam/test_gmapping_equivalence.cpp
     test/cpp/slam/test_main.cpp)
   if(TARGET test_slam_core)
     target_link_libraries(test_slam_core aos_slam)
+    target_compile_definitions(test_slam_core PRIVATE
+      AOS_SLAM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/bags")
   endif()
   catkin_add_gtest(test_slam_ros_conversion
     test/cpp/slam/test_ros_conversion.cpp

@@ -331,6 +331,36 @@ def test_slam_benchmark_sim_world_names_the_unreachable_room(tmp_path, capsys):
     assert (out / "slam_sim_map.png").stat().st_size > 0
 
 
+def test_slam_sim_map_frame_starts_at_the_first_scans_true_pose(tmp_path, monkeypatch):
+    """The filter's map frame is laid at the true pose of the first scan, not at the
+    odometry's, which the simulator's noise has already moved (the figures compare the map
+    with the world frame)."""
+    from active_object_search.slam_eval import sim_drive
+    from active_object_search.slam_eval.benchmark import find_runner
+    world = tmp_path / "tiny.yaml"
+    world.write_text(TINY_WORLD)
+    logs, cmds = [], []
+    real_drive, real_run = sim_drive.drive, sim_drive.subprocess.run
+
+    def drive(*a, **kw):
+        logs.append(real_drive(*a, **kw))
+        return logs[-1]
+
+    def run(cmd, *a, **kw):
+        cmds.append(list(cmd))
+        return real_run(cmd, *a, **kw)
+
+    monkeypatch.setattr(sim_drive, "drive", drive)
+    monkeypatch.setattr(sim_drive.subprocess, "run", run)
+    f = sim_drive.run(str(world), find_runner(None), 3, 0, tmp_path / "out", {})
+    assert f["rooms_visited"] == 2
+    (log,), (cmd,) = logs, cmds
+    start = [float(cmd[cmd.index(f"--initial-{k}") + 1]) for k in ("x", "y", "theta")]
+    assert start == pytest.approx(list(log.truth[0]), abs=1e-9)
+    # the odometry is off by the first scan already, so the choice matters
+    assert abs(log.odometry[0, 2] - log.truth[0, 2]) > 1e-3
+
+
 def test_slam_benchmark_homes_runs_every_world_and_counts_a_bad_one(tmp_path, capsys):
     from active_object_search.slam_eval.benchmark import main
     homes = tmp_path / "homes"

@@ -455,11 +455,15 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
         clf = Path(tmp) / "sim.clf"
         write_carmen(log, clf)
         traj_f, map_f = Path(tmp) / "traj.txt", Path(tmp) / "map.pgm"
+        # The map frame is laid at the first scan's true pose: the figures compare it with
+        # the world frame, and the odometry is already off when the first scan comes (in
+        # home 2.1 deg after the first 0.1 s turn), which would turn the whole map by that.
+        first = log.truth[0]
         cmd = [runner, "--log", str(clf), "--seed", str(seed), "--trajectory", str(traj_f),
                "--map", str(map_f), "--angle-min-deg", str(lid.angle_min_deg),
                "--angle-increment-deg", str(lid.increment_deg),
-               "--initial-x", str(log.odometry[0, 0]), "--initial-y", str(log.odometry[0, 1]),
-               "--initial-theta", str(log.odometry[0, 2]), "--particles", str(particles),
+               "--initial-x", repr(float(first[0])), "--initial-y", repr(float(first[1])),
+               "--initial-theta", repr(float(first[2])), "--particles", str(particles),
                "--maxRange", str(lid.range_max - 0.01), "--maxUrange", str(lid.range_max - 0.01)]
         for k, v in params.items():
             cmd += [f"--{k}", v]
