@@ -174,23 +174,10 @@ def surface_levels(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
     """int64 (rows, cols): per cell, bit k set when the column of the search's own map over
     it holds a voxel k (z from k to k + 1 voxels; 0 .. 62) that the camera's samples hit, a
     surface: what the line of sight (:func:`visibility.line_of_sight`) must not pass."""
-    out = np.zeros(grid.shape, dtype=np.int64)
-    if not len(own.keys):
-        return out
-    k = key_indices(own.keys)[:, 2]
+    k = key_indices(own.keys)[:, 2] if len(own.keys) else np.zeros(0, dtype=np.int64)
     ok = (k >= 0) & (k < LEVELS)
-    if not np.any(ok):
-        return out
-    col_keys = own.keys[ok] >> 21
-    cols, inv = np.unique(col_keys, return_inverse=True)
-    masks = np.zeros(len(cols), dtype=np.int64)
-    np.bitwise_or.at(masks, inv, np.left_shift(np.int64(1), k[ok]))
-    xy = cell_centres(grid)
-    cell_keys = voxel_keys(np.column_stack([xy, np.zeros(len(xy))]), own.resolution) >> 21
-    at = np.clip(np.searchsorted(cols, cell_keys), 0, len(cols) - 1)
-    found = cols[at] == cell_keys
-    out.reshape(-1)[found] = masks[at[found]]
-    return out
+    bits = np.left_shift(np.int64(1), np.where(ok, k, 0))
+    return _column_lookup(own, grid, ok, bits, np.bitwise_or)
 
 
 def surface_top(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
@@ -221,16 +208,17 @@ def informed_probability(grid3: ProbabilityGrid3D, own: SearchObjectMap, thresho
 
 
 def _column_lookup(own: SearchObjectMap, grid: GridMap, select: np.ndarray,
-                   values: np.ndarray) -> np.ndarray:
-    """(rows, cols): the maximum of ``values`` over the selected own voxels in the
-    column over each cell (0 where none)."""
+                   values: np.ndarray, combine=np.maximum) -> np.ndarray:
+    """(rows, cols): ``values`` of the selected own voxels combined (``combine``, a numpy
+    ufunc: the maximum, or the bitwise or of bit masks) over the column over each cell (0
+    where none)."""
     out = np.zeros(grid.shape, dtype=np.asarray(values).dtype)
     if not np.any(select):
         return out
     col_keys = own.keys[select] >> 21          # drop the z bits: one key per column
     cols, inv = np.unique(col_keys, return_inverse=True)
     col_max = np.zeros(len(cols), dtype=np.asarray(values).dtype)
-    np.maximum.at(col_max, inv, values[select])
+    combine.at(col_max, inv, values[select])
     xy = cell_centres(grid)
     cell_keys = voxel_keys(np.column_stack([xy, np.zeros(len(xy))]), own.resolution) >> 21
     at = np.clip(np.searchsorted(cols, cell_keys), 0, len(cols) - 1)
