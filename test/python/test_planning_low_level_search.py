@@ -576,14 +576,17 @@ def test_residual_pass_counts_poses_without_border_cells():
 
 
 def test_heights_for_the_line_of_sight():
-    # column x=0 holds 0.5 at z centre 0.05 and 0.75 at 0.15: weights ln 2 and ln 4
-    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (2, 1, 2), [0.5, 0.0, 0.75, 0.0])
+    # column x=0 holds 0.75 at z centre 0.05 and 0.5 at 0.15: the line of sight aims at
+    # the higher one, 0.15 m, whatever the lower one holds
+    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (2, 1, 2), [0.75, 0.0, 0.5, 0.0])
     own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
     p2, z2 = P2.collapse(grid3, own, threshold=2, heights=True)
-    assert p2[0, 0] == pytest.approx(1 - 0.5 * 0.25) and p2[0, 1] == 0.0
-    assert z2[0, 0] == pytest.approx((math.log(2) * 0.05 + math.log(4) * 0.15)
-                                     / math.log(8))
+    assert p2[0, 0] == pytest.approx(1 - 0.25 * 0.5) and p2[0, 1] == 0.0
+    assert z2[0, 0] == pytest.approx(0.15)
     assert np.isnan(z2[0, 1])
+    # voxels above max_z are not kept: then the lower one, 0.05 m
+    _, low = P2.collapse(grid3, own, threshold=2, max_z=0.09, heights=True)
+    assert low[0, 0] == pytest.approx(0.05)
     nav = GridMap(np.zeros((2, 4), np.int16), 0.05)
     prob, target = P2.informed_probability(grid3, own, 2, nav, default_height=1.0)
     assert target[:, :2] == pytest.approx(z2[0, 0]) and target[:, 2:] == pytest.approx(1.0)
@@ -595,6 +598,48 @@ def test_heights_for_the_line_of_sight():
     assert (levels[:, :2] == (1 << 9) | (1 << 11)).all() and (levels[:, 2:] == 0).all()
     top = P2.surface_top(own, nav)
     assert top[:, :2] == pytest.approx(1.15) and top[:, 2:] == pytest.approx(0.0)
+
+
+def test_rays_that_pass_through_a_hit_voxel_clear_it():
+    from active_object_search.planning.low_level.search_object_map import (LOGODDS_HIT,
+                                                                           LOGODDS_MISS)
+    assert LOGODDS_HIT == pytest.approx(0.8473, abs=1e-4)      # ln(0.7 / 0.3)
+    assert LOGODDS_MISS == pytest.approx(-0.4055, abs=1e-4)    # ln(0.4 / 0.6)
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    # image A, camera 1 m south of voxel (5, 0, 10): one sample ends in it (a pose error
+    # put a wall's point there); its ray passes voxels (5, -10..-1, 10) only
+    own.integrate(np.array([[0.55, 0.05, 1.05]]), np.zeros(1),
+                  origin=np.array([0.55, -0.96, 1.05]))
+    phantom = voxel_keys(np.array([[0.55, 0.05, 1.05]]), 0.1)
+    assert own.hits.tolist() == [1] and own.occupied().tolist() == [True]
+    assert own.passes_at(voxel_keys(np.array([[0.55, -0.45, 1.05]]), 0.1)).tolist() == [1]
+    # images B, C, D look east along y = 0.05 from x = 0.02 to a wall sample at 1.03 m:
+    # 1.01 m sampled every 0.05 m from 0.07 to 0.97 m, voxels x 0..9 passed once each,
+    # the wall's voxel x = 10 hit (and not passed)
+    ray = (np.array([[1.03, 0.05, 1.05]]), np.zeros(1))
+    own.integrate(*ray, origin=np.array([0.02, 0.05, 1.05]))
+    passed = voxel_keys(np.column_stack([np.arange(10) * 0.1 + 0.05, np.full(10, 0.05),
+                                         np.full(10, 1.05)]), 0.1)
+    assert own.passes_at(passed).tolist() == [1] * 10
+    wall = voxel_keys(ray[0], 0.1)
+    assert own.passes_at(wall).tolist() == [0]
+    own.integrate(*ray, origin=np.array([0.02, 0.05, 1.05]))
+    # one hit, two passes: 0.8473 - 0.8109 = 0.036 > 0, still a surface
+    at = np.searchsorted(own.keys, phantom)
+    assert own.occupied()[at].tolist() == [True]
+    own.integrate(*ray, origin=np.array([0.02, 0.05, 1.05]))
+    # three passes: 0.8473 - 1.2164 < 0, free; the wall (three hits) stays
+    occ = dict(zip(own.keys.tolist(), own.occupied().tolist()))
+    assert occ[int(phantom[0])] is False and occ[int(wall[0])] is True
+    # the line of sight's bit masks: voxel 10 over x 0.5-0.6 gone, over 1.0-1.1 kept
+    nav = GridMap(np.zeros((2, 24), np.int16), 0.05)
+    levels = P2.surface_levels(own, nav)
+    assert (levels[:, 10:12] == 0).all() and (levels[:, 20:22] == 1 << 10).all()
+    # without camera positions every hit voxel hides, as before
+    plain = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    for _ in range(3):
+        plain.integrate(np.array([[0.55, 0.05, 1.05], [1.03, 0.05, 1.05]]), np.zeros(2))
+    assert plain.occupied().tolist() == [True, True] and not len(plain.pass_keys)
 
 
 def test_view_benchmark_cli(capsys):

@@ -638,8 +638,10 @@ class LowLevelPlanner:
                        dtype=float).reshape(-1, 3)
         # range weight of each sample: its distance from the camera (the message frame)
         weights = self.ranges.weight(target, np.linalg.norm(pts, axis=1))
-        pts = apply(transform_to_matrix(tf), pts) if n else pts
-        bad = own.integrate(pts, probs, weights)
+        matrix = transform_to_matrix(tf)
+        pts = apply(matrix, pts) if n else pts
+        # the camera position: the voxels its rays pass through are free (the line of sight)
+        bad = own.integrate(pts, probs, weights, origin=matrix[:3, 3])
         if bad:
             self.drops.drop("vision_malformed", "%d NaN samples" % bad, n=bad)
         seen.add_view(pose.x, pose.y, pose.theta)

@@ -104,9 +104,13 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
     ``threshold`` times (run 25 still viewed the counters for 240 s); the uninformed
     map's seen test is per column too.
 
-    With ``heights`` also returns (size_y, size_x) the height where each column's
-    probability lies, for the line of sight (:func:`visibility.line_of_sight`): the mean
-    centre z of the kept voxels weighted by -ln(1 - P) (NaN where none is kept)."""
+    With ``heights`` also returns (size_y, size_x) the height the line of sight
+    (:func:`visibility.line_of_sight`) aims at in each column: the centre of its highest
+    kept voxel (NaN where none is kept). The camera looks down on the column, so an
+    object in it shows first where its top candidate is; the mean height of the
+    probability, used before, lay inside the counter (0.45 m in run 42: its unseen
+    inside holds most of the column's voxels), and the counter's front hid that from
+    every pose."""
     sx, sy, sz = grid3.size
     p = np.clip(grid3.data, 0.0, 1.0)
     nz = np.nonzero(p > 0.0)[0]
@@ -125,13 +129,9 @@ def collapse(grid3: ProbabilityGrid3D, own: SearchObjectMap, threshold: int,
     p2 = (1.0 - np.exp(log_miss)).reshape(sy, sx)
     if not heights:
         return p2
-    weight = np.minimum(-terms, 1e6)           # P = 1: a finite, dominant weight
-    wz = np.zeros(sx * sy)
-    np.add.at(wz, rest[keep], weight * centres[keep, 2])
-    w = np.zeros(sx * sy)
-    np.add.at(w, rest[keep], weight)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        z = np.where(w > 0.0, wz / w, np.nan)
+    z = np.full(sx * sy, -np.inf)
+    np.maximum.at(z, rest[keep], centres[keep, 2])
+    z[~np.isfinite(z)] = np.nan
     return p2, z.reshape(sy, sx)
 
 
@@ -172,10 +172,11 @@ def heights_to_navigation_grid(z2: np.ndarray, grid3: ProbabilityGrid3D,
 
 def surface_levels(own: SearchObjectMap, grid: GridMap) -> np.ndarray:
     """int64 (rows, cols): per cell, bit k set when the column of the search's own map over
-    it holds a voxel k (z from k to k + 1 voxels; 0 .. 62) that the camera's samples hit, a
-    surface: what the line of sight (:func:`visibility.line_of_sight`) must not pass."""
+    it holds a voxel k (z from k to k + 1 voxels; 0 .. 62) that the camera's samples hit
+    and its rays did not clear (:meth:`SearchObjectMap.occupied`), a surface: what the
+    line of sight (:func:`visibility.line_of_sight`) must not pass."""
     k = key_indices(own.keys)[:, 2] if len(own.keys) else np.zeros(0, dtype=np.int64)
-    ok = (k >= 0) & (k < LEVELS)
+    ok = (k >= 0) & (k < LEVELS) & own.occupied()
     bits = np.left_shift(np.int64(1), np.where(ok, k, 0))
     return _column_lookup(own, grid, ok, bits, np.bitwise_or)
 

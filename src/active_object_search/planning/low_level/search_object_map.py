@@ -20,6 +20,16 @@ image's range weight there) and the voxel is searched once the probability that 
 image so far missed an object in it, prod (1 - r w), falls to ``miss_probability``.
 Voxels are stored sparsely in sorted arrays
 keyed by their world indices (vectorised merges, no per-voxel loops).
+
+Which voxels hide what lies behind them (the line of sight of the view evaluation,
+beyond the thesis; docs/low_level_planner.md, "What hides a surface")? A voxel a sample
+ended in is not yet an obstacle: samples placed a little off by the pose estimate land in
+the free space in front of a surface (in `home` the wall above the counter, seen from
+1-2 m, filled the voxel layer over the whole counter top). Given the camera position of
+an image, :meth:`SearchObjectMap.integrate` also counts, per voxel, the images whose
+sample rays passed through it without ending there, and :meth:`SearchObjectMap.occupied`
+is OctoMap's occupancy rule over those counts: hits and passes weigh the log-odds of
+liboctomap's default hit and miss probabilities (0.7 and 0.4).
 """
 from __future__ import annotations
 
@@ -31,6 +41,9 @@ from active_object_search.core.detection_range import attenuated_miss
 
 _OFF = 1 << 20
 _BITS = 21
+# liboctomap's default sensor model (OcTree prob_hit 0.7, prob_miss 0.4) in log-odds
+LOGODDS_HIT = float(np.log(0.7 / 0.3))
+LOGODDS_MISS = float(np.log(0.4 / 0.6))
 
 
 def voxel_keys(points: np.ndarray, resolution: float) -> np.ndarray:
@@ -85,14 +98,20 @@ class SearchObjectMap:
         self.counts = np.zeros(0, dtype=float)
         self.evidence = np.zeros(0, dtype=float)     # sum of -ln(1 - r w), r: the rate
         self.prob = np.zeros(0, dtype=float)
+        self.hits = np.zeros(0, dtype=np.int64)      # images whose samples ended here
+        self.pass_keys = np.zeros(0, dtype=np.int64)  # voxels sample rays passed through
+        self.pass_counts = np.zeros(0, dtype=np.int64)
         self.images = 0
 
     def integrate(self, points: np.ndarray, p_target: np.ndarray,
-                  weights: Optional[np.ndarray] = None) -> int:
+                  weights: Optional[np.ndarray] = None,
+                  origin: Optional[np.ndarray] = None) -> int:
         """One image: (N, 3) sample points in the map frame with the searched class'
         probability each and optionally its range weight (1 when None); non-finite
         samples, and samples beyond the keys' reach (+-2^20 voxels, which would alias
-        to other voxels), are skipped (their number is returned)."""
+        to other voxels), are skipped (their number is returned). ``origin``: the
+        camera's position in the map frame; with it the voxels the sample rays pass
+        through are counted (:meth:`occupied`)."""
         pts = np.asarray(points, dtype=float).reshape(-1, 3)
         p = np.asarray(p_target, dtype=float).reshape(-1)
         w = np.ones(len(p)) if weights is None else \
@@ -109,6 +128,8 @@ class SearchObjectMap:
         if not len(pts):
             return bad
         keys, inv = np.unique(voxel_keys(pts, self.resolution), return_inverse=True)
+        if origin is not None and np.all(np.isfinite(origin)):
+            self._count_passes(np.asarray(origin, dtype=float).reshape(3), pts, keys)
         sensor = np.zeros(len(keys))
         seen = np.zeros(len(keys))
         # Eq. 5.5: the highest sample of the voxel (misses scaled by the range weight)
@@ -127,13 +148,58 @@ class SearchObjectMap:
                                             np.zeros(int(new.sum()))])[order]
             self.prob = np.concatenate([self.prob, np.full(int(new.sum()),
                                                            self.prior)])[order]
+            self.hits = np.concatenate([self.hits,
+                                        np.zeros(int(new.sum()), np.int64)])[order]
         at = np.searchsorted(self.keys, keys)
         self.counts[at] += seen
+        self.hits[at] += 1
         if self.detection_rate is not None:
             with np.errstate(divide="ignore"):      # r w = 1: certain, evidence inf
                 self.evidence[at] -= np.log1p(-self.detection_rate * seen)
         self.prob[at] = object_update(self.prob[at], sensor, self.prior)
         return bad
+
+    def _count_passes(self, origin: np.ndarray, pts: np.ndarray,
+                      hit_keys: np.ndarray) -> None:
+        """+1 for every voxel the rays camera -> sample of one image pass through (each
+        ray sampled every half voxel, stopping half a voxel before its end), except the
+        voxels a sample of the same image ended in (as OctoMap's computeUpdate: a voxel
+        hit in a scan is not also cleared by it)."""
+        step = 0.5 * self.resolution
+        ray = pts - origin[None, :]
+        length = np.linalg.norm(ray, axis=1)
+        n = np.floor((length - step) / step).astype(np.int64)
+        n = np.maximum(n, 0)
+        if not n.sum():
+            return
+        which = np.repeat(np.arange(len(pts)), n)
+        k = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n) + 1
+        t = (k * step) / length[which]
+        along = origin[None, :] + ray[which] * t[:, None]
+        passed = np.unique(voxel_keys(along, self.resolution))
+        passed = passed[~np.isin(passed, hit_keys, assume_unique=True)]
+        new = ~np.isin(passed, self.pass_keys, assume_unique=True)
+        if new.any():
+            all_keys = np.concatenate([self.pass_keys, passed[new]])
+            order = np.argsort(all_keys, kind="stable")
+            self.pass_keys = all_keys[order]
+            self.pass_counts = np.concatenate(
+                [self.pass_counts, np.zeros(int(new.sum()), np.int64)])[order]
+        self.pass_counts[np.searchsorted(self.pass_keys, passed)] += 1
+
+    def passes_at(self, keys: np.ndarray) -> np.ndarray:
+        """Images whose sample rays passed through ``keys`` (0 where none did)."""
+        keys = np.asarray(keys, dtype=np.int64)
+        if not len(self.pass_keys):
+            return np.zeros(len(keys), dtype=np.int64)
+        at = np.clip(np.searchsorted(self.pass_keys, keys), 0, len(self.pass_keys) - 1)
+        return np.where(self.pass_keys[at] == keys, self.pass_counts[at], 0)
+
+    def occupied(self) -> np.ndarray:
+        """bool per stored voxel: a surface that hides what lies behind it, by OctoMap's
+        rule: hits x logit(0.7) + passes x logit(0.4) > 0 (a voxel hit once needs fewer
+        than 2.09 passes per hit to stay; without camera positions every hit voxel)."""
+        return self.hits * LOGODDS_HIT + self.passes_at(self.keys) * LOGODDS_MISS > 0.0
 
     def exhausted(self, threshold: int) -> np.ndarray:
         """bool per stored voxel: searched enough. Without a detection rate listing
