@@ -204,3 +204,14 @@ def test_cli_usage_errors(capsys, tmp_path):
     assert "no scenario 'nope'" in capsys.readouterr().err
     assert fb.main(["--setting", "99", "--out", str(tmp_path)]) == 2
     assert "no setting '99'" in capsys.readouterr().err
+
+
+def test_completed_needs_the_object_or_every_room_of_the_world():
+    # tf_drop of the --runs 1 run: SUCCEEDED "all 1 rooms searched", 1 of 3 rooms entered
+    assert rel.completed(True, False, False, 1, 3, True, None) is False
+    assert rel.completed(True, False, False, 3, 3, True, None) is True     # all entered
+    assert rel.completed(True, False, True, 1, 3, True, None) is True      # found
+    assert rel.completed(False, True, False, 3, 3, True, None) is True     # all_rooms stop
+    assert rel.completed(False, False, True, 1, 3, True, None) is False    # not SUCCEEDED
+    assert rel.completed(True, False, True, 1, 3, False, None) is False    # a fault missed
+    assert rel.completed(True, False, True, 1, 3, True, False) is False    # unknown class

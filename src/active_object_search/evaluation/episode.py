@@ -381,7 +381,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
     if driver is not None:
         driver.stop()
         _judge_faults(row, driver, launch, out_dir / "launch.log", end_raw, finished,
-                      all_rooms)
+                      all_rooms, n_rooms)
     traj.write_csv(out_dir / "trajectory.csv")
     (out_dir / "search_status.log").write_text("".join(line + "\n" for line in status_lines))
     try:
@@ -397,7 +397,7 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
 
 
 def _judge_faults(row, driver, launch, log_path: Path, end_raw: float,
-                  finished: bool, all_rooms: bool) -> None:
+                  finished: bool, all_rooms: bool, world_rooms: int) -> None:
     """The fault episode's row fields (docs/reliability.md, "fault_benchmark"): read
     while the stack still runs (the nodes must answer, the log is the search's)."""
     from actionlib_msgs.msg import GoalStatus
@@ -422,7 +422,9 @@ def _judge_faults(row, driver, launch, log_path: Path, end_raw: float,
         "scenario": driver.scenario.name,
         "task_s": round(end_raw - driver.raw0, 1) if math.isfinite(end_raw)
         and driver.raw0 is not None and math.isfinite(driver.raw0) else math.nan,
-        "completed": int((searched or all_rooms) and reached and unknown_ok is not False),
+        "completed": int(reliability.completed(
+            searched, all_rooms, bool(row.get("found")), int(row.get("rooms_visited", 0)),
+            world_rooms, reached, unknown_ok)),
         "crashes": crashes, "crash_reasons": reasons,
         "map_loss": int(bool(losses)), "map_losses": losses,
         "faults_reached": int(reached),

@@ -183,6 +183,17 @@ class FaultDriver:
         while math.isnan(self.now()) and time.monotonic() < deadline:
             time.sleep(0.05)
         self.raw0 = self.now()
+        if math.isnan(self.raw0):
+            # no /sim_raw/clock yet (its connection can take longer under load): before
+            # the first fault /clock is the simulator's own clock, so the task time
+            # starts there (truncated_cloud, wrong_size_scan had no task_s before)
+            import rospy
+            t = rospy.Time.now().to_sec()
+            first = min((f.start for f in self.scenario.faults), default=math.inf)
+            if 0.0 < t < first:
+                self.raw0 = t
+                self.notes.append("no /sim_raw/clock within 10 s: the task time starts "
+                                  "at /clock's %.1f s" % t)
         self._sampler.start()
 
     def poll(self, done: bool) -> bool:

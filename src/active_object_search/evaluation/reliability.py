@@ -15,8 +15,10 @@ Definitions (the docs give them in words):
   below ``1 - AREA_TOLERANCE`` of before), or a mapping node restarted during the search
   that did not load its saved map.
 - **completed**: the search ended SUCCEEDED (found, or every room searched and reported
-  not found), every fault of the scenario took place before that end, and the
-  scenario's own check held (an unknown class refused with the valid classes named).
+  not found) and, when not found, the robot entered every room of the world (a stack
+  that never found a doorway searches "all 1 rooms" of a 3-room home: not completed),
+  every fault of the scenario took place before that end, and the scenario's own check
+  held (an unknown class refused with the valid classes named).
 - **overhead**: the task's time (sim seconds of the simulator's own clock from the
   first search goal to the final result) over the median of the fault-free runs'.
 """
@@ -75,6 +77,16 @@ def launch_log_events(text: str) -> Tuple[List[LogEvent], List[int]]:
         if TRACEBACK in line:
             tracebacks.append(i)
     return events, tracebacks
+
+
+def completed(succeeded: bool, all_rooms: bool, found: bool, rooms_entered: int,
+              world_rooms: int, faults_reached: bool, unknown_ok: Optional[bool]) -> bool:
+    """The ``completed`` judgement of one fault episode (module docstring): the search's
+    own SUCCEEDED counts only when it found the object or the robot entered all
+    ``world_rooms``; an episode stopped once every room was entered (``all_rooms``)
+    counts as well."""
+    covered = all_rooms or (succeeded and (found or rooms_entered >= world_rooms))
+    return bool(covered and faults_reached and unknown_ok is not False)
 
 
 def base_name(node: str) -> str:
