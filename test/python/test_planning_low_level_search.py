@@ -600,6 +600,30 @@ def test_heights_for_the_line_of_sight():
     assert top[:, :2] == pytest.approx(1.15) and top[:, 2:] == pytest.approx(0.0)
 
 
+def test_miss_weight_by_the_line_of_sight_to_each_sample():
+    from active_object_search.planning.low_level.visibility import transmission_to_points
+    # the strip of test_line_of_sight_over_seen_surfaces as a grid: camera over cell 0's
+    # centre at 1.0 m, samples over cell 20's centre (1.0 m east) at 0.86 m; the line is
+    # sampled at cells 1..17 and is at 0.93 m over cell 10
+    grid = GridMap(np.zeros((1, 30), np.int16), 0.05)
+    levels = np.zeros((1, 30), dtype=np.int64)
+    bottle = (1 << 9) | (1 << 10) | (1 << 11)
+    cam = np.array([0.025, 0.025, 1.0])
+    target = np.array([[1.025, 0.025, 0.86]])
+    assert transmission_to_points(levels, grid, cam, target, 0.1, 0.05, 0.5).tolist() == [1.0]
+    levels[0, 10:12] = bottle                  # two hiding samples: 0.5 ** 2
+    assert transmission_to_points(levels, grid, cam, target, 0.1, 0.05, 0.5) == \
+        pytest.approx([0.25])
+    assert transmission_to_points(levels, grid, cam, target, 0.1, 0.05, 0.0).tolist() == [0.0]
+    # a bottle in the last 0.1 m (cells 18, 19: the target's own voxel) hides nothing; a
+    # NaN sample gets 1 (the map drops it); a line leaving the grid is not hidden there
+    levels[0, 10:12] = 0
+    levels[0, 18:20] = bottle
+    pts = np.array([[1.025, 0.025, 0.86], [np.nan, 0.0, 0.9], [1.025, -0.5, 0.86]])
+    assert transmission_to_points(levels, grid, cam, pts, 0.1, 0.05, 0.5).tolist() == \
+        [1.0, 1.0, 1.0]
+
+
 def test_rays_that_pass_through_a_hit_voxel_clear_it():
     from active_object_search.planning.low_level.search_object_map import (LOGODDS_HIT,
                                                                            LOGODDS_MISS)

@@ -57,6 +57,7 @@ from active_object_search.planning.low_level.object_found import (multi_image_fo
                                                                   single_image_found)
 from active_object_search.planning.low_level.peek import PeekTask
 from active_object_search.planning.low_level.search_maps import border_map, direction_map
+from active_object_search.planning.low_level.visibility import transmission_to_points
 from active_object_search.planning.low_level.search_object_map import SearchObjectMap
 from active_object_search.planning.low_level.seen_maps import PreviousPoses, SeenMaps
 from active_object_search.planning.low_level.stuck import StuckWatchdog, move_goal_failed
@@ -640,6 +641,14 @@ class LowLevelPlanner:
         weights = self.ranges.weight(target, np.linalg.norm(pts, axis=1))
         matrix = transform_to_matrix(tf)
         pts = apply(matrix, pts) if n else pts
+        if n and self.search_opts.occlusion:
+            # a miss says as much as the view shows of an object there: the line of
+            # sight over the surfaces seen so far, the model the view value expects with
+            voxel = self.map_opts.resolution_3d
+            shown = transmission_to_points(
+                prob2d.surface_levels(own, self.grid), self.grid, matrix[:3, 3], pts,
+                voxel, 0.5 * voxel, self.search_opts.occlusion_transmission)
+            weights = weights * np.where(np.isfinite(shown), shown, 1.0)
         # the camera position: the voxels its rays pass through are free (the line of sight)
         bad = own.integrate(pts, probs, weights, origin=matrix[:3, 3])
         if bad:

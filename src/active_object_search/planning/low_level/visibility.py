@@ -66,3 +66,43 @@ def line_of_sight(levels: np.ndarray, sample_idx: np.ndarray, t: np.ndarray,
     if transmission <= 0.0:
         return np.where(n > 0, 0.0, 1.0)
     return np.power(float(transmission), n)
+
+
+def transmission_to_points(levels: np.ndarray, grid, origin: np.ndarray,
+                           points: np.ndarray, voxel: float, tolerance: float,
+                           transmission: float) -> np.ndarray:
+    """(N,) :func:`line_of_sight` from a camera at ``origin`` (3,) to each of ``points``
+    (N, 3), both in ``grid``'s frame, over the seen surfaces ``levels`` (the grid's
+    (rows, cols) bit masks): the share of an object at each point the view shows, by the
+    same model the view evaluation expects it with (beyond the thesis; the search's miss
+    evidence is scaled by it, docs/low_level_planner.md, "What hides a surface"). The
+    line is sampled every grid cell, up to the last ``voxel`` before the point; samples
+    outside the grid hide nothing; a non-finite point gets 1 (the map drops it)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    o = np.asarray(origin, dtype=float).reshape(3)
+    finite = np.all(np.isfinite(pts), axis=1)
+    if not finite.all():
+        out = np.ones(len(pts))
+        if finite.any() and np.all(np.isfinite(o)):
+            out[finite] = transmission_to_points(levels, grid, o, pts[finite], voxel,
+                                                 tolerance, transmission)
+        return out
+    if not len(pts) or not np.all(np.isfinite(o)):
+        return np.ones(len(pts))
+    res = grid.resolution
+    d = pts[:, :2] - o[None, :2]
+    length = np.hypot(d[:, 0], d[:, 1])
+    k_max = int(np.ceil(length.max() / res)) if length.max() > 0 else 1
+    k = np.arange(1, max(k_max, 1) + 1, dtype=float)
+    t = (k[None, :] * res) / np.maximum(length[:, None], 1e-12)
+    valid = t * length[:, None] < length[:, None] - voxel
+    t = np.where(valid, t, 0.0)
+    xy = o[None, None, :2] + t[:, :, None] * d[:, None, :]
+    cells = grid.world_to_cell(xy.reshape(-1, 2)).reshape(len(pts), -1, 2)
+    inside = grid.inside(cells.reshape(-1, 2)).reshape(valid.shape)
+    valid = valid & inside
+    rows = np.clip(cells[:, :, 0], 0, levels.shape[0] - 1)
+    cols = np.clip(cells[:, :, 1], 0, levels.shape[1] - 1)
+    flat = np.asarray(levels, dtype=np.int64).ravel()
+    return line_of_sight(flat, rows * levels.shape[1] + cols, t, valid, float(o[2]),
+                         pts[:, 2], voxel, tolerance, transmission)
