@@ -361,6 +361,58 @@ def test_slam_sim_map_frame_starts_at_the_first_scans_true_pose(tmp_path, monkey
     assert abs(log.odometry[0, 2] - log.truth[0, 2]) > 1e-3
 
 
+def test_slam_sim_tour_ends_standing_and_a_temporal_update_processes_a_scan_at_rest(
+        tmp_path, monkeypatch):
+    """The tour ends with the robot standing sim_drive.STAND_S (5 s: 50 scans at 10 Hz)
+    and the filter runs with temporalUpdate 4 s, so a scan of the robot at rest is
+    processed; the final pose (the last processed pose plus the odometry since, as
+    slam_node publishes it) is then that processed pose itself: at rest the odometry does
+    not move. A --param temporalUpdate overrides the benchmark's value."""
+    from active_object_search.slam_eval import sim_drive
+    from active_object_search.slam_eval.benchmark import find_runner
+    assert (sim_drive.STAND_S, sim_drive.TEMPORAL_UPDATE_S) == (5.0, 4.0)
+    world = tmp_path / "tiny.yaml"
+    world.write_text(TINY_WORLD)
+    logs, cmds, trajs = [], [], []
+    real_drive, real_run = sim_drive.drive, sim_drive.subprocess.run
+
+    def drive(*a, **kw):
+        logs.append(real_drive(*a, **kw))
+        return logs[-1]
+
+    def run(cmd, *a, **kw):
+        proc = real_run(cmd, *a, **kw)
+        if isinstance(cmd, list) and "--trajectory" in cmd:   # the runner, not a helper's call
+            cmds.append(list(cmd))
+            trajs.append(np.loadtxt(cmd[cmd.index("--trajectory") + 1], ndmin=2))
+        return proc
+
+    monkeypatch.setattr(sim_drive, "drive", drive)
+    monkeypatch.setattr(sim_drive.subprocess, "run", run)
+    f = sim_drive.run(str(world), find_runner(None), 3, 0, tmp_path / "out", {})
+    (log,), (cmd,), (traj,) = logs, cmds, trajs
+    assert cmd[cmd.index("--temporalUpdate") + 1] == "4.0"
+    assert log.completed
+    # the last 46 scans (0.4 s after the stop on) are the robot at rest
+    n = len(log.stamps)
+    rest = log.truth[n - 46:]
+    np.testing.assert_array_equal(rest, np.repeat(log.truth[-1:], 46, axis=0))
+    np.testing.assert_array_equal(log.odometry[n - 46:], np.repeat(log.odometry[-1:], 46, axis=0))
+    # 4 s without an update, with the stand 5 s long: the last processed scan is one of
+    # the robot at rest, and the final pose is its processed pose
+    i_last = int(traj[-1, 0])
+    assert i_last >= n - 46
+    assert f["final_pose_err_m"] == pytest.approx(
+        math.hypot(traj[-1, 2] - log.truth[-1, 0], traj[-1, 3] - log.truth[-1, 1]), abs=1e-9)
+    # a --param wins (here turning the temporal update off: at rest no motion adds up
+    # towards linearUpdate or angularUpdate, so no scan of the robot at rest is processed)
+    logs.clear(), cmds.clear(), trajs.clear()
+    sim_drive.run(str(world), find_runner(None), 3, 0, tmp_path / "out2", {"temporalUpdate": "-1"})
+    (cmd,), (traj,) = cmds, trajs
+    assert cmd.count("--temporalUpdate") == 1 and cmd[cmd.index("--temporalUpdate") + 1] == "-1"
+    assert int(traj[-1, 0]) < len(logs[0].stamps) - 46
+
+
 def test_slam_benchmark_homes_runs_every_world_and_counts_a_bad_one(tmp_path, capsys):
     from active_object_search.slam_eval.benchmark import main
     homes = tmp_path / "homes"

@@ -331,3 +331,45 @@ def test_drive_hands_every_step_on_and_stops_after_backing_off_from_a_contact():
     assert len(steps) == sim.step_count
     assert sim.pose.x < 3.0 - 0.06 - sim.options.drive.robot_radius   # backed off
     assert sim.time < 30.0
+
+
+def test_drive_stands_still_for_stand_s_after_the_path_end():
+    """stand_s appends a stand at rest to the drive: the same drive up to the stop, then
+    2 s at the 10 Hz LIDAR = 20 more scans; braking from 0.3 m/s at 1 m/s^2 takes 0.3 s
+    and v^2 / 2a = 0.045 m, after which truth and odometry stay exactly where they are
+    (no motion, no odometry noise: the noise's variance is proportional to the motion)."""
+    from active_object_search.sim.options import OdometryNoiseOptions, SimulatorOptions
+    from active_object_search.sim.simulator import Simulator
+    from active_object_search.sim.world import world_from_dict
+    from active_object_search.slam_eval.sim_drive import drive
+    world = world_from_dict({"name": "box", "rooms": [
+        {"name": "a", "room_type": "kitchen", "polygon": [[0, 0], [4, 0], [4, 3], [0, 3]]}],
+        "start_poses": {"1": [1.0, 1.5, 0]}})
+    noise = OdometryNoiseOptions(alpha1=0.02, alpha2=0.005, alpha3=0.005, alpha4=0.001)
+    options = SimulatorOptions(odometry_noise=noise)
+    path = np.array([[1.0, 1.5], [2.0, 1.5], [3.0, 1.5]])
+    logs, stops = [], []
+    for stand in (0.0, 2.0):
+        sim = Simulator(world, options, world.start("1"), rng=np.random.default_rng(3))
+        sim.enabled.update(main=False, door=False)
+        logs.append(drive(sim, path, max_time=60.0, stand_s=stand))
+        stops.append(sim.pose)
+    moving, stood = logs
+    assert moving.completed and stood.completed
+    n = len(moving.stamps)
+    assert len(stood.stamps) == n + 20
+    # the stand only appends: the drive itself is the same, draw for draw
+    np.testing.assert_array_equal(stood.truth[:n], moving.truth)
+    np.testing.assert_array_equal(stood.odometry[:n], moving.odometry)
+    # the pursuit stops 0.1 m short of (3.0, 1.5), driving at 0.3 m/s along +x; braking
+    # in 0.01 s steps, each lowering v by 0.01 m/s before it moves the robot, adds
+    # 0.01 s x (0.29 + 0.28 + ... + 0.01) m/s = 0.0435 m (v^2 / 2a = 0.045 m continuous)
+    assert stops[0].x == pytest.approx(2.9, abs=0.003)   # one 0.01 s step at 0.3 m/s
+    braked = stops[1].x - stops[0].x
+    assert braked == pytest.approx(0.0435, abs=2e-4)
+    assert stood.truth[-1, 0] == stops[1].x
+    # from 0.4 s into the stand on (the 4th stand scan), nothing moves any more
+    np.testing.assert_array_equal(stood.truth[n + 4:], np.repeat(stood.truth[-1:], 16, axis=0))
+    np.testing.assert_array_equal(stood.odometry[n + 4:],
+                                  np.repeat(stood.odometry[-1:], 16, axis=0))
+    assert stood.stamps[-1] - moving.stamps[-1] == pytest.approx(2.0, abs=1e-6)

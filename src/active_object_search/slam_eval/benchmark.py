@@ -159,8 +159,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--relations", help="Kümmerle relations file")
     ap.add_argument("--sim-world", metavar="WORLD",
                     help="instead of a log: a scripted drive through a simulator world "
-                         "(e.g. home); prints map IoU against the ground truth and the final "
-                         "pose error")
+                         "(e.g. home), ending with the robot standing 5 s, the filter with "
+                         "temporalUpdate 4 s unless --param sets it; prints map IoU against "
+                         "the ground truth and the final pose error")
     ap.add_argument("--homes", metavar="DIR",
                     help="instead of a log: the --sim-world drive in every world file of DIR "
                          "(e.g. import_floorplans' output), one line each and a summary")

@@ -250,12 +250,16 @@ class DriveLog:
 def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
           max_time: float = 900.0, stall_s: Optional[float] = None,
           on_step: Optional[Callable[[Any], None]] = None,
-          stop_on_collision: bool = False) -> DriveLog:
+          stop_on_collision: bool = False, stand_s: float = 0.0) -> DriveLog:
     """Pure pursuit along the path; records every scan with true pose and odometry.
     Stops at the path's end, at ``max_time`` (simulated) or, with ``stall_s``, when the
     pursuit has not advanced along the path for that long (``DriveLog.completed`` says
     which). A contact backs the robot off for 0.5 s; with ``stop_on_collision`` the drive
-    then stops (``DriveLog.collided``). ``on_step`` gets every step's sensor events."""
+    then stops (``DriveLog.collided``). ``on_step`` gets every step's sensor events.
+    ``stand_s``: after it stops, the robot is commanded to stand still for that long
+    (simulated seconds, scans still recorded), as a real robot stops at its goal; it
+    brakes at the drive's acceleration limit, so the first 0.3 s of the stand still move
+    it (0.0435 m from 0.3 m/s in 0.01 s steps)."""
     stamps, truth, odom, ranges = [], [], [], []
     k = 0
     turn = 0.0
@@ -309,6 +313,10 @@ def drive(sim, path: np.ndarray, speed: float = 0.3, lookahead: float = 0.25,
             w = max(-1.5, min(1.5, 2.5 * err))
             v = speed * math.cos(err) ** 2
         sim.command(v, w)
+        record(sim.step())
+    t_stop = sim.time
+    while sim.time - t_stop < stand_s - 1e-9:
+        sim.command(0.0, 0.0)
         record(sim.step())
     return DriveLog(np.asarray(stamps), np.asarray(truth), np.asarray(odom), np.asarray(ranges),
                     completed, collided)
@@ -411,6 +419,18 @@ class SimBenchmarkError(RuntimeError):
     runner failing); the message is one line naming the world."""
 
 
+#: how long the robot stands at the tour's end [s], and the temporalUpdate [s] the filter
+#: runs with (a --param temporalUpdate overrides it; -1 turns it off). slam_gmapping's
+#: default is -1: a scan is processed only after 1 m or 0.5 rad of odometry, so the pose
+#: at the end of a drive is the last processed pose plus up to 1 m of raw odometry (with
+#: the simulator's noise, alpha3 0.005 m^2/m: 0.071 m standard deviation along the track
+#: after 1 m). At 0.3 m/s the linear trigger comes every 3.3 s, so 4 s fires only where
+#: the robot is slow or standing; 5 s standing is more than 4 s, so the stand always
+#: holds an update, and one made after the robot has come to rest (it brakes in 0.3 s).
+STAND_S = 5.0
+TEMPORAL_UPDATE_S = 4.0
+
+
 def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
         params: dict[str, str], *, clearance: float = 0.35,
         min_clearance: Optional[float] = None,
@@ -446,8 +466,11 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
                                 f"{start.name} with {min_clearance:.2f} m clearance "
                                 f"(unreachable: {', '.join(tour.unreachable)})")
     planned = float(np.sum(np.hypot(*np.diff(tour.path, axis=0).T)))
-    # generous time: three times the planned length at the cruise speed, plus turns
-    log = drive(sim, tour.path, max_time=max(900.0, 3.0 * planned / 0.3 + 120.0), stall_s=60.0)
+    # generous time: three times the planned length at the cruise speed, plus turns; at
+    # the end the robot stands STAND_S, in which the filter's temporalUpdate (the default
+    # TEMPORAL_UPDATE_S here) processes a scan of the robot at rest
+    log = drive(sim, tour.path, max_time=max(900.0, 3.0 * planned / 0.3 + 120.0), stall_s=60.0,
+                stand_s=STAND_S)
     if len(log.stamps) < 2:
         raise SimBenchmarkError(f"world {world.name}: the drive recorded {len(log.stamps)} scans")
     lid = options.lidar
@@ -465,7 +488,7 @@ def run(world_name: str, runner: str, particles: int, seed: int, out_dir: Path,
                "--initial-x", repr(float(first[0])), "--initial-y", repr(float(first[1])),
                "--initial-theta", repr(float(first[2])), "--particles", str(particles),
                "--maxRange", str(lid.range_max - 0.01), "--maxUrange", str(lid.range_max - 0.01)]
-        for k, v in params.items():
+        for k, v in {"temporalUpdate": repr(TEMPORAL_UPDATE_S), **params}.items():
             cmd += [f"--{k}", v]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
