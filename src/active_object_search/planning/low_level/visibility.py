@@ -28,14 +28,21 @@ def ray_samples(offsets: np.ndarray, resolution: float, clear: float):
     Returns (n, K, 2) int cell offsets, (n, K) fractions t of the way to the cell and an
     (n, K) bool mask of the samples that exist (K: the longest line's count)."""
     off = np.asarray(offsets, dtype=float).reshape(-1, 2)
-    length = np.hypot(off[:, 0], off[:, 1]) * resolution
-    k_max = int(np.ceil(length.max() / resolution)) if len(off) else 0
-    k = np.arange(1, max(k_max, 1) + 1, dtype=float)
-    t = (k[None, :] * resolution) / np.maximum(length[:, None], 1e-12)
-    valid = t * length[:, None] < length[:, None] - clear
-    t = np.where(valid, t, 0.0)
+    t, valid = line_fractions(np.hypot(off[:, 0], off[:, 1]) * resolution, resolution, clear)
     cells = np.rint(t[:, :, None] * off[:, None, :]).astype(np.int64)
     return cells, t, valid
+
+
+def line_fractions(length: np.ndarray, step: float, clear: float):
+    """(n, K) fractions t of the way along lines of ``length`` (n,) at every ``step``
+    from the start, and the (n, K) mask of those short of the last ``clear`` metres
+    (t is 0 where masked; K: the longest line's count)."""
+    length = np.asarray(length, dtype=float).reshape(-1)
+    k_max = int(np.ceil(length.max() / step)) if len(length) and length.max() > 0 else 0
+    k = np.arange(1, max(k_max, 1) + 1, dtype=float)
+    t = (k[None, :] * step) / np.maximum(length[:, None], 1e-12)
+    valid = t * length[:, None] < length[:, None] - clear
+    return np.where(valid, t, 0.0), valid
 
 
 LEVELS = 63     # voxel layers a column's bit mask holds (z index 0 .. 62)
@@ -89,14 +96,8 @@ def transmission_to_points(levels: np.ndarray, grid, origin: np.ndarray,
         return out
     if not len(pts) or not np.all(np.isfinite(o)):
         return np.ones(len(pts))
-    res = grid.resolution
     d = pts[:, :2] - o[None, :2]
-    length = np.hypot(d[:, 0], d[:, 1])
-    k_max = int(np.ceil(length.max() / res)) if length.max() > 0 else 1
-    k = np.arange(1, max(k_max, 1) + 1, dtype=float)
-    t = (k[None, :] * res) / np.maximum(length[:, None], 1e-12)
-    valid = t * length[:, None] < length[:, None] - voxel
-    t = np.where(valid, t, 0.0)
+    t, valid = line_fractions(np.hypot(d[:, 0], d[:, 1]), grid.resolution, voxel)
     xy = o[None, None, :2] + t[:, :, None] * d[:, None, :]
     cells = grid.world_to_cell(xy.reshape(-1, 2)).reshape(len(pts), -1, 2)
     inside = grid.inside(cells.reshape(-1, 2)).reshape(valid.shape)
