@@ -34,3 +34,26 @@ def test_view_decision_round_trip(tmp_path):
     save_view_decision(str(path), grid, acc, prob, acc, visited, Pose2D(),
                        BestView(None, -math.inf, 0.0, -math.inf, math.inf, 0), 1.0)
     assert np.isnan(np.load(path)["best"]).all()
+
+
+def test_image_log_row_names_the_most_likely_sample_and_voxel():
+    from active_object_search.planning.low_level.next_best_view import (IMAGE_LOG_FIELDS,
+                                                                       image_log_row)
+    from active_object_search.planning.low_level.search_object_map import SearchObjectMap
+    pts = np.array([[1.0, 2.0, 0.75], [1.5, 2.0, 0.75], [2.0, 0.0, 0.0]])
+    probs = np.array([0.2, 0.8, np.nan])
+    weights = np.array([1.0, 0.5, 1.0])
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    own.integrate(pts[:2], probs[:2], weights[:2])
+    row = image_log_row(12.5, Pose2D(0.5, 0.25, 1.0), pts, probs, weights,
+                        own.most_likely())
+    assert set(row) == set(IMAGE_LOG_FIELDS)
+    assert row["samples"] == 3 and row["max_p"] == 0.8 and row["max_p_weight"] == 0.5
+    assert (row["max_p_x"], row["max_p_y"], row["max_p_z"]) == (1.5, 2.0, 0.75)
+    # Eq. 5.5 then 5.3 from the prior 0.01: sensor 0.7 * 0.8 + 0.005 * 0.2 = 0.561; a
+    # first update from the prior returns the sensor value
+    assert math.isclose(row["best_voxel_p"], 0.561, rel_tol=1e-9)
+    assert math.isclose(row["best_voxel_x"], 1.55) and math.isclose(row["best_voxel_z"], 0.75)
+    empty = image_log_row(1.0, Pose2D(), np.zeros((0, 3)), np.zeros(0), np.zeros(0), None)
+    assert empty["samples"] == 0 and math.isnan(empty["max_p"]) and \
+        math.isnan(empty["best_voxel_p"])

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import collections
 import copy
+import csv
 import math
 import os
 import threading
@@ -51,7 +52,9 @@ from active_object_search.planning.low_level.frontiers import exploration_goal
 from active_object_search.planning.low_level.msg_conversion import (doorways_from_msg,
                                                                    pose_to_2d,
                                                                    transform_msg_to_2d)
-from active_object_search.planning.low_level.next_best_view import (ViewModel, best_view,
+from active_object_search.planning.low_level.next_best_view import (IMAGE_LOG_FIELDS,
+                                                                   ViewModel, best_view,
+                                                                   image_log_row,
                                                                    save_view_decision)
 from active_object_search.planning.low_level.object_found import (multi_image_found,
                                                                   single_image_found)
@@ -653,6 +656,9 @@ class LowLevelPlanner:
         bad = own.integrate(pts, probs, weights, origin=matrix[:3, 3])
         if bad:
             self.drops.drop("vision_malformed", "%d NaN samples" % bad, n=bad)
+        if self.debug_dir:
+            self._log_image(image_log_row(stamp.to_sec(), pose, pts, probs, weights,
+                                          own.most_likely()))
         seen.add_view(pose.x, pose.y, pose.theta)
         prev.add(pose.x, pose.y, pose.theta)
         return stamp
@@ -817,6 +823,19 @@ class LowLevelPlanner:
             self._dump_view(grid, acc.accessible, prob, interest, visited, pose, best,
                             levels, target_z)
         return best
+
+    def _log_image(self, row) -> None:
+        """~debug_dir: one row per integrated search image in images.csv."""
+        path = os.path.join(self.debug_dir, "images.csv")
+        try:
+            new = not os.path.exists(path)
+            with open(path, "a", newline="") as f:
+                writer = csv.DictWriter(f, fieldnames=IMAGE_LOG_FIELDS)
+                if new:
+                    writer.writeheader()
+                writer.writerow(row)
+        except OSError as err:
+            self.drops.drop("debug_dump", err)
 
     def _dump_view(self, grid, accessible, prob, interest, visited, pose, best,
                    levels=None, target_z=None) -> None:

@@ -247,3 +247,31 @@ def save_view_decision(path: str, grid: GridMap, accessible: np.ndarray, prob: n
         visited=np.asarray(visited), robot=np.array(robot.as_tuple()),
         best=np.array(bp.as_tuple()), p_find=best.p_find, coverage=best.coverage,
         value=best.value, stamp=stamp, **extra)
+
+
+IMAGE_LOG_FIELDS = ("stamp", "robot_x", "robot_y", "robot_theta", "samples", "max_p",
+                    "max_p_x", "max_p_y", "max_p_z", "max_p_weight", "best_voxel_p",
+                    "best_voxel_x", "best_voxel_y", "best_voxel_z")
+
+
+def image_log_row(stamp: float, robot: Pose2D, points: np.ndarray, probs: np.ndarray,
+                  weights: np.ndarray, best_voxel) -> dict:
+    """One integrated image of the search as a row of the ``~debug_dir``'s images.csv:
+    the robot pose, the sample with the searched class' highest probability (its map
+    position and the miss weight it was integrated with) and the search map's most
+    likely voxel after the image (``SearchObjectMap.most_likely()``; NaN when none)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    p = np.asarray(probs, dtype=float).reshape(-1)
+    w = np.asarray(weights, dtype=float).reshape(-1)
+    row = dict.fromkeys(IMAGE_LOG_FIELDS, math.nan)
+    row.update(stamp=stamp, robot_x=robot.x, robot_y=robot.y, robot_theta=robot.theta,
+               samples=len(p))
+    finite = np.isfinite(p)
+    if finite.any():
+        i = int(np.argmax(np.where(finite, p, -np.inf)))
+        row.update(max_p=p[i], max_p_x=pts[i, 0], max_p_y=pts[i, 1], max_p_z=pts[i, 2],
+                   max_p_weight=w[i] if i < len(w) else math.nan)
+    if best_voxel is not None:
+        (bx, by, bz), bp = best_voxel
+        row.update(best_voxel_p=bp, best_voxel_x=bx, best_voxel_y=by, best_voxel_z=bz)
+    return row
