@@ -260,3 +260,82 @@ def test_cli_skips_an_undecodable_file_and_refuses_bad_options(tmp_path, capsys)
         assert exit_.value.code == 2   # argparse's usage error, not a traceback
     err = capsys.readouterr().err
     assert "scale_mode" in err and "door_widht" in err and "mapping" in err
+
+
+# ------------------------------------------------------------------ fitting doorways
+def _rooms_side_by_side(height=4.0):
+    """Room a: x 0-3, room b: x 3-5, both y 0-``height``; their shared wall is x = 3."""
+    from active_object_search.sim.importer.layout import RoomShape
+    a = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, height], [0.0, height]])
+    b = np.array([[3.0, 0.0], [5.0, 0.0], [5.0, height], [3.0, height]])
+    return [RoomShape("a", "bedroom", a, [], [], 3.0 * height),
+            RoomShape("b", "kitchen", b, [], [], 2.0 * height)]
+
+
+def _door(y, width, name="d"):
+    from active_object_search.sim.importer.layout import DoorwayShape
+    return DoorwayShape(name, ("a", "b"), np.array([3.0, y]), width, math.pi / 2.0)
+
+
+def test_fit_widens_a_narrow_door_and_keeps_wall_beside_it():
+    from active_object_search.sim.importer.layout import fit_doorways
+    # a 0.5 m door 0.15 m from the corner (y 0.15-0.65): widened to door_min_width 0.7 m
+    # and moved up so door_wall_margin 0.3 m of wall stays below it: y 0.3-1.0, centre 0.65
+    notes = []
+    (d,) = fit_doorways(_rooms_side_by_side(), [_door(0.4, 0.5)], ImportOptions(), notes)
+    assert d.width == pytest.approx(0.7)
+    assert d.center == pytest.approx([3.0, 0.65])
+    assert d.name == "door_1_a_b" and len(notes) == 1
+    # as drawn with both off
+    (d,) = fit_doorways(_rooms_side_by_side(), [_door(0.4, 0.5)],
+                        ImportOptions(door_min_width=0.0, door_wall_margin=0.0), [])
+    assert d.width == pytest.approx(0.5) and d.center == pytest.approx([3.0, 0.4])
+
+
+def test_fit_moves_a_wide_door_off_the_corner_and_narrows_one_on_a_short_wall():
+    from active_object_search.sim.importer.layout import fit_doorways
+    # 1.6 m door at y 2.3-3.9 of a 4 m wall: 0.1 m to the top corner; moved 0.2 m down
+    # (y 2.1-3.7), width kept
+    (d,) = fit_doorways(_rooms_side_by_side(), [_door(3.1, 1.6)], ImportOptions(), [])
+    assert d.width == pytest.approx(1.6)
+    assert d.center == pytest.approx([3.0, 2.9])
+    # 1.5 m door on a 1.6 m wall (y 0.05-1.55): narrowed to 1.6 - 2 x 0.3 = 1.0 m, centred
+    (d,) = fit_doorways(_rooms_side_by_side(1.6), [_door(0.8, 1.5)], ImportOptions(), [])
+    assert d.width == pytest.approx(1.0)
+    assert d.center == pytest.approx([3.0, 0.8])
+    # a 0.9 m door on a 1.0 m wall: not narrowed below door_min_width 0.7 m, centred
+    (d,) = fit_doorways(_rooms_side_by_side(1.0), [_door(0.45, 0.9)], ImportOptions(), [])
+    assert d.width == pytest.approx(0.7)
+    assert d.center == pytest.approx([3.0, 0.5])
+
+
+def test_fit_merges_the_two_leaves_of_a_double_door_and_leaves_passages():
+    from active_object_search.sim.importer.layout import fit_doorways
+    # leaves y 1.1-1.9 and 2.0-2.8 (0.1 m apart, under 2 x 0.3 m): one 1.7 m doorway,
+    # centre 1.95, with 1.1 m and 1.2 m of wall beside it (not moved)
+    out = fit_doorways(_rooms_side_by_side(), [_door(1.5, 0.8, "x"), _door(2.4, 0.8, "y")],
+                       ImportOptions(), [])
+    assert len(out) == 1
+    assert out[0].width == pytest.approx(1.7)
+    assert out[0].center == pytest.approx([3.0, 1.95])
+    # 0.8 m apart: two doorways, each keeping 0.3 m of wall towards the other at most
+    out = fit_doorways(_rooms_side_by_side(), [_door(1.0, 0.8, "x"), _door(2.6, 0.8, "y")],
+                       ImportOptions(), [])
+    assert [o.width for o in out] == pytest.approx([0.8, 0.8])
+    assert [o.center[1] for o in out] == pytest.approx([1.0, 2.6])
+    # a 2.2 m opening (over max_lintel_width 1.9 m, no lintel) at the corner stays
+    (d,) = fit_doorways(_rooms_side_by_side(), [_door(2.85, 2.2)], ImportOptions(), [])
+    assert d.width == pytest.approx(2.2) and d.center == pytest.approx([3.0, 2.85])
+
+
+def test_fit_keeps_a_door_within_the_wall_its_rooms_share():
+    from active_object_search.sim.importer.layout import RoomShape, fit_doorways
+    # b (x 3-5, y 0-2) and c (x 3-5, y 2-4) both lie beside a (x 0-3, y 0-4); the a-b
+    # door drawn at y 1.1-2.1 runs 0.1 m past the b-c wall (y = 2) into c's wall. It
+    # ends at that wall's face, y 2 - 0.06: moved 0.16 m down (y 0.94-1.94), width kept
+    rooms = [RoomShape("a", "bedroom", np.array([[0.0, 0], [3, 0], [3, 4], [0, 4]]), [], [], 12),
+             RoomShape("b", "closet", np.array([[3.0, 0], [5, 0], [5, 2], [3, 2]]), [], [], 4),
+             RoomShape("c", "kitchen", np.array([[3.0, 2], [5, 2], [5, 4], [3, 4]]), [], [], 4)]
+    (d,) = fit_doorways(rooms, [_door(1.6, 1.0)], ImportOptions(), [])
+    assert d.width == pytest.approx(1.0)
+    assert d.center == pytest.approx([3.0, 1.44])

@@ -255,6 +255,7 @@ def build_layout(plan: Plan, labels: LabelMap, opts: ImportOptions) -> Layout:
     doorways, door_widths = _doorways(plan, frame, regions, room_of_region, rooms, thick,
                                       opts, notes)
     rooms, doorways = _reachable(rooms, doorways, notes)
+    doorways = fit_doorways(rooms, doorways, opts, notes)
     fixtures = _fixtures(plan, frame, room_masks, {r.name for r in rooms}, opts, notes,
                          [passage_bounds(d, opts) for d in doorways])
     return Layout(plan.name, scale, rooms, doorways, fixtures, notes, door_widths)
@@ -444,6 +445,137 @@ def _reachable(rooms: List[RoomShape], doorways: List[DoorwayShape], notes: List
     gone = {r.name for r in lost}
     return ([r for r in rooms if r.name not in gone],
             [d for d in doorways if not (set(d.rooms) & gone)])
+
+
+def _wall_along(rooms: Dict[str, RoomShape], door: DoorwayShape, tol: float = 0.05,
+                join: float = 0.05) -> Tuple[Tuple[float, float], Tuple[float, float]]:
+    """How far walls run from ``door``'s centre along its wall line, each way, as
+    ((lo, hi) of the wall both its rooms share, (lo, hi) of the wall either has): the
+    rooms' outline edges that lie along that line (both ends within ``tol`` of it),
+    projected on it and joined where less than ``join`` apart, from the stretch holding
+    the centre. Beyond the shared stretch the wall goes on between one of the rooms and a
+    third one, behind a wall that meets the line there; beyond the other, a corner."""
+    axis = np.array([math.cos(door.yaw), math.sin(door.yaw)])
+    normal = np.array([-axis[1], axis[0]])
+    per_room = []
+    for name in door.rooms:
+        poly = rooms[name].polygon
+        spans = []
+        for p, q in zip(poly, np.roll(poly, -1, axis=0)):
+            dp, dq = p - door.center, q - door.center
+            if abs(float(dp @ normal)) <= tol and abs(float(dq @ normal)) <= tol:
+                spans.append(tuple(sorted((float(dp @ axis), float(dq @ axis)))))
+        per_room.append(spans)
+
+    def grow(spans, lo=0.0, hi=0.0):
+        grown = True
+        while grown:
+            grown = False
+            for u0, u1 in spans:
+                if u0 <= hi + join and u1 >= lo - join and (u0 < lo or u1 > hi):
+                    lo, hi = min(lo, u0), max(hi, u1)
+                    grown = True
+        return lo, hi
+
+    a, b = grow(per_room[0]), grow(per_room[1])
+    either = grow(per_room[0] + per_room[1])
+    return (max(a[0], b[0]), min(a[1], b[1])), either
+
+
+def fit_doorways(rooms: List[RoomShape], doorways: List[DoorwayShape], opts: ImportOptions,
+                 notes: List[str]) -> List[DoorwayShape]:
+    """Doorways the doorway detection can measure (issue 20; package's choice, not the
+    plan's): neighbouring doorways of the same two rooms on one wall, less than
+    ``2 door_wall_margin`` apart (a double door drawn as two leaves), become one; a
+    doorway narrower than ``door_min_width`` is widened to it, and one with less than
+    ``door_wall_margin`` of shared wall beside a jamb (a door at a corner: no wall there
+    for the laser's green area) is moved along its wall, or narrowed (not below
+    ``door_min_width``), to keep that much; both as far as the wall the two rooms share
+    allows (the wall of either room along the doorway's line; a doorway stays within the
+    wall its two rooms share). Openings wider than ``max_lintel_width`` (passages) are left as they are."""
+    if opts.door_min_width <= 0.0 and opts.door_wall_margin <= 0.0:
+        return doorways
+    by_name = {r.name: r for r in rooms}
+    m = opts.door_wall_margin
+    doors = list(doorways)
+
+    def along(d: DoorwayShape, e: DoorwayShape, same_rooms: bool = True) -> Optional[float]:
+        """e's centre along d's wall from d's centre, when both lie on one wall line
+        (and join the same rooms); else None."""
+        if (same_rooms and set(d.rooms) != set(e.rooms)) or abs(math.sin(d.yaw - e.yaw)) > 0.1:
+            return None
+        ax = np.array([math.cos(d.yaw), math.sin(d.yaw)])
+        off = e.center - d.center
+        if abs(float(off @ np.array([-ax[1], ax[0]]))) > opts.wall_thickness / 2.0:
+            return None
+        return float(off @ ax)
+
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(doors)):
+            for j in range(i + 1, len(doors)):
+                d, e = doors[i], doors[j]
+                u = along(d, e)
+                if u is None or max(d.width, e.width) > opts.max_lintel_width:
+                    continue
+                gap = abs(u) - (d.width + e.width) / 2.0
+                if gap >= 2.0 * m:
+                    continue
+                ax = np.array([math.cos(d.yaw), math.sin(d.yaw)])
+                lo = min(-d.width / 2.0, u - e.width / 2.0)
+                hi = max(d.width / 2.0, u + e.width / 2.0)
+                notes.append("%s and %s (%.2f m apart) merged into one %.2f m doorway"
+                             % (d.name, e.name, max(gap, 0.0), hi - lo))
+                doors[i] = DoorwayShape(d.name, d.rooms, d.center + ax * (lo + hi) / 2.0,
+                                        hi - lo, d.yaw)
+                del doors[j]
+                merged = True
+                break
+            if merged:
+                break
+
+    out: List[DoorwayShape] = []
+    for k, d in enumerate(doors):
+        if d.width > opts.max_lintel_width:
+            out.append(d)
+            continue
+        (h_lo, h_hi), (w_lo, w_hi) = _wall_along(by_name, d)
+        half_t = opts.wall_thickness / 2.0
+        # hard bounds: the shared wall, short of the face of a wall meeting the line
+        # there, and of any other doorway on the line; soft ones: the margin of wall
+        h_lo, h_hi = h_lo + half_t, h_hi - half_t
+        s_lo, s_hi = w_lo + m, w_hi - m
+        for e in doors:
+            u = along(d, e, same_rooms=False) if e is not d else None
+            if u is None:
+                continue
+            if u > 0:
+                h_hi = min(h_hi, u - e.width / 2.0 - 2.0 * half_t)
+                s_hi = min(s_hi, u - e.width / 2.0 - m)
+            else:
+                h_lo = max(h_lo, u + e.width / 2.0 + 2.0 * half_t)
+                s_lo = max(s_lo, u + e.width / 2.0 + m)
+        s_lo, s_hi = max(s_lo, h_lo), min(s_hi, h_hi)
+        hard, soft = h_hi - h_lo, max(0.0, s_hi - s_lo)
+        if hard < 0.5 * d.width:   # the outlines do not show the door's wall: as drawn
+            out.append(d)
+            continue
+        if d.width < opts.door_min_width:
+            width = min(opts.door_min_width, hard)
+        else:
+            width = min(d.width, hard, max(soft, opts.door_min_width))
+        extra = max(0.0, (width - soft) / 2.0)     # margins given up evenly
+        lo, hi = max(h_lo, s_lo - extra), min(h_hi, s_hi + extra)
+        u = float(np.clip(0.0, lo + width / 2.0, hi - width / 2.0))
+        ax = np.array([math.cos(d.yaw), math.sin(d.yaw)])
+        if abs(width - d.width) > 1e-6 or abs(u) > 1e-6:
+            notes.append("%s: %.2f m wide -> %.2f m, moved %.2f m along its wall"
+                         % (d.name, d.width, width, u))
+        doors[k] = DoorwayShape(d.name, d.rooms, d.center + ax * u, width, d.yaw)
+        out.append(doors[k])
+    return [DoorwayShape("door_%d_%s_%s" % (k + 1, d.rooms[0], d.rooms[1]), d.rooms,
+                         d.center, d.width, d.yaw) for k, d in enumerate(out)]
 
 
 def passage_bounds(door: DoorwayShape, opts: ImportOptions) -> Tuple[np.ndarray, np.ndarray]:

@@ -33,6 +33,18 @@ class ImportOptions:
                                         "one), not a doorway; below the doorway "
                                         "detection's max_width (2 m) by its measuring "
                                         "error")
+    door_min_width: float = param(0.7, "m", lo=0.0, hi=1.2, section="",
+                                  doc="a narrower doorway is widened to this, as far as "
+                                      "its wall allows (the doorway detection's size "
+                                      "rule needs 0.6 m, thesis 6.3, and measures a "
+                                      "lintel up to a few cm short); 0: as drawn")
+    door_wall_margin: float = param(0.3, "m", lo=0.0, hi=1.0, section="",
+                                    doc="a doorway keeps this much of the wall its rooms "
+                                        "share beside each jamb, moved along the wall or "
+                                        "narrowed (not below door_min_width) where the "
+                                        "wall allows: the laser check's green areas need "
+                                        "a wall there; neighbouring doorways of the same "
+                                        "rooms closer than twice this become one")
     # --- room reconstruction on the pixel raster
     raster_wall: float = param(0.06, "m", lo=0.01, hi=0.3, section="",
                                doc="thickness the wall and door segments are drawn with "
