@@ -315,3 +315,31 @@ def test_openings_wider_than_max_lintel_width_get_no_lintel():
     boxes = [owners[b.owner].name for b in prims if owners[b.owner].kind == "lintel"]
     assert wide[0].name in lintels and wide[0].name not in boxes
     assert len(set(boxes)) == 2   # each doorway's lintel in each room's wall through it
+
+
+def test_furniture_keeps_the_route_planners_clearance_where_the_room_has_it():
+    """A 3 x 3 m room with doorways in the middle of its bottom and top walls; a box at
+    x 0.6-2.85, y 1.3-1.7 (to the interior's edge on the right) leaves the passage beside it, free cells x 0.125-0.525 (0.05 m
+    cells: interior from 0.1 m off the outline, the footprint grown by 0.0375 m): nine
+    cells, so its middle lies 0.25 m from the nearest blocked cell centre. That passes the
+    robot's radius 0.18 m and fails furnish_clearance 0.25 m (a clearance must be
+    exceeded)."""
+    from active_object_search.sim.importer.furnish import _RoomGrid
+    from active_object_search.sim.importer.layout import RoomShape
+    room = RoomShape("r", "bedroom", np.array([[0.0, 0], [3, 0], [3, 3], [0, 3]]), [], [], 9.0)
+    doors = [(np.array([1.5, 0.0]), np.array([0.0, 1.0]), 0.8),
+             (np.array([1.5, 3.0]), np.array([0.0, -1.0]), 0.8)]
+    box = (np.array([1.725, 1.5]), np.array([2.25, 0.4, 0.8]), 0.0)
+    opts = ImportOptions()
+    plain = _RoomGrid(room, doors, opts)
+    assert plain.try_place(*box)
+    strict = _RoomGrid(room, doors, opts)
+    assert strict.keep_passable(0.25, doors, opts)
+    assert not strict.try_place(*box)
+    # a room that has not the clearance keeps the robot's radius: a 0.5 m wide corridor
+    narrow = RoomShape("n", "corridor", np.array([[0.0, 0], [0.5, 0], [0.5, 3], [0, 3]]),
+                       [], [], 1.5)
+    ndoors = [(np.array([0.25, 0.0]), np.array([0.0, 1.0]), 0.5)]
+    grid = _RoomGrid(narrow, ndoors, opts)
+    assert not grid.keep_passable(0.25, ndoors, opts)
+    assert grid.robot_radius == opts.robot_radius

@@ -109,6 +109,23 @@ class _RoomGrid:
                 (v <= opts.wall_thickness / 2.0 + opts.door_passage) & \
                 (v >= -opts.wall_thickness / 2.0)
 
+    def keep_passable(self, clearance: float, doors: List[Tuple[np.ndarray, np.ndarray]],
+                      opts: ImportOptions) -> bool:
+        """Check navigability with ``clearance`` from now on (the doorways probed that
+        far in, past the wall margin and a cell of rounding) when the room as it stands
+        passes it; else keep the robot's radius. Returns whether it was taken."""
+        if clearance <= self.robot_radius:
+            return False
+        keep = self.robot_radius, self.door_cells
+        self.robot_radius = clearance
+        self.door_cells = [self.cell(center + inward * (opts.wall_thickness / 2.0 + WALL_MARGIN
+                                                        + clearance + self.res))
+                           for center, inward, _ in doors]
+        if self.navigable(self.free):
+            return True
+        self.robot_radius, self.door_cells = keep
+        return False
+
     def cell(self, xy: np.ndarray) -> Tuple[int, int]:
         i = int(np.clip((xy[0] - self.origin[0]) // self.res, 0, self.w - 1))
         j = int(np.clip((xy[1] - self.origin[1]) // self.res, 0, self.h - 1))
@@ -224,6 +241,8 @@ def furnish(layout: Layout, rng: np.random.Generator, opts: ImportOptions,
             placed_here.append(item)
         if not grid.navigable(grid.free):
             notes.append("fixtures leave %s hard to cross" % room.name)
+        # floor furniture leaves the route planners' clearance where the room has it
+        grid.keep_passable(opts.furnish_clearance, _room_doors(layout, room), opts)
         # 2. floor furniture from the priors
         key = PRIOR_ROOM_KEYS.get(room.room_type)
         if key is not None:

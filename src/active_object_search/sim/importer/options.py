@@ -66,6 +66,13 @@ class ImportOptions:
     viewpoint_distance: float = param(1.5, "m", lo=0.3, hi=4.0, section="",
                                       doc="a search target needs a free robot position "
                                           "this close")
+    furnish_clearance: float = param(0.25, "m", lo=0.0, hi=1.0, section="",
+                                     doc="floor furniture keeps a room's doorways joined "
+                                         "with this clearance where the room with its "
+                                         "fixtures has it (else robot_radius): the "
+                                         "robot's radius + 0.05 m that door_benchmark's "
+                                         "route planner needs (sim_drive's FreeSpace), "
+                                         "+ 0.02 m for the rasters' rounding")
     door_clearance: float = param(0.9, "m", lo=0.3, hi=2.0, section="",
                                   doc="furniture keeps this square in front of a doorway free")
     door_passage: float = param(0.5, "m", lo=0.0, hi=2.0, section="",
