@@ -241,6 +241,40 @@ def test_benchmark_route_starts_on_the_robots_side_by_path_length():
         assert np.array_equal(back, near)
 
 
+def test_benchmark_crossing_end_comes_nearer_where_the_room_is_shallow():
+    """A 6 x 6 m map at 0.05 m: a wall along y 2.95-3.05 with a doorway at x 1.6-2.4 and
+    an obstacle from y 4.0 (the room behind is 0.95 m deep). With 0.25 m clearance
+    (centre to centre: obstacle cells from y 4.025, wall cells to 3.025) the usable cells
+    behind have centres y 3.275-3.775; the end 1.6 m behind, (2, 4.6), is 0.825 m from the
+    nearest (over max_snap 0.5 m), the one 0.8 m behind, (2, 3.8), 0.025 m from (1.975 or
+    2.025, 3.775). In front the 1.6 m end (2, 1.4) is a usable cell's corner."""
+    import types
+    from active_object_search.perception import door_benchmark as db
+    from active_object_search.slam_eval.sim_drive import FreeSpace
+    res = 0.05
+    gt = np.zeros((120, 120), np.int8)
+    ys = (np.arange(120) + 0.5) * res
+    xs = (np.arange(120) + 0.5) * res
+    gt[np.ix_((ys > 2.95) & (ys < 3.05), (xs < 1.6) | (xs > 2.4))] = 100
+    gt[ys > 4.0, :] = 100
+    gt[:, [0, -1]] = 100
+    gt[[0, -1], :] = 100
+    space = FreeSpace(gt, np.zeros(2), res, 0.25, min_clearance=0.25)
+    door = types.SimpleNamespace(center=np.array([2.0, 3.0]), yaw=0.0, width=0.8)
+    reach = np.flatnonzero(np.isfinite(space.search(space.snap((2.0, 1.0)))[0]))
+    behind = db._crossing_end(space, reach, door, 1.6, 0.0, 1)
+    before = db._crossing_end(space, reach, door, 1.6, 0.0, 0)
+    assert abs(space.centres[behind][0] - 2.0) == pytest.approx(0.025)
+    assert space.centres[behind][1] == pytest.approx(3.775)
+    assert space.centres[before] == pytest.approx((2.0, 1.4), abs=0.03)
+    old = db.END_FRACTIONS
+    try:
+        db.END_FRACTIONS = (1.0,)
+        assert db._crossing_end(space, reach, door, 1.6, 0.0, 1) is None
+    finally:
+        db.END_FRACTIONS = old
+
+
 def test_benchmark_route_in_lab_is_planned_through_free_space():
     """lab from start 1 (lab1): the scripted straight-line route went first to lab2's
     doorway, nearest in a straight line but behind lab1's wall, and jammed on a chair.

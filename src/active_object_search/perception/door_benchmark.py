@@ -97,6 +97,32 @@ class Route:
     unreachable: Dict[int, str]       # doorway index -> why it has no waypoints
 
 
+#: fractions of ``approach`` tried in turn for a crossing end: in a small room with a
+#: fixture (a 1.37 m restroom, its toilet 0.74 m long) no reachable cell lies within
+#: ``max_snap`` of the point 0.8 m in, but one 0.4 m in does, past the wall
+END_FRACTIONS = (1.0, 0.5)
+#: [m] a crossing end's cell lies at least this far from the doorway's wall line, on the
+#: end's side (half the wall and a cell)
+END_SIDE_MIN = 0.1
+
+
+def _crossing_end(space, reach: np.ndarray, door, approach: float, angle_deg: float,
+                  k: int) -> Optional[int]:
+    """The reachable cell standing in for end ``k`` (0: before, 1: behind) of a crossing:
+    the one nearest to the point :func:`crossing_points` gives for ``approach``, or for
+    the shorter approaches of ``END_FRACTIONS`` where there is none within the planner's
+    ``max_snap``, among the cells on that end's side of the wall; None when none is."""
+    normal = np.array([-math.sin(door.yaw), math.cos(door.yaw)])
+    for frac in END_FRACTIONS:
+        end = crossing_points(door, approach * frac, angle_deg)[k]
+        side = np.sign(float((end - door.center) @ normal))
+        v = (space.centres[reach] - door.center) @ normal
+        cell = space.snap(end, reach[side * v >= END_SIDE_MIN])
+        if cell is not None:
+            return cell
+    return None
+
+
 def plan_route(world, space, start: Sequence[float], approach: float,
                angle_deg: float = 0.0) -> Route:
     """Waypoints through every doorway there and back, planned over ``space`` (a
@@ -105,7 +131,9 @@ def plan_route(world, space, start: Sequence[float], approach: float,
     nearer crossing end is nearest along the planned path comes next; its waypoints are
     that end, the far end (through the doorway) and the near end again. Each end is the
     cell reachable from the start nearest to :func:`crossing_points` (within the planner's
-    ``max_snap``); a doorway with an end no such cell stands in for is ``unreachable``."""
+    ``max_snap``, on that end's side of the wall; half as far from the doorway where no
+    cell is, :func:`_crossing_end`); a doorway with an end no such cell stands in for is
+    ``unreachable``."""
     doors = list(world.doorways)
     route = Route([], [], [], {})
     pos = space.snap(start)
@@ -118,8 +146,7 @@ def plan_route(world, space, start: Sequence[float], approach: float,
     reach = np.flatnonzero(np.isfinite(space.search(pos)[0]))
     ends: Dict[int, Tuple[int, int]] = {}
     for i, door in enumerate(doors):
-        a, b = crossing_points(door, approach, angle_deg)
-        ca, cb = space.snap(a, reach), space.snap(b, reach)
+        ca, cb = (_crossing_end(space, reach, door, approach, angle_deg, k) for k in (0, 1))
         if ca is None or cb is None:
             side = " and ".join(n for n, c in (("before", ca), ("behind", cb)) if c is None)
             route.unreachable[i] = ("no cell %.2f m clear within %.2f m of the point %.1f m "
