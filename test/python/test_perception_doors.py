@@ -573,3 +573,18 @@ def test_benchmark_detection_options_over_the_config():
     with pytest.raises(SystemExit) as exc:
         main(["--detection", "no_such_option=1"])
     assert exc.value.code == 2
+
+
+def test_laser_gap_needs_a_beam_near_each_end_of_a_narrow_sector():
+    """The wall line y = 1 (a 0.1 m deep rectangle centred at (0.5, 1) along x), the laser
+    at the origin: the lintel's visible end u = 2.0 lies at atan2(1, 2.5) = 21.80 deg, the
+    jamb u = 2.1 at atan2(1, 2.6) = 21.04 deg, 0.76 deg apart (under the 2 deg gap). With
+    beams only behind the robot (the ends in its blind sector) nothing was seen: false;
+    with the two wall points themselves, each beam reaching the line: true."""
+    from active_object_search.perception.door_detection import Rectangle, _gap_seen
+    rect = Rectangle(np.array([0.5, 1.0]), 1.0, 0.1, np.array([1.0, 0.0]),
+                     np.array([0.0, 1.0]))
+    behind = np.array([[0.0, -1.0], [-0.5, -1.0], [-1.0, -0.2]])
+    assert not _gap_seen(rect, 2.0, 2.1, behind, OPTS)
+    seen = np.vstack([behind, [[2.5, 1.0], [2.6, 1.0]]])
+    assert _gap_seen(rect, 2.0, 2.1, seen, OPTS)

@@ -355,7 +355,8 @@ def _gap_seen(rect: Rectangle, u_end: float, u_jamb: float, laser_xy: np.ndarray
               options: DoorDetectionOptions, max_gap_deg: float = 2.0) -> bool:
     """Whether the laser (at the robot frame's origin) saw through the wall line from the
     lintel's visible end ``u_end`` to the jamb ``u_jamb``: the beams between those two
-    directions leave no gap over ``max_gap_deg`` and each reaches the wall line (the
+    directions leave no gap over ``max_gap_deg``, with a beam that near each end, and each
+    reaches the wall line (the
     first wall point beyond a stretch the laser did not see, in its blind sector or
     behind something, is no jamb). A laser inside the wall's band sees along the line
     and the jamb face directly: true."""
@@ -366,9 +367,16 @@ def _gap_seen(rect: Rectangle, u_end: float, u_jamb: float, laser_xy: np.ndarray
     ends = [rect.center + rect.axis * u for u in (u_end, u_jamb)]
     a = [math.atan2(q[1], q[0]) for q in ends]
     span = math.atan2(math.sin(a[1] - a[0]), math.cos(a[1] - a[0]))
+    phi = np.arctan2(laser_xy[:, 1], laser_xy[:, 0])
+    # a beam near each end's direction: the two directions may lie closer together than
+    # max_gap_deg, both in the scanner's blind sector (a robot 0.13 m off the wall line,
+    # turned away: r2v_00_a7's 1.32 m lintel took a corner 0.24 m past its jamb)
+    for end in a:
+        near = np.abs(np.arctan2(np.sin(phi - end), np.cos(phi - end)))
+        if len(near) == 0 or float(near.min()) > math.radians(max_gap_deg):
+            return False
     if abs(span) < 1e-6:
         return True
-    phi = np.arctan2(laser_xy[:, 1], laser_xy[:, 0])
     rel = np.arctan2(np.sin(phi - a[0]), np.cos(phi - a[0])) / span   # 0 .. 1 inside
     inside = (rel >= 0.0) & (rel <= 1.0)
     t = np.sort(np.concatenate([[0.0, 1.0], rel[inside]]))
