@@ -75,11 +75,13 @@ class ImportOptions:
                                          "+ 0.02 m for the rasters' rounding")
     door_clearance: float = param(0.9, "m", lo=0.3, hi=2.0, section="",
                                   doc="furniture keeps this square in front of a doorway free")
-    door_passage: float = param(0.5, "m", lo=0.0, hi=2.0, section="",
+    door_passage: float = param(0.6, "m", lo=0.0, hi=2.0, section="",
                                 doc="furniture and plan fixtures stay out of each doorway's "
                                     "passage: its width by the wall and this far on each "
-                                    "side (the doorway detection's laser check looks 0.5 m "
-                                    "in front of and behind the lintel)")
+                                    "side of it (the doorway detection's red area reaches "
+                                    "0.5 m beyond the lintel's rectangle, measured up to "
+                                    "0.18 m deep for a 0.12 m wall: 0.59 m from the wall's "
+                                    "centre line)")
     settings_per_world: int = param(4, "", lo=1, hi=20, section="")
     small_objects_per_receptacle: int = param(4, "", lo=0, hi=20, section="")
 
