@@ -66,6 +66,7 @@ search:
   t_const: 3.0                      # 5.7.4 (choice): [s] constant of Eq. 5.32
   visibility_sigma_deg: 45.0        # 5.7.4 (choice): Eq. 5.34 (lost), see docs/parameters.md
   found_threshold: 0.5              # 5.7.4 (choice): multi-image object-found probability
+  found_min_detection: 0.2          # beyond the thesis (choice): the find needs one image with the class at this or more (not a similar class' share)
   sample_spacing: 0.25              # 5.7.4 (choice): [m] x/y spacing of sample view poses
   kernel_full_range: 1.5            # 5.7.4 (choice): [m] fig. 5.19, P(det) 1 up to here
   kernel_edge_deg: 10.0             # 5.7.4 (choice): [deg] fig. 5.19, P(det) falls to 0 at the FOV edge
@@ -74,3 +75,7 @@ search:
   occlusion: true                   # beyond the thesis (choice): line of sight over seen surfaces in P(vis)
   occlusion_transmission: 0.5       # beyond the thesis (choice): share of a view let through per hiding line sample
   residual_p_min: 0.0               # beyond the thesis (choice): poses with P(o|p) >= this go on after B ends (0: off)
+  confirm_probability: 0.15         # beyond the thesis (choice): a voxel this likely after an image stops the search for a second look (0: off)
+  confirm_images: 5                 # beyond the thesis (choice): images of the second look
+  confirm_step_deg: 9.0             # beyond the thesis (choice): [deg] turn between them (over the 6.4 gate's 0.1 rad)
+  confirm_turn_rate: 0.4            # beyond the thesis (choice): [rad/s] (under the 6.4 gate's 0.5 rad/s)

@@ -222,6 +222,34 @@ def test_object_map_eq_5_3_to_5_5_and_own_update_counts():
     assert single_image_found([3], [0.99], np.array([[1, 1, 1]]), 25, 0.9) is None
 
 
+def test_a_find_needs_one_image_with_more_than_a_similar_class_share():
+    # a fork seen in three images, each box giving the knife 0.1: Eq. 5.5 sensor
+    # 0.7 x 0.1 + 0.005 x 0.9 = 0.0745; Eq. 5.3 from the prior 0.01: 0.0745, then
+    # 0.0745^2 / 0.01 = 0.555 against 0.9255^2 / 0.99 = 0.8652 -> 0.3908, then
+    # 0.0745 x 0.3908 / 0.01 = 2.911 against 0.9255 x 0.6092 / 0.99 = 0.5695 -> 0.8364
+    m = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    fork = np.array([[2.75, 1.45, 0.77]])
+    for _ in range(3):
+        m.integrate(fork, np.array([0.1]))
+    assert m.prob[0] == pytest.approx(0.8364, abs=1e-4)
+    assert m.peak.tolist() == [0.1]
+    assert multi_image_found(m, 0.5) == pytest.approx([2.75, 1.45, 0.75])
+    assert multi_image_found(m, 0.5, 0.2) is None
+    assert m.most_likely(0.2) is None
+    # a real detection there, 0.3: sensor 0.2135 -> 17.86 against 0.1296 -> 0.9928
+    m.integrate(fork, np.array([0.3]))
+    assert m.peak.tolist() == [0.3]
+    assert m.prob[0] == pytest.approx(0.9928, abs=1e-4)
+    assert multi_image_found(m, 0.5, 0.2) == pytest.approx([2.75, 1.45, 0.75])
+    # a second voxel, likelier, but from shares only: the find is the detected one
+    other = np.array([[0.15, 1.55, 0.95]])
+    for _ in range(6):
+        m.integrate(other, np.array([0.12]))
+    best, p = m.most_likely()
+    assert best == pytest.approx([0.15, 1.55, 0.95]) and p > 0.9928
+    assert multi_image_found(m, 0.5, 0.2) == pytest.approx([2.75, 1.45, 0.75])
+
+
 def test_listing_6_23_collapse_skips_voxels_seen_often_enough():
     # a 2 x 1 x 2 service grid at 0.1 m from (0, 0, 0): column x=0 holds 0.5 (z=0) and
     # 0.2 (z=1); column x=1 holds 0.4 (z=1)

@@ -206,6 +206,11 @@ class SearchOptions:
     found_threshold: float = param(0.5, "", lo=0.0, hi=1.0, lo_open=True,
                                    section="5.7.4 (choice)",
                                    doc="multi-image object-found probability")
+    found_min_detection: float = param(
+        0.2, "", lo=0.0, hi=1.0, section="beyond the thesis (choice)",
+        doc="the multi-image find (and a second look) needs a voxel where one image's "
+            "sample gave the class at least this: more than a similar class' share "
+            "(the simulated detector gives at most 0.15 of a box to one)")
     sample_spacing: float = param(0.25, "m", lo=0.01, section="5.7.4 (choice)")
     kernel_full_range: float = param(1.5, "m", lo=0.0, section="5.7.4 (choice)",
                                      doc="figure 5.19: P(det) 1 up to here, 0 at max range")
@@ -229,6 +234,21 @@ class SearchOptions:
                                   doc="after the border is fully viewed, view poses "
                                       "whose finding probability is at least this still "
                                       "count (0: the thesis' termination only)")
+    confirm_probability: float = param(
+        0.15, "", lo=0.0, hi=1.0, section="beyond the thesis (choice)",
+        doc="an image that leaves a voxel of the searched class at this or more stops the "
+            "search for a second look from the spot (0: off)")
+    confirm_images: int = param(5, "", lo=1, section="beyond the thesis (choice)",
+                                doc="images of a second look (headings toward the voxel, "
+                                    "then confirm_step_deg to either side)")
+    confirm_step_deg: float = param(9.0, "deg", lo=0.0, lo_open=True,
+                                    section="beyond the thesis (choice)",
+                                    doc="turn between the second look's images (over the "
+                                        "vision gate's 0.1 rad, 6.4)")
+    confirm_turn_rate: float = param(0.4, "rad/s", lo=0.0, lo_open=True,
+                                     section="beyond the thesis (choice)",
+                                     doc="turn rate of the second look (under the vision "
+                                         "gate's 0.5 rad/s, 6.4)")
 
     def __post_init__(self):
         if self.exhaustion not in ("updates", "miss_probability"):

@@ -45,6 +45,8 @@ from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.msg_conversion import apply, transform_to_matrix
 from active_object_search.planning.low_level import probability_2d as prob2d
 from active_object_search.planning.low_level.accessibility import compute_accessibility
+from active_object_search.planning.low_level.confirm import (ConfirmLook, suspect_voxel,
+                                                             turn_command)
 from active_object_search.planning.low_level.distances import path_distances
 from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
                                                              goal_changed, match_doorway)
@@ -699,6 +701,12 @@ class LowLevelPlanner:
         watchdog = StuckWatchdog(self.opts.stuck_timeout, rospy.Time.now().to_sec())
         need_pose = True
         view_wait = 2.0 / self.robot_opts.camera_rate * 5
+        # a second look at a suspected voxel (docs/low_level_planner.md, "Confirming a
+        # detection"): its headings, since when the robot stands at the current one,
+        # whether an image from there came, the voxels looked at
+        look, look_since, look_seen, looked = None, None, False, []
+        turn_since = None
+        half_fov = math.radians(self.robot_opts.camera_hfov_deg) / 2.0
         while True:
             found = self.found_since(start, target)
             if found is not None:
@@ -712,7 +720,9 @@ class LowLevelPlanner:
                 stamp = self._integrate_vision(msg, target, own, seen, prev)
                 if stamp is not None and reached_at is not None and stamp >= reached_at:
                     need_pose, reached_at = True, None
-            pos = multi_image_found(own, s.found_threshold)
+                if stamp is not None and look_since is not None and stamp >= look_since:
+                    look_seen = True
+            pos = multi_image_found(own, s.found_threshold, s.found_min_detection)
             if pos is not None:
                 out = PointStamped()
                 out.header.frame_id = grid.frame_id
@@ -723,6 +733,46 @@ class LowLevelPlanner:
             pose = self.robot_pose()
             now = rospy.Time.now()
             watchdog.update(now.to_sec(), pose)
+            if look is None and s.confirm_probability > 0.0 and pose is not None:
+                suspect = suspect_voxel(own, s.confirm_probability, looked,
+                                        s.found_min_detection)
+                if suspect is not None:
+                    voxel, voxel_p = suspect
+                    looked.append(tuple(float(c) for c in voxel))
+                    if sent is not None:
+                        self.cancel_move()
+                        sent = None
+                    reached_at, need_pose = None, False
+                    look = ConfirmLook.plan((pose.x, pose.y), voxel[:2],
+                                            math.radians(s.confirm_step_deg),
+                                            s.confirm_images, half_fov, pose.theta)
+                    look_since, turn_since = None, now
+                    rospy.loginfo("low_level_planner: second look at (%.2f, %.2f, %.2f), "
+                                  "P %.2f, %d images" % (voxel[0], voxel[1], voxel[2],
+                                                         voxel_p, len(look.headings)))
+            if look is not None:
+                heading = look.heading
+                if heading is None:
+                    look, need_pose = None, True
+                elif look_since is None:
+                    w = turn_command(pose.theta, heading, s.confirm_turn_rate) \
+                        if pose is not None else 0.0
+                    if w is not None and (now - turn_since).to_sec() > 2.0 * view_wait:
+                        w = None          # not there in 4 s (no pose, a jam): look anyway
+                    if w is None:
+                        self.stop_robot()
+                        look_since, look_seen = now, False
+                    else:
+                        cmd = Twist()
+                        cmd.angular.z = w
+                        self.cmd_pub.publish(cmd)
+                elif look_seen or (now - look_since).to_sec() > 2.0 * view_wait:
+                    look.advance()
+                    look_since, turn_since = None, now
+                self.feedback("SEARCH (second look, %d views, %d voxels)"
+                              % (len(prev.poses), len(own.keys)), start)
+                self.tick(rate)
+                continue
             state = self.move_state()
             if sent is not None and state == GoalStatus.SUCCEEDED and reached_at is None:
                 # the goal's own block and sector: the robot may stop inside the goal

@@ -31,10 +31,13 @@ def single_image_found(object_types: Sequence[int], confidences: Sequence[float]
     return int(np.argmax(np.where(ok, conf[:n], -np.inf)))
 
 
-def multi_image_found(object_map: SearchObjectMap,
-                      threshold: float) -> Optional[np.ndarray]:
-    """Centre of the most likely voxel when its probability exceeds ``threshold``."""
-    best = object_map.most_likely()
+def multi_image_found(object_map: SearchObjectMap, threshold: float,
+                      min_detection: float = 0.0) -> Optional[np.ndarray]:
+    """Centre of the most likely voxel when its probability exceeds ``threshold``,
+    among the voxels where at least one image's sample gave the class ``min_detection``
+    or more (beyond the thesis: weak shares alone, a similar class' in each of several
+    images of the same fork, do not make a find; docs/low_level_planner.md)."""
+    best = object_map.most_likely(min_detection)
     if best is None or not best[1] > threshold:
         return None
     return best[0]

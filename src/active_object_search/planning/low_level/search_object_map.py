@@ -98,6 +98,7 @@ class SearchObjectMap:
         self.counts = np.zeros(0, dtype=float)
         self.evidence = np.zeros(0, dtype=float)     # sum of -ln(1 - r w), r: the rate
         self.prob = np.zeros(0, dtype=float)
+        self.peak = np.zeros(0, dtype=float)         # highest sample probability so far
         self.hits = np.zeros(0, dtype=np.int64)      # images whose samples ended here
         self.pass_keys = np.zeros(0, dtype=np.int64)  # voxels sample rays passed through
         self.pass_counts = np.zeros(0, dtype=np.int64)
@@ -137,6 +138,8 @@ class SearchObjectMap:
                                self.prior)
         np.maximum.at(sensor, inv, term)
         np.maximum.at(seen, inv, w)
+        peak = np.zeros(len(keys))
+        np.maximum.at(peak, inv, p)
         new = ~np.isin(keys, self.keys)
         if new.any():
             all_keys = np.concatenate([self.keys, keys[new]])
@@ -150,9 +153,11 @@ class SearchObjectMap:
                                                            self.prior)])[order]
             self.hits = np.concatenate([self.hits,
                                         np.zeros(int(new.sum()), np.int64)])[order]
+            self.peak = np.concatenate([self.peak, np.zeros(int(new.sum()))])[order]
         at = np.searchsorted(self.keys, keys)
         self.counts[at] += seen
         self.hits[at] += 1
+        self.peak[at] = np.maximum(self.peak[at], peak)
         if self.detection_rate is not None:
             with np.errstate(divide="ignore"):      # r w = 1: certain, evidence inf
                 self.evidence[at] -= np.log1p(-self.detection_rate * seen)
@@ -230,9 +235,12 @@ class SearchObjectMap:
         """(n, 3) voxel centres."""
         return (key_indices(self.keys) + 0.5) * self.resolution
 
-    def most_likely(self) -> Optional[Tuple[np.ndarray, float]]:
-        """(centre, probability) of the most likely voxel, None when empty."""
-        if not len(self.keys):
+    def most_likely(self, min_peak: float = 0.0) -> Optional[Tuple[np.ndarray, float]]:
+        """(centre, probability) of the most likely voxel among those where one image's
+        sample gave the class at least ``min_peak``; None when there is none."""
+        ok = self.peak >= min_peak if min_peak > 0.0 else np.ones(len(self.keys), bool)
+        if not ok.any():
             return None
-        i = int(np.argmax(self.prob))
-        return self.centres()[i], float(self.prob[i])
+        i = int(np.argmax(np.where(ok, self.prob, -np.inf)))
+        return (key_indices(self.keys[i:i + 1])[0] + 0.5) * self.resolution, \
+            float(self.prob[i])

@@ -1,0 +1,76 @@
+"""The second look at a suspected voxel (planning.low_level.confirm): headings, which
+voxel is suspected, the turn command. Numbers worked out by hand."""
+import math
+
+import numpy as np
+import pytest
+
+from active_object_search.planning.low_level.confirm import (ConfirmLook, suspect_voxel,
+                                                             turn_command)
+from active_object_search.planning.low_level.search_object_map import SearchObjectMap
+
+
+def test_look_turns_toward_the_voxel_then_either_side():
+    look = ConfirmLook.plan((0.0, 0.0), (1.0, 1.0), 0.15, 5, 0.5)
+    b = math.pi / 4
+    assert look.headings == pytest.approx([b, b + 0.15, b - 0.15, b + 0.3, b - 0.3])
+    assert look.target == (1.0, 1.0)
+    seen = []
+    while look.heading is not None:
+        seen.append(look.heading)
+        look.advance()
+    assert len(seen) == 5
+
+
+def test_look_facing_the_voxel_already_has_its_first_image():
+    # the robot faces 0.05 rad off the bearing: the gate (0.1 rad) would pass no image
+    # at the bearing, so the look starts with the side headings, one image fewer
+    b = math.atan2(-2.0, -1.0)
+    look = ConfirmLook.plan((1.0, 2.0), (0.0, 0.0), 0.15, 5, 0.5, heading=b + 0.05)
+    assert look.headings == pytest.approx([b + 0.15, b - 0.15, b + 0.3, b - 0.3])
+
+
+def test_look_offsets_stay_inside_the_view():
+    # 2 x 0.3 = 0.6 would put the voxel outside a 0.5 rad half view: the offsets repeat
+    look = ConfirmLook.plan((0.0, 0.0), (1.0, 0.0), 0.3, 5, 0.5)
+    assert look.headings == pytest.approx([0.0, 0.3, -0.3, 0.3, -0.3])
+    # headings wrap at pi
+    look = ConfirmLook.plan((0.0, 0.0), (-1.0, 1e-9), 0.2, 2, 0.5)
+    assert look.headings[1] == pytest.approx(math.pi + 0.2 - 2 * math.pi)
+    with pytest.raises(ValueError):
+        ConfirmLook.plan((0.0, 0.0), (1.0, 0.0), 0.0, 5, 0.5)
+
+
+def test_suspect_voxel_is_the_most_likely_one_not_looked_at():
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    # Eq. 5.5 from the prior: sensor 0.7 p + 0.005 (1 - p): p 0.8 -> 0.561, 0.3 -> 0.2135,
+    # 0.05 -> 0.03975 (a similar class' share)
+    own.integrate(np.array([[1.02, 2.03, 0.91], [0.42, 0.44, 0.75], [3.0, 3.0, 0.5]]),
+                  np.array([0.8, 0.3, 0.05]))
+    assert sorted(own.prob) == pytest.approx([0.03975, 0.2135, 0.561])
+    first, p1 = suspect_voxel(own, 0.15, [])
+    assert first == pytest.approx([1.05, 2.05, 0.95]) and p1 == pytest.approx(0.561)
+    second, p2 = suspect_voxel(own, 0.15, [tuple(first)])
+    assert second == pytest.approx([0.45, 0.45, 0.75]) and p2 == pytest.approx(0.2135)
+    # a look at a neighbouring voxel covers it too
+    assert suspect_voxel(own, 0.15, [(1.15, 2.05, 0.95)])[0] == pytest.approx(second)
+    assert suspect_voxel(own, 0.15, [tuple(first), tuple(second)]) is None
+    assert suspect_voxel(own, 0.6, []) is None
+    assert suspect_voxel(SearchObjectMap(0.1, 0.01, 0.7, 0.005), 0.15, []) is None
+    # with the find's minimum detection: the 0.3 voxel qualifies, a second image of the
+    # similar class' 0.05 at the third (0.03975^2 / 0.01 = 0.158 against
+    # 0.96025^2 / 0.99 = 0.9314 -> 0.145) does not reach 0.15 and has no 0.2 sample
+    assert suspect_voxel(own, 0.15, [tuple(first)], 0.2)[0] == pytest.approx(second)
+    assert suspect_voxel(own, 0.15, [tuple(first)], 0.35) is None
+    own.integrate(np.array([[3.0, 3.0, 0.5]]), np.array([0.05]))
+    assert own.prob.max() == pytest.approx(0.561)
+    assert sorted(own.prob)[0] == pytest.approx(0.158 / (0.158 + 0.9314), abs=1e-3)
+
+
+def test_turn_command():
+    assert turn_command(0.0, 0.1, 0.4) == pytest.approx(0.2)
+    assert turn_command(0.0, 1.0, 0.4) == pytest.approx(0.4)
+    assert turn_command(0.0, -1.0, 0.4) == pytest.approx(-0.4)
+    # across pi: 3.1 -> -3.1 is +0.0832 rad
+    assert turn_command(3.1, -3.1, 0.4) == pytest.approx(2.0 * (2 * math.pi - 6.2))
+    assert turn_command(0.5, 0.52, 0.4) is None
