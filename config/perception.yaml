@@ -32,13 +32,14 @@ door_detection:
   green_length: 0.6             # fig. 6.4 green areas are 0.6 m long (choice)
   green_tolerance: 0.15         # fig. 6.4 green areas reach 15 cm off the wall faces (choice)
   reject_clipped: true          # package's choice: skip lintels that run out of the camera's view
-  # laser_jambs and split_bends are off by default: on, the whole search in `home` (setting
-  # 7, the robot meeting doorways at every angle) mapped 8 doorways and 9 rooms, the true
-  # two doorways and false ones 0.56 m beside them (341 door detections in 400 s against
-  # 172 in earlier runs); off, the two true ones (docs/perception.md)
-  laser_jambs: false            # package's choice: a lintel clipped only at its ends takes them from the laser's jambs
+  # laser_jambs and split_bends are on (issue 20): door_benchmark finds every doorway of
+  # home, institute and lab and 308/312 in 30 imported homes (off: 283/312; 25 of the misses
+  # wider than the camera's view), max error 0.060 m. They were off from b7fa4e2: the whole
+  # search in `home` (setting 7, run 33, with d469196 before both gap checks) mapped false
+  # doorways 0.56 m past a jamb; not rerun since (docs/perception.md)
+  laser_jambs: true             # package's choice: a lintel clipped only at its ends takes them from the laser's jambs
   clip_end_margin: 0.25         # package's choice: border points this close to an end clip only the end [m]
-  split_bends: false            # package's choice: an L-shaped blob is split into one rectangle per wall direction
+  split_bends: true             # package's choice: an L-shaped blob is split into one rectangle per wall direction
   jamb_points: 3                # package's choice: wall points within 0.1 m beyond a jamb
 
 door_gate:                      # 6.3: "runs only when the robot has moved considerably"
