@@ -52,6 +52,14 @@ def matched(found: Iterable[Tuple[float, float]], truth: Sequence[Tuple[float, f
                if np.min(np.hypot(f[:, 0] - t[0], f[:, 1] - t[1])) <= radius)
 
 
+def find_correct(found: Tuple[float, float], truth: Sequence[Tuple[float, float]],
+                 radius: float) -> bool:
+    """A reported position is correct when some object of the class lies within
+    ``radius`` of it (home's two knives lie 0.06 m apart: a find between them matches
+    both and is still one correct find)."""
+    return matched([found], truth, radius) >= 1
+
+
 def summary_line(coverage_value: float, explore_s: float, doorways: int, doorways_total: int,
                  found: int, searched: int, search_s: Sequence[float]) -> str:
     mean = float(np.mean(search_s)) if len(search_s) else math.nan
