@@ -78,4 +78,6 @@ search:
   confirm_probability: 0.15         # beyond the thesis (choice): a voxel this likely after an image stops the search for a second look (0: off)
   confirm_images: 5                 # beyond the thesis (choice): images of the second look
   confirm_step_deg: 9.0             # beyond the thesis (choice): [deg] turn between them (over the 6.4 gate's 0.1 rad)
+  confirm_approach: true            # beyond the thesis (choice): from beyond the class' full detection range, drive within it first
+  confirm_approach_timeout: 30.0    # beyond the thesis (choice): [s] the drive gives up after this
   confirm_turn_rate: 0.4            # beyond the thesis (choice): [rad/s] (under the 6.4 gate's 0.5 rad/s)

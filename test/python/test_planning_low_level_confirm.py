@@ -74,3 +74,55 @@ def test_turn_command():
     # across pi: 3.1 -> -3.1 is +0.0832 rad
     assert turn_command(3.1, -3.1, 0.4) == pytest.approx(2.0 * (2 * math.pi - 6.2))
     assert turn_command(0.5, 0.52, 0.4) is None
+
+
+def _room(width_cells=40, height_cells=20):
+    """A 2 x 1 m free room at 0.05 m from (0, 0) with a 0.4 x 0.4 m table (not
+    accessible) at x 1.0-1.4, y 0.3-0.7."""
+    from active_object_search.core.geometry import Pose2D
+    from active_object_search.navigation.grid import GridMap
+    data = np.zeros((height_cells, width_cells), dtype=np.int16)
+    grid = GridMap(data, 0.05, Pose2D(0.0, 0.0, 0.0), "map")
+    acc = np.ones(data.shape, dtype=np.uint8)
+    acc[6:14, 20:28] = 0
+    return grid, acc
+
+
+def test_approach_point_within_the_full_range_nearest_along_the_path():
+    from active_object_search.planning.low_level.confirm import approach_point
+    grid, acc = _room()
+    rows, cols = np.indices(acc.shape)
+    # path length approximated by the straight distance from the robot's cell centre
+    robot = (0.125, 0.525)
+    xy = grid.cell_to_world(np.stack([rows.ravel(), cols.ravel()], 1)).reshape(
+        acc.shape + (2,))
+    dist = np.hypot(xy[..., 0] - robot[0], xy[..., 1] - robot[1])
+    target = (1.2, 0.5)
+    spot = approach_point(grid, acc, dist, robot, target, 0.6, 0.3)
+    # within 0.6 m of the target on the robot's row (y 0.525, 0.025 off the target's):
+    # x >= 1.2 - sqrt(0.36 - 0.025^2) = 0.6005, the cell centred at 0.625, 0.5 m from the
+    # robot; on the next rows the same x is farther from the robot
+    assert spot == pytest.approx([0.625, 0.525])
+    assert math.hypot(spot[0] - target[0], spot[1] - target[1]) <= 0.6
+    # within the range already: look from here
+    assert approach_point(grid, acc, dist, (0.7, 0.5), target, 0.6, 0.3) is None
+    # nothing reachable within the range (a wall of inaccessible cells around the table
+    # out to 0.7 m): the nearest reachable cell beyond the minimum, when 0.2 m closer
+    far = acc.copy()
+    d_t = np.hypot(xy[..., 0] - target[0], xy[..., 1] - target[1])
+    far[d_t < 0.7] = 0
+    spot = approach_point(grid, far, dist, robot, target, 0.6, 0.3)
+    assert 0.7 <= math.hypot(spot[0] - target[0], spot[1] - target[1]) < 0.75
+    # ... but not when that is barely closer than the robot
+    assert approach_point(grid, far, dist, (0.35, 0.5), target, 0.6, 0.3) is None
+    # only cells off the line the robot sees the target along (y >= 0.8: from the target
+    # at least atan2(0.3, -0.575) = 152 deg against the robot's 178.7 deg, over 8 deg):
+    # look from here
+    side = acc.copy()
+    side[xy[..., 1] < 0.8] = 0
+    assert approach_point(grid, side, dist, robot, target, 0.6, 0.3) is None
+    assert approach_point(grid, side, dist, robot, target, 0.6, 0.3,
+                          max_angle=math.radians(40.0)) is not None
+    # unreachable cells do not count
+    assert approach_point(grid, acc, np.full(acc.shape, np.inf), robot, target, 0.6,
+                          0.3) is None

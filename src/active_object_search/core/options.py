@@ -245,6 +245,13 @@ class SearchOptions:
                                     section="beyond the thesis (choice)",
                                     doc="turn between the second look's images (over the "
                                         "vision gate's 0.1 rad, 6.4)")
+    confirm_approach: bool = param(True, section="beyond the thesis (choice)",
+                                   doc="a second look from farther than the class' full "
+                                       "detection range first drives within it")
+    confirm_approach_timeout: float = param(30.0, "s", lo=0.0,
+                                            section="beyond the thesis (choice)",
+                                            doc="the drive to a second look gives up "
+                                                "after this")
     confirm_turn_rate: float = param(0.4, "rad/s", lo=0.0, lo_open=True,
                                      section="beyond the thesis (choice)",
                                      doc="turn rate of the second look (under the vision "

@@ -45,8 +45,8 @@ from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.msg_conversion import apply, transform_to_matrix
 from active_object_search.planning.low_level import probability_2d as prob2d
 from active_object_search.planning.low_level.accessibility import compute_accessibility
-from active_object_search.planning.low_level.confirm import (ConfirmLook, suspect_voxel,
-                                                             turn_command)
+from active_object_search.planning.low_level.confirm import (ConfirmLook, approach_point,
+                                                             suspect_voxel, turn_command)
 from active_object_search.planning.low_level.distances import path_distances
 from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
                                                              goal_changed, match_doorway)
@@ -705,7 +705,7 @@ class LowLevelPlanner:
         # detection"): its headings, since when the robot stands at the current one,
         # whether an image from there came, the voxels looked at
         look, look_since, look_seen, looked = None, None, False, []
-        turn_since = None
+        turn_since = approach_since = look_target = None
         half_fov = math.radians(self.robot_opts.camera_hfov_deg) / 2.0
         while True:
             found = self.found_since(start, target)
@@ -733,7 +733,8 @@ class LowLevelPlanner:
             pose = self.robot_pose()
             now = rospy.Time.now()
             watchdog.update(now.to_sec(), pose)
-            if look is None and s.confirm_probability > 0.0 and pose is not None:
+            if look is None and look_target is None and s.confirm_probability > 0.0 and \
+                    pose is not None:
                 suspect = suspect_voxel(own, s.confirm_probability, looked,
                                         s.found_min_detection)
                 if suspect is not None:
@@ -743,13 +744,36 @@ class LowLevelPlanner:
                         self.cancel_move()
                         sent = None
                     reached_at, need_pose = None, False
-                    look = ConfirmLook.plan((pose.x, pose.y), voxel[:2],
-                                            math.radians(s.confirm_step_deg),
-                                            s.confirm_images, half_fov, pose.theta)
-                    look_since, turn_since = None, now
+                    look_target = (float(voxel[0]), float(voxel[1]))
+                    spot = self._approach_spot(grid, pose, radius, look_target, model) \
+                        if s.confirm_approach else None
+                    if spot is not None:
+                        self.send_goal(Pose2D(float(spot[0]), float(spot[1]), math.atan2(
+                            look_target[1] - spot[1], look_target[0] - spot[0])))
+                        approach_since = now
                     rospy.loginfo("low_level_planner: second look at (%.2f, %.2f, %.2f), "
-                                  "P %.2f, %d images" % (voxel[0], voxel[1], voxel[2],
-                                                         voxel_p, len(look.headings)))
+                                  "P %.2f%s" % (voxel[0], voxel[1], voxel[2], voxel_p,
+                                               "" if spot is None else
+                                               ", from (%.2f, %.2f)" % tuple(spot)))
+            if approach_since is not None:
+                state = self.move_state()
+                if state not in (GoalStatus.ACTIVE, GoalStatus.PENDING) or \
+                        (now - approach_since).to_sec() > s.confirm_approach_timeout:
+                    self.cancel_move()
+                    approach_since = None
+                else:
+                    self.feedback("SEARCH (to a second look, %d views, %d voxels)"
+                                  % (len(prev.poses), len(own.keys)), start)
+                    self.tick(rate)
+                    continue
+            if look_target is not None and look is None:
+                if pose is None:
+                    self.tick(rate)
+                    continue
+                look = ConfirmLook.plan((pose.x, pose.y), look_target,
+                                        math.radians(s.confirm_step_deg),
+                                        s.confirm_images, half_fov, pose.theta)
+                look_since, turn_since, look_target = None, now, None
             if look is not None:
                 heading = look.heading
                 if heading is None:
@@ -827,6 +851,18 @@ class LowLevelPlanner:
             self.feedback("SEARCH (%d views, %d voxels)" % (len(prev.poses), len(own.keys)),
                           start)
             self.tick(rate)
+
+    def _approach_spot(self, grid, pose, radius, target, model):
+        """Where to drive for a second look at ``target`` (x, y), or None to look from
+        here (docs/low_level_planner.md, "Confirming a detection")."""
+        acc = compute_accessibility(grid, pose, radius, self._blocked_doorways(),
+                                    self.opts.door_block_half_width,
+                                    came_from=self.came_from(pose, grid.frame_id))
+        if acc.start_cell is None:
+            return None
+        dist = path_distances(acc.accessible, acc.start_cell, grid.resolution)
+        return approach_point(grid, acc.accessible, dist, (pose.x, pose.y), target,
+                              model.full_range, model.min_range)
 
     def _next_view(self, grid, pose, radius, grid3, own, seen, prev, model,
                    require_coverage=True):

@@ -11,7 +11,9 @@ at once: a first detection is followed by images from elsewhere, whose misses pu
 voxel back down. When an image leaves a voxel at ``probability`` or more (a detection
 well above the prior, not a confusion of a similar class), the search stops and turns
 on the spot in steps just over the gate's rotation, keeping the voxel in view, so the
-next images see it from the same place. Each voxel is looked at once.
+next images see it from the same place; when the robot stands farther from the voxel
+than the class' full detection range, it first drives to the nearest reachable place
+within it (:func:`approach_point`). Each voxel is looked at once.
 """
 from __future__ import annotations
 
@@ -88,6 +90,42 @@ def suspect_voxel(object_map, threshold: float,
             continue
         return c, float(p[i])
     return None
+
+
+def approach_point(grid, accessible: np.ndarray, path_dist: np.ndarray,
+                   robot_xy: Sequence[float], target_xy: Sequence[float], near: float,
+                   min_range: float, gain: float = 0.2,
+                   max_angle: float = math.radians(8.0)) -> Optional[np.ndarray]:
+    """Where to look again from (x, y), or None to look from where the robot stands: the
+    accessible cell, reachable by ``path_dist`` (path length from the robot, inf where
+    none), nearest to the robot along its path among those within ``near`` (the class'
+    full detection range, horizontally) and beyond ``min_range`` (the depth camera's
+    minimum) of ``target_xy``, seen from the target within ``max_angle`` of the robot's
+    direction (the line of sight the detection came along: beside it, what hid the object
+    from other views may hide it again). None when the robot is within ``near`` already
+    or no cell is; when no cell lies within ``near``, the reachable cell nearest the
+    target beyond ``min_range``, if it is at least ``gain`` closer than the robot."""
+    here = math.hypot(robot_xy[0] - target_xy[0], robot_xy[1] - target_xy[1])
+    if here <= near:
+        return None
+    rows, cols = np.nonzero((np.asarray(accessible) > 0) & np.isfinite(path_dist))
+    if not len(rows):
+        return None
+    xy = grid.cell_to_world(np.stack([rows, cols], axis=1))
+    d = np.hypot(xy[:, 0] - target_xy[0], xy[:, 1] - target_xy[1])
+    robot_dir = math.atan2(robot_xy[1] - target_xy[1], robot_xy[0] - target_xy[0])
+    off = np.arctan2(xy[:, 1] - target_xy[1], xy[:, 0] - target_xy[0]) - robot_dir
+    along = np.abs((off + np.pi) % (2.0 * np.pi) - np.pi) <= max_angle
+    d = np.where(along, d, np.inf)
+    band = (d <= near) & (d >= min_range)
+    if band.any():
+        i = np.nonzero(band)[0][np.argmin(path_dist[rows[band], cols[band]])]
+        return xy[i]
+    beyond = np.nonzero(np.isfinite(d) & (d >= min_range))[0]
+    if not len(beyond):
+        return None
+    i = beyond[np.argmin(d[beyond])]
+    return xy[i] if d[i] <= here - gain else None
 
 
 def turn_command(heading: float, target: float, max_rate: float, gain: float = 2.0,
