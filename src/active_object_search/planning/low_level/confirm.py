@@ -24,7 +24,6 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 
 from active_object_search.core.geometry import wrap_angle
-from active_object_search.planning.low_level.search_object_map import key_indices
 
 
 @dataclasses.dataclass
@@ -83,7 +82,7 @@ def suspect_voxel(object_map, threshold: float,
         return None
     cand = cand[np.argsort(-p[cand], kind="stable")]
     res = object_map.resolution
-    centres = (key_indices(object_map.keys[cand]) + 0.5) * res
+    centres = object_map.centres(cand)
     done = np.asarray(looked, dtype=float).reshape(-1, 3)
     for i, c in zip(cand, centres):
         if len(done) and (np.abs(done - c).max(axis=1) <= res + 1e-9).any():

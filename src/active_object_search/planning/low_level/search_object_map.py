@@ -231,16 +231,16 @@ class SearchObjectMap:
         at = np.clip(np.searchsorted(self.keys, keys), 0, len(self.keys) - 1)
         return np.where(self.keys[at] == keys, self.counts[at], 0)
 
-    def centres(self) -> np.ndarray:
-        """(n, 3) voxel centres."""
-        return (key_indices(self.keys) + 0.5) * self.resolution
+    def centres(self, which=None) -> np.ndarray:
+        """(n, 3) voxel centres (of the stored voxels ``which`` indexes, or all)."""
+        keys = self.keys if which is None else self.keys[which]
+        return (key_indices(keys) + 0.5) * self.resolution
 
     def most_likely(self, min_peak: float = 0.0) -> Optional[Tuple[np.ndarray, float]]:
         """(centre, probability) of the most likely voxel among those where one image's
         sample gave the class at least ``min_peak``; None when there is none."""
-        ok = self.peak >= min_peak if min_peak > 0.0 else np.ones(len(self.keys), bool)
+        ok = self.peak >= min_peak              # peaks are >= 0: all voxels for 0
         if not ok.any():
             return None
         i = int(np.argmax(np.where(ok, self.prob, -np.inf)))
-        return (key_indices(self.keys[i:i + 1])[0] + 0.5) * self.resolution, \
-            float(self.prob[i])
+        return self.centres([i])[0], float(self.prob[i])
