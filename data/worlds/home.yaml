@@ -64,16 +64,24 @@ furniture:
   - {name: front_door, kind: box, center: [1.3, 7.72], size: [0.9, 0.04, 2.0], color: [110, 75, 45]}
 
 objects:
-  # kitchen: sink, microwave, toaster; knives hidden behind bottles (thesis figure 7.21)
+  # kitchen: sink, microwave, toaster; knives hidden behind bottles (thesis figure 7.21).
+  # The bottles stand a bottle's width apart: from the dining area and the room's middle
+  # (beyond the knife's 1.6 m detection range) nothing detects them; from the front of the
+  # counter each knife shows between them, at most 0.43 per image and above 0.3 from 17
+  # free poses (about 0.1 m apart). Until 2026-12-17 the knives lay behind a closed row
+  # (0.01-0.03 m gaps) at (0.15, 1.55) and (0.19, 1.6): at most 0.21 per image, above 0.1
+  # from 7 and 18 of those poses, above 0.3 from none, against 7.3's "reliable detected
+  # objects" that the thesis' robot found "most of the time quickly" (settings 5 and 6);
+  # docs/evaluation.md, "The knives' layout".
   - {name: sink_1, class: sink, on_top_of: counter_sink, position: [0.36, 1.0], size: [0.45, 0.5, 0.05]}
   - {name: microwave_1, class: microwave, on_top_of: counter_stove, position: [0.36, 2.85], yaw: 90}
   - {name: toaster_1, class: toaster, on_top_of: counter_sink, position: [0.4, 0.92], yaw: 90}
-  - {name: knife_1, class: knife, on_top_of: counter_sink, position: [0.15, 1.55], yaw: 90}
-  - {name: knife_2, class: knife, on_top_of: counter_sink, position: [0.19, 1.6], yaw: 95}
-  - {name: bottle_1, class: bottle, on_top_of: counter_sink, position: [0.36, 1.45]}
-  - {name: bottle_2, class: bottle, on_top_of: counter_sink, position: [0.37, 1.56]}
-  - {name: bottle_3, class: bottle, on_top_of: counter_sink, position: [0.35, 1.67]}
-  - {name: bottle_4, class: bottle, on_top_of: counter_sink, position: [0.42, 1.76], size: [0.07, 0.07, 0.25]}
+  - {name: knife_1, class: knife, on_top_of: counter_sink, position: [0.15, 1.5], yaw: 90}
+  - {name: knife_2, class: knife, on_top_of: counter_sink, position: [0.19, 1.7], yaw: 95}
+  - {name: bottle_1, class: bottle, on_top_of: counter_sink, position: [0.36, 1.34]}
+  - {name: bottle_2, class: bottle, on_top_of: counter_sink, position: [0.37, 1.55]}
+  - {name: bottle_3, class: bottle, on_top_of: counter_sink, position: [0.35, 1.76]}
+  - {name: bottle_4, class: bottle, on_top_of: counter_sink, position: [0.40, 1.88], size: [0.07, 0.07, 0.25]}
   - {name: bowl_kitchen, class: bowl, on_top_of: counter_stove, position: [0.45, 3.1]}
   - {name: cup_kitchen, class: cup, on_top_of: counter_sink, position: [0.5, 1.9]}
   # dining table: the spoon lies between bowls and cups

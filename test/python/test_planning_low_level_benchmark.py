@@ -4,7 +4,7 @@ import math
 from active_object_search.planning.low_level.benchmark import (find_correct, matched,
                                                                summary_line)
 
-# home's two knives (data/worlds/home.yaml)
+# two knives 0.064 m apart (home's, data/worlds/home.yaml, until 2026-12-17)
 KNIVES = [(0.15, 1.55), (0.19, 1.60)]
 
 
