@@ -1,12 +1,12 @@
 """The second look at a suspected voxel (planning.low_level.confirm): headings, which
-voxel is suspected, the turn command. Numbers worked out by hand."""
+voxel is suspected, the turn command, the look's steps (SecondLook). Numbers worked out by hand."""
 import math
 
 import numpy as np
 import pytest
 
-from active_object_search.planning.low_level.confirm import (ConfirmLook, suspect_voxel,
-                                                             turn_command)
+from active_object_search.planning.low_level.confirm import (ConfirmLook, SecondLook,
+                                                             suspect_voxel, turn_command)
 from active_object_search.planning.low_level.search_object_map import SearchObjectMap
 
 
@@ -126,3 +126,56 @@ def test_approach_point_within_the_full_range_nearest_along_the_path():
     # unreachable cells do not count
     assert approach_point(grid, acc, np.full(acc.shape, np.inf), robot, target, 0.6,
                           0.3) is None
+
+
+class _Pose:
+    def __init__(self, x, y, theta):
+        self.x, self.y, self.theta = x, y, theta
+
+
+def _look(approaching, now=0.0):
+    return SecondLook((1.0, 0.0), now, approaching, step=0.15, images=3, half_fov=0.5,
+                      turn_rate=0.4, turn_timeout=4.0, image_timeout=4.0,
+                      approach_timeout=30.0)
+
+
+def test_second_look_turns_waits_for_an_image_after_the_stop_then_goes_on():
+    look = _look(False)
+    # facing +y, the voxel due +x: headings 0, +0.15, -0.15; P turn 2 x -pi/2 capped
+    assert look.update(0.0, _Pose(0.0, 0.0, math.pi / 2)) == ("turn", pytest.approx(-0.4))
+    assert look.look.headings == pytest.approx([0.0, 0.15, -0.15])
+    assert look.update(1.0, _Pose(0.0, 0.0, 0.02)) == ("stop", 0.0)   # within 0.03 rad
+    look.image(0.5)                       # taken before the stop: not from here
+    assert look.update(2.0, _Pose(0.0, 0.0, 0.02)) == ("wait", 0.0)
+    assert look.look.index == 0
+    look.image(1.5)
+    assert look.update(2.1, _Pose(0.0, 0.0, 0.02)) == ("wait", 0.0)
+    assert look.look.index == 1
+    # 2 x (0.15 - 0.02) = 0.26 rad/s toward the next heading
+    assert look.update(2.2, _Pose(0.0, 0.0, 0.02)) == ("turn", pytest.approx(0.26))
+    # not there 4 s after the turn began (2.1 s): look from here
+    assert look.update(6.0, _Pose(0.0, 0.0, 0.02))[0] == "turn"
+    assert look.update(6.2, _Pose(0.0, 0.0, 0.02)) == ("stop", 0.0)
+    # no image within 4 s of the stop: the next heading anyway
+    assert look.update(10.1, None) == ("wait", 0.0) and look.look.index == 1
+    assert look.update(10.3, None) == ("wait", 0.0) and look.look.index == 2
+    # no pose: stand (0 rad/s) until the turn times out
+    assert look.update(10.4, None) == ("turn", 0.0)
+    assert look.update(14.4, None) == ("stop", 0.0)
+    assert look.update(18.5, None) == ("wait", 0.0)
+    assert look.update(18.6, None) == ("done", 0.0)
+    assert look.update(19.0, None) == ("done", 0.0)
+
+
+def test_second_look_drives_first_until_the_goal_ends_or_times_out():
+    look = _look(True, now=5.0)
+    assert look.update(6.0, _Pose(0.0, 0.0, 0.0), driving=True) == ("drive", 0.0)
+    assert look.update(35.0, _Pose(0.0, 0.0, 0.0), driving=True) == ("drive", 0.0)
+    # 30 s after the drive began: cancel it, then plan the headings
+    assert look.update(35.1, _Pose(0.0, 0.0, 0.0), driving=True) == ("cancel", 0.0)
+    assert look.update(35.1, None) == ("wait", 0.0)           # no pose to plan from
+    # facing the voxel: that image counts, the look is the two side headings
+    assert look.update(35.2, _Pose(0.0, 0.0, 0.0)) == ("turn", pytest.approx(0.3))
+    assert look.look.headings == pytest.approx([0.15, -0.15])
+    ended = _look(True)
+    assert ended.update(1.0, _Pose(0.0, 0.0, 0.0), driving=False) == ("cancel", 0.0)

@@ -45,8 +45,8 @@ from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.msg_conversion import apply, transform_to_matrix
 from active_object_search.planning.low_level import probability_2d as prob2d
 from active_object_search.planning.low_level.accessibility import compute_accessibility
-from active_object_search.planning.low_level.confirm import (ConfirmLook, approach_point,
-                                                             suspect_voxel, turn_command)
+from active_object_search.planning.low_level.confirm import (SecondLook, approach_point,
+                                                             suspect_voxel)
 from active_object_search.planning.low_level.distances import path_distances
 from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
                                                              goal_changed, match_doorway)
@@ -702,10 +702,8 @@ class LowLevelPlanner:
         need_pose = True
         view_wait = 2.0 / self.robot_opts.camera_rate * 5
         # a second look at a suspected voxel (docs/low_level_planner.md, "Confirming a
-        # detection"): its headings, since when the robot stands at the current one,
-        # whether an image from there came, the voxels looked at
-        look, look_since, look_seen, looked = None, None, False, []
-        turn_since = approach_since = look_target = None
+        # detection") and the voxels looked at
+        second, looked = None, []
         half_fov = math.radians(self.robot_opts.camera_hfov_deg) / 2.0
         while True:
             found = self.found_since(start, target)
@@ -720,8 +718,8 @@ class LowLevelPlanner:
                 stamp = self._integrate_vision(msg, target, own, seen, prev)
                 if stamp is not None and reached_at is not None and stamp >= reached_at:
                     need_pose, reached_at = True, None
-                if stamp is not None and look_since is not None and stamp >= look_since:
-                    look_seen = True
+                if stamp is not None and second is not None:
+                    second.image(stamp.to_sec())
             pos = multi_image_found(own, s.found_threshold, s.found_min_detection)
             if pos is not None:
                 out = PointStamped()
@@ -733,8 +731,7 @@ class LowLevelPlanner:
             pose = self.robot_pose()
             now = rospy.Time.now()
             watchdog.update(now.to_sec(), pose)
-            if look is None and look_target is None and s.confirm_probability > 0.0 and \
-                    pose is not None:
+            if second is None and s.confirm_probability > 0.0 and pose is not None:
                 suspect = suspect_voxel(own, s.confirm_probability, looked,
                                         s.found_min_detection)
                 if suspect is not None:
@@ -750,51 +747,33 @@ class LowLevelPlanner:
                     if spot is not None:
                         self.send_goal(Pose2D(float(spot[0]), float(spot[1]), math.atan2(
                             look_target[1] - spot[1], look_target[0] - spot[0])))
-                        approach_since = now
+                    second = SecondLook(
+                        look_target, now.to_sec(), spot is not None,
+                        step=math.radians(s.confirm_step_deg), images=s.confirm_images,
+                        half_fov=half_fov, turn_rate=s.confirm_turn_rate,
+                        turn_timeout=2.0 * view_wait, image_timeout=2.0 * view_wait,
+                        approach_timeout=s.confirm_approach_timeout)
                     rospy.loginfo("low_level_planner: second look at (%.2f, %.2f, %.2f), "
                                   "P %.2f%s" % (voxel[0], voxel[1], voxel[2], voxel_p,
                                                "" if spot is None else
                                                ", from (%.2f, %.2f)" % tuple(spot)))
-            if approach_since is not None:
-                state = self.move_state()
-                if state not in (GoalStatus.ACTIVE, GoalStatus.PENDING) or \
-                        (now - approach_since).to_sec() > s.confirm_approach_timeout:
+            if second is not None:
+                act, w = second.update(now.to_sec(), pose, self.move_state() in (
+                    GoalStatus.ACTIVE, GoalStatus.PENDING))
+                if act == "cancel":
                     self.cancel_move()
-                    approach_since = None
-                else:
-                    self.feedback("SEARCH (to a second look, %d views, %d voxels)"
-                                  % (len(prev.poses), len(own.keys)), start)
-                    self.tick(rate)
-                    continue
-            if look_target is not None and look is None:
-                if pose is None:
-                    self.tick(rate)
-                    continue
-                look = ConfirmLook.plan((pose.x, pose.y), look_target,
-                                        math.radians(s.confirm_step_deg),
-                                        s.confirm_images, half_fov, pose.theta)
-                look_since, turn_since, look_target = None, now, None
-            if look is not None:
-                heading = look.heading
-                if heading is None:
-                    look, need_pose = None, True
-                elif look_since is None:
-                    w = turn_command(pose.theta, heading, s.confirm_turn_rate) \
-                        if pose is not None else 0.0
-                    if w is not None and (now - turn_since).to_sec() > 2.0 * view_wait:
-                        w = None          # not there in 4 s (no pose, a jam): look anyway
-                    if w is None:
-                        self.stop_robot()
-                        look_since, look_seen = now, False
-                    else:
-                        cmd = Twist()
-                        cmd.angular.z = w
-                        self.cmd_pub.publish(cmd)
-                elif look_seen or (now - look_since).to_sec() > 2.0 * view_wait:
-                    look.advance()
-                    look_since, turn_since = None, now
-                self.feedback("SEARCH (second look, %d views, %d voxels)"
-                              % (len(prev.poses), len(own.keys)), start)
+                    act, w = second.update(now.to_sec(), pose)
+                if act == "done":
+                    second, need_pose = None, True
+                elif act == "turn":
+                    cmd = Twist()
+                    cmd.angular.z = w
+                    self.cmd_pub.publish(cmd)
+                elif act == "stop":
+                    self.stop_robot()
+                self.feedback("SEARCH (%s, %d views, %d voxels)" % (
+                    "to a second look" if act == "drive" else "second look",
+                    len(prev.poses), len(own.keys)), start)
                 self.tick(rate)
                 continue
             state = self.move_state()

@@ -135,3 +135,73 @@ def turn_command(heading: float, target: float, max_rate: float, gain: float = 2
     if abs(err) <= tolerance:
         return None
     return float(np.clip(gain * err, -max_rate, max_rate))
+
+
+class SecondLook:
+    """One second look's progress, ROS-free: a drive within range (when the node sent
+    one), then per heading of its :class:`ConfirmLook` a turn there and a wait for an
+    image taken after the robot stopped. :meth:`update` says what the node does now:
+
+    - ``("drive", 0)``: the drive is under way, keep waiting;
+    - ``("cancel", 0)``: the drive ended (reached, failed, or over ``approach_timeout``):
+      cancel it and call :meth:`update` again;
+    - ``("wait", 0)``: nothing to send (no pose to plan from yet, or an image awaited);
+    - ``("turn", w)``: send angular velocity w;
+    - ``("stop", 0)``: at the heading (or turning for longer than ``turn_timeout``, a
+      jam or no pose): stop, and the wait for an image begins;
+    - ``("done", 0)``: every heading looked from; the search goes on.
+
+    After a stop, the next heading comes once an image stamped at or after the stop
+    came (:meth:`image`) or ``image_timeout`` passed without one. Times in seconds; a
+    pose has ``x``, ``y`` and ``theta`` (or is None)."""
+
+    def __init__(self, target: Sequence[float], now: float, approaching: bool, *,
+                 step: float, images: int, half_fov: float, turn_rate: float,
+                 turn_timeout: float, image_timeout: float, approach_timeout: float):
+        self.target = (float(target[0]), float(target[1]))
+        self.step, self.images, self.half_fov = step, images, half_fov
+        self.turn_rate = turn_rate
+        self.turn_timeout, self.image_timeout = turn_timeout, image_timeout
+        self.approach_timeout = approach_timeout
+        self.phase = "approach" if approaching else "plan"
+        self.since = now
+        self.look: Optional[ConfirmLook] = None
+        self.image_seen = False
+
+    def image(self, stamp: float) -> None:
+        """An image stamped ``stamp`` was integrated."""
+        if self.phase == "wait" and stamp >= self.since:
+            self.image_seen = True
+
+    def update(self, now: float, pose, driving: bool = False) -> Tuple[str, float]:
+        """The action now; ``driving``: the drive's goal is still pending or active."""
+        if self.phase == "approach":
+            if driving and now - self.since <= self.approach_timeout:
+                return "drive", 0.0
+            self.phase = "plan"
+            return "cancel", 0.0
+        if self.phase == "plan":
+            if pose is None:
+                return "wait", 0.0
+            self.look = ConfirmLook.plan((pose.x, pose.y), self.target, self.step,
+                                         self.images, self.half_fov, pose.theta)
+            self.phase, self.since = "turn", now
+        if self.phase == "wait":
+            if self.image_seen or now - self.since > self.image_timeout:
+                self.look.advance()
+                self.phase, self.since = "turn", now
+            return "wait", 0.0
+        if self.phase == "turn":
+            heading = self.look.heading
+            if heading is None:
+                self.phase = "done"
+                return "done", 0.0
+            w = turn_command(pose.theta, heading, self.turn_rate) if pose is not None \
+                else 0.0
+            if w is not None and now - self.since > self.turn_timeout:
+                w = None
+            if w is None:
+                self.phase, self.since, self.image_seen = "wait", now, False
+                return "stop", 0.0
+            return "turn", w
+        return "done", 0.0
