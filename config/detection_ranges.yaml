@@ -42,3 +42,14 @@ detection_rates:
   toothbrush: 0.4
   remote: 0.85
   mouse: 0.95
+
+# Motion blur (thesis 6.4 and figure 7.10; package's addition): `rate` [rad/s] is the
+# turn rate at which the detector finds nothing; an image taken turning at w detects
+# with b(w) = max(0, 1 - |w| / rate) of its rate, and the search task weighs that
+# image's misses by b (docs/low_level_planner.md, "When is a surface searched"). The
+# vision gate passes images up to 0.5 rad/s (6.4), where b is 0.5 here. On a real robot
+# measure it with the detector on a turning robot; in the simulator it is the simulated
+# detector's blur_rate (config/sim_detector.yaml). Without this section: no blur. Not
+# read by mapping_node.
+detection_blur:
+  rate: 1.0

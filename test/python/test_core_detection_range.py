@@ -7,8 +7,8 @@ import pytest
 
 from active_object_search.core import vocab
 from active_object_search.core.detection_range import (ClassRange, DetectionRanges,
-                                                       attenuated_miss, kernel_ranges,
-                                                       range_weight)
+                                                       attenuated_miss, blur_weight,
+                                                       kernel_ranges, range_weight)
 from active_object_search.core.params import ParameterError
 from active_object_search.planning.low_level.search_object_map import SearchObjectMap
 
@@ -146,3 +146,51 @@ def test_shipped_detection_rates_mirror_the_simulated_detector():
                     "wine glass", "scissors", "toothbrush"):
             assert shipped.rate(objs.object_id(name)) == prof["p_max"], name
     assert shipped.default_rate == sim["default"]["p_max"]
+
+
+def test_blur_weight_falls_linearly_with_the_turn_rate():
+    assert blur_weight(0.0, 1.0) == 1.0
+    assert blur_weight(0.47, 1.0) == pytest.approx(0.53)
+    assert blur_weight(-0.25, 0.5) == pytest.approx(0.5)       # either direction
+    assert blur_weight(1.5, 1.0) == 0.0
+    assert blur_weight(math.nan, 1.0) == 1.0                   # unknown: a full miss
+    assert blur_weight(0.4, math.inf) == 1.0
+    # without the section: no blur
+    assert DetectionRanges({}).blur(0.5) == 1.0
+    assert DetectionRanges({}, None, 1.0).blur(0.3) == pytest.approx(0.7)
+    for bad in (0.0, -1.0, True, "x", float("nan"), 10 ** 400):
+        with pytest.raises(ParameterError, match="detection_blur"):
+            DetectionRanges({}, None, bad)
+
+
+def test_detection_blur_section_is_loaded_and_checked(tmp_path):
+    f = tmp_path / "ranges.yaml"
+    f.write_text("detection_ranges:\n  default: {near: 3.5, far: 3.5}\n"
+                 "detection_blur:\n  rate: 2.0\n")
+    assert DetectionRanges.load(str(f)).blur(0.5) == pytest.approx(0.75)
+    f.write_text("detection_ranges:\n  default: {near: 3.5, far: 3.5}\n"
+                 "detection_blur:\n  rate: 2.0\n  extra: 1\n")
+    with pytest.raises(ParameterError, match="detection_blur needs exactly rate"):
+        DetectionRanges.load(str(f))
+
+
+def test_blurred_misses_need_more_images_to_search_a_voxel():
+    # spoon rate 0.6, searched at a miss probability of 0.02: 5 sharp images
+    # (0.4^4 = 0.0256, 0.4^5 = 0.0102), but at 0.47 rad/s (b = 0.53, r b = 0.318) 11
+    # (0.682^10 = 0.0217, 0.682^11 = 0.0148)
+    def images_until_searched(weight):
+        m = SearchObjectMap(0.1, 0.01, 0.7, 0.3, detection_rate=0.6, miss_probability=0.02)
+        n = 0
+        while n == 0 or not m.exhausted(20)[0]:
+            m.integrate(np.array([[0.05, 0.05, 0.05]]), np.array([0.0]), np.array([weight]))
+            n += 1
+        return n
+    assert images_until_searched(1.0) == 5
+    assert images_until_searched(blur_weight(0.47, 1.0)) == 11
+
+
+def test_shipped_blur_rate_mirrors_the_simulated_detector():
+    import yaml
+    from active_object_search import config_path
+    sim = yaml.safe_load(open(config_path("sim_detector.yaml")))["sim_detector"]
+    assert DetectionRanges.load().blur_rate == sim["blur_rate"]

@@ -20,6 +20,12 @@ probability that one image at full range weight detects an unoccluded object (``
 for the rest; 1 when the section is absent, the figure 5.19 kernel's own assumption).
 The search task uses it to decide when a surface is searched
 (``SearchObjectMap.exhausted``); the mapping node does not read it.
+
+The optional ``detection_blur`` section's ``rate`` [rad/s] is the turn rate at which
+motion blur leaves the detector nothing (thesis 6.4 and figure 7.10: fewer detections
+while turning): an image taken turning at w detects with b(w) = max(0, 1 - |w| / rate)
+of its rate, so the search weighs that image's misses by b (:func:`blur_weight`).
+Absent: no blur (b 1).
 """
 from __future__ import annotations
 
@@ -44,6 +50,14 @@ def range_weight(d, near: float, far: float) -> np.ndarray:
     if math.isinf(far):            # no far limit: (far - d) / (far - near) -> 1, not NaN
         return np.where(d <= far, 1.0, 0.0)
     return np.clip((far - d) / (far - near), 0.0, 1.0)
+
+
+def blur_weight(turn_rate: float, blur_rate: float) -> float:
+    """b(w) of the module docstring: the share of the detection rate an image taken
+    turning at ``turn_rate`` keeps (1 for a non-finite ``turn_rate``: unknown)."""
+    if not math.isfinite(turn_rate):
+        return 1.0
+    return max(0.0, 1.0 - abs(turn_rate) / blur_rate)
 
 
 def attenuated_miss(sensor: np.ndarray, weight: np.ndarray, prior: float) -> np.ndarray:
@@ -76,8 +90,16 @@ class DetectionRanges:
     """near/far per object id (0..60) from a ``detection_ranges`` mapping."""
 
     def __init__(self, entries: Optional[Mapping[str, Mapping[str, float]]] = None,
-                 rates: Optional[Mapping[str, float]] = None):
+                 rates: Optional[Mapping[str, float]] = None, blur_rate=None):
         self.default_rate, self.rate_by_id = self._rates(rates)
+        if blur_rate is None:
+            blur_rate = math.inf
+        if isinstance(blur_rate, bool) or not isinstance(blur_rate, (int, float)) or \
+                not blur_rate > 0.0 or (isinstance(blur_rate, int) and
+                                        blur_rate > sys.float_info.max):
+            raise ParameterError("detection_blur: rate must be a number > 0 [rad/s] (.inf: "
+                                 "no blur), got %r" % (blur_rate,))
+        self.blur_rate = float(blur_rate)
         entries = dict(entries or {})
         default = entries.pop("default", {"near": math.inf, "far": math.inf})
         self.default = self._entry("default", default)
@@ -133,10 +155,19 @@ class DetectionRanges:
         section = doc.get("detection_ranges")
         if not isinstance(section, Mapping):
             raise ParameterError("%s: no 'detection_ranges' dictionary" % path)
-        return cls(section, doc.get("detection_rates"))
+        blur = doc.get("detection_blur")
+        if blur is not None and (not isinstance(blur, Mapping) or set(blur) != {"rate"}):
+            raise ParameterError("%s: detection_blur needs exactly rate, got %r"
+                                 % (path, blur))
+        return cls(section, doc.get("detection_rates"),
+                   None if blur is None else blur["rate"])
 
     def of(self, object_id: int) -> ClassRange:
         return self.by_id.get(int(object_id), self.default)
+
+    def blur(self, turn_rate: float) -> float:
+        """:func:`blur_weight` at this file's ``detection_blur`` rate."""
+        return blur_weight(turn_rate, self.blur_rate)
 
     def weight(self, object_id: int, d) -> np.ndarray:
         r = self.of(object_id)

@@ -7,7 +7,9 @@ latest inputs and runs one task at a time in the action server's thread, on sim 
 Parameters: ``~config`` (config/planning.yaml), ``~mapping_config``
 (config/mapping.yaml, for the Object-Map prior and sensor model), ``~strategy``
 (``informed`` | ``uninformed``, 7.3.1), ``~global_frame`` (map), ``~robot_base_frame``
-(base_footprint), ``~odom_frame`` (odom, the peek's frame), ``~tf_timeout`` (0.2 s).
+(base_footprint), ``~odom_frame`` (odom, the peek's frame), ``~tf_timeout`` (0.2 s),
+``~turn_window`` (0.2 s: the odometry yaw change over it before an image is the image's
+turn rate, as the vision gate's ``velocity_window``).
 See docs/low_level_planner.md for topics, the fault handling and what is counted on
 ``/diagnostics``.
 """
@@ -32,7 +34,7 @@ from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import Int16, String
 
 from active_object_search import config_path
-from active_object_search.core.geometry import Pose2D, quaternion_from_yaw
+from active_object_search.core.geometry import Pose2D, quaternion_from_yaw, wrap_angle
 from active_object_search.core.detection_range import (DetectionRanges, coverage_range,
                                                        kernel_ranges)
 from active_object_search.core.options import load_mapping, load_planning
@@ -108,6 +110,9 @@ class LowLevelPlanner:
         self.base_frame = rospy.get_param("~robot_base_frame", "base_footprint")
         self.odom_frame = rospy.get_param("~odom_frame", "odom")
         self.tf_timeout = float(rospy.get_param("~tf_timeout", 0.2))
+        self.turn_window = float(rospy.get_param("~turn_window", 0.2))
+        if not self.turn_window > 0.0:
+            raise ValueError("~turn_window must be > 0 s, got %r" % self.turn_window)
         self.debug_dir = str(rospy.get_param("~debug_dir", ""))
         self.debug_count = 0
         if self.debug_dir:
@@ -619,6 +624,17 @@ class LowLevelPlanner:
             self.drops.drop("bad_service_map", err)
             raise TaskAborted(str(err))
 
+    def _turn_rate(self, frame: str, stamp: rospy.Time) -> float:
+        """The robot's turn rate [rad/s] at ``stamp``: the yaw change in ``frame`` over
+        the vision gate's window before it (NaN without both poses)."""
+        window = rospy.Duration(self.turn_window)
+        if stamp.to_sec() <= window.to_sec():
+            return math.nan
+        now, before = self.robot_pose(stamp, frame), self.robot_pose(stamp - window, frame)
+        if now is None or before is None:
+            return math.nan
+        return wrap_angle(now.theta - before.theta) / window.to_sec()
+
     def _integrate_vision(self, msg: VisionResult, target: int, own: SearchObjectMap,
                           seen: SeenMaps, prev: PreviousPoses) -> Optional[rospy.Time]:
         stamp = msg.camera_pose_stamp if msg.camera_pose_stamp != rospy.Time(0) \
@@ -642,8 +658,10 @@ class LowLevelPlanner:
             return None
         pts = np.array([[s.position.x, s.position.y, s.position.z] for s in msg.samples],
                        dtype=float).reshape(-1, 3)
-        # range weight of each sample: its distance from the camera (the message frame)
-        weights = self.ranges.weight(target, np.linalg.norm(pts, axis=1))
+        # range weight of each sample: its distance from the camera (the message frame),
+        # times the share of the detection rate the image's motion blur leaves
+        weights = self.ranges.weight(target, np.linalg.norm(pts, axis=1)) * \
+            self.ranges.blur(self._turn_rate(msg.odom_frame or self.odom_frame, stamp))
         matrix = transform_to_matrix(tf)
         pts = apply(matrix, pts) if n else pts
         if n and self.search_opts.occlusion:
