@@ -81,3 +81,4 @@ search:
   confirm_approach: true            # beyond the thesis (choice): from beyond the class' full detection range, drive within it first
   confirm_approach_timeout: 30.0    # beyond the thesis (choice): [s] the drive gives up after this
   confirm_turn_rate: 0.4            # beyond the thesis (choice): [rad/s] (under the 6.4 gate's 0.5 rad/s)
+  view_turn_rate: 0.15              # beyond the thesis (choice): [rad/s] turn on at a reached view pose until its image came (0: stand)

@@ -46,9 +46,10 @@ def test_image_log_row_names_the_most_likely_sample_and_voxel():
     own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
     own.integrate(pts[:2], probs[:2], weights[:2])
     row = image_log_row(12.5, Pose2D(0.5, 0.25, 1.0), pts, probs, weights,
-                        own.most_likely())
+                        own.most_likely(), 0.31)
     assert set(row) == set(IMAGE_LOG_FIELDS)
     assert row["samples"] == 3 and row["max_p"] == 0.8 and row["max_p_weight"] == 0.5
+    assert row["turn_rate"] == 0.31
     assert (row["max_p_x"], row["max_p_y"], row["max_p_z"]) == (1.5, 2.0, 0.75)
     # Eq. 5.5 then 5.3 from the prior 0.01: sensor 0.7 * 0.8 + 0.005 * 0.2 = 0.561; a
     # first update from the prior returns the sensor value
@@ -56,4 +57,4 @@ def test_image_log_row_names_the_most_likely_sample_and_voxel():
     assert math.isclose(row["best_voxel_x"], 1.55) and math.isclose(row["best_voxel_z"], 0.75)
     empty = image_log_row(1.0, Pose2D(), np.zeros((0, 3)), np.zeros(0), np.zeros(0), None)
     assert empty["samples"] == 0 and math.isnan(empty["max_p"]) and \
-        math.isnan(empty["best_voxel_p"])
+        math.isnan(empty["best_voxel_p"]) and math.isnan(empty["turn_rate"])

@@ -256,6 +256,11 @@ class SearchOptions:
                                      section="beyond the thesis (choice)",
                                      doc="turn rate of the second look (under the vision "
                                          "gate's 0.5 rad/s, 6.4)")
+    view_turn_rate: float = param(0.15, "rad/s", lo=0.0,
+                                  section="beyond the thesis (choice)",
+                                  doc="at a reached view pose the robot turns on at this "
+                                      "rate until an image from there came, so the vision "
+                                      "gate passes a sharp one (0: stand still)")
 
     def __post_init__(self):
         if self.exhaustion not in ("updates", "miss_probability"):

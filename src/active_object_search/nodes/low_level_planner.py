@@ -660,8 +660,9 @@ class LowLevelPlanner:
                        dtype=float).reshape(-1, 3)
         # range weight of each sample: its distance from the camera (the message frame),
         # times the share of the detection rate the image's motion blur leaves
+        turn = self._turn_rate(msg.odom_frame or self.odom_frame, stamp)
         weights = self.ranges.weight(target, np.linalg.norm(pts, axis=1)) * \
-            self.ranges.blur(self._turn_rate(msg.odom_frame or self.odom_frame, stamp))
+            self.ranges.blur(turn)
         matrix = transform_to_matrix(tf)
         pts = apply(matrix, pts) if n else pts
         if n and self.search_opts.occlusion:
@@ -678,7 +679,7 @@ class LowLevelPlanner:
             self.drops.drop("vision_malformed", "%d NaN samples" % bad, n=bad)
         if self.debug_dir:
             self._log_image(image_log_row(stamp.to_sec(), pose, pts, probs, weights,
-                                          own.most_likely()))
+                                          own.most_likely(), turn))
         seen.add_view(pose.x, pose.y, pose.theta)
         prev.add(pose.x, pose.y, pose.theta)
         return stamp
@@ -722,6 +723,7 @@ class LowLevelPlanner:
         # a second look at a suspected voxel (docs/low_level_planner.md, "Confirming a
         # detection") and the voxels looked at
         second, looked = None, []
+        view_turning = False
         half_fov = math.radians(self.robot_opts.camera_hfov_deg) / 2.0
         while True:
             found = self.found_since(start, target)
@@ -816,6 +818,18 @@ class LowLevelPlanner:
                 rp = pose or Pose2D()
                 prev.add(rp.x, rp.y, rp.theta)
                 need_pose, reached_at = True, None
+            if s.view_turn_rate > 0.0:
+                # at the view pose, turn on slowly until its image came: the gate passes
+                # one after 0.1 rad, sharper than those of the turn there (docs/
+                # low_level_planner.md, "Blurred images miss less")
+                if reached_at is not None:
+                    cmd = Twist()
+                    cmd.angular.z = s.view_turn_rate
+                    self.cmd_pub.publish(cmd)
+                    view_turning = True
+                elif view_turning:
+                    self.stop_robot()
+                    view_turning = False
             if need_pose and pose is not None and sent is None and reached_at is None:
                 need_pose = False
                 if grid3 is not None and calcs % s.service_every == 0 and calcs > 0:

@@ -251,21 +251,22 @@ def save_view_decision(path: str, grid: GridMap, accessible: np.ndarray, prob: n
 
 IMAGE_LOG_FIELDS = ("stamp", "robot_x", "robot_y", "robot_theta", "samples", "max_p",
                     "max_p_x", "max_p_y", "max_p_z", "max_p_weight", "best_voxel_p",
-                    "best_voxel_x", "best_voxel_y", "best_voxel_z")
+                    "best_voxel_x", "best_voxel_y", "best_voxel_z", "turn_rate")
 
 
 def image_log_row(stamp: float, robot: Pose2D, points: np.ndarray, probs: np.ndarray,
-                  weights: np.ndarray, best_voxel) -> dict:
+                  weights: np.ndarray, best_voxel, turn_rate: float = math.nan) -> dict:
     """One integrated image of the search as a row of the ``~debug_dir``'s images.csv:
     the robot pose, the sample with the searched class' highest probability (its map
     position and the miss weight it was integrated with) and the search map's most
-    likely voxel after the image (``SearchObjectMap.most_likely()``; NaN when none)."""
+    likely voxel after the image (``SearchObjectMap.most_likely()``; NaN when none),
+    and the robot's turn rate at the image [rad/s] (its misses' blur)."""
     pts = np.asarray(points, dtype=float).reshape(-1, 3)
     p = np.asarray(probs, dtype=float).reshape(-1)
     w = np.asarray(weights, dtype=float).reshape(-1)
     row = dict.fromkeys(IMAGE_LOG_FIELDS, math.nan)
     row.update(stamp=stamp, robot_x=robot.x, robot_y=robot.y, robot_theta=robot.theta,
-               samples=len(p))
+               samples=len(p), turn_rate=turn_rate)
     finite = np.isfinite(p)
     if finite.any():
         i = int(np.argmax(np.where(finite, p, -np.inf)))
