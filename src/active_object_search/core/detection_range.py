@@ -52,6 +52,12 @@ def range_weight(d, near: float, far: float) -> np.ndarray:
     return np.clip((far - d) / (far - near), 0.0, 1.0)
 
 
+def _real(v) -> bool:
+    """A YAML number that is a float: not a bool, not an integer past float range."""
+    return not isinstance(v, bool) and isinstance(v, (int, float)) and \
+        not (isinstance(v, int) and v > sys.float_info.max)
+
+
 def blur_weight(turn_rate: float, blur_rate: float) -> float:
     """b(w) of the module docstring: the share of the detection rate an image taken
     turning at ``turn_rate`` keeps (1 for a non-finite ``turn_rate``: unknown)."""
@@ -77,8 +83,7 @@ class ClassRange:
     def __post_init__(self):
         for name in ("near", "far"):
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 0.0 \
-                    or (isinstance(v, int) and v > sys.float_info.max):   # 10 ** 400
+            if not _real(v) or not v >= 0.0:                 # NaN, 10 ** 400, True
                 raise ParameterError("detection_ranges: %s must be a number >= 0 (.inf: "
                                      "no limit), got %r" % (name, v))
         if self.far < self.near:
@@ -94,9 +99,7 @@ class DetectionRanges:
         self.default_rate, self.rate_by_id = self._rates(rates)
         if blur_rate is None:
             blur_rate = math.inf
-        if isinstance(blur_rate, bool) or not isinstance(blur_rate, (int, float)) or \
-                not blur_rate > 0.0 or (isinstance(blur_rate, int) and
-                                        blur_rate > sys.float_info.max):
+        if not _real(blur_rate) or not blur_rate > 0.0:
             raise ParameterError("detection_blur: rate must be a number > 0 [rad/s] (.inf: "
                                  "no blur), got %r" % (blur_rate,))
         self.blur_rate = float(blur_rate)
@@ -124,8 +127,7 @@ class DetectionRanges:
         default = 1.0
         objs = vocab.objects()
         for name, v in rates.items():
-            if isinstance(v, bool) or not isinstance(v, (int, float)) \
-                    or (isinstance(v, int) and v > 1) or not 0.0 < v <= 1.0:
+            if not _real(v) or not 0.0 < v <= 1.0:
                 raise ParameterError("detection_rates: %s must be a number in (0, 1], got "
                                      "%r" % (name, v))
             if name == "default":

@@ -114,7 +114,7 @@ def approach_point(grid, accessible: np.ndarray, path_dist: np.ndarray,
     d = np.hypot(xy[:, 0] - target_xy[0], xy[:, 1] - target_xy[1])
     robot_dir = math.atan2(robot_xy[1] - target_xy[1], robot_xy[0] - target_xy[0])
     off = np.arctan2(xy[:, 1] - target_xy[1], xy[:, 0] - target_xy[0]) - robot_dir
-    along = np.abs((off + np.pi) % (2.0 * np.pi) - np.pi) <= max_angle
+    along = np.abs(wrap_angle(off)) <= max_angle
     d = np.where(along, d, np.inf)
     band = (d <= near) & (d >= min_range)
     if band.any():
