@@ -112,28 +112,6 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
   const std::size_t cells = static_cast<std::size_t>(nav.width) * nav.height;
   s.camera_seen.assign(cells, 0);
   const mapping::RoomTypeMapper& rt = maps.room_types;
-  int rx0, ry0, rx1, ry1;
-  if (cells > 0 && rt.bounds(&rx0, &ry0, &rx1, &ry1)) {
-    const double rres = rt.resolution();
-    for (int y = 0; y < nav.height; ++y) {
-      const double wy = nav.origin_y + (y + 0.5) * nav.resolution;
-      const int iy = static_cast<int>(std::floor(wy / rres));
-      if (iy < ry0 || iy > ry1) continue;
-      for (int x = 0; x < nav.width; ++x) {
-        const double wx = nav.origin_x + (x + 0.5) * nav.resolution;
-        const int ix = static_cast<int>(std::floor(wx / rres));
-        if (ix < rx0 || ix > rx1) continue;
-        int seen = 0;
-        const float* p = rt.cell(ix, iy, &seen);
-        if (seen <= 0) continue;
-        const std::size_t c = static_cast<std::size_t>(y) * nav.width + x;
-        if (s.room_types.empty()) s.room_types.assign(cells * hybrid_map::kNumRoomTypes, 0.0f);
-        s.camera_seen[c] = 1;
-        std::copy(p, p + hybrid_map::kNumRoomTypes, s.room_types.begin() + c * hybrid_map::kNumRoomTypes);
-      }
-    }
-  }
-
   // ---- 3D grid: navigation bounds plus the tree's, at the OctoMap resolution ----------------
   const octomap::OcTree& tree = maps.octo.tree();
   const double res = o.octo.resolution;
@@ -157,6 +135,50 @@ RoomSnapshot makeRoomSnapshot(const mapping::RoomMapper& mapper, std::size_t par
     Mx = std::max(Mx, lx + half), My = std::max(My, ly + half), Mz = std::max(Mz, lz + half);
     leaves.push_back({lx, ly, lz, size, static_cast<float>(it->getOccupancy())});
   }
+
+  // C_seen of Eq. 5.10: cells the Room-Type-Map updated whose column the 3D map knows. The
+  // view cone of Eq. 5.9 has no walls, the OctoMap's rays stop at the first surface: a
+  // cone cell behind a wall is not seen by the camera (before, such cells let the room
+  // region run through gaps in the walls, docs/hybrid_mapper.md). Without a 3D map yet
+  // the cone is all there is.
+  std::vector<std::uint8_t> column_known;
+  if (!leaves.empty() && cells > 0) {
+    column_known.assign(cells, 0);
+    for (const Leaf& l : leaves) {
+      const double half = l.size / 2.0;
+      const int cx0 = std::max(0, static_cast<int>(std::floor((l.x - half - nav.origin_x) / nav.resolution + 1e-9)));
+      const int cx1 = std::min(nav.width - 1, static_cast<int>(std::ceil((l.x + half - nav.origin_x) / nav.resolution - 1e-9)) - 1);
+      const int cy0 = std::max(0, static_cast<int>(std::floor((l.y - half - nav.origin_y) / nav.resolution + 1e-9)));
+      const int cy1 = std::min(nav.height - 1, static_cast<int>(std::ceil((l.y + half - nav.origin_y) / nav.resolution - 1e-9)) - 1);
+      if (cx0 > cx1 || cy0 > cy1) continue;  // outside the navigation grid
+      for (int y = cy0; y <= cy1; ++y)
+        std::fill(column_known.begin() + static_cast<std::ptrdiff_t>(y) * nav.width + cx0,
+                  column_known.begin() + static_cast<std::ptrdiff_t>(y) * nav.width + cx1 + 1, 1);
+    }
+  }
+  int rx0, ry0, rx1, ry1;
+  if (cells > 0 && rt.bounds(&rx0, &ry0, &rx1, &ry1)) {
+    const double rres = rt.resolution();
+    for (int y = 0; y < nav.height; ++y) {
+      const double wy = nav.origin_y + (y + 0.5) * nav.resolution;
+      const int iy = static_cast<int>(std::floor(wy / rres));
+      if (iy < ry0 || iy > ry1) continue;
+      for (int x = 0; x < nav.width; ++x) {
+        const double wx = nav.origin_x + (x + 0.5) * nav.resolution;
+        const int ix = static_cast<int>(std::floor(wx / rres));
+        if (ix < rx0 || ix > rx1) continue;
+        int seen = 0;
+        const float* p = rt.cell(ix, iy, &seen);
+        if (seen <= 0) continue;
+        const std::size_t c = static_cast<std::size_t>(y) * nav.width + x;
+        if (!column_known.empty() && !column_known[c]) continue;
+        if (s.room_types.empty()) s.room_types.assign(cells * hybrid_map::kNumRoomTypes, 0.0f);
+        s.camera_seen[c] = 1;
+        std::copy(p, p + hybrid_map::kNumRoomTypes, s.room_types.begin() + c * hybrid_map::kNumRoomTypes);
+      }
+    }
+  }
+
   if (!leaves.empty()) {
     if (cells == 0) {
       x0 = mx, y0 = my, x1 = Mx, y1 = My;

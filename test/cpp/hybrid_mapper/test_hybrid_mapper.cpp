@@ -300,7 +300,7 @@ TEST(HybridMapper, SnapshotHoldsTheCellsAKnownCloudOccupied) {
   mapping::VisionInput v;  // optical z along the robot's x, 1 m up
   v.base_from_camera.r = {0, 0, 1, -1, 0, 0, 0, -1, 0};
   v.base_from_camera.t = {0.0, 0.0, 1.0};
-  v.positions = {{2.05, 0.05, 0.55}};
+  v.positions = {{1.25, 0.05, 0.55}};  // before the doorway at 1.5 m: this room's image
   v.probabilities.assign(mapping::kObjectClasses, 0.0f);
   v.probabilities[3] = 1.0f;
   v.room_type_probabilities.assign(mapping::kRoomTypes, 0.0);
@@ -342,17 +342,23 @@ TEST(HybridMapper, SnapshotHoldsTheCellsAKnownCloudOccupied) {
   EXPECT_EQ(s->navigation.data[cellAt(s->navigation, 1.025, 0.025)], 100);
   ASSERT_EQ(s->lidar_seen.size(), s->navigation.data.size());
   EXPECT_EQ(s->lidar_seen[cellAt(s->navigation, 1.025, 0.025)], 1);
-  // the object sample at (2.05, 0.05, 0.55): voxel (20, 0, 5), Eq. 5.3-5.5 from the prior
+  // the object sample at (1.25, 0.05, 0.55): voxel (12, 0, 5), Eq. 5.3-5.5 from the prior
   // 0.01 with ism = V_hit = 0.7 gives 0.7
   ASSERT_EQ(s->object_map.size(), 1u);
-  EXPECT_EQ(s->object_map[0].index, voxel(20, 0, 5));
+  EXPECT_EQ(s->object_map[0].index, voxel(12, 0, 5));
   EXPECT_NEAR(s->object_map[0].p, 0.7, 1e-6);
-  // the room-type cone from (0, 0) along +x: 1.5 m ahead seen, kitchen 0.3 (V_eq), behind not
+  // the room-type cone from (0, 0) along +x: kitchen 0.3 (V_eq) on the cloud's ray, where
+  // the 3D map knows the column (0.525 m ahead); behind the robot nothing
   ASSERT_EQ(s->camera_seen.size(), s->navigation.data.size());
-  const std::size_t ahead = cellAt(s->navigation, 1.525, 0.025);
+  const std::size_t ahead = cellAt(s->navigation, 0.525, 0.025);
   EXPECT_EQ(s->camera_seen[ahead], 1);
   EXPECT_NEAR(s->room_types[ahead * hybrid_map::kNumRoomTypes + 38], 0.3, 1e-6);
   EXPECT_EQ(s->camera_seen[cellAt(s->navigation, -0.525, 0.025)], 0);
+  // 1.325 m ahead the cone updated the Room-Type-Map, but the ray ended at 1.05 m: the 3D
+  // map does not know that column, so the camera did not see it (C_seen of Eq. 5.10)
+  const mapping::RoomTypeMapper& types = m->currentMapper().maps(0).room_types;
+  EXPECT_GT(types.seenCount(static_cast<int>(std::floor(1.325 / 0.05)), 0), 0);
+  EXPECT_EQ(s->camera_seen[cellAt(s->navigation, 1.325, 0.025)], 0);
   ASSERT_EQ(s->doorways.size(), 1u);
   EXPECT_EQ(s->doorways[0].id, 0);
   expectPose(s->doorways[0].pose, {1.5, 0.0, 0.0}, 1e-12, "snapshot doorway");
