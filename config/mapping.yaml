@@ -34,6 +34,7 @@ mapping_node:
   cloud_max_range: 3.5              # 5.2: [m] rays cut at the camera range
   room_type_hfov: 1.0122909661567112  # 5.2: [rad] view cone of Eq. 5.9, the camera's 58 deg
   room_type_cap: 0.8                # 7.2.2: saturation of the most likely room type
+  room_type_min_room_share: 0.5     # beyond the thesis: an image with less of its depth samples on this side of the room's doorways shows another room; no room-type update (0: every image)
   doorway_orientation_weight: 0.5   # 5.5.4 (choice): [m/rad] angle difference in the association cost
   occ_thresh_2d: 0.25               # 5.5.1: SLAM grid hits/visits above it are obstacles (slam_gmapping)
   map_update_interval: 1.0          # 6.5.2 (choice): [s] between /map publications

@@ -173,12 +173,16 @@ bool HybridMapper::processCloud(const mapping::PreparedCloud& cloud, double stam
 }
 
 bool HybridMapper::processVision(const mapping::VisionInput& vision, double stamp,
-                                 const Pose2& odometry, std::size_t* cells) {
+                                 const Pose2& odometry, std::size_t* cells,
+                                 std::size_t* room_type_skips) {
   if (stale(stamp)) return false;
   const int room = currentRoom();
-  const std::size_t n = mutableMapper(room).processVision(vision, stamp, odometry);
+  mapping::RoomMapper& mapper = mutableMapper(room);
+  const std::size_t skipped = mapper.roomTypeViewsSkipped();
+  const std::size_t n = mapper.processVision(vision, stamp, odometry);
   if (n > 0) bump(room);
   if (cells) *cells = n;
+  if (room_type_skips) *room_type_skips = mapper.roomTypeViewsSkipped() - skipped;
   return true;
 }
 

@@ -15,6 +15,30 @@ double circularMean(const std::vector<double>& angles) {  // 6.5.2
   return angles.empty() ? 0.0 : std::atan2(s, c);
 }
 
+double shareInsideRoom(const std::vector<std::pair<double, double>>& samples, double camera_x,
+                       double camera_y, const std::vector<Doorway>& doorways,
+                       double half_width) {
+  if (samples.empty()) return 1.0;
+  std::vector<slam::Pose2> cameras;  // the camera in each doorway's frame
+  cameras.reserve(doorways.size());
+  for (const Doorway& d : doorways)
+    cameras.push_back(slam::relative(d.pose, slam::Pose2{camera_x, camera_y, 0.0}));
+  std::size_t beyond = 0;
+  for (const auto& s : samples) {
+    for (std::size_t k = 0; k < doorways.size(); ++k) {
+      const slam::Pose2 p = slam::relative(doorways[k].pose, slam::Pose2{s.first, s.second, 0.0});
+      if (!(p.x > 0.0)) continue;
+      const slam::Pose2& c = cameras[k];
+      const double y = c.x < 0.0 ? c.y + (p.y - c.y) * (-c.x) / (p.x - c.x) : c.y;
+      if (std::fabs(y) <= half_width) {
+        ++beyond;
+        break;
+      }
+    }
+  }
+  return 1.0 - static_cast<double>(beyond) / static_cast<double>(samples.size());
+}
+
 double DoorwayMapper::associationCost(const Doorway& d, const slam::Pose2& p) const {
   return std::hypot(p.x - d.pose.x, p.y - d.pose.y) +
          options_.orientation_weight * std::fabs(slam::wrapAngle(p.theta - d.pose.theta));

@@ -49,6 +49,8 @@ const std::map<std::string, Field>& fields() {
       {"room_type_view_range", AOS_FIELD(0.1, kInf, false, true, false, room_type.view_range)},
       {"room_type_hfov", AOS_FIELD(0.0, 3.14159265358979, true, false, false, room_type.hfov)},
       {"room_type_cap", AOS_FIELD(0.0, 1.0, true, false, false, room_type.cap)},
+      {"room_type_min_room_share",
+       AOS_FIELD(0.0, 1.0, false, false, false, room_type.min_room_share)},
       {"doorway_association_distance",
        AOS_FIELD(0.0, kInf, false, true, false, doorway.association_distance)},
       {"doorway_orientation_weight",

@@ -193,6 +193,8 @@ void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& 
   if (yaml.count("room_attributes"))
     for (const auto& kv : yaml.at("room_attributes"))
       setAttributeOption(&o->attributes, kv.first, kv.second);
+  // one opening for the room region and for "an image that shows another room"
+  o->mapping.room_type.doorway_half_width = o->probability.doorway_block_half_width;
 }
 
 void applyDetectionRangesYaml(const std::map<std::string, std::map<std::string, std::string>>& yaml,
@@ -523,10 +525,13 @@ bool MappingPipeline::handleVision(const active_object_search::VisionResult& v,
   }
   std::lock_guard<std::mutex> lock(mutex_);
   last_vision_stamp_ = stamp;
-  if (!mapper_->processVision(in, stamp, odom)) {
+  std::size_t room_type_skips = 0;
+  if (!mapper_->processVision(in, stamp, odom, nullptr, &room_type_skips)) {
     info("stale_after_switch");
     return false;
   }
+  // particles that left the room types alone: the image showed another room
+  if (room_type_skips > 0) info("room_type_through_doorway", room_type_skips);
   ++visions_;
   return true;
 }

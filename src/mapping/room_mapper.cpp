@@ -104,6 +104,19 @@ std::size_t RoomMapper::processVision(const VisionInput& v, double stamp,
     const Rigid3 map_from_camera = map_from_base * v.base_from_camera;
     const Point3 axis = map_from_camera.rotate({0.0, 0.0, 1.0});
     const slam::Pose2 camera{map_from_camera.t[0], map_from_camera.t[1], std::atan2(axis.y, axis.x)};
+    // an image that shows another room (most samples through a doorway) is not this
+    // room's type (beyond the thesis, docs/mapping.md)
+    const RoomTypeMapperOptions& rt = options_.room_type;
+    if (rt.min_room_share > 0.0) {
+      std::vector<std::pair<double, double>> xy;
+      xy.reserve(samples.positions.size());
+      for (const Point3& p : samples.positions) xy.emplace_back(p.x, p.y);
+      if (shareInsideRoom(xy, camera.x, camera.y, maps_[i].doorways.doorways(),
+                          rt.doorway_half_width) < rt.min_room_share) {
+        ++room_type_views_skipped_;
+        continue;
+      }
+    }
     cells += maps_[i].room_types.updateMaps(v.room_type_probabilities, camera);
   }
   return cells;

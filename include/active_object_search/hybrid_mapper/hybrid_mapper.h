@@ -166,8 +166,11 @@ class HybridMapper {
                     const slam::Pose2& odometry_at_stamp,
                     mapping::CloudUpdateStats* stats = nullptr);
   /// Throws std::invalid_argument (RoomMapper's) on wrong probability counts.
+  /// `room_type_skips`: the particles whose room-type update it skipped (the image showed
+  /// another room, RoomMapper::processVision).
   bool processVision(const mapping::VisionInput& vision, double stamp,
-                     const slam::Pose2& odometry_at_stamp, std::size_t* cells = nullptr);
+                     const slam::Pose2& odometry_at_stamp, std::size_t* cells = nullptr,
+                     std::size_t* room_type_skips = nullptr);
   /// Detections in the robot frame (facing the robot's +x, i.e. out of the room). After
   /// the room's doorway maps took them, each doorway of the best particle's map either
   /// lies within doorway.association_distance of a topology doorway of the current room

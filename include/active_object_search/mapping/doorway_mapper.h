@@ -27,6 +27,16 @@ struct Doorway {
   int detections = 0;
 };
 
+/// Share of an image's depth samples (map frame, x/y) on this room's side of its doorways
+/// (beyond the thesis, docs/mapping.md "Images that show another room"). A sample is
+/// beyond a doorway when it lies past the doorway's line (x > 0 in the doorway frame, which
+/// faces out of the room) and the line of sight from the camera reaches it through the
+/// opening: where it crosses the line, |y| <= half_width; a camera already past the line
+/// inside the opening sees every sample past the line through it. 1 without samples.
+double shareInsideRoom(const std::vector<std::pair<double, double>>& samples, double camera_x,
+                       double camera_y, const std::vector<Doorway>& doorways,
+                       double half_width);
+
 class DoorwayMapper {
  public:
   explicit DoorwayMapper(const DoorwayMapperOptions& options = {}, int this_room = 0)

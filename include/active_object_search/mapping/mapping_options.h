@@ -60,6 +60,10 @@ struct RoomTypeMapperOptions {
   double hfov = 1.0122909661567112;  ///< [rad] horizontal view cone (58 deg, 5.2)
   double cap = 0.8;           ///< saturation of the most likely type (7.2.2)
   double v_eq = 0.3;          ///< diagonal of P(R_c | R_I) (checked against the matrix)
+  /// beyond the thesis: an image updates the room types only when at least this share of
+  /// its depth samples lies on the room's side of its doorways (0: every image, the thesis)
+  double min_room_share = 0.5;
+  double doorway_half_width = 0.6;  ///< [m] the opening (mapping.doorway_block_half_width)
 };
 
 /// Doorways (5.5.4, 6.5.2).

@@ -66,6 +66,8 @@ class RoomMapper {
   CloudUpdateStats processCloud(const PreparedCloud& cloud, double stamp,
                                 const slam::Pose2& odometry_at_stamp);
   /// Object maps and room-type map of every particle. Returns the cells updated (summed).
+  /// A particle whose doorways show the image to be of another room (less than
+  /// room_type.min_room_share of the samples on this side) skips the room-type update.
   std::size_t processVision(const VisionInput& vision, double stamp,
                             const slam::Pose2& odometry_at_stamp);
   /// Doorway detections (robot frame at `stamp`) into every particle's doorway map.
@@ -80,6 +82,8 @@ class RoomMapper {
   const ParticleMaps& maps(std::size_t i) const { return maps_.at(i); }
   const slam::RbpfSlam& slam() const { return slam_; }
   const MappingOptions& options() const { return options_; }
+  /// Particle room-type updates skipped because the image showed another room.
+  std::size_t roomTypeViewsSkipped() const { return room_type_views_skipped_; }
   int roomId() const { return room_id_; }
 
   /// The SLAM grid of particle i, ternary.
@@ -92,6 +96,7 @@ class RoomMapper {
   slam::RbpfSlam slam_;
   int room_id_;
   std::vector<ParticleMaps> maps_;
+  std::size_t room_type_views_skipped_ = 0;
   std::map<double, slam::Pose2> odometry_at_processed_;  // stamp -> odometry of processed scans
 
  public:

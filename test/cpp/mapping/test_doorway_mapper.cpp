@@ -69,6 +69,31 @@ TEST(DoorwayMapper, OrientationPicksTheDoorway) {
   EXPECT_NEAR(n.associationCost(n.doorways()[0], {0.0, 0.7, M_PI}), 0.7 + 0.5 * M_PI, 1e-12);
 }
 
+TEST(DoorwayMapper, ShareOfAViewInsideTheRoom) {
+  // a doorway at (2, 0) facing +x (out of the room), opening +-0.6 m; camera at the origin
+  Doorway d;
+  d.pose = {2.0, 0.0, 0.0};
+  const std::vector<Doorway> doors{d};
+  // (3, 0): through the opening at y = 0; (3, 0.8): crosses x = 2 at y = 0.8 * 2/3 = 0.533;
+  // (3, 1.0): at y = 0.667, beside the opening (behind the wall); (1, 0.5): before the line
+  const std::vector<std::pair<double, double>> samples{{3.0, 0.0}, {3.0, 0.8}, {3.0, 1.0}, {1.0, 0.5}};
+  EXPECT_DOUBLE_EQ(shareInsideRoom(samples, 0.0, 0.0, doors, 0.6), 0.5);
+  // a wider opening (0.7 m) lets (3, 1.0) through as well
+  EXPECT_DOUBLE_EQ(shareInsideRoom(samples, 0.0, 0.0, doors, 0.7), 0.25);
+  // the camera past the line inside the opening sees every sample past it through it;
+  // past the line beside the opening (the room goes on there) it sees none through it
+  EXPECT_DOUBLE_EQ(shareInsideRoom(samples, 2.1, 0.1, doors, 0.6), 0.25);
+  EXPECT_DOUBLE_EQ(shareInsideRoom(samples, 2.1, 0.9, doors, 0.6), 1.0);
+  // a doorway facing +y at (0, 2): the sample (0.3, 3) from the origin crosses y = 2 at
+  // x = 0.2, inside its opening
+  Doorway up;
+  up.pose = {0.0, 2.0, M_PI / 2};
+  EXPECT_DOUBLE_EQ(shareInsideRoom({{0.3, 3.0}, {0.0, 1.0}}, 0.0, 0.0, {up}, 0.6), 0.5);
+  // no samples, no doorways: all of it is the room
+  EXPECT_DOUBLE_EQ(shareInsideRoom({}, 0.0, 0.0, doors, 0.6), 1.0);
+  EXPECT_DOUBLE_EQ(shareInsideRoom(samples, 0.0, 0.0, {}, 0.6), 1.0);
+}
+
 }  // namespace
 }  // namespace mapping
 }  // namespace aos

@@ -36,6 +36,10 @@ TEST(MappingParameters, ShippedYamlLoads) {
   EXPECT_DOUBLE_EQ(o.slam.matcher.max_range, 4.0);
   EXPECT_TRUE(o.max_range_set);
   EXPECT_DOUBLE_EQ(o.probability.room_occupied_margin, 0.7);
+  EXPECT_DOUBLE_EQ(o.mapping.room_type.min_room_share, 0.5);
+  // the opening of "an image through a doorway" is the room region's virtual wall
+  applyYaml({{"mapping", {{"doorway_block_half_width", "0.45"}}}}, &o);
+  EXPECT_DOUBLE_EQ(o.mapping.room_type.doorway_half_width, 0.45);
 }
 
 TEST(MappingParameters, ShippedDetectionRangesLoad) {

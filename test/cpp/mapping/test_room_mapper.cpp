@@ -135,6 +135,44 @@ TEST(RoomMapper, VisionUpdatesObjectAndRoomTypeMaps) {
   EXPECT_NEAR(m.maps(1).room_types.distribution(ix, iy)[38], 0.3, 1e-6);
 }
 
+TEST(RoomMapper, AnImageThroughADoorwayLeavesTheRoomTypesAlone) {
+  MappingOptions o;
+  o.particles = 2;
+  RoomMapper m(o, slamOpts(), model(), {1.0, 0.0, 0.0});
+  ASSERT_TRUE(m.addScan(slam::testing::castScan(kRoom, {}), {}, 0.0));
+  // a doorway 1.5 m ahead of the robot at (1, 0): (2.5, 0) in the map, facing +x
+  m.processDoorways({{1.5, 0.0, 0.0}}, 0.0, {});
+  ASSERT_EQ(m.maps(0).doorways.doorways().size(), 1u);
+  VisionInput v;
+  v.base_from_camera.r = {0, 0, 1, -1, 0, 0, 0, -1, 0};
+  v.base_from_camera.t = {0.0, 0.0, 1.0};
+  v.probabilities.assign(2 * kObjectClasses, 0.0f);
+  v.room_type_probabilities.assign(kRoomTypes, 0.0);
+  v.room_type_probabilities[38] = 1.0;  // kitchen
+  const double res = o.room_type.resolution;
+  const int ix = static_cast<int>(std::floor(2.0 / res)), iy = static_cast<int>(std::floor(0.01 / res));
+  // both samples past the doorway, (3.5, 0) and (3.5, 0.2) in the map: another room's image
+  v.positions = {{2.5, 0.0, 0.5}, {2.5, 0.2, 0.5}};
+  m.processVision(v, 0.0, {});
+  EXPECT_EQ(m.maps(0).room_types.seenCount(ix, iy), 0);
+  EXPECT_EQ(m.roomTypeViewsSkipped(), 2u);  // one per particle
+  // one of two samples on this side, (2.0, 0): share 0.5, the image counts
+  v.positions = {{1.0, 0.0, 0.5}, {2.5, 0.0, 0.5}};
+  m.processVision(v, 0.0, {});
+  EXPECT_EQ(m.maps(0).room_types.seenCount(ix, iy), 1);
+  EXPECT_NEAR(m.maps(1).room_types.distribution(ix, iy)[38], 0.3, 1e-6);
+  EXPECT_EQ(m.roomTypeViewsSkipped(), 2u);
+  // min_room_share 0 is the thesis: every image updates
+  o.room_type.min_room_share = 0.0;
+  RoomMapper t(o, slamOpts(), model(), {1.0, 0.0, 0.0});
+  ASSERT_TRUE(t.addScan(slam::testing::castScan(kRoom, {}), {}, 0.0));
+  t.processDoorways({{1.5, 0.0, 0.0}}, 0.0, {});
+  v.positions = {{2.5, 0.0, 0.5}, {2.5, 0.2, 0.5}};
+  t.processVision(v, 0.0, {});
+  EXPECT_EQ(t.maps(0).room_types.seenCount(ix, iy), 1);
+  EXPECT_EQ(t.roomTypeViewsSkipped(), 0u);
+}
+
 TEST(RoomMapper, VisionMissesWeightedByTheCameraDistance) {
   MappingOptions o;
   o.particles = 1;
