@@ -279,6 +279,31 @@ TEST(HybridMapper, ALoopRemovesThePlaceholderRoomAndShiftsTheMappers) {
   EXPECT_EQ(m->topologicalMapAnswer(3).rooms.size(), 2u);
 }
 
+TEST(HybridMapper, BeforeTheFirstCloudTheViewConeIsWhatTheCameraSaw) {
+  auto m = makeMapper();
+  ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+  mapping::VisionInput v;  // optical z along the robot's x, 1 m up
+  v.base_from_camera.r = {0, 0, 1, -1, 0, 0, 0, -1, 0};
+  v.base_from_camera.t = {0.0, 0.0, 1.0};
+  v.positions = {{1.25, 0.05, 0.55}};
+  v.probabilities.assign(mapping::kObjectClasses, 0.0f);
+  v.room_type_probabilities.assign(mapping::kRoomTypes, 0.0);
+  v.room_type_probabilities[38] = 1.0;
+  ASSERT_TRUE(m->processVision(v, 0.1, {0.0, 0.0, 0.0}));
+  ASSERT_EQ(m->currentMapper().maps(0).octo.leafCount(), 0u);  // no 3D map yet
+  const auto s = m->snapshot(0, 3);
+  const slam::TernaryMap& g = s->navigation;
+  auto cellAt = [&](double x, double y) {
+    return static_cast<std::size_t>(std::floor((y - g.origin_y) / g.resolution)) * g.width +
+           static_cast<std::size_t>(std::floor((x - g.origin_x) / g.resolution));
+  };
+  // the cone from (0, 0) along +x, 3.5 m: 1.325 m ahead counts (it does not once a cloud
+  // ended its ray at 1.05 m, the test below), behind the robot not
+  EXPECT_EQ(s->camera_seen[cellAt(1.325, 0.025)], 1);
+  EXPECT_NEAR(s->room_types[cellAt(1.325, 0.025) * hybrid_map::kNumRoomTypes + 38], 0.3, 1e-6);
+  EXPECT_EQ(s->camera_seen[cellAt(-0.525, 0.025)], 0);
+}
+
 TEST(HybridMapper, SnapshotHoldsTheCellsAKnownCloudOccupied) {
   auto m = makeMapper();
   ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
