@@ -52,7 +52,8 @@ include(cmake/hybrid_mapper.cmake OPTIONAL)
 # lacks the pip packages), and rosrun/roslaunch would prefer them. Without a relay they
 # find scripts/<node> in the package, whose `#!/usr/bin/env python3` resolves to the venv
 # that scripts/ros_env puts first on PATH.
-file(GLOB AOS_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
+# files only: a scripts/__pycache__ (a tool that imports a script) is no program
+file(GLOB AOS_SCRIPTS LIST_DIRECTORIES false CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
 install(PROGRAMS ${AOS_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY launch config data msg srv action
