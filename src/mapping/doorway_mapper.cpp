@@ -18,7 +18,7 @@ double circularMean(const std::vector<double>& angles) {  // 6.5.2
 double shareInsideRoom(const std::vector<std::pair<double, double>>& samples, double camera_x,
                        double camera_y, const std::vector<Doorway>& doorways,
                        double half_width) {
-  if (samples.empty()) return 1.0;
+  if (samples.empty() || doorways.empty()) return 1.0;
   std::vector<slam::Pose2> cameras;  // the camera in each doorway's frame
   cameras.reserve(doorways.size());
   for (const Doorway& d : doorways)

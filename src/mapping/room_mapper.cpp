@@ -107,7 +107,7 @@ std::size_t RoomMapper::processVision(const VisionInput& v, double stamp,
     // an image that shows another room (most samples through a doorway) is not this
     // room's type (beyond the thesis, docs/mapping.md)
     const RoomTypeMapperOptions& rt = options_.room_type;
-    if (rt.min_room_share > 0.0) {
+    if (rt.min_room_share > 0.0 && !maps_[i].doorways.doorways().empty()) {
       std::vector<std::pair<double, double>> xy;
       xy.reserve(samples.positions.size());
       for (const Point3& p : samples.positions) xy.emplace_back(p.x, p.y);
