@@ -52,6 +52,10 @@ room_attributes:
   n_room: 2000                      # 5.5.7 (choice): cells of an unexplored room, Eq. 5.18
                                     # (2D columns of resolution_3d, the unit of n_v)
   n_min: 200                        # 5.5.7 (choice): minimum unexplored cells, Eq. 5.18
+  candidate_share: 0.3              # beyond the thesis: share of a room's columns that can hold an
+                                    # object; each column of Eq. 5.18 / 5.20 weighs this in Eq. 5.21
+                                    # (unvisited and undiscovered rooms; 1: the thesis)
+  candidate_share_measured: true    # a room with n_min explored columns or more uses its own share
   n_adj_corridor: 6.0               # 5.5.7: adjacent rooms of a corridor, Eq. 5.20
   n_adj_other: 1.2                  # 5.5.7: adjacent rooms of any other type, Eq. 5.20
   t_c: 0.5                          # 5.5.7 (choice): [s] search time per occupied cell, Eq. 5.22

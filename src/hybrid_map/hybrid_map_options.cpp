@@ -58,6 +58,8 @@ void RoomAttributeOptions::validate() const {
   const char* c = "RoomAttributeOptions";
   require(n_room >= 0, c, "n_room", n_room, ">= 0 [cells]");
   require(n_min >= 0, c, "n_min", n_min, ">= 0 [cells]");
+  require(candidate_share > 0.0 && candidate_share <= 1.0, c, "candidate_share",
+          candidate_share, "in (0, 1]");
   require(n_adj_corridor >= 0.0, c, "n_adj_corridor", n_adj_corridor, ">= 0");
   require(n_adj_other >= 0.0, c, "n_adj_other", n_adj_other, ">= 0");
   require(t_c >= 0.0, c, "t_c", t_c, ">= 0 [s/cell]");

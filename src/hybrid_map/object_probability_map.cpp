@@ -253,6 +253,7 @@ ObjectProbabilityBase computeObjectProbabilityBase(const RoomSnapshot& room,
         out.candidates.push_back(static_cast<std::uint32_t>(i));
         out.candidate_occupancy.push_back(p_occ[i]);
       }
+    if (out.candidates.size() > out.candidate_start.back()) ++out.num_candidate_columns;
     out.candidate_start.push_back(static_cast<std::uint32_t>(out.candidates.size()));
   }
   return out;
@@ -275,6 +276,7 @@ ObjectProbabilityMap objectProbabilityMapFromBase(const ObjectProbabilityBase& b
   out.explored_columns = base.explored_columns;
   out.num_explored_columns = base.num_explored_columns;
   out.num_occupied_columns = base.num_occupied_columns;
+  out.num_candidate_columns = base.num_candidate_columns;
   out.average_room_type = base.average_room_type;
   out.camera_cells = base.camera_cells;
   if (nv == 0) return out;

@@ -54,6 +54,16 @@ double undiscoveredCellProbability(const RoomObjectMatrix& kb_star, int object) 
   return unexploredCellProbability(uniform, kb_star, object);
 }
 
+// Beyond the thesis: Eq. 5.18 and 5.20 count every column of a room, floor included, while
+// the explored part's free floor holds probability 0 (5.5.5), so an unexplored column
+// weighs as this share of one.
+double candidateShare(double num_explored, double num_candidate, const RoomAttributeOptions& o) {
+  if (o.candidate_share_measured && num_explored > 0.0 &&
+      num_explored >= static_cast<double>(o.n_min))
+    return std::clamp(num_candidate / num_explored, 0.0, 1.0);
+  return o.candidate_share;
+}
+
 // Eq. 5.22.
 double fullSearchTime(bool explored, double num_occupied_2d, const RoomAttributeOptions& o) {
   if (explored) return num_occupied_2d * o.t_c;
@@ -179,11 +189,15 @@ RoomAttributes computeRoomAttributes(const ObjectProbabilityMap& opm, const Room
   a.num_explored = static_cast<double>(opm.num_explored_columns);
   a.num_unexplored = numUnexploredCells(explored, a.num_explored, options);
   a.num_undiscovered = numUndiscoveredCells(explored, p_avg, num_adjacent_rooms, options);
-  if (a.num_unexplored > 0.0)
-    cells.push_back({unexploredCellProbability(p_avg, kb_star, object), a.num_unexplored});
+  a.candidate_share = candidateShare(a.num_explored,
+                                     static_cast<double>(opm.num_candidate_columns), options);
+  if (a.num_unexplored > 0.0 && a.candidate_share > 0.0)
+    cells.push_back({unexploredCellProbability(p_avg, kb_star, object),
+                     a.num_unexplored * a.candidate_share});
   if (a.num_undiscovered > 0.0)
-    cells.push_back({undiscoveredCellProbability(kb_star, object), a.num_undiscovered});
-  a.object_probability = totalObjectProbability(cells);
+    cells.push_back({undiscoveredCellProbability(kb_star, object),
+                     a.num_undiscovered * options.candidate_share});
+  a.object_probability = totalObjectProbability(cells);  // Eq. 5.21
   a.num_occupied_2d = static_cast<double>(opm.num_occupied_columns);
   a.search_time = fullSearchTime(explored, a.num_occupied_2d, options);
   a.expected_search_time = expectedSearchTime(std::move(cells), a.search_time, options.time_step).expected;
@@ -222,10 +236,13 @@ RoomAttributes unvisitedRoomAttributes(int room_id, int num_adjacent_rooms,
   std::vector<WeightedProbability> cells;
   a.num_unexplored = numUnexploredCells(false, 0.0, options);
   a.num_undiscovered = numUndiscoveredCells(false, p_avg, num_adjacent_rooms, options);
-  cells.push_back({unexploredCellProbability(p_avg, kb_star, object), a.num_unexplored});
+  a.candidate_share = options.candidate_share;
+  cells.push_back({unexploredCellProbability(p_avg, kb_star, object),
+                   a.num_unexplored * a.candidate_share});
   if (a.num_undiscovered > 0.0)
-    cells.push_back({undiscoveredCellProbability(kb_star, object), a.num_undiscovered});
-  a.object_probability = totalObjectProbability(cells);
+    cells.push_back({undiscoveredCellProbability(kb_star, object),
+                     a.num_undiscovered * options.candidate_share});
+  a.object_probability = totalObjectProbability(cells);  // Eq. 5.21
   a.search_time = fullSearchTime(false, 0.0, options);
   a.expected_search_time = expectedSearchTime(cells, a.search_time, options.time_step).expected;
   a.doorways = doorways;

@@ -323,6 +323,8 @@ int writeRoomFigureData(MappingPipeline& pipeline, const std::string& dir,
           opms.push_back(hm::computeObjectProbabilityMap(*mapper.snapshot(room.id, o), region,
                                                          mapper.kbStar(), o, po));
         y += "camera_cells: " + std::to_string(opms.front().camera_cells) + "\n";
+        y += "explored_columns: " + std::to_string(opms.front().num_explored_columns) +
+             "\ncandidate_columns: " + std::to_string(opms.front().num_candidate_columns) + "\n";
         y += "average_room_type: [";
         for (int r = 0; r < hm::kNumRoomTypes; ++r) {
           std::snprintf(buf, sizeof buf, "%s%.9g", r ? ", " : "",

@@ -119,6 +119,12 @@ void setMapSwitchOption(hybrid_map::MapSwitchOptions* o, const std::string& name
 
 void setAttributeOption(hybrid_map::RoomAttributeOptions* o, const std::string& name,
                         const std::string& value) {
+  if (name == "candidate_share_measured") {
+    if (value == "true" || value == "1") o->candidate_share_measured = true;
+    else if (value == "false" || value == "0") o->candidate_share_measured = false;
+    else throw std::invalid_argument("parameter " + name + ": '" + value + "' is not true or false");
+    return;
+  }
   const double v = toDouble(name, value);
   auto integer = [&]() {
     if (v != std::floor(v) || std::fabs(v) > 1e9)
@@ -127,6 +133,7 @@ void setAttributeOption(hybrid_map::RoomAttributeOptions* o, const std::string& 
   };
   if (name == "n_room") o->n_room = integer();
   else if (name == "n_min") o->n_min = integer();
+  else if (name == "candidate_share") o->candidate_share = v;
   else if (name == "corridor_room_type") o->corridor_room_type = integer();
   else if (name == "n_adj_corridor") o->n_adj_corridor = v;
   else if (name == "n_adj_other") o->n_adj_other = v;

@@ -47,6 +47,15 @@ struct ObjectProbabilityOptions {
 struct RoomAttributeOptions {
   int n_room = 2000;             ///< 5.5.7 (choice): [2D columns] unexplored room, Eq. 5.18
   int n_min = 200;               ///< 5.5.7 (choice): minimum unexplored columns, Eq. 5.18
+  /// (beyond the thesis) Share of a room's columns that can hold an object (not free
+  /// floor): the unit in which Eq. 5.18's and 5.20's columns weigh in Eq. 5.21, as the
+  /// explored part's free floor weighs 0 there. Used for unvisited rooms, undiscovered
+  /// rooms and rooms with fewer than n_min explored columns; 1 is the thesis.
+  double candidate_share = 0.3;
+  /// (beyond the thesis) true: a room with n_min or more explored columns uses its own
+  /// share (candidate columns / explored columns) for its unexplored part; false: always
+  /// candidate_share.
+  bool candidate_share_measured = true;
   double n_adj_corridor = 6.0;   ///< 5.5.7: adjacent rooms of a corridor, Eq. 5.20
   double n_adj_other = 1.2;      ///< 5.5.7: adjacent rooms of any other type, Eq. 5.20
   double t_c = 0.5;              ///< 5.5.7 (choice): [s] per occupied 2D cell, Eq. 5.22

@@ -56,6 +56,9 @@ struct ObjectProbabilityMap {
   std::size_t num_explored_columns = 0;
   /// |C_occ2d| of Eq. 5.22: explored columns over an occupied navigation cell.
   std::size_t num_occupied_columns = 0;
+  /// Explored columns with at least one candidate voxel (those that can hold an object;
+  /// free floor has none): the room's candidate share of room_attributes.h.
+  std::size_t num_candidate_columns = 0;
   RoomTypeDistribution average_room_type{};  ///< Eq. 5.10 over the room's camera cells
   std::size_t camera_cells = 0;              ///< cells that average used (0: uniform)
 };
@@ -71,6 +74,7 @@ struct ObjectProbabilityBase {
   std::vector<std::uint8_t> explored_columns;  ///< as ObjectProbabilityMap's
   std::size_t num_explored_columns = 0;
   std::size_t num_occupied_columns = 0;
+  std::size_t num_candidate_columns = 0;       ///< as ObjectProbabilityMap's
   RoomTypeDistribution average_room_type{};
   std::size_t camera_cells = 0;
   std::vector<std::uint16_t> update_counts;    ///< as ObjectProbabilityMap's

@@ -42,6 +42,12 @@ double numUndiscoveredCells(bool explored, const RoomTypeDistribution& p_avg,
 /// P(Obj_undis) of 5.5.7: Eq. 5.19 with a uniform room-type distribution.
 double undiscoveredCellProbability(const RoomObjectMatrix& kb_star, int object);
 
+/// (beyond the thesis) The share of a room's columns that can hold an object, the weight of
+/// each column of Eq. 5.18 and 5.20 in Eq. 5.21 (docs/hybrid_map.md, "Unexplored columns"):
+/// num_candidate / num_explored when candidate_share_measured and num_explored >= n_min
+/// (and > 0), else candidate_share.
+double candidateShare(double num_explored, double num_candidate, const RoomAttributeOptions& o);
+
 /// Eq. 5.22: |C_occ2d| T_c if explored, else max(T_room, |C_occ2d| T_c + T_min).
 double fullSearchTime(bool explored, double num_occupied_2d, const RoomAttributeOptions& o);
 
@@ -79,6 +85,9 @@ struct RoomAttributes {
   int dominant_room_type = -1;
   // What the numbers came from (diagnostics, tests).
   double num_explored = 0.0, num_unexplored = 0.0, num_undiscovered = 0.0;
+  /// candidateShare of the unexplored part (num_unexplored weighs num_unexplored x this in
+  /// Eq. 5.21); the undiscovered part weighs num_undiscovered x candidate_share.
+  double candidate_share = 1.0;
   double num_occupied_2d = 0.0;
   int unreachable_paths = 0;  ///< paths not found on the grid (straight line used instead)
 };

@@ -106,6 +106,14 @@ class RoomAttributeOptions:
     """High-level room information, thesis 5.5.7 (Eq. 5.17-5.28)."""
     n_room: int = param(2000, "cells", lo=0, section="5.5.7 (choice)", doc="Eq. 5.18")
     n_min: int = param(200, "cells", lo=0, section="5.5.7 (choice)", doc="Eq. 5.18")
+    candidate_share: float = param(
+        0.3, "", lo=0.0, hi=1.0, lo_open=True, section="beyond the thesis (choice)",
+        doc="share of a room's columns that can hold an object: the weight of each column of "
+            "Eq. 5.18 / 5.20 in Eq. 5.21 (unvisited and undiscovered rooms; 1: the thesis)")
+    candidate_share_measured: bool = param(
+        True, section="beyond the thesis (choice)",
+        doc="a room with n_min explored columns or more weighs its unexplored columns with "
+            "its own candidate share")
     n_adj_corridor: float = param(6.0, "rooms", lo=0.0, section="5.5.7", doc="Eq. 5.20")
     n_adj_other: float = param(1.2, "rooms", lo=0.0, section="5.5.7", doc="Eq. 5.20")
     t_c: float = param(0.5, "s/cell", lo=0.0, section="5.5.7 (choice)", doc="Eq. 5.22")

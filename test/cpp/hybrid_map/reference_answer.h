@@ -1,7 +1,8 @@
 // The TopologicalMap answer as it was computed before the per-room caches (commit b9369b7:
 // computeObjectProbabilityMap in one piece, computeRoomAttributes with full Dijkstra runs,
 // answerTopologicalMap without a cache), kept verbatim as the reference the fast path is
-// compared with, value for value (test_answer_fast_path.cpp). Header-only, tests only.
+// compared with, value for value (test_answer_fast_path.cpp); since then only the candidate
+// share of the room attributes (a count, and its use in Eq. 5.21) was added. Header-only, tests only.
 #pragma once
 
 #include <algorithm>
@@ -218,6 +219,7 @@ inline ObjectProbabilityMap computeObjectProbabilityMap(const RoomSnapshot& room
     }
   for (std::size_t col = 0; col < ncol; ++col)
     if (candidates[col] > 0) out.data_2d[col] = static_cast<float>(-std::expm1(log_none[col]));
+  for (std::size_t col = 0; col < ncol; ++col) out.num_candidate_columns += candidates[col] > 0;
   return out;
 }
 
@@ -244,10 +246,14 @@ inline RoomAttributes computeRoomAttributes(const RoomSnapshot& room, const Room
   a.num_explored = static_cast<double>(opm.num_explored_columns);
   a.num_unexplored = numUnexploredCells(explored, a.num_explored, options);
   a.num_undiscovered = numUndiscoveredCells(explored, p_avg, num_adjacent_rooms, options);
-  if (a.num_unexplored > 0.0)
-    cells.push_back({unexploredCellProbability(p_avg, kb_star, object), a.num_unexplored});
+  a.candidate_share = candidateShare(a.num_explored,
+                                     static_cast<double>(opm.num_candidate_columns), options);
+  if (a.num_unexplored > 0.0 && a.candidate_share > 0.0)
+    cells.push_back({unexploredCellProbability(p_avg, kb_star, object),
+                     a.num_unexplored * a.candidate_share});
   if (a.num_undiscovered > 0.0)
-    cells.push_back({undiscoveredCellProbability(kb_star, object), a.num_undiscovered});
+    cells.push_back({undiscoveredCellProbability(kb_star, object),
+                     a.num_undiscovered * options.candidate_share});
   a.object_probability = totalObjectProbability(cells);
   a.num_occupied_2d = static_cast<double>(opm.num_occupied_columns);
   a.search_time = fullSearchTime(explored, a.num_occupied_2d, options);

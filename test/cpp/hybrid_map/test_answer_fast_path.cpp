@@ -42,6 +42,7 @@ void expectSameAnswer(const hm::TopologicalMapAnswer& a, const hm::TopologicalMa
     EXPECT_EQ(x.num_explored, y.num_explored);
     EXPECT_EQ(x.num_unexplored, y.num_unexplored);
     EXPECT_EQ(x.num_undiscovered, y.num_undiscovered);
+    EXPECT_EQ(x.candidate_share, y.candidate_share);
     EXPECT_EQ(x.num_occupied_2d, y.num_occupied_2d);
     EXPECT_EQ(x.unreachable_paths, y.unreachable_paths);
   }

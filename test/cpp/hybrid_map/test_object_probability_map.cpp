@@ -124,6 +124,7 @@ TEST(ObjectProbabilityMap, ThreeColumnRoomByHand) {
   const hm::ObjectProbabilityMap m = hm::computeObjectProbabilityMap(s, region, twoTypeKbStar(), 0, o);
   ASSERT_EQ(m.data.size(), 9u);
   EXPECT_EQ(m.num_explored_columns, 2u);
+  EXPECT_EQ(m.num_candidate_columns, 1u);  // column 1; column 0 is free floor
   EXPECT_EQ(m.camera_cells, 1u);
   EXPECT_NEAR(m.average_room_type[0], 0.5, 1e-12);
   // Eq. 5.13 for both columns (column 1 by Eq. 5.11 = P_avg, the only camera cell being

@@ -50,6 +50,63 @@ TEST(RoomAttributes, Eq517And521OnAThreeCellRoom) {
   EXPECT_DOUBLE_EQ(hm::numUnexploredCells(false, 50, o), 2.0);
 }
 
+TEST(RoomAttributes, CandidateShare) {
+  hm::RoomAttributeOptions o;  // candidate_share 0.3, measured, n_min 200
+  EXPECT_DOUBLE_EQ(hm::candidateShare(1000, 220, o), 0.22);   // the room's own share
+  EXPECT_DOUBLE_EQ(hm::candidateShare(200, 80, o), 0.4);      // n_min explored: measured
+  EXPECT_DOUBLE_EQ(hm::candidateShare(199, 80, o), 0.3);      // fewer: the default
+  EXPECT_DOUBLE_EQ(hm::candidateShare(1000, 0, o), 0.0);      // all floor
+  o.n_min = 0;
+  EXPECT_DOUBLE_EQ(hm::candidateShare(0, 0, o), 0.3);         // nothing explored
+  o.candidate_share_measured = false;
+  EXPECT_DOUBLE_EQ(hm::candidateShare(1000, 220, o), 0.3);
+  o.candidate_share = 0.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.candidate_share = 1.5;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+// A visited room that is not explored, from a hand-made map: 10 explored columns, 4 of them
+// can hold the object (0.02 each), the rest free floor (0).
+TEST(RoomAttributes, UnexploredColumnsWeighAsTheRoomsCandidateShare) {
+  hm::ObjectProbabilityMap opm;
+  opm.explored_columns.assign(12, 0);
+  opm.data_2d.assign(12, 0.0f);
+  for (int c = 0; c < 10; ++c) opm.explored_columns[static_cast<std::size_t>(c)] = 1;
+  for (int c = 0; c < 4; ++c) opm.data_2d[static_cast<std::size_t>(c)] = 0.02f;
+  opm.num_explored_columns = 10;
+  opm.num_candidate_columns = 4;
+  opm.num_occupied_columns = 4;
+  opm.average_room_type[0] = 1.0;
+  opm.camera_cells = 10;
+  const hm::RoomObjectMatrix k = kbStarFor(3);  // KB*_{0,3} = 0.01
+  hm::RoomAttributeOptions o;
+  o.n_room = 30;
+  o.n_min = 5;
+  const hm::RoomMovement none;
+  const hm::RoomAttributes a = hm::computeRoomAttributes(opm, none, 1, false, 1, k, 3, o);
+  // Eq. 5.18: max(30 - 10, 5) = 20 unexplored columns; share 4 / 10 = 0.4: 8 cells of
+  // KB* 0.01 (Eq. 5.19). Eq. 5.20: (1.2 - 1) * 30 = 6 undiscovered columns at the default
+  // share 0.3: 1.8 cells of 0.05 / 60.
+  const double p02 = static_cast<double>(0.02f);
+  EXPECT_DOUBLE_EQ(a.num_unexplored, 20.0);
+  EXPECT_NEAR(a.num_undiscovered, 6.0, 1e-12);
+  EXPECT_DOUBLE_EQ(a.candidate_share, 0.4);
+  EXPECT_NEAR(a.object_probability,
+              1.0 - std::pow(1.0 - p02, 4) * std::pow(0.99, 8) * std::pow(1.0 - 0.05 / 60, 1.8),
+              1e-12);
+  // The thesis (every column a cell): 20 and 6 cells.
+  o.candidate_share = 1.0;
+  o.candidate_share_measured = false;
+  const hm::RoomAttributes t = hm::computeRoomAttributes(opm, none, 1, false, 1, k, 3, o);
+  EXPECT_NEAR(t.object_probability,
+              1.0 - std::pow(1.0 - p02, 4) * std::pow(0.99, 20) * std::pow(1.0 - 0.05 / 60, 6),
+              1e-12);
+  // Explored, the share does not matter: the explored columns alone.
+  const hm::RoomAttributes e = hm::computeRoomAttributes(opm, none, 1, true, 1, k, 3, o);
+  EXPECT_NEAR(e.object_probability, 1.0 - std::pow(1.0 - p02, 4), 1e-12);
+}
+
 TEST(RoomAttributes, Eq520CorridorsHaveMoreNeighbours) {
   hm::RoomAttributeOptions o;  // n_room 2000, N_adj 6 / 1.2
   hm::RoomTypeDistribution avg{};
@@ -202,10 +259,15 @@ TEST(RoomAttributes, UnvisitedRoomsAreOptimistic) {
   const hm::RoomAttributes a = hm::unvisitedRoomAttributes(3, 1, {6}, k, 2, o);
   EXPECT_FALSE(a.visited);
   EXPECT_FALSE(a.explored);
-  // A corridor: N_unex = 2000, N_undis = (6 - 1) * 2000 = 10000.
+  // A corridor: N_unex = 2000, N_undis = (6 - 1) * 2000 = 10000 columns, each weighing the
+  // candidate share 0.3: 600 and 3000 cells.
   EXPECT_DOUBLE_EQ(a.num_unexplored, 2000.0);
   EXPECT_DOUBLE_EQ(a.num_undiscovered, 10000.0);
+  EXPECT_DOUBLE_EQ(a.candidate_share, 0.3);
   EXPECT_NEAR(a.object_probability,
+              1.0 - std::pow(0.96, 600) * std::pow(1.0 - 0.05 / 60, 3000), 1e-12);
+  o.candidate_share = 1.0;  // the thesis
+  EXPECT_NEAR(hm::unvisitedRoomAttributes(3, 1, {6}, k, 2, o).object_probability,
               1.0 - std::pow(0.96, 2000) * std::pow(1.0 - 0.05 / 60, 10000), 1e-12);
   EXPECT_DOUBLE_EQ(a.search_time, 120.0);
   EXPECT_LE(a.expected_search_time, a.search_time);
