@@ -196,19 +196,33 @@ bool HybridMapper::processDoorways(const std::vector<Pose2>& detections, double 
   // facing the robot's +x, so a known doorway seen from the far side (just after passing
   // it, or looking back) faces into the room: turn such a detection round before the
   // doorway maps average it with the others.
+  // A doorway the topology does not know yet faces away from the robot, which stands in
+  // this room: the +x rule alone turns a doorway seen beside the robot (its normal almost
+  // across the robot's heading) toward the robot half the time, and the robot then stands
+  // "through" it at once (doorwayPassed) and switches into the room behind while still in
+  // this one (home, setting 4: a doorway at (0.38, -0.71) facing 84 deg, the robot 0.67 m
+  // beyond it).
   std::vector<Pose2> turned = detections;
   Pose2 robot;
-  if (mapper.particlePoseAt(mapper.bestParticleIndex(), stamp, odometry, &robot)) {
-    const double radius = options_.mapping.doorway.association_distance;
-    for (Pose2& d : turned) {
+  const bool have_robot = mapper.particlePoseAt(mapper.bestParticleIndex(), stamp, odometry, &robot);
+  const double radius = options_.mapping.doorway.association_distance;
+  for (Pose2& d : turned) {
+    bool known = false;
+    if (have_robot) {
       const Pose2 in_map = slam::compose(robot, d);
       for (int t : topology_.room(room).doorways) {
         const Pose2 p = topology_.poseIn(t, room);
         if (std::hypot(p.x - in_map.x, p.y - in_map.y) > radius) continue;
         if (std::fabs(slam::wrapAngle(p.theta - in_map.theta)) > M_PI / 2)
           d.theta = slam::wrapAngle(d.theta + M_PI);
+        known = true;
         break;
       }
+    }
+    // the robot (the origin of the detection's frame) on the doorway's +x side: turn it
+    if (!known && d.x * std::cos(d.theta) + d.y * std::sin(d.theta) < 0.0) {
+      d.theta = slam::wrapAngle(d.theta + M_PI);
+      ++doorways_turned_away_;
     }
   }
   mapper.processDoorways(turned, stamp, odometry);

@@ -572,10 +572,13 @@ bool MappingPipeline::handleDoorways(const geometry_msgs::PoseArray& msg, const 
     ROS_WARN_THROTTLE(5.0, "mapping: %zu doorway poses with NaN skipped (%zu so far)", bad, n);
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  const std::size_t turned = mapper_->doorwaysTurnedAway();
   if (!mapper_->processDoorways(detections, msg.header.stamp.toSec(), odom)) {
     info("stale_after_switch");
     return false;
   }
+  if (mapper_->doorwaysTurnedAway() > turned)
+    info("doorway_turned_away", mapper_->doorwaysTurnedAway() - turned);
   ++doorway_msgs_;
   return true;
 }

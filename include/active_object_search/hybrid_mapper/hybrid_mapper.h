@@ -209,6 +209,8 @@ class HybridMapper {
   void markChanged(int room);
   /// Clouds, vision results and doorway messages dropped as stale (see processCloud).
   std::size_t staleDrops() const { return stale_drops_; }
+  /// New doorway detections turned round to face away from the robot (processDoorways).
+  std::size_t doorwaysTurnedAway() const { return doorways_turned_away_; }
 
   // ---- planner input -------------------------------------------------------------------
   /// exploration_finished: marks the room explored (Eq. 5.18, 5.20, 5.22). Throws
@@ -261,6 +263,7 @@ class HybridMapper {
   std::uint64_t next_revision_ = 1;
   double entered_stamp_ = -1e300;  // stamp of the scan that entered the current room
   std::size_t stale_drops_ = 0;
+  std::size_t doorways_turned_away_ = 0;
   std::vector<DoorwayFound> doorway_events_;
   std::vector<RoomTransition> transitions_;
   struct CachedSnapshot {

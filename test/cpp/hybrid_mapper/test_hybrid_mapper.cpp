@@ -122,6 +122,41 @@ TEST(HybridMapper, DoorwayCreatesTheRoomBehindAtOnceAndIsReportedOnce) {
   EXPECT_TRUE(m->takeDoorwayEvents().empty());
 }
 
+// As door_detection reported a doorway in home (setting 4 of table 7.3): beside the robot,
+// its normal almost across the heading and turned toward the robot by the +x rule (84 deg).
+// Facing 84 deg, the robot at the origin would lie -(0.38 cos 84 - 0.71 sin 84) = 0.666 m
+// through it, 0.805 m from it: passed at once, a switch into the room behind while still in
+// this one. A doorway the topology does not know faces away from the robot instead.
+TEST(HybridMapper, ANewDoorwayBesideTheRobotFacesAwayFromIt) {
+  auto m = makeMapper();
+  ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+  const double a = 84.0 * M_PI / 180.0;
+  EXPECT_GT(-(0.38 * std::cos(a) - 0.71 * std::sin(a)), 0.2);  // the case: through it
+  ASSERT_TRUE(m->processDoorways({{0.38, -0.71, a}}, 0.05, {0.0, 0.0, 0.0}));
+  ASSERT_EQ(m->takeDoorwayEvents().size(), 1u);
+  EXPECT_EQ(m->doorwaysTurnedAway(), 1u);
+  expectPose(m->topology().doorway(0).pose1, {0.38, -0.71, a - M_PI}, 1e-12, "faces away");
+  scanAt(*m, {0.0, 0.0, 0.0}, 1.0);
+  EXPECT_EQ(m->currentRoom(), 0);
+  EXPECT_TRUE(m->takeRoomTransitions().empty());
+  // the next detection (87 deg by the +x rule) is the same doorway, turned to agree
+  ASSERT_TRUE(m->processDoorways({{0.27, -0.70, 87.0 * M_PI / 180.0}}, 1.05, {0.0, 0.0, 0.0}));
+  EXPECT_TRUE(m->takeDoorwayEvents().empty());
+  EXPECT_EQ(m->topology().numDoorways(), 1);
+  EXPECT_EQ(m->doorwaysTurnedAway(), 1u);
+  EXPECT_LT(std::fabs(slam::wrapAngle(m->topology().doorway(0).pose1.theta - (a - M_PI))), 0.01);
+  // through it for real: 0.3 m beyond the doorway along its normal (-0.105, -0.995)
+  const Pose2 beyond{0.38 + 0.3 * std::cos(a - M_PI), -0.71 + 0.3 * std::sin(a - M_PI), a - M_PI};
+  scanAt(*m, beyond, 2.0);
+  EXPECT_EQ(m->currentRoom(), 1);
+  // a doorway ahead keeps the +x rule's direction (no turn)
+  auto ahead = makeMapper();
+  ASSERT_TRUE(scanAt(*ahead, {0.0, 0.0, 0.0}, 0.0));
+  ASSERT_TRUE(ahead->processDoorways({{1.0, 0.3, 0.2}}, 0.05, {0.0, 0.0, 0.0}));
+  EXPECT_EQ(ahead->doorwaysTurnedAway(), 0u);
+  expectPose(ahead->topology().doorway(0).pose1, {1.0, 0.3, 0.2}, 1e-12, "ahead");
+}
+
 TEST(HybridMapper, SwitchBeyondPointTwoMetresAndBackOnlyThroughTheHysteresis) {
   auto m = makeMapper();
   ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
@@ -254,8 +289,9 @@ TEST(HybridMapper, ALoopRemovesThePlaceholderRoomAndShiftsTheMappers) {
   const mapping::RoomMapper* entered = m->roomMapper(2);
   const std::uint64_t rev = m->revision(2);
   // from room 2 (its frame is room 0's: Eq. 5.16 of doorway 1 is the identity) a doorway at
-  // (-2, 1) facing -y: flipped it is doorway 0's pose in room 0, so it closes the loop
-  const Pose2 robot{1.5, 0.0, 0.0};
+  // (-2, 1) facing -y, away from the robot at y = 1.5: flipped it is doorway 0's pose in
+  // room 0, so it closes the loop
+  const Pose2 robot{1.5, 1.5, 0.0};
   scanAt(*m, robot, 2.0);
   ASSERT_TRUE(m->processDoorways({slam::relative(robot, {-2.0, 1.0, -M_PI / 2})}, 2.1, robot));
   const std::vector<DoorwayFound> e = m->takeDoorwayEvents();
