@@ -28,6 +28,9 @@ high_level:
   exact_max_rooms: 20               # (choice): more rooms to search -> greedy (20: seconds)
   branch_and_bound_max_rooms: 10    # (choice): more rooms -> greedy (B&B is exponential)
   max_task_aborts: 2                # 6.6.2 (choice): ABORTED results before a task is given up
+  search_passes: 2                  # beyond the thesis: times every room is searched before the
+                                    # search ends not found; a pass starts from the maps' object
+                                    # probabilities, misses included (1: the thesis)
   wait_timeout: 30.0                # (choice): [s] sim time to wait for the mapping service
                                     # (and for one answer of it) and the low-level planner's
                                     # action server; a server silent this long in a task is lost

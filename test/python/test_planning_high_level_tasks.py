@@ -228,8 +228,9 @@ def test_new_rooms_join_and_a_new_search_keeps_visits():
 
 
 def test_session_runs_the_figure_5_14_flow_to_the_end():
-    # robot in room 1 of the chain; room 2 has by far the highest probability
-    session = SearchSession(HighLevelPlannerOptions())
+    # robot in room 1 of the chain; room 2 has by far the highest probability; one pass
+    # over the rooms, as in the thesis
+    session = SearchSession(HighLevelPlannerOptions(search_passes=1))
     session.start(25)
     topo = chain_map(current=1)
     done = []
@@ -249,6 +250,56 @@ def test_session_runs_the_figure_5_14_flow_to_the_end():
     searched = [room for name, room in done if name == "SEARCH"]
     assert sorted(searched) == [0, 1, 2, 3]
     assert session.state.searched == [True] * 4
+
+
+def run_to_the_end(session, topo, result=TaskResult.SUCCEEDED):
+    searches = []
+    for _ in range(80):
+        step = session.step(topo)
+        if isinstance(step, Finished):
+            return step, searches
+        if step.type == TaskType.SEARCH:
+            searches.append(step.target_room)
+        if step.type == TaskType.MOVE_THROUGH_DOORWAY:
+            topo = chain_map(current=step.target_room)
+        session.report(step, result)
+    raise AssertionError("no end in 80 steps")
+
+
+def test_a_second_pass_searches_every_room_again_then_ends():
+    session = SearchSession(HighLevelPlannerOptions())  # search_passes 2
+    session.start(25)
+    end, searches = run_to_the_end(session, chain_map(current=1))
+    # each of the 4 rooms searched twice (the first pass' order is the flow test's),
+    # then the end says so
+    assert sorted(searches) == [0, 0, 1, 1, 2, 2, 3, 3]
+    assert sorted(searches[:4]) == [0, 1, 2, 3] and searches[0] == 2
+    assert not end.found and end.complete
+    assert end.message == "not found: all 4 rooms searched 2 times"
+    assert session.state.searched == [True] * 4
+    # a new search starts at pass 1 again
+    session.start(25)
+    assert session.passes == 1
+    session3 = SearchSession(HighLevelPlannerOptions(search_passes=3))
+    session3.start(25)
+    assert len(run_to_the_end(session3, chain_map(current=1))[1]) == 12
+
+
+def test_a_search_given_up_is_not_passed_again():
+    session = SearchSession(HighLevelPlannerOptions(max_task_aborts=1))
+    session.start(25)
+    session.state.update_from_map(chain_map(current=1))
+    session.state.visited = session.state.explored = [True] * 4
+    search0 = Task(TaskType.SEARCH, 0, 25)
+    session.state.apply_result(search0, TaskResult.ABORTED, 1)   # given up
+    assert session.state.searched == [True, False, False, False]
+    session.state.new_pass()
+    assert session.state.searched == [True, False, False, False]
+    # and with a room given up the search ends after one pass, naming it
+    session.state.searched = [True] * 4
+    end = session.step(chain_map(current=1))
+    assert isinstance(end, Finished) and not end.complete
+    assert "search of room 0" in end.message and session.passes == 1
 
 
 def test_session_object_found_and_unreachable_rooms():

@@ -137,6 +137,9 @@ class HighLevelPlannerOptions:
                                                 "to greedy")
     max_task_aborts: int = param(2, "", lo=1, section="6.6.2 (choice)",
                                  doc="ABORTED results before a task is given up")
+    search_passes: int = param(2, "passes", lo=1, section="beyond the thesis (choice)",
+                               doc="times every room is searched before a search ends "
+                                   "not found (1: the thesis)")
     wait_timeout: float = param(30.0, "s", lo=0.0, lo_open=True, section="(choice)",
                                 doc="sim time to wait for the mapping service (and for "
                                     "one answer of it) and the low-level server; a "

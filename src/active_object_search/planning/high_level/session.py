@@ -38,6 +38,7 @@ class SearchSession:
         self.last_choice: Optional[RoomChoice] = None
         self.last_movement: Optional[Movement] = None
         self.tasks_done = 0
+        self.passes = 1
 
     def start(self, object_id: int) -> None:
         """A new search for object ``object_id``: every known room is not searched."""
@@ -45,6 +46,7 @@ class SearchSession:
         self.state.new_search()
         self.last_choice = None
         self.tasks_done = 0
+        self.passes = 1
 
     def step(self, topo: TopologicalMap) -> Step:
         """The next task for the map ``topo`` (the mapping node's answer for
@@ -52,6 +54,13 @@ class SearchSession:
         self.state.update_from_map(topo)
         moves = movement(topo, self.state.blocked)
         choice = plan_rooms(topo, moves, self.state, self.options)
+        if not choice.plan.order and not self.state.given_up and not choice.unreachable \
+                and self.passes < self.options.search_passes:
+            # every room searched, the object not seen: another pass, planned from the
+            # maps' probabilities, which now hold the misses of the last one
+            self.passes += 1
+            self.state.new_pass()
+            choice = plan_rooms(topo, moves, self.state, self.options)
         self.last_choice, self.last_movement = choice, moves
         if not choice.plan.order:
             parts = []
@@ -64,7 +73,8 @@ class SearchSession:
             if parts:
                 return Finished(False, "not found after searching %d of %d rooms; %s"
                                 % (searched, topo.n_rooms, "; ".join(parts)), False)
-            return Finished(False, "not found: all %d rooms searched" % topo.n_rooms)
+            return Finished(False, "not found: all %d rooms searched%s" % (
+                topo.n_rooms, " %d times" % self.passes if self.passes > 1 else ""))
         return next_task(choice.plan.order, topo, moves, self.state, self.object_id)
 
     def report(self, task: Task, result: int) -> Optional[Finished]:

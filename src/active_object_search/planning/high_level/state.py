@@ -58,6 +58,12 @@ class SearchState:
         self.aborts = {}
         self.given_up = []
 
+    def new_pass(self) -> None:
+        """Another pass over the rooms (``search_passes``): every room not searched again,
+        but a search given up stays given up."""
+        self.searched = ["search of room %d" % r in self.given_up
+                         for r in range(self.n_rooms)]
+
     def update_from_map(self, topo: TopologicalMap) -> None:
         """Add rooms that are new in ``topo`` and take the robot's room from it. A new
         room joins not searched, explored as the map says, and visited when it is the
