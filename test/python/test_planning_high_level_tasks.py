@@ -293,9 +293,7 @@ def test_a_search_given_up_is_not_passed_again():
     search0 = Task(TaskType.SEARCH, 0, 25)
     session.state.apply_result(search0, TaskResult.ABORTED, 1)   # given up
     assert session.state.searched == [True, False, False, False]
-    session.state.new_pass()
-    assert session.state.searched == [True, False, False, False]
-    # and with a room given up the search ends after one pass, naming it
+    # with a room given up the search ends after one pass, naming it
     session.state.searched = [True] * 4
     end = session.step(chain_map(current=1))
     assert isinstance(end, Finished) and not end.complete

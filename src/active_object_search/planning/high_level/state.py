@@ -59,10 +59,9 @@ class SearchState:
         self.given_up = []
 
     def new_pass(self) -> None:
-        """Another pass over the rooms (``search_passes``): every room not searched again,
-        but a search given up stays given up."""
-        self.searched = ["search of room %d" % r in self.given_up
-                         for r in range(self.n_rooms)]
+        """Another pass over the rooms (``search_passes``): every room not searched again.
+        The session starts one only when nothing was given up."""
+        self.searched = [False] * self.n_rooms
 
     def update_from_map(self, topo: TopologicalMap) -> None:
         """Add rooms that are new in ``topo`` and take the robot's room from it. A new
