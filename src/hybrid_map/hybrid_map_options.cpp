@@ -31,6 +31,8 @@ void TopologyOptions::validate() const {
           loop_association_distance, ">= 0 [m]");
   require(loop_association_angle >= 0.0 && loop_association_angle <= M_PI, "TopologyOptions",
           "loop_association_angle", loop_association_angle, "in [0, pi] [rad]");
+  require(known_room_distance >= 0.0, "TopologyOptions", "known_room_distance",
+          known_room_distance, ">= 0 [m]");
 }
 
 void ObjectProbabilityOptions::validate() const {

@@ -157,6 +157,38 @@ AddDoorwayResult TopologicalMap::addDoorway(int room_id, const Pose2& pose) {
   return result;
 }
 
+int TopologicalMap::joinKnownRoom(int doorway_id, int known) {
+  const Doorway& d = doorway(doorway_id);
+  room(known);
+  const bool first_visited = room(d.room1).visited;
+  const int visited = first_visited ? d.room1 : d.room2;
+  const int placeholder = first_visited ? d.room2 : d.room1;
+  auto bad = [&](const std::string& why) {
+    throw std::invalid_argument("TopologicalMap::joinKnownRoom: doorway " +
+                                std::to_string(doorway_id) + " into room " +
+                                std::to_string(known) + ": " + why);
+  };
+  if (!room(visited).visited || room(placeholder).visited)
+    bad("the doorway does not lead from a visited room into an unvisited one");
+  if (!room(known).visited || known == visited) bad("not another visited room");
+  if (room(placeholder).doorways.size() != 1) bad("the unvisited room has other doorways");
+  const std::optional<Pose2> t = roomTransform(visited, known);
+  if (!t) bad("not connected to the doorway's room");
+  Doorway& w = doorways_[static_cast<std::size_t>(doorway_id)];
+  const Pose2 in_known = slam::compose(*t, flipped(poseIn(doorway_id, visited)));
+  if (w.room1 == placeholder) {
+    w.room1 = known;
+    w.pose1 = in_known;
+  } else {
+    w.room2 = known;
+    w.pose2 = in_known;
+  }
+  mutableRoom(known).doorways.push_back(doorway_id);
+  mutableRoom(placeholder).doorways.clear();
+  removeRoom(placeholder);
+  return placeholder;
+}
+
 void TopologicalMap::removeRoom(int id) {
   if (!room(id).doorways.empty())
     throw std::logic_error("TopologicalMap: room " + std::to_string(id) +

@@ -1,5 +1,6 @@
 #include "active_object_search/hybrid_mapper/hybrid_mapper.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -118,15 +119,141 @@ bool HybridMapper::addScan(const slam::RangeScan& scan, const Pose2& odometry, d
   return processed;
 }
 
+namespace {
+
+/// Does the segment a-b cross the opening of `doorway` (its y axis, |y| <= half_width)?
+bool crossesOpening(const Pose2& doorway, const Pose2& a, const Pose2& b, double half_width) {
+  const Pose2 la = slam::relative(doorway, a), lb = slam::relative(doorway, b);
+  if ((la.x > 0.0) == (lb.x > 0.0)) return false;
+  const double y = la.y + (lb.y - la.y) * la.x / (la.x - lb.x);  // where x = 0
+  return std::fabs(y) <= half_width;
+}
+
+}  // namespace
+
+double pathDistanceInSight(const slam::TiledGrid& grid, const std::vector<Pose2>& path,
+                           const Pose2& point, double max_distance, double occ_thresh,
+                           const std::vector<Pose2>& doorways, double half_width) {
+  std::vector<std::pair<double, std::size_t>> near;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double d = std::hypot(path[i].x - point.x, path[i].y - point.y);
+    if (d <= max_distance) near.emplace_back(d, i);
+  }
+  std::sort(near.begin(), near.end());
+  const double step = 0.5 * grid.resolution();
+  for (const auto& [d, i] : near) {
+    // the segment sampled at half a cell, both ends included
+    const int n = std::max(1, static_cast<int>(std::ceil(d / step)));
+    bool clear = true;
+    for (const Pose2& door : doorways)
+      if (crossesOpening(door, point, path[i], half_width)) clear = false;
+    for (int k = 0; k <= n && clear; ++k) {
+      const double f = static_cast<double>(k) / n;
+      const slam::CellIndex c = grid.worldToCell(point.x + f * (path[i].x - point.x),
+                                                 point.y + f * (path[i].y - point.y));
+      clear = !(grid.occupancy(c.x, c.y) > occ_thresh);
+    }
+    if (clear) return d;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+int HybridMapper::knownRoomAt(int room, const Pose2& pose, int doorway,
+                              bool current_room) const {
+  const double reach = options_.topology.known_room_distance;
+  if (!(reach > 0.0)) return -1;
+  const Pose2 passed = topology_.poseIn(doorway, room);
+  int best_room = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [id, mapper] : mappers_) {
+    if (id == room && !current_room) continue;
+    const std::optional<Pose2> t = topology_.roomTransform(room, id);
+    if (!t) continue;
+    const std::size_t b = mapper->bestParticleIndex();
+    std::vector<Pose2> path;
+    for (const slam::TrajectoryNode* n : mapper->slam().trajectory(b)) path.push_back(n->pose);
+    path.push_back(mapper->slam().particle(b).pose);
+    if (id == room) {
+      // the robot's own way to this pose (the poses since it came within the switch
+      // distance of the passed doorway) is no place it "once stood"
+      while (!path.empty() && std::hypot(path.back().x - passed.x, path.back().y - passed.y) <=
+                                  options_.map_switch.max_distance)
+        path.pop_back();
+    }
+    // no doorway between: the room's own, and the passed one carried into its frame
+    std::vector<Pose2> doorways, exits;
+    for (int d : topology_.room(id).doorways) {
+      doorways.push_back(topology_.poseIn(d, id));
+      if (id != room || d != doorway) exits.push_back(doorways.back());
+    }
+    // the poses through one of its doorways, up to the switch distance, were the way out
+    // (a switch comes 0.2 m beyond the doorway): the room behind, not this one. The passed
+    // doorway is the one in question: the current room's poses beyond it stay.
+    path.erase(std::remove_if(path.begin(), path.end(),
+                              [&](const Pose2& q) {
+                                for (const Pose2& door : exits) {
+                                  const Pose2 l = slam::relative(door, q);
+                                  if (l.x > 0.0 && std::hypot(l.x, l.y) <=
+                                                       options_.map_switch.max_distance)
+                                    return true;
+                                }
+                                return false;
+                              }),
+               path.end());
+    if (id != room) doorways.push_back(slam::compose(*t, passed));
+    const Pose2 p = slam::compose(*t, pose);
+    const double d = pathDistanceInSight(mapper->slam().particle(b).grid, path, p, reach,
+                                         options_.mapping.occ_thresh_2d, doorways,
+                                         options_.probability.doorway_block_half_width);
+    if (d < best) {
+      best = d;
+      best_room = id;
+    }
+  }
+  return best_room;
+}
+
 void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odometry,
                                    double stamp, std::int64_t scan_index) {
-  const int old_room = currentRoom();
-  mapping::RoomMapper& old_mapper = mutableMapper(old_room);
+  mapping::RoomMapper& old_mapper = mutableMapper(currentRoom());
   const std::size_t best = old_mapper.bestParticleIndex();
-  const std::optional<hybrid_map::SwitchPlan> plan =
-      hybrid_map::planRoomSwitch(topology_, old_mapper.slam().particle(best).pose,
-                                 old_mapper.slam().mapToOdom(best), options_.map_switch);
+  const Pose2 robot = old_mapper.slam().particle(best).pose;
+  std::optional<hybrid_map::SwitchPlan> plan = hybrid_map::planRoomSwitch(
+      topology_, robot, old_mapper.slam().mapToOdom(best), options_.map_switch);
   if (!plan) return;
+  int joined = -1;
+  if (plan->fresh_filter) {
+    // beyond the thesis: an unvisited room behind the doorway, but the robot stands where
+    // it once stood in a known room (a loop whose closing doorway that room never saw):
+    // enter the known room instead of mapping it a second time
+    // beyond the thesis: the robot stands where it stood in a known room, on this side of
+    // every doorway. The current room: the doorway faces the wrong way (found only after
+    // the robot had passed it unseen, and turned toward the room it was in; R2V home
+    // r2v_03_7d_42886ff6_0002): turn it round, no switch. Another room: a loop whose
+    // closing doorway that room never saw: enter it instead of mapping it a second time.
+    const int known = knownRoomAt(currentRoom(), robot, plan->doorway,
+                                  turned_at_switch_.count(plan->doorway) == 0);
+    if (known == currentRoom()) {
+      const int here = currentRoom();
+      topology_.updateDoorwayPose(plan->doorway, here,
+                                  hybrid_map::flipped(topology_.poseIn(plan->doorway, here)));
+      ++doorways_turned_at_switch_;
+      turned_at_switch_.insert(plan->doorway);
+      bump(here);
+      return;
+    }
+    if (known >= 0) {
+      joined = topology_.joinKnownRoom(plan->doorway, known);
+      reindexAfterRemoval(joined);
+      shiftDoorwayEvents(joined, known > joined ? known - 1 : known);
+      ++rooms_joined_;
+      plan = hybrid_map::planRoomSwitch(topology_, robot, old_mapper.slam().mapToOdom(best),
+                                        options_.map_switch);
+      if (!plan || plan->fresh_filter)
+        throw std::logic_error("HybridMapper: the doorway into the joined room is not passed");
+    }
+  }
+  const int old_room = currentRoom();
   const bool known = mappers_.count(plan->new_room) > 0;
   if (known == plan->fresh_filter)
     throw std::logic_error("HybridMapper: room " + std::to_string(plan->new_room) +
@@ -159,6 +286,7 @@ void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odo
   t.old_to_new = plan->old_to_new;
   t.stamp = stamp;
   t.fresh_room = plan->fresh_filter;
+  t.joined_placeholder = joined;
   transitions_.push_back(t);
 }
 
@@ -272,12 +400,7 @@ void HybridMapper::associateDoorways(double stamp) {
     e.loop_closed = r.loop_closed;
     e.removed_room = r.removed_room;
     // earlier events name rooms by the ids of their time: shift them as the topology did
-    if (r.removed_room >= 0)
-      for (DoorwayFound& old : doorway_events_) {
-        if (old.room > r.removed_room) --old.room;
-        if (old.other_room > r.removed_room) --old.other_room;
-        else if (old.other_room == r.removed_room) old.other_room = e.room;
-      }
+    if (r.removed_room >= 0) shiftDoorwayEvents(r.removed_room, e.room);
     doorway_events_.push_back(e);
     if (r.loop_closed) bump(r.loop_room);
   }
@@ -290,7 +413,16 @@ void HybridMapper::associateDoorways(double stamp) {
   }
 }
 
+void HybridMapper::shiftDoorwayEvents(int removed, int replacement) {
+  for (DoorwayFound& old : doorway_events_) {
+    if (old.room > removed) --old.room;
+    if (old.other_room > removed) --old.other_room;
+    else if (old.other_room == removed) old.other_room = replacement;
+  }
+}
+
 void HybridMapper::reindexAfterRemoval(int removed) {
+  ++rooms_removed_;
   // the removed room was an unvisited placeholder: no mapper; ids above it shift down
   std::map<int, std::unique_ptr<mapping::RoomMapper>> mappers;
   for (auto& [id, m] : mappers_) mappers[id > removed ? id - 1 : id] = std::move(m);
@@ -331,6 +463,7 @@ void HybridMapper::restore(hybrid_map::TopologicalMap topology,
   queries_.clearCache();
   doorway_events_.clear();
   transitions_.clear();
+  turned_at_switch_.clear();
   entered_stamp_ = -1e300;
 }
 

@@ -373,8 +373,15 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
   slam::BeamCounts counts;
   const slam::RangeScan rs = slam::toRangeScan(scan, no_return_range_, upside_down_, &counts);
   if (counts.dropped > 0) info("ignored_beams", counts.dropped);
+  const std::size_t turned = mapper_->doorwaysTurnedAtSwitch();
   try {
     mapper_->addScan(rs, odom, scan.header.stamp.toSec(), static_cast<std::int64_t>(scans_));
+    if (mapper_->doorwaysTurnedAtSwitch() > turned) {
+      info("doorway_turned_at_switch");
+      ROS_INFO("mapping: no switch: the robot passed a doorway back to where it stood in room "
+               "%d; the doorway was found facing the wrong way and is turned round",
+               mapper_->currentRoom());
+    }
   } catch (const std::invalid_argument& e) {
     drop("invalid_odometry");
     ROS_ERROR_THROTTLE(5.0, "mapping: scan dropped: %s", e.what());
@@ -651,8 +658,16 @@ std::vector<active_object_search::RoomTransition> MappingPipeline::takeRoomTrans
     m.old_to_new = hybrid_map::toTransformMsg(t.old_to_new);  // Eq. 5.16
     out.push_back(m);
     ++switches_;
-    ROS_INFO("mapping: room %d -> %d through doorway %d%s", t.old_room, t.new_room, t.doorway,
-             t.fresh_room ? " (new room, fresh particle filter)" : "");
+    if (t.joined_placeholder >= 0) {
+      info("switch_into_known_room");
+      ROS_INFO("mapping: room %d -> %d through doorway %d: the robot stands where it stood in "
+               "known room %d, so the unvisited room %d behind the doorway was that room "
+               "(removed; room ids above it shift down)", t.old_room, t.new_room, t.doorway,
+               t.new_room, t.joined_placeholder);
+    } else {
+      ROS_INFO("mapping: room %d -> %d through doorway %d%s", t.old_room, t.new_room, t.doorway,
+               t.fresh_room ? " (new room, fresh particle filter)" : "");
+    }
   }
   return out;
 }
@@ -721,7 +736,7 @@ active_object_search::TopologicalMap::Response MappingPipeline::answerTopologica
     if (!mapper_ || !mapper_->initialized())
       return hybrid_map::rejectedTopologicalMap("no map yet: no scan was processed");
     capture = mapper_->capture(object_id);  // std::out_of_range for an unknown object
-    loops = loops_closed_;
+    loops = mapper_->roomsRemoved();
   } catch (const std::exception& e) {
     return hybrid_map::rejectedTopologicalMap(e.what());
   }

@@ -202,7 +202,7 @@ class MappingPipeline {
   std::size_t switches_ = 0, loops_closed_ = 0;
   std::mutex queries_mutex_;  // the service computations (and their attribute cache)
   std::unique_ptr<hybrid_mapper::MapQueries> queries_;
-  std::size_t queries_loops_ = 0;  // loops_closed_ when the cache was last valid
+  std::size_t queries_loops_ = 0;  // HybridMapper::roomsRemoved() when the cache was last valid
   std::string load_at_first_scan_;  // ~load_on_start's directory, until the first scan
   std::size_t maps_loaded_ = 0;
   std::size_t beams_ = 0;

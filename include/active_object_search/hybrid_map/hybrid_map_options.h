@@ -21,6 +21,13 @@ struct TopologyOptions {
   double loop_association_distance = 1.0;
   /// (choice) [rad] and its heading within this angle of that flipped pose.
   double loop_association_angle = 0.7854;
+  /// (choice) [m] a switch into an unvisited room whose robot pose, carried through the
+  /// chain of room transforms into a visited room, lies this close to that room's path
+  /// (its best particle's), with no occupied cell of that room's SLAM map and no doorway's
+  /// opening between, is no switch into a new room: into another room it enters that room
+  /// (TopologicalMap::joinKnownRoom), in the current room it turns the doorway round;
+  /// 0: never (the thesis). docs/hybrid_mapper.md "Where the robot once stood".
+  double known_room_distance = 1.0;
   void validate() const;
 };
 

@@ -52,6 +52,17 @@ class TopologicalMap {
   /// std::out_of_range for an unknown room, std::invalid_argument for a non-finite pose.
   AddDoorwayResult addDoorway(int room, const slam::Pose2& pose);
 
+  /// Beyond the thesis: the unvisited room behind `doorway` is in fact the visited room
+  /// `known` (a loop whose closing doorway `known` never saw; HybridMapper decides it when
+  /// the robot passes the doorway and stands where it once stood in `known`). The doorway
+  /// is rewired to join its visited room A and `known`, its pose in `known` the flipped
+  /// pose in A carried through the chain of room transforms (so Eq. 5.16 through it agrees
+  /// with the chain), and the placeholder is removed: its id is returned, and room ids
+  /// above it shift down by one. Throws std::invalid_argument unless the doorway leads from
+  /// a visited room into an unvisited one and `known` is another visited room connected to
+  /// it.
+  int joinKnownRoom(int doorway, int known);
+
   /// The doorway map of `room` refined the pose of `doorway` (running average, 6.5.2).
   /// While the room on the other side is unvisited its pose follows (flipped, same frame).
   void updateDoorwayPose(int doorway, int room, const slam::Pose2& pose);

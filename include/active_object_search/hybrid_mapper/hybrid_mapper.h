@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "active_object_search/hybrid_map/hybrid_map_options.h"
@@ -67,7 +68,23 @@ struct RoomTransition {
   slam::Pose2 old_to_new;    ///< Eq. 5.16: p_new = old_to_new (+) p_old
   double stamp = 0.0;        ///< stamp of the scan that switched
   bool fresh_room = false;   ///< never visited before: a new particle filter was started
+  /// Beyond the thesis: the doorway led into an unvisited room that was in fact the known
+  /// room `new_room` (TopologicalMap::joinKnownRoom): that placeholder's id, removed (room
+  /// ids above it have shifted down by one, in this event too); else -1.
+  int joined_placeholder = -1;
 };
+
+/// The distance from `point` to the nearest of `path` that `grid` shows in sight of it (no
+/// cell with hits / visits above `occ_thresh` on the segment between, unknown cells let
+/// through) and that no doorway of `doorways` stands between (the segment crosses none of
+/// their openings, `half_width` to each side of the pose along its y axis), among those
+/// within `max_distance`; +inf when none is. Used to tell that the robot stands where it
+/// once stood in a room (HybridMapper's switch into a known room): a point seen through one
+/// of the room's doorways lies in the room behind it.
+double pathDistanceInSight(const slam::TiledGrid& grid, const std::vector<slam::Pose2>& path,
+                           const slam::Pose2& point, double max_distance, double occ_thresh,
+                           const std::vector<slam::Pose2>& doorways = {},
+                           double half_width = 0.0);
 
 /// One doorway of the current room to close with a virtual wall while exploring (6.5.2).
 struct DoorwayBlock {
@@ -211,6 +228,15 @@ class HybridMapper {
   std::size_t staleDrops() const { return stale_drops_; }
   /// New doorway detections turned round to face away from the robot (processDoorways).
   std::size_t doorwaysTurnedAway() const { return doorways_turned_away_; }
+  /// Switches into an unvisited room that entered a known room instead (checkRoomSwitch):
+  /// each removed a room and shifted the room ids above it.
+  std::size_t roomsJoined() const { return rooms_joined_; }
+  /// Switches into an unvisited room refused because the robot stood where it stood in the
+  /// current room: the doorway faced the wrong way and was turned round (checkRoomSwitch).
+  std::size_t doorwaysTurnedAtSwitch() const { return doorways_turned_at_switch_; }
+  /// Rooms removed from the topology so far (a loop closed at a new doorway, or a switch
+  /// that joined a known room): whenever it grows, room ids have shifted.
+  std::size_t roomsRemoved() const { return rooms_removed_; }
 
   // ---- planner input -------------------------------------------------------------------
   /// exploration_finished: marks the room explored (Eq. 5.18, 5.20, 5.22). Throws
@@ -253,7 +279,17 @@ class HybridMapper {
   void checkRoomSwitch(const slam::RangeScan& scan, const slam::Pose2& odometry, double stamp,
                        std::int64_t scan_index);
   void associateDoorways(double stamp);
+  /// The visited room in whose map `pose` (in `room`'s frame, the robot passing `doorway`
+  /// into an unvisited room) lies within topology.known_room_distance of the best
+  /// particle's path, in sight and with no doorway's opening between (the room's own
+  /// doorways and the passed one); for `room` itself its path before the robot came within
+  /// map_switch.max_distance of the doorway (only when `current_room`). The nearest such
+  /// room, -1 if none.
+  int knownRoomAt(int room, const slam::Pose2& pose, int doorway, bool current_room) const;
   void reindexAfterRemoval(int removed_room);
+  /// Queued doorway events after the removal of `removed`: ids above it shift down, and an
+  /// event naming it names `replacement` (an id after the shift) instead.
+  void shiftDoorwayEvents(int removed, int replacement);
 
   HybridMapperOptions options_;
   std::shared_ptr<const mapping::RoomTypeSensorModel> model_;
@@ -264,6 +300,12 @@ class HybridMapper {
   double entered_stamp_ = -1e300;  // stamp of the scan that entered the current room
   std::size_t stale_drops_ = 0;
   std::size_t doorways_turned_away_ = 0;
+  std::size_t rooms_joined_ = 0;
+  std::size_t rooms_removed_ = 0;
+  std::size_t doorways_turned_at_switch_ = 0;
+  /// Doorways turned round at a switch: once only (a second pass is a switch; the robot may
+  /// have been beyond the doorway before it was found). Not saved with the map.
+  std::set<int> turned_at_switch_;
   std::vector<DoorwayFound> doorway_events_;
   std::vector<RoomTransition> transitions_;
   struct CachedSnapshot {

@@ -190,6 +190,48 @@ TEST(Topology, DoorwayFarFromAnyKnownOneMakesARoom) {
   EXPECT_FALSE(r.loop_closed);
 }
 
+// The hall never saw its door to the kitchen: hall (0) -> living room (1) -> kitchen (2),
+// and the kitchen finds that door, which makes an unvisited room (3) behind it. The robot
+// then passes it and stands where it stood in the hall: joinKnownRoom rewires the doorway.
+TEST(Topology, JoinKnownRoomRewiresThePlaceholdersDoorwayThroughTheChain) {
+  TopologicalMap map;
+  const Pose2 g{1.0, -2.0, 0.3};  // hall frame -> living-room (and kitchen) frame
+  auto inLiving = [&](const Pose2& hall) { return aos::slam::compose(g, hall); };
+  map.addDoorway(0, Pose2{5.0, 0.0, 0.0});  // doorway 0 -> room 1
+  map.setCurrentRoom(1);
+  map.updateDoorwayPose(0, 1, inLiving(hm::flipped(Pose2{5.0, 0.0, 0.0})));
+  ASSERT_EQ(map.addDoorway(1, inLiving(Pose2{7.0, 4.0, M_PI / 2})).new_room, 2);
+  map.setCurrentRoom(2);
+  // the kitchen's door to the hall at hall (0, 5), facing -y (out of the kitchen)
+  const auto r = map.addDoorway(2, inLiving(Pose2{0.0, 5.0, -M_PI / 2}));
+  ASSERT_FALSE(r.loop_closed);  // the hall has no doorway there
+  ASSERT_EQ(r.new_room, 3);
+  ASSERT_EQ(r.doorway, 2);
+
+  EXPECT_THROW(map.joinKnownRoom(0, 2), std::invalid_argument);  // both sides visited
+  EXPECT_THROW(map.joinKnownRoom(2, 2), std::invalid_argument);  // its own room
+  EXPECT_THROW(map.joinKnownRoom(2, 3), std::invalid_argument);  // the placeholder itself
+  ASSERT_EQ(map.numRooms(), 4);
+
+  EXPECT_EQ(map.joinKnownRoom(2, 0), 3);
+  ASSERT_EQ(map.numRooms(), 3);
+  ASSERT_EQ(map.numDoorways(), 3);
+  const hm::Doorway& d = map.doorway(2);
+  EXPECT_EQ(d.room1, 2);
+  EXPECT_EQ(d.room2, 0);
+  // kitchen -> hall is G^-1: the flipped door, (0, 5) facing +y in hall coordinates
+  expectPose(d.pose2, 0.0, 5.0, M_PI / 2);
+  EXPECT_EQ(map.room(0).doorways, (std::vector<int>{0, 2}));
+  EXPECT_EQ(map.numAdjacentRooms(0), 2);
+  EXPECT_EQ(map.currentRoom(), 2);
+  for (const hm::Room& room : map.rooms()) EXPECT_TRUE(room.visited);
+  // Eq. 5.16 through the joined doorway agrees with the chain through the living room:
+  // G^-1 = (-R(-0.3) (1, -2), -0.3) = (-0.364296, 2.206193, -0.3) by hand
+  expectPose(hm::doorwayTransform(d.pose1, d.pose2), -0.364296, 2.206193, -0.3, 1e-6);
+  EXPECT_NO_THROW(TopologicalMap::fromParts(map.rooms(), map.doorways(), 2,
+                                            aos::hybrid_map::TopologyOptions()));
+}
+
 TEST(Topology, FromPartsRefusesInconsistentLists) {
   TopologicalMap map;
   map.addDoorway(0, Pose2{2.0, 0.0, 0.0});

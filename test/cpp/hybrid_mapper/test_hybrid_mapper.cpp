@@ -315,6 +315,118 @@ TEST(HybridMapper, ALoopRemovesThePlaceholderRoomAndShiftsTheMappers) {
   EXPECT_EQ(m->topologicalMapAnswer(3).rooms.size(), 2u);
 }
 
+// Room 0's map from its one scan at the origin (facing +x, 180 deg): the wall x = 4 is hit
+// by the beam along y = 0, so a point beyond it is out of sight; (3, -1) is in sight at
+// hypot(3, 1) = 3.1623 m, and out of reach at 3 m.
+TEST(HybridMapper, PathDistanceInSightStopsAtOccupiedCells) {
+  auto m = makeMapper();
+  ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+  const slam::TiledGrid& grid = m->roomMapper(0)->slam().particle(0).grid;
+  const std::vector<Pose2> path{{0.0, 0.0, 0.0}, {-5.0, 0.0, 0.0}};
+  EXPECT_NEAR(pathDistanceInSight(grid, path, {3.0, -1.0, 0.0}, 5.0, 0.25), std::hypot(3.0, 1.0),
+              1e-12);
+  EXPECT_TRUE(std::isinf(pathDistanceInSight(grid, path, {3.0, -1.0, 0.0}, 3.0, 0.25)));
+  EXPECT_TRUE(std::isinf(pathDistanceInSight(grid, path, {4.3, 0.02, 0.0}, 5.0, 0.25)));
+  // the segment (3, -1) -> (0, 0) crosses x = 1.5 at y = -0.5: through the opening of a
+  // doorway at (1.5, -0.3) (0.2 m off its centre, half width 0.6), beside one at (1.5, 1.5)
+  EXPECT_TRUE(std::isinf(pathDistanceInSight(grid, path, {3.0, -1.0, 0.0}, 5.0, 0.25,
+                                             {{1.5, -0.3, 0.0}}, 0.6)));
+  EXPECT_TRUE(std::isinf(pathDistanceInSight(grid, path, {3.0, -1.0, 0.0}, 5.0, 0.25,
+                                             {{1.5, -0.3, M_PI}}, 0.6)));  // either facing
+  EXPECT_NEAR(pathDistanceInSight(grid, path, {3.0, -1.0, 0.0}, 5.0, 0.25,
+                                  {{1.5, 1.5, 0.0}}, 0.6), std::hypot(3.0, 1.0), 1e-12);
+  // behind the scan (x < 0) every cell is unknown, which lets the sight through; (-5, 0)
+  // is 4.72 m away, out of reach: the origin at 0.5 m
+  EXPECT_NEAR(pathDistanceInSight(grid, path, {-0.3, 0.4, 0.0}, 0.55, 0.25), 0.5, 1e-12);
+}
+
+// Room 0 -> room 1 (frame = room 0's) through doorway 0 at (1, 0); in room 1 a doorway at
+// (0.4, 0.3) facing -x (0.67 m from doorway 0: another one) that room 0 never saw makes
+// unvisited room 2 behind it. The robot passes it at (0.19, 0.3): carried into room 0 (the
+// identity: doorway 0 unrefined) it lies hypot(0.19, 0.3) = 0.355 m from room 0's path
+// (its scan at the origin; the pose it left by, 0.21 m through doorway 0, is room 1's), on
+// the same side of both doorways and in sight. Within known_room_distance 1 m the switch
+// enters room 0 and room 2 is removed; within 0.3 m it starts room 2 (the thesis).
+TEST(HybridMapper, PassingIntoAPlaceholderWhereTheRobotStoodInAKnownRoomEntersIt) {
+  for (const double reach : {1.0, 0.3}) {
+    HybridMapperOptions o = options();
+    o.topology.known_room_distance = reach;
+    auto m = makeMapper(o);
+    ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+    ASSERT_TRUE(m->processDoorways({{1.0, 0.0, 0.0}}, 0.0, {0.0, 0.0, 0.0}));
+    scanAt(*m, {1.21, 0.0, 0.0}, 1.0);
+    ASSERT_EQ(m->currentRoom(), 1);
+    const Pose2 robot{1.5, 0.0, M_PI};
+    scanAt(*m, robot, 2.0);
+    ASSERT_TRUE(m->processDoorways({slam::relative(robot, {0.4, 0.3, M_PI})}, 2.1, robot));
+    ASSERT_EQ(m->topology().numRooms(), 3);
+    ASSERT_EQ(m->topology().doorway(1).room2, 2);
+    m->takeRoomTransitions();
+    const mapping::RoomMapper* room0 = m->roomMapper(0);
+    const Pose2 through{0.19, 0.3, M_PI};
+    scanAt(*m, through, 3.0);
+    const std::vector<RoomTransition> tr = m->takeRoomTransitions();
+    ASSERT_EQ(tr.size(), 1u) << reach;
+    EXPECT_EQ(tr[0].old_room, 1);
+    EXPECT_EQ(tr[0].doorway, 1);
+    if (reach == 1.0) {
+      EXPECT_EQ(tr[0].new_room, 0);
+      EXPECT_FALSE(tr[0].fresh_room);
+      EXPECT_EQ(tr[0].joined_placeholder, 2);
+      EXPECT_EQ(m->currentRoom(), 0);
+      ASSERT_EQ(m->topology().numRooms(), 2);
+      EXPECT_EQ(m->roomsJoined(), 1u);
+      EXPECT_EQ(m->roomsRemoved(), 1u);
+      const hybrid_map::Doorway& d = m->topology().doorway(1);
+      EXPECT_EQ(d.room1, 1);
+      EXPECT_EQ(d.room2, 0);
+      expectPose(d.pose2, {0.4, 0.3, 0.0}, 1e-12, "the doorway in room 0");
+      // Eq. 5.16 through (0.4, 0.3, pi) and (0.4, 0.3, 0) is the identity
+      expectPose(tr[0].old_to_new, {0.0, 0.0, 0.0}, 1e-12, "old_to_new");
+      EXPECT_EQ(m->roomMapper(0), room0);
+      for (std::size_t i = 0; i < room0->particleCount(); ++i)
+        expectPose(room0->slam().particle(i).pose, through, 1e-12, "re-entered room 0");
+      EXPECT_EQ(m->topologicalMapAnswer(3).rooms.size(), 2u);
+    } else {
+      EXPECT_EQ(tr[0].new_room, 2);
+      EXPECT_TRUE(tr[0].fresh_room);
+      EXPECT_EQ(tr[0].joined_placeholder, -1);
+      EXPECT_EQ(m->topology().numRooms(), 3);
+      EXPECT_EQ(m->roomsJoined(), 0u);
+    }
+  }
+}
+
+// The robot stood at the origin, drove to (1.7, 0) and only then found a doorway at
+// (1.2, 0), behind it: faced away from the robot, it faces -x, into the room the robot
+// came from. Driving back, 0.21 m "through" it at (0.99, 0) the robot stands 0.99 m from
+// where it stood in this room (the origin; the way since it came within 1 m of the doorway
+// is left out), with nothing between: no switch, the doorway is turned round. The next
+// pass, forward to (1.41, 0), is a switch into the room behind.
+TEST(HybridMapper, PassingADoorwayBackToWhereTheRobotStoodTurnsTheDoorwayRound) {
+  auto m = makeMapper();
+  ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+  const Pose2 beyond{1.7, 0.0, M_PI};
+  scanAt(*m, beyond, 1.0);
+  ASSERT_TRUE(m->processDoorways({slam::relative(beyond, {1.2, 0.0, 0.0})}, 1.1, beyond));
+  ASSERT_EQ(m->doorwaysTurnedAway(), 1u);
+  expectPose(m->topology().doorway(0).pose1, {1.2, 0.0, M_PI}, 1e-9, "faces the way back");
+  m->takeDoorwayEvents();
+  scanAt(*m, {0.99, 0.0, M_PI}, 2.0);
+  EXPECT_TRUE(m->takeRoomTransitions().empty());
+  EXPECT_EQ(m->currentRoom(), 0);
+  EXPECT_EQ(m->doorwaysTurnedAtSwitch(), 1u);
+  expectPose(m->topology().doorway(0).pose1, {1.2, 0.0, 0.0}, 1e-9, "turned round");
+  expectPose(m->topology().doorway(0).pose2, {1.2, 0.0, M_PI}, 1e-9, "the room behind's");
+  EXPECT_EQ(m->topology().numRooms(), 2);
+  scanAt(*m, {1.41, 0.0, 0.0}, 3.0);
+  const std::vector<RoomTransition> tr = m->takeRoomTransitions();
+  ASSERT_EQ(tr.size(), 1u);
+  EXPECT_EQ(tr[0].new_room, 1);
+  EXPECT_TRUE(tr[0].fresh_room);
+  EXPECT_EQ(m->doorwaysTurnedAtSwitch(), 1u);
+}
+
 TEST(HybridMapper, BeforeTheFirstCloudTheViewConeIsWhatTheCameraSaw) {
   auto m = makeMapper();
   ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
@@ -586,6 +698,14 @@ TEST(HybridMapper, BadOptionsNameTheField) {
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_distance"), std::string::npos) << e.what();
+  }
+  o = options();
+  o.topology.known_room_distance = -0.5;
+  try {
+    makeMapper(o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("known_room_distance"), std::string::npos) << e.what();
   }
 }
 
