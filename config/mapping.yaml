@@ -48,6 +48,14 @@ map_switch:
   beyond_threshold: 0.2             # 6.5.2: [m] robot x in the doorway frame must exceed it
   max_distance: 1.0                 # 6.5.2: [m] and its distance to the doorway stay below
 
+topology:                           # beyond the thesis (docs/hybrid_mapper.md): loops, and
+                                    # passes to where the robot once stood
+  loop_association_distance: 1.0    # (choice): [m] a new doorway this close to the flipped
+                                    # pose of a known doorway into an unvisited room closes a loop
+  loop_association_angle: 0.7854    # (choice): [rad] and its heading this close
+  known_room_distance: 1.0          # (choice): [m] a pass into an unvisited room this close to a
+                                    # visited room's path is no new room (0: the thesis)
+
 room_attributes:
   n_room: 2000                      # 5.5.7 (choice): cells of an unexplored room, Eq. 5.18
                                     # (2D columns of resolution_3d, the unit of n_v)

@@ -2,7 +2,7 @@
   <!-- mapping_node (docs/mapping.md): SLAM and the semantic room maps on the filtered scans,
        the main camera cloud, the vision results and the doorway detections. Publishes the
        latched /map (navigation map), /mapping/slam_map, /mapping/doorways and map -> odom.
-       Parameters: config/mapping.yaml (sections mapping, mapping_node, mapping_slam) and
+       Parameters: config/mapping.yaml (sections mapping, mapping_node, mapping_slam, map_switch, topology, room_attributes) and
        config/detection_ranges.yaml (~detection_ranges: per-class range of the negative
        evidence, package addition to Eq. 5.5). -->
   <arg name="scan" default="scan_filtered"/>

@@ -64,7 +64,7 @@ MappingNodeOptions readMappingNodeOptions(const ros::NodeHandle& pnh) {
   o.room_type_model = std::string(AOS_SOURCE_DIR) + "/data/kb/room_type_sensor_model.csv";
   o.slam.matcher.max_urange = 80.0;  // slam_gmapping's default, cut to maxRange at the first scan
   std::map<std::string, std::map<std::string, std::string>> yaml;
-  for (const char* section : {"mapping", "mapping_node", "mapping_slam", "map_switch", "room_attributes"}) {
+  for (const char* section : {"mapping", "mapping_node", "mapping_slam", "map_switch", "topology", "room_attributes"}) {
     XmlRpc::XmlRpcValue v;
     if (!pnh.getParam(section, v)) continue;
     if (v.getType() != XmlRpc::XmlRpcValue::TypeStruct)

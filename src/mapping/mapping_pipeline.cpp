@@ -117,6 +117,15 @@ void setMapSwitchOption(hybrid_map::MapSwitchOptions* o, const std::string& name
   o->validate();
 }
 
+void setTopologyOption(hybrid_map::TopologyOptions* o, const std::string& name,
+                       const std::string& value) {
+  if (name == "loop_association_distance") o->loop_association_distance = toDouble(name, value);
+  else if (name == "loop_association_angle") o->loop_association_angle = toDouble(name, value);
+  else if (name == "known_room_distance") o->known_room_distance = toDouble(name, value);
+  else throw std::invalid_argument("unknown topology parameter " + name);
+  o->validate();
+}
+
 void setAttributeOption(hybrid_map::RoomAttributeOptions* o, const std::string& name,
                         const std::string& value) {
   if (name == "candidate_share_measured") {
@@ -197,6 +206,8 @@ void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& 
     }
   if (yaml.count("map_switch"))
     for (const auto& kv : yaml.at("map_switch")) setMapSwitchOption(&o->map_switch, kv.first, kv.second);
+  if (yaml.count("topology"))
+    for (const auto& kv : yaml.at("topology")) setTopologyOption(&o->topology, kv.first, kv.second);
   if (yaml.count("room_attributes"))
     for (const auto& kv : yaml.at("room_attributes"))
       setAttributeOption(&o->attributes, kv.first, kv.second);

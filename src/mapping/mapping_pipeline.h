@@ -51,7 +51,7 @@ struct MappingNodeOptions {
   bool max_range_set = false;             ///< maxRange given; else the scan's range_max - 0.01
   MappingOptions mapping;
   slam::SlamOptions slam;
-  /// The hybrid map: `map_switch:`, `room_attributes:` and the Object-Probability-Map
+  /// The hybrid map: `map_switch:`, `topology:`, `room_attributes:` and the Object-Probability-Map
   /// keys of `mapping:` (gaussian_sigma, n_v, min_probability_factor,
   /// doorway_block_half_width); object_prior, occupancy_threshold and robot_height follow
   /// MappingOptions when the mapper is built.
@@ -65,8 +65,8 @@ struct MappingNodeOptions {
 /// blank lines skipped; std::runtime_error naming the file and line otherwise.
 std::map<std::string, std::map<std::string, std::string>> readFlatYaml(const std::string& path);
 
-/// Applies the sections `mapping`, `mapping_node`, `mapping_slam`, `map_switch` and
-/// `room_attributes` of a parsed YAML file: known keys set (std::invalid_argument naming a
+/// Applies the sections `mapping`, `mapping_node`, `mapping_slam`, `map_switch`, `topology`
+/// and `room_attributes` of a parsed YAML file: known keys set (std::invalid_argument naming a
 /// bad value), the `mapping:` keys the C++ side does not use (Python-side values) ignored,
 /// unknown keys in the other sections are errors naming them.
 void applyYaml(const std::map<std::string, std::map<std::string, std::string>>& yaml,

@@ -13,8 +13,7 @@ struct MapSwitchOptions {
   void validate() const;
 };
 
-/// Topology beyond the thesis (loops, issue 12 item 3). Not in config/mapping.yaml yet:
-/// the node uses these defaults.
+/// Topology beyond the thesis (loops, issue 12 item 3): config/mapping.yaml `topology:`.
 struct TopologyOptions {
   /// (choice) [m] a new doorway this close, through the chain of room transforms, to the
   /// flipped pose of a known doorway that leads into an unvisited room closes a loop.

@@ -6,7 +6,7 @@ the field's ``section`` reads ``"<sec> (choice)"``; ``docs/parameters.md`` expla
 choice. Perception options (vision gating, doorway detection, scan filter) live beside
 their cores in ``active_object_search.perception`` and ``config/perception.yaml``.
 
-Files: ``config/mapping.yaml`` (sections ``mapping``, ``map_switch``, ``room_attributes``)
+Files: ``config/mapping.yaml`` (sections ``mapping``, ``map_switch``, ``topology``, ``room_attributes``)
 and ``config/planning.yaml`` (``high_level``, ``low_level``, ``search``, ``robot``).
 """
 from __future__ import annotations
@@ -84,6 +84,24 @@ class MappingOptions:
         doc="occupied cells this close to the room's free space, through occupied cells, "
             "belong to the room: a 0.6 m counter's back and the 0.1 m column over it")
     samples_per_image: int = param(1000, "", lo=1, section="5.4.1 (choice)")
+
+
+@dataclasses.dataclass(frozen=True)
+class TopologyOptions:
+    """The topological map beyond the thesis' loop-free homes (docs/hybrid_map.md "Loops",
+    docs/hybrid_mapper.md "Where the robot once stood"). Read by mapping_node only."""
+    loop_association_distance: float = param(
+        1.0, "m", lo=0.0, section="beyond the thesis (choice)",
+        doc="a new doorway this close, through the chain of room transforms, to the flipped "
+            "pose of a known doorway into an unvisited room closes a loop")
+    loop_association_angle: float = param(
+        0.7854, "rad", lo=0.0, hi=math.pi, section="beyond the thesis (choice)",
+        doc="and its heading within this angle of that flipped pose")
+    known_room_distance: float = param(
+        1.0, "m", lo=0.0, section="beyond the thesis (choice)",
+        doc="a pass into an unvisited room this close to where the robot stood in a visited "
+            "room (its path, in sight, no doorway between) is no new room: the current room "
+            "turns the doorway round, another room is entered (0: the thesis)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -301,6 +319,7 @@ ALL_OPTIONS = (
     (RobotOptions, "planning.yaml", "robot"),
     (MappingOptions, "mapping.yaml", "mapping"),
     (MapSwitchOptions, "mapping.yaml", "map_switch"),
+    (TopologyOptions, "mapping.yaml", "topology"),
     (RoomAttributeOptions, "mapping.yaml", "room_attributes"),
     (HighLevelPlannerOptions, "planning.yaml", "high_level"),
     (LowLevelPlannerOptions, "planning.yaml", "low_level"),

@@ -37,6 +37,8 @@ TEST(MappingParameters, ShippedYamlLoads) {
   EXPECT_TRUE(o.max_range_set);
   EXPECT_DOUBLE_EQ(o.probability.room_occupied_margin, 0.7);
   EXPECT_DOUBLE_EQ(o.mapping.room_type.min_room_share, 0.5);
+  EXPECT_DOUBLE_EQ(o.topology.known_room_distance, 1.0);
+  EXPECT_DOUBLE_EQ(o.topology.loop_association_angle, 0.7854);
   // the opening of "an image through a doorway" is the room region's virtual wall
   applyYaml({{"mapping", {{"doorway_block_half_width", "0.45"}}}}, &o);
   EXPECT_DOUBLE_EQ(o.mapping.room_type.doorway_half_width, 0.45);
@@ -89,6 +91,9 @@ TEST(MappingParameters, BadValuesNameTheParameter) {
   EXPECT_NE(message("mapping_node", "no_such_key", "1").find("no_such_key"), std::string::npos);
   EXPECT_NE(message("mapping_node", "cloud_interval", "-1").find("cloud_interval"), std::string::npos);
   EXPECT_EQ(message("mapping", "gaussian_sigma", "0.5"), "");  // a Python-side key: ignored
+  EXPECT_NE(message("topology", "known_room_distance", "-1").find("known_room_distance"),
+            std::string::npos);
+  EXPECT_NE(message("topology", "loop_distance", "1").find("loop_distance"), std::string::npos);
   EXPECT_NE(message("mapping", "room_occupied_margin", "-0.1").find("room_occupied_margin"),
             std::string::npos);
   MappingNodeOptions o = defaults();
