@@ -119,24 +119,11 @@ AddDoorwayResult TopologicalMap::addDoorway(int room_id, const Pose2& pose) {
     }
   }
   if (best_doorway >= 0) {
-    Doorway& d = doorways_[static_cast<std::size_t>(best_doorway)];
-    const int placeholder = d.room1 == best_room ? d.room2 : d.room1;
-    // Rewire: the matched doorway now joins best_room and room_id.
-    if (d.room1 == best_room) {
-      d.room2 = room_id;
-      d.pose2 = pose;
-    } else {
-      d.room1 = room_id;
-      d.pose1 = pose;
-    }
-    mutableRoom(room_id).doorways.push_back(best_doorway);
+    // the matched doorway now joins best_room and room_id
     result.doorway = best_doorway;
     result.loop_closed = true;
-    result.loop_room = best_room;
-    result.removed_room = placeholder;
-    mutableRoom(placeholder).doorways.clear();
-    removeRoom(placeholder);
-    if (result.loop_room > placeholder) --result.loop_room;
+    result.removed_room = replacePlaceholder(best_doorway, room_id, pose);
+    result.loop_room = best_room > result.removed_room ? best_room - 1 : best_room;
     return result;
   }
 
@@ -174,16 +161,17 @@ int TopologicalMap::joinKnownRoom(int doorway_id, int known) {
   if (room(placeholder).doorways.size() != 1) bad("the unvisited room has other doorways");
   const std::optional<Pose2> t = roomTransform(visited, known);
   if (!t) bad("not connected to the doorway's room");
-  Doorway& w = doorways_[static_cast<std::size_t>(doorway_id)];
-  const Pose2 in_known = slam::compose(*t, flipped(poseIn(doorway_id, visited)));
-  if (w.room1 == placeholder) {
-    w.room1 = known;
-    w.pose1 = in_known;
-  } else {
-    w.room2 = known;
-    w.pose2 = in_known;
-  }
-  mutableRoom(known).doorways.push_back(doorway_id);
+  return replacePlaceholder(doorway_id, known,
+                            slam::compose(*t, flipped(poseIn(doorway_id, visited))));
+}
+
+int TopologicalMap::replacePlaceholder(int doorway_id, int room_id, const Pose2& pose) {
+  Doorway& d = doorways_[static_cast<std::size_t>(doorway_id)];
+  const bool first = !rooms_[static_cast<std::size_t>(d.room1)].visited;
+  const int placeholder = first ? d.room1 : d.room2;
+  (first ? d.room1 : d.room2) = room_id;
+  (first ? d.pose1 : d.pose2) = pose;
+  mutableRoom(room_id).doorways.push_back(doorway_id);
   mutableRoom(placeholder).doorways.clear();
   removeRoom(placeholder);
   return placeholder;

@@ -97,6 +97,9 @@ class TopologicalMap {
 
  private:
   void removeRoom(int id);
+  /// The unvisited side of `doorway` becomes `room` at `pose` (in its frame); the
+  /// placeholder is removed and its id returned (ids above it shift down).
+  int replacePlaceholder(int doorway, int room, const slam::Pose2& pose);
   Room& mutableRoom(int id);
 
   TopologyOptions options_;
