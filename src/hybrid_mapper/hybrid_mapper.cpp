@@ -223,9 +223,6 @@ void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odo
   if (!plan) return;
   int joined = -1;
   if (plan->fresh_filter) {
-    // beyond the thesis: an unvisited room behind the doorway, but the robot stands where
-    // it once stood in a known room (a loop whose closing doorway that room never saw):
-    // enter the known room instead of mapping it a second time
     // beyond the thesis: the robot stands where it stood in a known room, on this side of
     // every doorway. The current room: the doorway faces the wrong way (found only after
     // the robot had passed it unseen, and turned toward the room it was in; R2V home
@@ -237,7 +234,6 @@ void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odo
       const int here = currentRoom();
       topology_.updateDoorwayPose(plan->doorway, here,
                                   hybrid_map::flipped(topology_.poseIn(plan->doorway, here)));
-      ++doorways_turned_at_switch_;
       turned_at_switch_.insert(plan->doorway);
       bump(here);
       return;

@@ -232,8 +232,9 @@ class HybridMapper {
   /// each removed a room and shifted the room ids above it.
   std::size_t roomsJoined() const { return rooms_joined_; }
   /// Switches into an unvisited room refused because the robot stood where it stood in the
-  /// current room: the doorway faced the wrong way and was turned round (checkRoomSwitch).
-  std::size_t doorwaysTurnedAtSwitch() const { return doorways_turned_at_switch_; }
+  /// current room: the doorway faced the wrong way and was turned round (checkRoomSwitch;
+  /// once per doorway, so the doorways turned since the last restore).
+  std::size_t doorwaysTurnedAtSwitch() const { return turned_at_switch_.size(); }
   /// Rooms removed from the topology so far (a loop closed at a new doorway, or a switch
   /// that joined a known room): whenever it grows, room ids have shifted.
   std::size_t roomsRemoved() const { return rooms_removed_; }
@@ -302,7 +303,6 @@ class HybridMapper {
   std::size_t doorways_turned_away_ = 0;
   std::size_t rooms_joined_ = 0;
   std::size_t rooms_removed_ = 0;
-  std::size_t doorways_turned_at_switch_ = 0;
   /// Doorways turned round at a switch: once only (a second pass is a switch; the robot may
   /// have been beyond the doorway before it was found). Not saved with the map.
   std::set<int> turned_at_switch_;
