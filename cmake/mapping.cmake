@@ -12,6 +12,7 @@ add_library(aos_mapping
   src/mapping/detection_ranges.cpp
   src/mapping/room_type_map.cpp
   src/mapping/doorway_mapper.cpp
+  src/mapping/odometry_guard.cpp
   src/mapping/room_mapper.cpp
   src/mapping/map_export.cpp)
 target_include_directories(aos_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -28,6 +29,7 @@ if(CATKIN_ENABLE_TESTING)
     test/cpp/mapping/test_detection_ranges.cpp
     test/cpp/mapping/test_room_type_map.cpp
     test/cpp/mapping/test_doorway_mapper.cpp
+    test/cpp/mapping/test_odometry_guard.cpp
     test/cpp/mapping/test_octo_mapper.cpp
     test/cpp/mapping/test_room_mapper.cpp
     test/cpp/mapping/test_map_export.cpp

@@ -164,6 +164,17 @@ bool setNodeOption(MappingNodeOptions* o, const std::string& name, const std::st
   else if (name == "odom_frame") o->odom_frame = value;
   else if (name == "map_frame") o->map_frame = value;
   else if (name == "room_type_model") o->room_type_model = value;
+  else if (name == "odometry_max_speed" || name == "odometry_max_turn_rate" ||
+           name == "odometry_jump_margin" || name == "odometry_jump_angle_margin") {
+    const double v = toDouble(name, value);
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument("parameter " + name + " must be a finite value >= 0");
+    OdometryGuardOptions& g = o->odometry_guard;
+    (name == "odometry_max_speed"       ? g.max_speed
+     : name == "odometry_max_turn_rate" ? g.max_turn_rate
+     : name == "odometry_jump_margin"   ? g.translation_margin
+                                        : g.rotation_margin) = v;
+  }
   else if (name == "cloud_interval" || name == "vision_interval" ||
            name == "map_update_interval" || name == "transform_publish_period" ||
            name == "tf_delay") {
@@ -249,7 +260,8 @@ hybrid_mapper::HybridMapperOptions hybridOptions(const MappingNodeOptions& o,
 
 }  // namespace
 
-MappingPipeline::MappingPipeline(const MappingNodeOptions& options) : options_(options) {
+MappingPipeline::MappingPipeline(const MappingNodeOptions& options)
+    : options_(options), guard_(options.odometry_guard) {
   validate(options_.mapping);
   model_ = std::make_shared<RoomTypeSensorModel>(loadRoomTypeSensorModel(options_.room_type_model));
   if (options_.knowledge_base.empty())
@@ -269,7 +281,7 @@ MappingPipeline::MappingPipeline(const MappingNodeOptions& options) : options_(o
                         "empty_cloud", "unorganized_cloud", "bad_cloud_fields", "nan_cloud",
                         "wrong_probability_count", "wrong_room_type_count",
                         "bad_room_type_probabilities", "bad_samples", "nan_doorway_pose",
-                        "before_first_scan", "unknown_room"})
+                        "before_first_scan", "unknown_room", "odometry_jump_window"})
     drops_[r] = 0;
 }
 
@@ -313,11 +325,30 @@ bool MappingPipeline::lookup(const tf2::BufferCore& tf, const std::string& targe
   return true;
 }
 
-bool MappingPipeline::odometryAt(const tf2::BufferCore& tf, const ros::Time& stamp,
-                                 slam::Pose2* odom) {
+bool MappingPipeline::rawOdometryAt(const tf2::BufferCore& tf, const ros::Time& stamp,
+                                    slam::Pose2* odom) {
   geometry_msgs::TransformStamped t;
   if (!lookup(tf, options_.odom_frame, options_.base_frame, stamp, &t)) return false;
   *odom = slam::toPose2(t.transform);
+  return true;
+}
+
+bool MappingPipeline::odometryAt(const tf2::BufferCore& tf, const ros::Time& stamp,
+                                 slam::Pose2* odom) {
+  slam::Pose2 raw;
+  if (!rawOdometryAt(tf, stamp, &raw)) return false;
+  std::optional<slam::Pose2> corrected;
+  {
+    std::lock_guard<std::mutex> lock(guard_mutex_);
+    corrected = guard_.at(stamp.toSec(), raw);
+  }
+  if (!corrected) {  // between the last scan before an odometry jump and the one that finds it
+    const std::size_t n = drop("odometry_jump_window");
+    ROS_WARN_THROTTLE(5.0, "mapping: message at %.3f dropped: the odometry jumped since the last "
+                      "scan (%zu drops so far)", stamp.toSec(), n);
+    return false;
+  }
+  *odom = *corrected;
   return true;
 }
 
@@ -367,8 +398,20 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
                        "%zu (%zu rejected)", scan.ranges.size(), beams_, n);
     return false;
   }
+  slam::Pose2 raw;
+  if (!rawOdometryAt(tf, scan.header.stamp, &raw)) return false;
   slam::Pose2 odom;
-  if (!odometryAt(tf, scan.header.stamp, &odom)) return false;
+  bool jumped = false;
+  {
+    std::lock_guard<std::mutex> lock(guard_mutex_);
+    odom = guard_.scan(scan.header.stamp.toSec(), raw, &jumped);
+  }
+  if (jumped) {
+    info("odometry_jumps");
+    ROS_WARN("mapping: odometry jump at %.3f (odom %.3f %.3f %.3f): the robot cannot drive that "
+             "step since the last scan; the previous velocity is taken instead and map -> odom "
+             "absorbs the jump", scan.header.stamp.toSec(), raw.x, raw.y, raw.theta);
+  }
   if (!load_at_first_scan_.empty()) {  // ~load_on_start, before this scan is mapped
     const std::string dir = load_at_first_scan_;
     load_at_first_scan_.clear();
@@ -609,13 +652,17 @@ bool MappingPipeline::initialized() const {
 slam::Pose2 MappingPipeline::mapToOdom() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!mapper_) return {};
-  return mapper_->mapToOdom();
+  std::lock_guard<std::mutex> guard(guard_mutex_);
+  return slam::compose(mapper_->mapToOdom(), guard_.correction());  // map -> raw odom
 }
 
 std::optional<slam::Pose2> MappingPipeline::mapToOdomNonBlocking() const {
   std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
   std::lock_guard<std::mutex> cache(tf_cache_mutex_);
-  if (lock.owns_lock() && mapper_ && mapper_->initialized()) tf_cache_ = mapper_->mapToOdom();
+  if (lock.owns_lock() && mapper_ && mapper_->initialized()) {
+    std::lock_guard<std::mutex> guard(guard_mutex_);
+    tf_cache_ = slam::compose(mapper_->mapToOdom(), guard_.correction());  // map -> raw odom
+  }
   return tf_cache_;
 }
 

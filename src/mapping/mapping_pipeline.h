@@ -30,6 +30,7 @@
 #include "active_object_search/hybrid_map/hybrid_map_options.h"
 #include "active_object_search/hybrid_map/knowledge_base.h"
 #include "active_object_search/hybrid_mapper/hybrid_mapper.h"
+#include "active_object_search/mapping/odometry_guard.h"
 #include "active_object_search/mapping/room_mapper.h"
 #include "active_object_search/slam/rbpf_slam.h"
 
@@ -49,6 +50,9 @@ struct MappingNodeOptions {
   double transform_publish_period = 0.05; ///< [s] map -> odom timer (node)
   double tf_delay = 0.05;                 ///< map -> odom stamped this far ahead [s]
   bool max_range_set = false;             ///< maxRange given; else the scan's range_max - 0.01
+  /// `odometry_max_speed`, `odometry_max_turn_rate`, `odometry_jump_margin`,
+  /// `odometry_jump_angle_margin` of `mapping_node:` (docs/mapping.md "Odometry jumps")
+  OdometryGuardOptions odometry_guard;
   MappingOptions mapping;
   slam::SlamOptions slam;
   /// The hybrid map: `map_switch:`, `topology:`, `room_attributes:` and the Object-Probability-Map
@@ -189,6 +193,9 @@ class MappingPipeline {
  private:
   bool lookup(const tf2::BufferCore& tf, const std::string& target, const std::string& source,
               const ros::Time& stamp, geometry_msgs::TransformStamped* out);
+  bool rawOdometryAt(const tf2::BufferCore& tf, const ros::Time& stamp, slam::Pose2* odom);
+  /// The odometry the mapper sees (OdometryGuard::at); a message in an odometry jump's
+  /// window is dropped (`odometry_jump_window`).
   bool odometryAt(const tf2::BufferCore& tf, const ros::Time& stamp, slam::Pose2* odom);
   bool initialize(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf);
   void info(const std::string& key, std::size_t n = 1);
@@ -214,6 +221,8 @@ class MappingPipeline {
   std::map<std::string, std::size_t> drops_, info_;
   friend class MappingPipelineTestPeer;  // the tests hold mutex_ to stand for a busy mapper
   mutable std::mutex tf_cache_mutex_;  // taken after mutex_ (try_lock), never before it
+  mutable std::mutex guard_mutex_;     // the odometry guard; taken last, after any other
+  OdometryGuard guard_;                // every scan's odometry, the jumps' corrections
   mutable std::optional<slam::Pose2> tf_cache_;
 };
 

@@ -5,9 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <geometry_msgs/PoseArray.h>
 
 #include "mapping_pipeline.h"
 #include "pipeline_test_support.h"
@@ -52,6 +57,71 @@ TEST(PipelineTf, MapToOdomForTfNeverWaitsOnTheMapper) {
   ASSERT_TRUE(cached);
   EXPECT_EQ(cached->x, current.x);
   EXPECT_EQ(cached->theta, current.theta);
+}
+
+// An odometry jump (fault_injector's odom_jump: J = (0.3 m, 0.1 m, 10 deg) on the left of
+// odom -> base_footprint at 1.0 s) with the robot standing still: the mapper sees no motion,
+// so map -> base stays where it was and the published map -> odom takes the jump back,
+// M (+) J^-1 (cos 10 deg = 0.98480775, sin 10 deg = 0.17364818: J^-1 = (-0.31280714,
+// -0.04638632, -10 deg)). A message stamped between the last scan before the jump (0.9 s)
+// and the one that found it (1.0 s) is dropped; one after it is taken.
+TEST(PipelineTf, AnOdometryJumpGoesIntoMapToOdom) {
+  ros::Time::init();
+  MappingPipeline pipeline(test_support::twoParticleOptions());
+  tf2::BufferCore tf(ros::Duration(100.0));
+  tf.setTransform(planarTransform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
+  const double yaw = 10.0 * M_PI / 180.0;
+  for (int i = 0; i <= 100; ++i) {
+    geometry_msgs::TransformStamped t = planarTransform("odom", "base_footprint", 0, 0, 0, 0.02 * i);
+    if (i >= 50) {
+      t.transform.translation.x = 0.3;
+      t.transform.translation.y = 0.1;
+      t.transform.rotation.z = std::sin(yaw / 2);
+      t.transform.rotation.w = std::cos(yaw / 2);
+    }
+    tf.setTransform(t, "test");
+  }
+  // from 0.1 s: a tf lookup at time 0 is the latest transform
+  for (int i = 1; i < 10; ++i) ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(0.1 * i), tf));
+  const slam::Pose2 before = pipeline.mapToOdom();
+  EXPECT_NEAR(before.x, 0.0, 1e-9);  // the map frame is the odometry frame at the first scan
+  EXPECT_NEAR(before.theta, 0.0, 1e-9);
+  for (int i = 10; i <= 20; ++i) ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(0.1 * i), tf));
+  EXPECT_EQ(pipeline.infoCounts().at("odometry_jumps"), 1u);
+  const slam::Pose2 after = pipeline.mapToOdom();
+  EXPECT_NEAR(after.x, -0.31280714, 1e-6);
+  EXPECT_NEAR(after.y, -0.04638632, 1e-6);
+  EXPECT_NEAR(after.theta, -yaw, 1e-6);
+  // map -> base = map -> odom (+) odom -> base: where it stood before the jump
+  const slam::Pose2 base = slam::compose(after, slam::Pose2{0.3, 0.1, yaw});
+  EXPECT_NEAR(base.x, 0.0, 1e-6);
+  EXPECT_NEAR(base.y, 0.0, 1e-6);
+  EXPECT_NEAR(base.theta, 0.0, 1e-6);
+
+  geometry_msgs::PoseArray doors;
+  doors.header.frame_id = "base_footprint";
+  doors.header.stamp = ros::Time(0.95);
+  EXPECT_FALSE(pipeline.handleDoorways(doors, tf));
+  EXPECT_EQ(pipeline.drops().at("odometry_jump_window"), 1u);
+  doors.header.stamp = ros::Time(1.5);
+  EXPECT_TRUE(pipeline.handleDoorways(doors, tf));
+  EXPECT_EQ(pipeline.drops().at("odometry_jump_window"), 1u);
+}
+
+TEST(PipelineTf, OdometryGuardParametersAreReadAndChecked) {
+  MappingNodeOptions o;
+  EXPECT_TRUE(setNodeOption(&o, "odometry_max_speed", "0.5"));
+  EXPECT_TRUE(setNodeOption(&o, "odometry_jump_angle_margin", "0.1"));
+  EXPECT_DOUBLE_EQ(o.odometry_guard.max_speed, 0.5);
+  EXPECT_DOUBLE_EQ(o.odometry_guard.rotation_margin, 0.1);
+  EXPECT_DOUBLE_EQ(test_support::twoParticleOptions().odometry_guard.max_speed, 0.8);
+  EXPECT_DOUBLE_EQ(test_support::twoParticleOptions().odometry_guard.max_turn_rate, 1.0);
+  try {
+    setNodeOption(&o, "odometry_max_turn_rate", "-1");
+    FAIL() << "a negative turn rate was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("odometry_max_turn_rate"), std::string::npos);
+  }
 }
 
 }  // namespace
