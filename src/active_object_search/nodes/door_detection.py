@@ -32,6 +32,7 @@ from sensor_msgs.msg import LaserScan, PointCloud2
 from active_object_search import config_path
 from active_object_search.core.geometry import quaternion_from_yaw
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_tf import SteadyBuffer
 from active_object_search.perception.door_detection import (DoorDetectionOptions,
                                                             detect_doorways)
 from active_object_search.perception.gating import MotionGate, MotionGateOptions
@@ -54,7 +55,7 @@ class DoorDetectionNode:
         self.timeout = rospy.Duration(float(rospy.get_param("~tf_timeout", 0.1)))
         self.scan_keep = float(rospy.get_param("~scan_buffer", 1.0))
         self.max_offset = float(rospy.get_param("~max_scan_offset", 0.2))
-        self.tf_buffer = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.tf_buffer = SteadyBuffer(rospy.Duration(10.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.scans: Deque[LaserScan] = collections.deque()
         self.lock = threading.Lock()

@@ -43,6 +43,7 @@ from active_object_search.msg import (HighConfidenceObjects, HighLevelTaskAction
                                       HighLevelTaskResult, RoomTransition, VisionResult)
 from active_object_search.navigation.grid import GridMap
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_tf import SteadyBuffer
 from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.msg_conversion import apply, transform_to_matrix
 from active_object_search.planning.low_level import probability_2d as prob2d
@@ -131,7 +132,7 @@ class LowLevelPlanner:
         self.visions: Deque[VisionResult] = collections.deque(maxlen=10)
         self.drops = DropCounter("low_level_planner", DROP_REASONS)
 
-        self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.tf_buffer = SteadyBuffer(cache_time=rospy.Duration(30.0))
         # recent robot poses (x, y, map frame), for the side of a doorway the robot
         # came from (compute_accessibility's came_from)
         self.trail = collections.deque(maxlen=200)
@@ -297,21 +298,26 @@ class LowLevelPlanner:
             i = single_image_found(msg.object_types, msg.confidences, pos, target,
                                    self.opts.high_confidence)
             if i is not None:
-                return self.point_in_map(msg.header, msg.positions[i])
+                found = self.point_in_map(msg.header, msg.positions[i])
+                if found is not None:
+                    return found
         return None
 
-    def point_in_map(self, header, point) -> PointStamped:
-        """``point`` (in ``header.frame_id`` at its stamp) in the map frame; in its own
-        frame when the transform is missing (counted)."""
+    def point_in_map(self, header, point) -> Optional[PointStamped]:
+        """``point`` (in ``header.frame_id`` at its stamp) in the map frame; None when the
+        transform is not there (counted): the detection stays among the recent ones and
+        the next call tries again. (Before, the point was returned in the camera frame, and
+        a search reported the object 2.5 m from where it was when map -> camera came 0.66 s
+        late: fault_benchmark empty_scan at fae323b.)"""
         out = PointStamped(header=copy.deepcopy(header), point=copy.deepcopy(point))
         frame = self.grid.frame_id if self.grid is not None else self.global_frame
         try:
             tf = self.tf_buffer.lookup_transform(frame, header.frame_id, header.stamp,
                                                  rospy.Duration(self.tf_timeout))
         except _TF_ERRORS as err:
-            self.drops.drop("vision_tf", "object position left in %s: %s"
-                            % (header.frame_id, err))
-            return out
+            self.drops.drop("vision_tf", "object position not yet in %s (tried again): %s"
+                            % (frame, err))
+            return None
         xyz = apply(transform_to_matrix(tf), np.array([[point.x, point.y, point.z]]))[0]
         out.header.frame_id = frame
         out.point.x, out.point.y, out.point.z = (float(v) for v in xyz)

@@ -37,6 +37,7 @@ from active_object_search.navigation.navigator import (NavigationOptions, Naviga
                                                        Outcome, merge_overrides)
 from active_object_search.navigation.scan import camera_beams, scan_endpoints
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_tf import SteadyBuffer
 from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 
 _FLAT_SKIP = {"config", "global_frame", "robot_base_frame", "transform_tolerance", "trace",
@@ -97,7 +98,7 @@ class MoveBaseServer:
         self.no_pose_since: Optional[rospy.Time] = None
         self.last_plan_count = -1
 
-        self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.tf_buffer = SteadyBuffer(cache_time=rospy.Duration(30.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)

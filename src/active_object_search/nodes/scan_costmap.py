@@ -26,6 +26,7 @@ from sensor_msgs.msg import LaserScan, PointCloud2
 
 from active_object_search import config_path
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_tf import SteadyBuffer
 from active_object_search.perception.options import options_from
 from active_object_search.perception.msg_conversion import (apply, cloud_to_array,
                                                             transform_to_matrix)
@@ -42,7 +43,7 @@ class ScanCostmapNode:
         self.odom_frame = rospy.get_param("~odom_frame", "odom")
         self.max_age = float(rospy.get_param("~max_cloud_age", 1.0))
         self.timeout = rospy.Duration(float(rospy.get_param("~tf_timeout", 0.1)))
-        self.tf_buffer = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.tf_buffer = SteadyBuffer(rospy.Duration(10.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.lock = threading.Lock()
         self.obstacles: Optional[Tuple[rospy.Time, np.ndarray]] = None

@@ -40,6 +40,7 @@ from active_object_search.core import vocab
 from active_object_search.core.geometry import yaw_from_quaternion
 from active_object_search.msg import DetectionSample, HighConfidenceObjects, VisionResult
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.nodes.steady_tf import SteadyBuffer
 from active_object_search.perception.backend import Frame
 from active_object_search.perception.gating import (LatestSlot, MotionGate,
                                                     MotionGateOptions, angular_velocity)
@@ -93,7 +94,7 @@ class VisionNode:
         self.sync = float(rospy.get_param("~sync_tolerance", 0.02))
         self.backend_name = str(rospy.get_param("~backend", "sim"))
         self.objects = vocab.objects()
-        self.tf_buffer = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.tf_buffer = SteadyBuffer(rospy.Duration(10.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.slot: LatestSlot = LatestSlot()
         self.lock = threading.Lock()
