@@ -109,6 +109,20 @@ bool setProbabilityOption(hybrid_map::ObjectProbabilityOptions* p, const std::st
   return true;
 }
 
+// Clouds and vision results closer in time than the interval to the last one taken are
+// skipped, in either direction: an older message (out of order) is skipped as well, and
+// never moves the reference back (before, it passed and took the reference with it, so
+// the next message passed too: every main cloud of out_of_order.yaml was mapped).
+bool withinInterval(double stamp, double last, double interval) {
+  return std::fabs(stamp - last) < interval;
+}
+
+// The reference after a message was taken: the later of the two stamps, unless the clock
+// went back by more than OdometryGuard::kTimeBack (a looped bag), which starts it anew.
+double nextReference(double stamp, double last) {
+  return stamp < last - OdometryGuard::kTimeBack ? stamp : std::max(stamp, last);
+}
+
 void setMapSwitchOption(hybrid_map::MapSwitchOptions* o, const std::string& name,
                         const std::string& value) {
   if (name == "beyond_threshold") o->beyond_threshold = toDouble(name, value);
@@ -281,7 +295,8 @@ MappingPipeline::MappingPipeline(const MappingNodeOptions& options)
                         "empty_cloud", "unorganized_cloud", "bad_cloud_fields", "nan_cloud",
                         "wrong_probability_count", "wrong_room_type_count",
                         "bad_room_type_probabilities", "bad_samples", "nan_doorway_pose",
-                        "before_first_scan", "unknown_room", "odometry_jump_window"})
+                        "before_first_scan", "unknown_room", "odometry_jump_window",
+                        "scan_out_of_order"})
     drops_[r] = 0;
 }
 
@@ -398,6 +413,15 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
                        "%zu (%zu rejected)", scan.ranges.size(), beams_, n);
     return false;
   }
+  const double stamp = scan.header.stamp.toSec();
+  if (scans_ > 0 && stamp <= last_scan_stamp_ && stamp >= last_scan_stamp_ - OdometryGuard::kTimeBack) {
+    // a duplicate or a scan overtaken by a newer one: the SLAM would take the step back
+    // and forth as motion (twice the motion noise, updates at a fraction of linearUpdate)
+    const std::size_t n = drop("scan_out_of_order");
+    ROS_WARN_THROTTLE(5.0, "mapping: scan at %.3f dropped: not after the previous scan at %.3f "
+                      "(%zu so far)", stamp, last_scan_stamp_, n);
+    return false;
+  }
   slam::Pose2 raw;
   if (!rawOdometryAt(tf, scan.header.stamp, &raw)) return false;
   slam::Pose2 odom;
@@ -442,6 +466,7 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
     return false;
   }
   ++scans_;
+  last_scan_stamp_ = stamp;
   return true;
 }
 
@@ -454,7 +479,7 @@ std::optional<CloudJob> MappingPipeline::prepareCloud(const sensor_msgs::PointCl
       drop("before_first_scan");
       return std::nullopt;
     }
-    if (stamp - last_cloud_stamp_ < options_.cloud_interval && stamp >= last_cloud_stamp_) {
+    if (withinInterval(stamp, last_cloud_stamp_, options_.cloud_interval)) {
       info("clouds_skipped_by_interval");
       return std::nullopt;
     }
@@ -502,7 +527,7 @@ std::optional<CloudJob> MappingPipeline::prepareCloud(const sensor_msgs::PointCl
   }
   info("nan_points", job.cloud.invalid_points);
   std::lock_guard<std::mutex> lock(mutex_);
-  last_cloud_stamp_ = stamp;
+  last_cloud_stamp_ = nextReference(stamp, last_cloud_stamp_);
   return job;
 }
 
@@ -525,7 +550,7 @@ bool MappingPipeline::handleVision(const active_object_search::VisionResult& v,
       drop("before_first_scan");
       return false;
     }
-    if (stamp - last_vision_stamp_ < options_.vision_interval && stamp >= last_vision_stamp_) {
+    if (withinInterval(stamp, last_vision_stamp_, options_.vision_interval)) {
       info("vision_skipped_by_interval");
       return false;
     }
@@ -592,7 +617,7 @@ bool MappingPipeline::handleVision(const active_object_search::VisionResult& v,
                       "skipped (%zu so far)", bad, n);
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  last_vision_stamp_ = stamp;
+  last_vision_stamp_ = nextReference(stamp, last_vision_stamp_);
   std::size_t room_type_skips = 0;
   if (!mapper_->processVision(in, stamp, odom, nullptr, &room_type_skips)) {
     info("stale_after_switch");

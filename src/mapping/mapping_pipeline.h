@@ -216,6 +216,7 @@ class MappingPipeline {
   double angle_min_ = 0.0, angle_increment_ = 0.0, range_max_ = 0.0, no_return_range_ = 0.0;
   bool upside_down_ = false;
   double last_cloud_stamp_ = -1e300, last_vision_stamp_ = -1e300;
+  double last_scan_stamp_ = 0.0;  // of the latest scan mapped (scans_ > 0)
   std::size_t scans_ = 0, clouds_ = 0, visions_ = 0, doorway_msgs_ = 0;
   mutable std::mutex drops_mutex_;
   std::map<std::string, std::size_t> drops_, info_;

@@ -209,6 +209,39 @@ TEST_F(PipelineTest, BadInputsAreCountedDrops) {
   for (std::int8_t v : nav.data) EXPECT_TRUE(v == -1 || v == 0 || v == 100);
 }
 
+// Out of order (issue 17's out_of_order.yaml, duplicate.yaml): a scan at or before the
+// previous one's stamp is dropped (the SLAM took the step back and forth as motion); a
+// cloud or vision result within the interval of the last one taken is skipped whichever
+// side it lies on, and an older one taken does not move the reference back.
+TEST_F(PipelineTest, OutOfOrderScansAreDroppedAndOlderCloudsDoNotDefeatTheInterval) {
+  ASSERT_TRUE(pipeline.handleScan(scan(0.1), tf));
+  ASSERT_TRUE(pipeline.handleScan(scan(0.3), tf));
+  EXPECT_FALSE(pipeline.handleScan(scan(0.2), tf));  // overtaken by 0.3
+  EXPECT_FALSE(pipeline.handleScan(scan(0.3), tf));  // the same stamp again
+  EXPECT_EQ(pipeline.drops().at("scan_out_of_order"), 2u);
+  EXPECT_TRUE(pipeline.handleScan(scan(0.4), tf));
+  EXPECT_EQ(pipeline.scans(), 3u);
+  // clouds, cloud_interval 0.4 s
+  auto info = [this](const char* key) {
+    const auto counts = pipeline.infoCounts();
+    return counts.count(key) ? counts.at(key) : 0u;
+  };
+  ASSERT_TRUE(pipeline.prepareCloud(cloud(1.0, 4, 3, 1.0f), tf));
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(0.8, 4, 3, 1.0f), tf));   // 0.2 s before it
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(1.2, 4, 3, 1.0f), tf));   // 0.2 s after it
+  EXPECT_EQ(info("clouds_skipped_by_interval"), 2u);
+  EXPECT_TRUE(pipeline.prepareCloud(cloud(0.5, 4, 3, 1.0f), tf));    // 0.5 s before: a view
+  EXPECT_FALSE(pipeline.prepareCloud(cloud(1.3, 4, 3, 1.0f), tf));   // still 1.0's interval
+  EXPECT_TRUE(pipeline.prepareCloud(cloud(1.45, 4, 3, 1.0f), tf));
+  EXPECT_EQ(info("clouds_skipped_by_interval"), 3u);
+  // vision results, vision_interval 0.4 s
+  EXPECT_TRUE(pipeline.handleVision(vision(1.0, 61, 60), tf));
+  EXPECT_FALSE(pipeline.handleVision(vision(0.9, 61, 60), tf));
+  EXPECT_FALSE(pipeline.handleVision(vision(1.3, 61, 60), tf));
+  EXPECT_TRUE(pipeline.handleVision(vision(1.5, 61, 60), tf));
+  EXPECT_EQ(info("vision_skipped_by_interval"), 2u);
+}
+
 // ~save, ~load and ~load_on_start through the pipeline (docs/mapping.md): a map saved by one
 // pipeline is loaded by another at its first scan ("respawn") and answers the same; a
 // corrupt directory is refused by loadMap (the map kept) and at the first scan (a new map).
