@@ -50,3 +50,20 @@ def test_transform_and_pose_stamped_round_trip():
     q = msg.pose.orientation
     assert (q.x, q.y, q.z, q.w) == pytest.approx((0.0, 0.0, -0.5, math.sqrt(3.0) / 2.0))
     assert node.pose_msg_to_2d(msg.pose).theta == pytest.approx(-math.pi / 3)
+
+
+def test_costmap_scans_count_as_alive_from_the_end_of_a_lidar_gap():
+    # scan_timeout 1 s: /scan_costmap alive while its last message is < 2 s old
+    assert node.costmap_scans_alive(10.0, 9.0, None, 1.0)
+    assert not node.costmap_scans_alive(10.0, 7.9, None, 1.0)
+    # a 10 s LIDAR silence ended at 70 s: the first /scan after it does not declare the
+    # camera costmap dead (its /scan_costmap follows), nor one within 2 s of it
+    assert node.costmap_scans_alive(70.0, 59.9, 70.0, 1.0)
+    assert node.costmap_scans_alive(71.9, 59.9, 70.0, 1.0)
+    # still nothing 2 s after the LIDAR came back: silent
+    assert not node.costmap_scans_alive(72.1, 59.9, 70.0, 1.0)
+    # a /scan_costmap after the gap counts from itself
+    assert node.costmap_scans_alive(72.1, 71.0, 70.0, 1.0)
+    # never a /scan_costmap: the raw scans are the LIDAR's obstacles
+    assert not node.costmap_scans_alive(1.0, None, None, 1.0)
+    assert not node.costmap_scans_alive(1.0, None, 0.5, 1.0)

@@ -271,3 +271,23 @@ def test_new_goal_replaces_the_active_one_and_is_reached():
     # after the preemption it only braked and turned back: it never got near the wall
     # at x = 3.0 whose doorway leads to the first goal's room
     assert x_max < 3.0 - 0.18
+
+
+def test_the_path_is_checked_against_the_camera_marks_when_the_scan_is_stale():
+    # issue 17's lidar_silent: past scan_timeout (1 s) the scan's points are left out, the
+    # camera's marks are not (before, the path went unchecked for the rest of the silence)
+    nav = make_nav()
+    nav.add_scan((1.0, 2.0), np.array([[2.0, 2.0]]), np.array([True]), now=10.0)
+    layer = nav.costmap.obstacles
+    layer.camera[40, 40] = True                 # the cell of centre (2.025, 2.025)
+    nav.costmap.invalidate()
+    fresh = nav._recent_obstacles(10.5)
+    assert fresh.shape == (2, 2)
+    assert fresh[0] == pytest.approx([2.0, 2.0])
+    assert fresh[1] == pytest.approx([2.025, 2.025])
+    stale = nav._recent_obstacles(11.5)
+    assert stale.shape == (1, 2) and stale[0] == pytest.approx([2.025, 2.025])
+    layer.camera[:] = False
+    nav.costmap.invalidate()
+    assert nav._recent_obstacles(11.5) is None
+    assert nav._recent_obstacles(10.5) == pytest.approx(np.array([[2.0, 2.0]]))

@@ -382,18 +382,21 @@ class Navigator:
     def _recent_obstacles(self, now: float) -> Optional[np.ndarray]:
         """The points the controller checks the path ahead against: the latest scan's
         hits and every cell the camera marked (a table top the robot has come too close
-        to for the camera to see is still there: the LIDAR passes under it)."""
+        to for the camera to see is still there: the LIDAR passes under it). A scan older
+        than scan_timeout is left out, the camera's cells are not (before, a LIDAR silence
+        left the path unchecked: issue 17's lidar_silent); None when there is neither."""
+        scan = self._scan_points
         if now - self._scan_time > self.options.server.scan_timeout:
-            return None
-        if self.costmap is None or self._scan_points is None:
-            return self._scan_points
+            scan = None
+        if self.costmap is None:
+            return scan
         key = (id(self.costmap), self.costmap.version)
         if self._camera_points[0] != key:
             self._camera_points = (key, self.costmap.obstacles.camera_points())
         camera = self._camera_points[1]
         if len(camera) == 0:
-            return self._scan_points
-        return np.vstack([self._scan_points, camera])
+            return scan
+        return camera if scan is None else np.vstack([scan, camera])
 
     def _map_points(self, pose: Pose2D) -> Optional[np.ndarray]:
         """The map's obstacle cells the next commands could reach: within the farthest

@@ -69,6 +69,20 @@ def pose_stamped(p: Pose2D, frame: str, stamp) -> PoseStamped:
     return msg
 
 
+def costmap_scans_alive(now: float, last_costmap: Optional[float],
+                        lidar_back: Optional[float], scan_timeout: float) -> bool:
+    """Whether /scan_costmap is still coming, so a /scan alone is not the LIDAR's
+    obstacles and the camera's marks stand: a /scan_costmap within 2 scan_timeout, counted
+    from its last message or from the first /scan after a LIDAR gap, whichever is later
+    (scan_costmap relays /scan, so it had nothing to send while the LIDAR was silent;
+    before, the first /scan after a silence cleared every camera mark though its
+    /scan_costmap came right after it). False before the first /scan_costmap."""
+    if last_costmap is None:
+        return False
+    since = last_costmap if lidar_back is None else max(last_costmap, lidar_back)
+    return now - since < 2.0 * scan_timeout
+
+
 class MoveBaseServer:
     def __init__(self) -> None:
         path = rospy.get_param("~config", config_path("navigation.yaml"))
@@ -94,6 +108,8 @@ class MoveBaseServer:
         self.raw_scans = collections.OrderedDict()   # stamp -> /scan message
         self.pending_costmap = {}                     # stamp -> unpaired /scan_costmap
         self.last_costmap_scan = rospy.Time(0)
+        self.last_raw_scan: Optional[rospy.Time] = None
+        self.lidar_back: Optional[rospy.Time] = None   # the first /scan after a LIDAR gap
         self.idle_zero_ticks = 0
         self.no_pose_since: Optional[rospy.Time] = None
         self.last_plan_count = -1
@@ -257,15 +273,21 @@ class MoveBaseServer:
                 else:
                     self.pending_costmap[msg.header.stamp] = msg
             else:
+                if self.last_raw_scan is not None and \
+                        (now - self.last_raw_scan).to_sec() > self.options.server.scan_timeout:
+                    self.lidar_back = now     # /scan_costmap had nothing to relay till now
+                self.last_raw_scan = now
                 self.raw_scans[msg.header.stamp] = msg
                 while len(self.raw_scans) > 20:
                     self.raw_scans.popitem(last=False)
                 cm = self.pending_costmap.pop(msg.header.stamp, None)
                 if cm is not None:
                     todo.append((cm, self._camera_mask(cm, msg)))
-                alive = (now - self.last_costmap_scan).to_sec() < \
-                    2.0 * self.options.server.scan_timeout and \
-                    self.last_costmap_scan != rospy.Time(0)
+                alive = costmap_scans_alive(
+                    now.to_sec(), self.last_costmap_scan.to_sec()
+                    if self.last_costmap_scan != rospy.Time(0) else None,
+                    self.lidar_back.to_sec() if self.lidar_back is not None else None,
+                    self.options.server.scan_timeout)
                 if not alive:   # else /scan_costmap already holds the LIDAR's obstacles
                     todo.append((msg, None))
                     if self.last_costmap_scan != rospy.Time(0) and self.nav.costmap is not None \
