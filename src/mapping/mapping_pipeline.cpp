@@ -428,11 +428,30 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
   bool jumped = false;
   {
     std::lock_guard<std::mutex> lock(guard_mutex_);
-    odom = guard_.scan(scan.header.stamp.toSec(), raw, &jumped);
+    if (const std::optional<double> last = guard_.lastStamp()) {
+      // the odometry inside a gap between scans (late or dropped ones), from the tf buffer
+      const double period = OdometryGuard::kSamplePeriod;
+      double t = std::max(*last, stamp - OdometryGuard::kMaxSampledGap) + period;
+      for (; t < stamp - 1e-6 && t > 0.0; t += period) {
+        geometry_msgs::TransformStamped sample;
+        try {
+          sample = tf.lookupTransform(options_.odom_frame, options_.base_frame, ros::Time(t));
+        } catch (const tf2::TransformException&) {
+          continue;  // a gap in the tf too: nothing to check there
+        }
+        if (!finiteTransform(sample.transform)) continue;
+        bool in_gap = false;
+        guard_.scan(t, slam::toPose2(sample.transform), &in_gap);
+        jumped |= in_gap;
+      }
+    }
+    bool at_scan = false;
+    odom = guard_.scan(stamp, raw, &at_scan);
+    jumped |= at_scan;
   }
   if (jumped) {
     info("odometry_jumps");
-    ROS_WARN("mapping: odometry jump at %.3f (odom %.3f %.3f %.3f): the robot cannot drive that "
+    ROS_WARN("mapping: odometry jump by the scan at %.3f (odom %.3f %.3f %.3f): the robot cannot drive that "
              "step since the last scan; the previous velocity is taken instead and map -> odom "
              "absorbs the jump", scan.header.stamp.toSec(), raw.x, raw.y, raw.theta);
   }

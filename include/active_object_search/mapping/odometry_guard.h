@@ -39,6 +39,9 @@ class OdometryGuard {
   /// or before the previous scan's is not checked (the C in force then); one more than
   /// `kTimeBack` seconds before it (a looped bag, a /clock jump back) starts the history
   /// anew with the current C.
+  /// MappingPipeline also feeds the tf buffer's odometry every kSamplePeriod between two
+  /// scans more than that apart, so a jump inside a gap (scans late or dropped) is told by
+  /// its own step and not hidden in the whole gap's bound.
   slam::Pose2 scan(double stamp, const slam::Pose2& raw, bool* jumped = nullptr);
 
   /// The corrected odometry of another message (cloud, vision result, doorways) at `stamp`;
@@ -51,10 +54,16 @@ class OdometryGuard {
   /// odometry) composed with it.
   slam::Pose2 correction() const;
   std::size_t jumps() const { return jumps_; }
+  /// The stamp of the latest reading; nullopt before the first.
+  std::optional<double> lastStamp() const {
+    return segments_.empty() ? std::nullopt : std::optional<double>(last_stamp_);
+  }
   const OdometryGuardOptions& options() const { return options_; }
 
   static constexpr double kTimeBack = 1.0;     ///< [s]
   static constexpr std::size_t kHistory = 64;  ///< jumps whose windows are kept
+  static constexpr double kSamplePeriod = 0.1;  ///< [s] odometry samples inside a scan gap
+  static constexpr double kMaxSampledGap = 20.0;  ///< [s] of a gap sampled (its end)
 
  private:
   struct Segment {

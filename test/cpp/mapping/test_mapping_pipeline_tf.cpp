@@ -108,6 +108,41 @@ TEST(PipelineTf, AnOdometryJumpGoesIntoMapToOdom) {
   EXPECT_EQ(pipeline.drops().at("odometry_jump_window"), 1u);
 }
 
+// The same jump inside a gap between scans (0.9 s to 2.0 s: scans late or dropped): over
+// the whole gap the bound is 0.8 m/s * 1.1 s + 0.05 m = 0.93 m, more than the jump's
+// 0.33 m, so only the tf buffer's odometry sampled every 0.1 s in the gap tells it.
+TEST(PipelineTf, AnOdometryJumpInsideAScanGapIsFoundFromTheTfBuffer) {
+  ros::Time::init();
+  MappingPipeline pipeline(test_support::twoParticleOptions());
+  tf2::BufferCore tf(ros::Duration(100.0));
+  tf.setTransform(planarTransform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
+  const double yaw = 10.0 * M_PI / 180.0;
+  for (int i = 0; i <= 100; ++i) {
+    geometry_msgs::TransformStamped t = planarTransform("odom", "base_footprint", 0, 0, 0, 0.02 * i);
+    if (i >= 50) {
+      t.transform.translation.x = 0.3;
+      t.transform.translation.y = 0.1;
+      t.transform.rotation.z = std::sin(yaw / 2);
+      t.transform.rotation.w = std::cos(yaw / 2);
+    }
+    tf.setTransform(t, "test");
+  }
+  for (int i = 1; i < 10; ++i) ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(0.1 * i), tf));
+  ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(2.0), tf));
+  EXPECT_EQ(pipeline.infoCounts().at("odometry_jumps"), 1u);
+  const slam::Pose2 after = pipeline.mapToOdom();
+  EXPECT_NEAR(after.x, -0.31280714, 1e-6);
+  EXPECT_NEAR(after.y, -0.04638632, 1e-6);
+  EXPECT_NEAR(after.theta, -yaw, 1e-6);
+  geometry_msgs::PoseArray doors;
+  doors.header.frame_id = "base_footprint";
+  doors.header.stamp = ros::Time(0.95);  // between the samples 0.9 and 1.0
+  EXPECT_FALSE(pipeline.handleDoorways(doors, tf));
+  doors.header.stamp = ros::Time(1.5);
+  EXPECT_TRUE(pipeline.handleDoorways(doors, tf));
+  EXPECT_EQ(pipeline.drops().at("odometry_jump_window"), 1u);
+}
+
 TEST(PipelineTf, OdometryGuardParametersAreReadAndChecked) {
   MappingNodeOptions o;
   EXPECT_TRUE(setNodeOption(&o, "odometry_max_speed", "0.5"));
