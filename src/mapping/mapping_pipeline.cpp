@@ -348,14 +348,41 @@ bool MappingPipeline::rawOdometryAt(const tf2::BufferCore& tf, const ros::Time& 
   return true;
 }
 
+void MappingPipeline::sampleGap(const tf2::BufferCore& tf, double until, OdometryGuard* guard) const {
+  const std::optional<double> last = guard->lastStamp();
+  if (!last || *last <= 0.0) return;  // at time 0 tf answers its latest, not time 0
+  const double period = OdometryGuard::kSamplePeriod;
+  for (double t = std::max(*last, until - OdometryGuard::kMaxSampledGap) + period;
+       t < until - 1e-6 && t > 0.0; t += period) {
+    geometry_msgs::TransformStamped sample;
+    try {
+      sample = tf.lookupTransform(options_.odom_frame, options_.base_frame, ros::Time(t));
+    } catch (const tf2::TransformException&) {
+      continue;  // a gap in the tf too: nothing to check there
+    }
+    if (finiteTransform(sample.transform)) guard->scan(t, slam::toPose2(sample.transform));
+  }
+}
+
 bool MappingPipeline::odometryAt(const tf2::BufferCore& tf, const ros::Time& stamp,
                                  slam::Pose2* odom) {
   slam::Pose2 raw;
   if (!rawOdometryAt(tf, stamp, &raw)) return false;
   std::optional<slam::Pose2> corrected;
+  OdometryGuard ahead;
   {
     std::lock_guard<std::mutex> lock(guard_mutex_);
-    corrected = guard_.at(stamp.toSec(), raw);
+    const std::optional<double> last = guard_.lastStamp();
+    if (!last || stamp.toSec() <= *last + OdometryGuard::kSamplePeriod) {
+      corrected = guard_.at(stamp.toSec(), raw);
+    } else {
+      ahead = guard_;  // a message well after the latest scan: the gap up to it checked on a
+    }                  // copy, so a jump there drops it before the next scan finds the jump
+  }
+  if (ahead.lastStamp()) {
+    const std::size_t before = ahead.jumps();
+    sampleGap(tf, stamp.toSec(), &ahead);
+    if (ahead.jumps() == before) corrected = ahead.at(stamp.toSec(), raw);
   }
   if (!corrected) {  // between the last scan before an odometry jump and the one that finds it
     const std::size_t n = drop("odometry_jump_window");
@@ -425,35 +452,19 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
   slam::Pose2 raw;
   if (!rawOdometryAt(tf, scan.header.stamp, &raw)) return false;
   slam::Pose2 odom;
-  bool jumped = false;
+  std::size_t jumps = 0;
   {
     std::lock_guard<std::mutex> lock(guard_mutex_);
-    if (const std::optional<double> last = guard_.lastStamp()) {
-      // the odometry inside a gap between scans (late or dropped ones), from the tf buffer
-      const double period = OdometryGuard::kSamplePeriod;
-      double t = std::max(*last, stamp - OdometryGuard::kMaxSampledGap) + period;
-      for (; t < stamp - 1e-6 && t > 0.0; t += period) {
-        geometry_msgs::TransformStamped sample;
-        try {
-          sample = tf.lookupTransform(options_.odom_frame, options_.base_frame, ros::Time(t));
-        } catch (const tf2::TransformException&) {
-          continue;  // a gap in the tf too: nothing to check there
-        }
-        if (!finiteTransform(sample.transform)) continue;
-        bool in_gap = false;
-        guard_.scan(t, slam::toPose2(sample.transform), &in_gap);
-        jumped |= in_gap;
-      }
-    }
-    bool at_scan = false;
-    odom = guard_.scan(stamp, raw, &at_scan);
-    jumped |= at_scan;
+    const std::size_t before = guard_.jumps();
+    sampleGap(tf, stamp, &guard_);
+    odom = guard_.scan(stamp, raw);
+    jumps = guard_.jumps() - before;
   }
-  if (jumped) {
-    info("odometry_jumps");
-    ROS_WARN("mapping: odometry jump by the scan at %.3f (odom %.3f %.3f %.3f): the robot cannot drive that "
-             "step since the last scan; the previous velocity is taken instead and map -> odom "
-             "absorbs the jump", scan.header.stamp.toSec(), raw.x, raw.y, raw.theta);
+  if (jumps > 0) {
+    info("odometry_jumps", jumps);
+    ROS_WARN_THROTTLE(1.0, "mapping: odometry jump up to the scan at %.3f (odom %.3f %.3f %.3f): "
+                      "the robot cannot drive that step; the previous velocity is taken instead "
+                      "and map -> odom absorbs the jump", stamp, raw.x, raw.y, raw.theta);
   }
   if (!load_at_first_scan_.empty()) {  // ~load_on_start, before this scan is mapped
     const std::string dir = load_at_first_scan_;

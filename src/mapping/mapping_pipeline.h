@@ -197,6 +197,10 @@ class MappingPipeline {
   /// The odometry the mapper sees (OdometryGuard::at); a message in an odometry jump's
   /// window is dropped (`odometry_jump_window`).
   bool odometryAt(const tf2::BufferCore& tf, const ros::Time& stamp, slam::Pose2* odom);
+  /// Feeds `guard` the tf buffer's odometry every OdometryGuard::kSamplePeriod from its
+  /// latest reading up to `until` (the last kMaxSampledGap of it): a jump inside a gap
+  /// between scans is told by its own step, not hidden in the whole gap's bound.
+  void sampleGap(const tf2::BufferCore& tf, double until, OdometryGuard* guard) const;
   bool initialize(const sensor_msgs::LaserScan& scan, const tf2::BufferCore& tf);
   void info(const std::string& key, std::size_t n = 1);
 
@@ -222,7 +226,8 @@ class MappingPipeline {
   std::map<std::string, std::size_t> drops_, info_;
   friend class MappingPipelineTestPeer;  // the tests hold mutex_ to stand for a busy mapper
   mutable std::mutex tf_cache_mutex_;  // taken after mutex_ (try_lock), never before it
-  mutable std::mutex guard_mutex_;     // the odometry guard; taken last, after any other
+  mutable std::mutex guard_mutex_;     // the odometry guard; after mutex_ / tf_cache_mutex_,
+                                       // never before them (tf's own lock is taken under it)
   OdometryGuard guard_;                // every scan's odometry, the jumps' corrections
   mutable std::optional<slam::Pose2> tf_cache_;
 };

@@ -1,5 +1,6 @@
 #include "active_object_search/mapping/odometry_guard.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -49,9 +50,18 @@ Pose2 OdometryGuard::scan(double stamp, const Pose2& raw, bool* jumped) {
   }
   const Pose2 step = slam::relative(last_raw_, raw);
   if (!enabled() || plausible(step, dt)) {
-    vx_ = step.x / dt;
-    vy_ = step.y / dt;
-    w_ = step.theta / dt;
+    if (enabled() && dt >= kSamplePeriod / 2) {
+      // learnt from steps long enough to tell a velocity (a 1 ms step within the margin
+      // would give 50 m/s), and never beyond the limits
+      vx_ = step.x / dt;
+      vy_ = step.y / dt;
+      w_ = std::clamp(step.theta / dt, -options_.max_turn_rate, options_.max_turn_rate);
+      const double v = std::hypot(vx_, vy_);
+      if (v > options_.max_speed) {
+        vx_ *= options_.max_speed / v;
+        vy_ *= options_.max_speed / v;
+      }
+    }
   } else {
     // C' (+) raw = C (+) last_raw (+) predicted
     const Pose2 predicted{vx_ * dt, vy_ * dt, slam::wrapAngle(w_ * dt)};

@@ -46,7 +46,7 @@ class LateBuffer:
         self.there = True
 
     def lookup_transform(self, target, source, stamp, timeout):
-        self.asked.append((target, source, stamp))
+        self.asked.append((target, source, stamp, timeout.to_sec()))
         if not self.there:
             raise tf2_ros.ExtrapolationException("Lookup would require extrapolation 0.66 s "
                                                  "into the future")
@@ -64,7 +64,8 @@ def planner():
     n.drops = diagnostics.DropCounter("low_level_planner", ("vision_tf",), publish=False,
                                       ros=n.fake)
     n.lock = threading.Lock()
-    n.detections = collections.deque(maxlen=50)
+    n.detections = collections.deque(maxlen=20)
+    n.tf_missed = collections.OrderedDict()
     n.opts = types.SimpleNamespace(high_confidence=0.9)
     n.grid = None
     n.global_frame = "map"
@@ -84,7 +85,11 @@ def test_a_detection_without_its_transform_waits_for_it():
 
     assert n.found_since(rospy.Time(80.0), remote) is None
     assert n.drops["vision_tf"] == 1
-    assert n.tf_buffer.asked == [("map", "main_camera_optical_frame", rospy.Time(84.8))]
+    assert n.tf_buffer.asked == [("map", "main_camera_optical_frame", rospy.Time(84.8), 0.2)]
+    # tried again without a wait, and counted once
+    assert n.found_since(rospy.Time(80.0), remote) is None
+    assert n.tf_buffer.asked[-1][3] == 0.0
+    assert n.drops["vision_tf"] == 1
 
     n.tf_buffer.arrive()
     found = n.found_since(rospy.Time(80.0), remote)

@@ -35,7 +35,8 @@ class OdometryGuard {
   /// The corrected odometry of the scan at `stamp` (scans in stamp order). A step from the
   /// previous scan beyond max_speed * dt + translation_margin in translation or
   /// max_turn_rate * dt + rotation_margin in rotation is a jump: C changes so that the
-  /// corrected step is the previous step's velocity times dt, and *jumped is set. A stamp at
+  /// corrected step is the previous velocity times dt (learnt from the last plausible step
+  /// of at least kSamplePeriod / 2, clamped to the limits), and *jumped is set. A stamp at
   /// or before the previous scan's is not checked (the C in force then); one more than
   /// `kTimeBack` seconds before it (a looped bag, a /clock jump back) starts the history
   /// anew with the current C.
@@ -63,7 +64,7 @@ class OdometryGuard {
   static constexpr double kTimeBack = 1.0;     ///< [s]
   static constexpr std::size_t kHistory = 64;  ///< jumps whose windows are kept
   static constexpr double kSamplePeriod = 0.1;  ///< [s] odometry samples inside a scan gap
-  static constexpr double kMaxSampledGap = 20.0;  ///< [s] of a gap sampled (its end)
+  static constexpr double kMaxSampledGap = 10.0;  ///< [s] of a gap sampled (its end; tf2's default cache)
 
  private:
   struct Segment {
@@ -78,7 +79,7 @@ class OdometryGuard {
   std::deque<Segment> segments_;  // empty before the first scan
   double last_stamp_ = 0.0;
   slam::Pose2 last_raw_;
-  double vx_ = 0.0, vy_ = 0.0, w_ = 0.0;  // the last plausible step per second (its own frame)
+  double vx_ = 0.0, vy_ = 0.0, w_ = 0.0;  // the last plausible velocity (its own frame)
   std::size_t jumps_ = 0;
 };
 

@@ -129,6 +129,9 @@ class LowLevelPlanner:
         self.doorway_found_at: Optional[rospy.Time] = None
         self.detections: Deque[Tuple[rospy.Time, HighConfidenceObjects]] = \
             collections.deque(maxlen=20)
+        # detections whose camera -> map transform was missing once: tried again without
+        # a wait (a transform that never comes must not stall every control tick)
+        self.tf_missed: "collections.OrderedDict" = collections.OrderedDict()
         self.visions: Deque[VisionResult] = collections.deque(maxlen=10)
         self.drops = DropCounter("low_level_planner", DROP_REASONS)
 
@@ -311,13 +314,20 @@ class LowLevelPlanner:
         late: fault_benchmark empty_scan at fae323b.)"""
         out = PointStamped(header=copy.deepcopy(header), point=copy.deepcopy(point))
         frame = self.grid.frame_id if self.grid is not None else self.global_frame
+        key = (header.stamp, header.frame_id)
+        wait = 0.0 if key in self.tf_missed else self.tf_timeout
         try:
             tf = self.tf_buffer.lookup_transform(frame, header.frame_id, header.stamp,
-                                                 rospy.Duration(self.tf_timeout))
+                                                 rospy.Duration(wait))
         except _TF_ERRORS as err:
-            self.drops.drop("vision_tf", "object position not yet in %s (tried again): %s"
-                            % (frame, err))
+            if key not in self.tf_missed:    # counted once per detection
+                self.tf_missed[key] = True
+                while len(self.tf_missed) > 2 * (self.detections.maxlen or 20):
+                    self.tf_missed.popitem(last=False)
+                self.drops.drop("vision_tf", "object position not yet in %s (tried again "
+                                "without a wait): %s" % (frame, err))
             return None
+        self.tf_missed.pop(key, None)
         xyz = apply(transform_to_matrix(tf), np.array([[point.x, point.y, point.z]]))[0]
         out.header.frame_id = frame
         out.point.x, out.point.y, out.point.z = (float(v) for v in xyz)

@@ -92,6 +92,11 @@ TEST(PipelineTf, AnOdometryJumpGoesIntoMapToOdom) {
   EXPECT_NEAR(after.x, -0.31280714, 1e-6);
   EXPECT_NEAR(after.y, -0.04638632, 1e-6);
   EXPECT_NEAR(after.theta, -yaw, 1e-6);
+  const std::optional<slam::Pose2> timer = pipeline.mapToOdomNonBlocking();  // what tf gets
+  ASSERT_TRUE(timer);
+  EXPECT_NEAR(timer->x, -0.31280714, 1e-6);
+  EXPECT_NEAR(timer->theta, -yaw, 1e-6);
+  // (the SLAM leaves a standing robot's map pose where it was: the 1e-6 figures need it)
   // map -> base = map -> odom (+) odom -> base: where it stood before the jump
   const slam::Pose2 base = slam::compose(after, slam::Pose2{0.3, 0.1, yaw});
   EXPECT_NEAR(base.x, 0.0, 1e-6);
@@ -128,6 +133,13 @@ TEST(PipelineTf, AnOdometryJumpInsideAScanGapIsFoundFromTheTfBuffer) {
     tf.setTransform(t, "test");
   }
   for (int i = 1; i < 10; ++i) ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(0.1 * i), tf));
+  // before the next scan: a message at 1.5 s (0.33 m from 0.9 s, within 0.8 * 0.6 + 0.05)
+  // has the gap up to it checked, and is dropped, not mapped with the old correction
+  geometry_msgs::PoseArray early;
+  early.header.frame_id = "base_footprint";
+  early.header.stamp = ros::Time(1.5);
+  EXPECT_FALSE(pipeline.handleDoorways(early, tf));
+  EXPECT_EQ(pipeline.drops().at("odometry_jump_window"), 1u);
   ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(2.0), tf));
   EXPECT_EQ(pipeline.infoCounts().at("odometry_jumps"), 1u);
   const slam::Pose2 after = pipeline.mapToOdom();
@@ -138,9 +150,9 @@ TEST(PipelineTf, AnOdometryJumpInsideAScanGapIsFoundFromTheTfBuffer) {
   doors.header.frame_id = "base_footprint";
   doors.header.stamp = ros::Time(0.95);  // between the samples 0.9 and 1.0
   EXPECT_FALSE(pipeline.handleDoorways(doors, tf));
-  doors.header.stamp = ros::Time(1.5);
+  doors.header.stamp = ros::Time(1.5);  // the scan at 2.0 s found the jump: now it is taken
   EXPECT_TRUE(pipeline.handleDoorways(doors, tf));
-  EXPECT_EQ(pipeline.drops().at("odometry_jump_window"), 1u);
+  EXPECT_EQ(pipeline.drops().at("odometry_jump_window"), 2u);
 }
 
 TEST(PipelineTf, OdometryGuardParametersAreReadAndChecked) {

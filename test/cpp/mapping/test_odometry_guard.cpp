@@ -91,10 +91,11 @@ TEST(OdometryGuard, TurnsAndDrivesTheRobotCanMakePass) {
     g.scan(0.1 * i, Pose2{0, 0, theta}, &jumped);
     EXPECT_FALSE(jumped) << i;
   }
-  // 20 deg at once (0.349 rad > 0.15) is a jump, taken as the turn rate before: 0.14 rad
+  // 20 deg at once (0.349 rad > 0.15) is a jump, taken as the turn rate before, clamped to
+  // max_turn_rate: 1.0 rad/s x 0.1 s
   const Pose2 c = g.scan(2.1, Pose2{0, 0, slam::wrapAngle(theta + 0.349)}, &jumped);
   EXPECT_TRUE(jumped);
-  EXPECT_NEAR(c.theta, slam::wrapAngle(theta + 0.14), 1e-9);
+  EXPECT_NEAR(c.theta, slam::wrapAngle(theta + 0.10), 1e-9);
   // 0.12 m in 0.1 s (1.2 m/s, within 0.8 * 0.1 + 0.05 = 0.13) after a silence of 2 s: 1.0 m
   OdometryGuard h;
   h.scan(0.0, Pose2{});
@@ -104,6 +105,40 @@ TEST(OdometryGuard, TurnsAndDrivesTheRobotCanMakePass) {
   EXPECT_FALSE(jumped);
   h.scan(2.2, Pose2{1.26, 0, 0}, &jumped);  // 0.14 m in 0.1 s: beyond 0.13
   EXPECT_TRUE(jumped);
+}
+
+TEST(OdometryGuard, DrivingAtTheNavigationLimitsWithJitteredStampsIsNoJump) {
+  // 0.4 m/s and 0.5 rad/s (navigation.yaml's max_vel_x, max_vel_theta), scans every
+  // 0.1 s +- 20 ms, and readings 1 ms apart as the gap sampling can make them: the raw
+  // odometry comes back unchanged, no jump
+  OdometryGuard g;
+  Pose2 pose;
+  double t = 0.0;
+  const double jitter[] = {0.02, -0.02, 0.0, 0.015, -0.01, 0.001};
+  for (int i = 0; i < 120; ++i) {
+    const double dt = i % 7 == 6 ? 0.001 : 0.1 + jitter[i % 6];
+    t += dt;
+    pose = slam::compose(pose, Pose2{0.4 * dt, 0.0, 0.5 * dt});
+    bool jumped = true;
+    const Pose2 c = g.scan(t, pose, &jumped);
+    ASSERT_FALSE(jumped) << i;
+    EXPECT_NEAR(c.x, pose.x, 1e-12);
+    EXPECT_NEAR(c.y, pose.y, 1e-12);
+  }
+  EXPECT_EQ(g.jumps(), 0u);
+}
+
+TEST(OdometryGuard, AVelocityIsNotLearntFromAStepTooShortToTellIt) {
+  // standing still, then 0.04 m within 1 ms (inside the 0.05 m margin: no jump, but 40 m/s);
+  // the jump after it is taken as standing still, not as 40 m/s or the 0.8 m/s limit
+  OdometryGuard g;
+  for (int i = 0; i <= 5; ++i) g.scan(0.1 * i, Pose2{});
+  bool jumped = true;
+  g.scan(0.501, Pose2{0.04, 0, 0}, &jumped);
+  EXPECT_FALSE(jumped);
+  const Pose2 c = g.scan(0.601, Pose2{0.40, 0, 0}, &jumped);
+  EXPECT_TRUE(jumped);
+  EXPECT_NEAR(c.x, 0.04, 1e-12);
 }
 
 TEST(OdometryGuard, OffPassesTheOdometryThrough) {
