@@ -3,29 +3,18 @@ a standing robot's empty or malformed door camera clouds are drops on /diagnosti
 (issue 17; they were skipped uncounted, docs/reliability.md). The node's ``on_cloud``
 runs without a master: tf, the gate and rospy's logging are stand-ins."""
 import struct
-import types
 
 import numpy as np
 from geometry_msgs.msg import TransformStamped
 from sensor_msgs.msg import PointCloud2, PointField
 
 from active_object_search.nodes import diagnostics
+from node_support import FakeRospy
 from active_object_search.nodes.door_detection import DoorDetectionNode
 from active_object_search.perception.msg_conversion import (check_cloud_layout,
                                                             cloud_to_array)
 
 import pytest
-
-
-class FakeRospy:
-    def __init__(self):
-        self.warnings = []
-
-    def get_rostime(self):
-        return types.SimpleNamespace(to_sec=lambda: 0.0)
-
-    def logwarn(self, text):
-        self.warnings.append(text)
 
 
 class Buffer:

@@ -15,6 +15,7 @@ import tf2_ros
 from geometry_msgs.msg import Point, TransformStamped
 
 from fuzz_support import add_generated_messages
+from node_support import FakeRospy
 
 add_generated_messages()
 pytest.importorskip("active_object_search.msg", reason="needs the built workspace "
@@ -22,17 +23,6 @@ pytest.importorskip("active_object_search.msg", reason="needs the built workspac
 from active_object_search.msg import HighConfidenceObjects  # noqa: E402
 from active_object_search.nodes import diagnostics  # noqa: E402
 from active_object_search.nodes.low_level_planner import LowLevelPlanner  # noqa: E402
-
-
-class FakeRospy:
-    def __init__(self):
-        self.warnings = []
-
-    def get_rostime(self):
-        return types.SimpleNamespace(to_sec=lambda: 0.0)
-
-    def logwarn(self, text):
-        self.warnings.append(text)
 
 
 class LateBuffer:

@@ -59,6 +59,24 @@ TEST(PipelineTf, MapToOdomForTfNeverWaitsOnTheMapper) {
   EXPECT_EQ(cached->theta, current.theta);
 }
 
+// A robot standing at the odometry origin, 50 Hz odom -> base_footprint from 0 to 2 s,
+// jumped by J = (0.3 m, 0.1 m, 10 deg) from 1.0 s on; the laser 0.15 m up. Returns J's yaw.
+double standingThenJumped(tf2::BufferCore* tf) {
+  tf->setTransform(planarTransform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
+  const double yaw = 10.0 * M_PI / 180.0;
+  for (int i = 0; i <= 100; ++i) {
+    geometry_msgs::TransformStamped t = planarTransform("odom", "base_footprint", 0, 0, 0, 0.02 * i);
+    if (i >= 50) {
+      t.transform.translation.x = 0.3;
+      t.transform.translation.y = 0.1;
+      t.transform.rotation.z = std::sin(yaw / 2);
+      t.transform.rotation.w = std::cos(yaw / 2);
+    }
+    tf->setTransform(t, "test");
+  }
+  return yaw;
+}
+
 // An odometry jump (fault_injector's odom_jump: J = (0.3 m, 0.1 m, 10 deg) on the left of
 // odom -> base_footprint at 1.0 s) with the robot standing still: the mapper sees no motion,
 // so map -> base stays where it was and the published map -> odom takes the jump back,
@@ -69,18 +87,7 @@ TEST(PipelineTf, AnOdometryJumpGoesIntoMapToOdom) {
   ros::Time::init();
   MappingPipeline pipeline(test_support::twoParticleOptions());
   tf2::BufferCore tf(ros::Duration(100.0));
-  tf.setTransform(planarTransform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
-  const double yaw = 10.0 * M_PI / 180.0;
-  for (int i = 0; i <= 100; ++i) {
-    geometry_msgs::TransformStamped t = planarTransform("odom", "base_footprint", 0, 0, 0, 0.02 * i);
-    if (i >= 50) {
-      t.transform.translation.x = 0.3;
-      t.transform.translation.y = 0.1;
-      t.transform.rotation.z = std::sin(yaw / 2);
-      t.transform.rotation.w = std::cos(yaw / 2);
-    }
-    tf.setTransform(t, "test");
-  }
+  const double yaw = standingThenJumped(&tf);
   // from 0.1 s: a tf lookup at time 0 is the latest transform
   for (int i = 1; i < 10; ++i) ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(0.1 * i), tf));
   const slam::Pose2 before = pipeline.mapToOdom();
@@ -120,18 +127,7 @@ TEST(PipelineTf, AnOdometryJumpInsideAScanGapIsFoundFromTheTfBuffer) {
   ros::Time::init();
   MappingPipeline pipeline(test_support::twoParticleOptions());
   tf2::BufferCore tf(ros::Duration(100.0));
-  tf.setTransform(planarTransform("base_footprint", "laser", 0, 0, 0.15, 0), "test", true);
-  const double yaw = 10.0 * M_PI / 180.0;
-  for (int i = 0; i <= 100; ++i) {
-    geometry_msgs::TransformStamped t = planarTransform("odom", "base_footprint", 0, 0, 0, 0.02 * i);
-    if (i >= 50) {
-      t.transform.translation.x = 0.3;
-      t.transform.translation.y = 0.1;
-      t.transform.rotation.z = std::sin(yaw / 2);
-      t.transform.rotation.w = std::cos(yaw / 2);
-    }
-    tf.setTransform(t, "test");
-  }
+  const double yaw = standingThenJumped(&tf);
   for (int i = 1; i < 10; ++i) ASSERT_TRUE(pipeline.handleScan(test_support::laserScan(0.1 * i), tf));
   // before the next scan: a message at 1.5 s (0.33 m from 0.9 s, within 0.8 * 0.6 + 0.05)
   // has the gap up to it checked, and is dropped, not mapped with the old correction
