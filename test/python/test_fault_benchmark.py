@@ -91,6 +91,13 @@ def test_map_summary_and_shrinking():
     less = rel.MapSummary(50.0, 3, 1, 1, 1, 134.0)
     assert rel.map_shrank(s, less) == ["rooms 4 -> 3", "doorways 2 -> 1", "visited 3 -> 1",
                                        "mapped extent (sum of T_r) 150.0 -> 134.0 s"]
+    # a doorway found between the answers cuts the room's region at it: no loss
+    # (empty_cloud at 80aab7c: one room of 330 s before, two rooms and 170.5 s after)
+    one = rel.MapSummary(29.8, 1, 0, 1, 0, 330.0)
+    cut = rel.MapSummary(39.6, 2, 1, 1, 0, 170.5)
+    assert rel.map_shrank(one, cut) == []
+    assert rel.map_shrank(one, rel.MapSummary(39.6, 1, 0, 1, 0, 170.5)) == [
+        "mapped extent (sum of T_r) 330.0 -> 170.5 s"]
 
 
 def test_judge_map_over_fault_windows():

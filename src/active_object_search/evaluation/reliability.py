@@ -12,7 +12,8 @@ Definitions (the docs give them in words):
   back included); a Python traceback in the launch log; the launch ending by itself.
 - **map_loss**: the map after a fault smaller than before it (fewer rooms, doorways,
   visited or explored rooms, or the visited rooms' mapped extent, the sum of their T_r,
-  below ``1 - AREA_TOLERANCE`` of before), or a mapping node restarted during the search
+  below ``1 - AREA_TOLERANCE`` of before while no doorway was found in between), or a
+  mapping node restarted during the search
   that did not load its saved map.
 - **completed**: the search ended SUCCEEDED (found, or every room searched and reported
   not found) and, when not found, the robot entered every room of the world (a stack
@@ -157,7 +158,10 @@ def map_shrank(before: MapSummary, after: MapSummary,
         b, a = getattr(before, name), getattr(after, name)
         if a < b:
             lost.append("%s %d -> %d" % (name, b, a))
-    if after.area < (1.0 - tolerance) * before.area:
+    # a doorway found in between cuts its room's region at it: the cells behind it belong
+    # to the (unvisited) room beyond now, so the visited extent may shrink without a loss
+    # (fault_benchmark at 80aab7c, empty_cloud: one room of 330 s -> two rooms, 170.5 s)
+    if after.doorways <= before.doorways and after.area < (1.0 - tolerance) * before.area:
         lost.append("mapped extent (sum of T_r) %.1f -> %.1f s" % (before.area, after.area))
     return lost
 
