@@ -64,6 +64,7 @@
     <remap if="$(eval faults != '')" from="/door_camera/depth/points" to="/sim_raw/door_camera/depth/points"/>
     <remap if="$(eval faults != '')" from="/door_camera/depth/camera_info" to="/sim_raw/door_camera/depth/camera_info"/>
     <remap if="$(eval faults != '')" from="/odom" to="/sim_raw/odom"/>
+    <remap if="$(eval faults != '')" from="/sim/robot_pose" to="/sim_raw/sim/robot_pose"/>
   </node>
   <node if="$(eval faults != '')" pkg="active_object_search" type="fault_injector"
         name="fault_injector" output="screen" required="true">

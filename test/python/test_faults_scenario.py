@@ -206,3 +206,20 @@ def test_check_command(tmp_path, capsys):
     cap = capsys.readouterr()
     assert cap.err.startswith("error: %s: faults[0].kind: unknown kind 'x'" % bad)
     assert main([]) == 2
+
+
+def test_sim_launch_sends_every_relayed_topic_through_the_injector():
+    """With a scenario, sim.launch remaps each of the simulator's outputs in TOPICS to
+    /sim_raw, where the fault_injector relays it with the scenario's clock: the ground
+    truth too (a clock_jump left /sim/robot_pose on the old clock, and the sim detector,
+    which matches it to each image by stamp, dropped every frame after the jump)."""
+    import xml.etree.ElementTree as ET
+    from active_object_search import PACKAGE_ROOT
+    from active_object_search.faults.scenario import TOPICS
+    root = ET.parse(os.path.join(PACKAGE_ROOT, "launch", "sim.launch")).getroot()
+    sim = [n for n in root.iter("node") if n.get("name") == "simulator"][0]
+    remaps = {r.get("from"): r.get("to") for r in sim.iter("remap")
+              if r.get("if") == "$(eval faults != '')"}
+    assert "/sim/robot_pose" in {t.name for t in TOPICS.values()}
+    for topic in TOPICS.values():
+        assert remaps.get(topic.name) == "/sim_raw" + topic.name, topic.name

@@ -59,6 +59,10 @@ TOPICS: Dict[str, Topic] = {t.alias: t for t in (
     Topic("odom", "/odom", "nav_msgs/Odometry", ""),
     Topic("tf", "/tf", "tf2_msgs/TFMessage", ""),
     Topic("clock", "/clock", "rosgraph_msgs/Clock", ""),
+    # the simulator's true pose: no robot input, but the sim vision backend matches it to
+    # each image by stamp, so it goes through the same clock (a clock_jump left it 30 s
+    # ahead of the images and the detector dropped every frame: fault_benchmark 80aab7c)
+    Topic("ground_truth", "/sim/robot_pose", "geometry_msgs/PoseStamped", ""),
 )}
 
 _BY_NAME = {t.name.lstrip("/"): t.alias for t in TOPICS.values()}

@@ -33,6 +33,7 @@ from typing import Any, Dict, List, Tuple
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, KeyValue
+from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, LaserScan, PointCloud2
@@ -48,7 +49,7 @@ from active_object_search.nodes.diagnostics import drop_status
 MESSAGE_CLASSES = {"sensor_msgs/LaserScan": LaserScan, "sensor_msgs/PointCloud2": PointCloud2,
                    "sensor_msgs/Image": Image, "sensor_msgs/CameraInfo": CameraInfo,
                    "nav_msgs/Odometry": Odometry, "tf2_msgs/TFMessage": TFMessage,
-                   "rosgraph_msgs/Clock": Clock}
+                   "rosgraph_msgs/Clock": Clock, "geometry_msgs/PoseStamped": PoseStamped}
 #: relayed whether or not anyone listens (the rest only while the output has subscribers)
 ALWAYS = ("clock", "tf", "odom")
 QUEUE = {"clock": 50, "tf": 100, "odom": 50}
