@@ -212,3 +212,24 @@ def test_events_for_each_start_and_end_and_driver_actions_counted():
     inj.tick(4.0)
     assert inj.pop_events() == []
     assert inj.counts()["faults[0] kill_node"] == 1
+
+
+def test_the_node_drops_a_relay_onto_a_topic_closed_by_shutdown(monkeypatch):
+    """roslaunch stopping the stack closes the injector's topics while relay callbacks
+    still run: those publishes end quietly instead of a traceback per topic (seen at the
+    end of a fault_benchmark clock_jump run); before shutdown the error stands."""
+    import pytest
+    import rospy
+    from active_object_search.nodes.fault_injector import FaultInjectorNode
+
+    class Closed:
+        def publish(self, msg):
+            raise rospy.ROSException("publish() to a closed topic")
+
+    node = FaultInjectorNode.__new__(FaultInjectorNode)
+    node.pubs = {"clock": Closed()}
+    monkeypatch.setattr(rospy, "is_shutdown", lambda: True)
+    node._publish([("clock", Clock())])
+    monkeypatch.setattr(rospy, "is_shutdown", lambda: False)
+    with pytest.raises(rospy.ROSException):
+        node._publish([("clock", Clock())])

@@ -132,6 +132,10 @@ class FaultInjectorNode:
                 self.injector.count("publish_error %s" % alias)
                 rospy.logwarn_throttle(5.0, "fault_injector: cannot publish on %s: %s"
                                        % (alias, err))
+            except rospy.ROSException:
+                if rospy.is_shutdown():   # a relay callback while roslaunch stops the node:
+                    return                # its topics are closed (a traceback per topic)
+                raise
 
     def _on_message(self, msg: Any, alias: str) -> None:
         if alias == "clock":
