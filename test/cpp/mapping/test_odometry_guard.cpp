@@ -128,6 +128,38 @@ TEST(OdometryGuard, DrivingAtTheNavigationLimitsWithJitteredStampsIsNoJump) {
   EXPECT_EQ(g.jumps(), 0u);
 }
 
+TEST(OdometryGuard, TheBoundIsEachStepsOwnDtWithoutMargins) {
+  // no margins: a step is judged by max_speed and max_turn_rate times its own dt alone, so
+  // a guard that took the nominal 0.1 s period (or the previous step's dt) would call the
+  // 1 ms readings and the short steps jumps. 98 % of both limits with the jittered stamps
+  // is no jump; one step at 103 % of the speed limit (0.1 s + 20 ms) is one.
+  OdometryGuardOptions o;
+  o.translation_margin = 0.0;
+  o.rotation_margin = 0.0;
+  const double v = 0.98 * o.max_speed, w = 0.98 * o.max_turn_rate;
+  OdometryGuard g(o);
+  Pose2 pose;
+  double t = 0.0;
+  const double jitter[] = {0.02, -0.02, 0.0, 0.015, -0.01, 0.001};
+  for (int i = 0; i < 120; ++i) {
+    const double dt = i % 7 == 6 ? 0.001 : 0.1 + jitter[i % 6];
+    t += dt;
+    pose = slam::compose(pose, Pose2{v * dt, 0.0, w * dt});
+    bool jumped = true;
+    const Pose2 c = g.scan(t, pose, &jumped);
+    ASSERT_FALSE(jumped) << i;
+    EXPECT_NEAR(c.x, pose.x, 1e-12);
+    EXPECT_NEAR(c.y, pose.y, 1e-12);
+  }
+  EXPECT_EQ(g.jumps(), 0u);
+  t += 0.12;
+  pose = slam::compose(pose, Pose2{1.03 * o.max_speed * 0.12, 0.0, 0.0});
+  bool jumped = false;
+  g.scan(t, pose, &jumped);
+  EXPECT_TRUE(jumped);
+  EXPECT_EQ(g.jumps(), 1u);
+}
+
 TEST(OdometryGuard, AVelocityIsNotLearntFromAStepTooShortToTellIt) {
   // standing still, then 0.04 m within 1 ms (inside the 0.05 m margin: no jump, but 40 m/s);
   // the jump after it is taken as standing still, not as 40 m/s or the 0.8 m/s limit
