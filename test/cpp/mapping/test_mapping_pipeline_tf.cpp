@@ -158,7 +158,7 @@ TEST(PipelineTf, OdometryGuardParametersAreReadAndChecked) {
   EXPECT_DOUBLE_EQ(o.odometry_guard.max_speed, 0.5);
   EXPECT_DOUBLE_EQ(o.odometry_guard.rotation_margin, 0.1);
   EXPECT_DOUBLE_EQ(test_support::twoParticleOptions().odometry_guard.max_speed, 0.8);
-  EXPECT_DOUBLE_EQ(test_support::twoParticleOptions().odometry_guard.max_turn_rate, 1.0);
+  EXPECT_DOUBLE_EQ(test_support::twoParticleOptions().odometry_guard.max_turn_rate, 3.5);
   try {
     setNodeOption(&o, "odometry_max_turn_rate", "-1");
     FAIL() << "a negative turn rate was taken";

@@ -83,19 +83,29 @@ TEST(OdometryGuard, MessagesInAJumpsWindowHaveNoOdometry) {
 }
 
 TEST(OdometryGuard, TurnsAndDrivesTheRobotCanMakePass) {
-  OdometryGuard g;  // 0.8 m/s, 1.0 rad/s, margins 0.05 m, 0.05 rad
+  OdometryGuard g;  // 0.8 m/s, 3.5 rad/s, margins 0.05 m, 0.05 rad
   bool jumped = false;
   double theta = 0.0;
-  for (int i = 0; i <= 20; ++i) {  // a turn on the spot at 1.4 rad/s: 0.14 <= 0.1 + 0.05
-    theta = slam::wrapAngle(0.14 * i);
+  // a turn on the spot at 3.1 rad/s (the Kobuki turns at up to pi; the mapping recorder's
+  // pure pursuit at up to 2.3): 0.31 <= 0.35 + 0.05
+  for (int i = 0; i <= 20; ++i) {
+    theta = slam::wrapAngle(0.31 * i);
     g.scan(0.1 * i, Pose2{0, 0, theta}, &jumped);
     EXPECT_FALSE(jumped) << i;
   }
-  // 20 deg at once (0.349 rad > 0.15) is a jump, taken as the turn rate before, clamped to
-  // max_turn_rate: 1.0 rad/s x 0.1 s
-  const Pose2 c = g.scan(2.1, Pose2{0, 0, slam::wrapAngle(theta + 0.349)}, &jumped);
+  // 40 deg at once (0.698 rad > 0.40) is a jump, taken as the turn rate before: 0.31
+  const Pose2 c = g.scan(2.1, Pose2{0, 0, slam::wrapAngle(theta + 0.698)}, &jumped);
   EXPECT_TRUE(jumped);
-  EXPECT_NEAR(c.theta, slam::wrapAngle(theta + 0.10), 1e-9);
+  EXPECT_NEAR(c.theta, slam::wrapAngle(theta + 0.31), 1e-9);
+  // a turn rate learnt above the limit is clamped to it: 0.39 rad in 0.1 s (3.9 rad/s,
+  // inside the margin), then 40 deg in the next 0.1 s: taken as 3.5 rad/s x 0.1 s
+  OdometryGuard k;
+  k.scan(0.0, Pose2{});
+  k.scan(0.1, Pose2{0, 0, 0.39}, &jumped);
+  EXPECT_FALSE(jumped);
+  const Pose2 kc = k.scan(0.2, Pose2{0, 0, 0.39 + 0.698}, &jumped);
+  EXPECT_TRUE(jumped);
+  EXPECT_NEAR(kc.theta, 0.39 + 0.35, 1e-9);
   // 0.12 m in 0.1 s (1.2 m/s, within 0.8 * 0.1 + 0.05 = 0.13) after a silence of 2 s: 1.0 m
   OdometryGuard h;
   h.scan(0.0, Pose2{});
