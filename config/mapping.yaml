@@ -61,6 +61,9 @@ topology:                           # beyond the thesis (docs/hybrid_mapper.md):
   loop_association_angle: 0.7854    # (choice): [rad] and its heading this close
   known_room_distance: 1.0          # (choice): [m] a pass into an unvisited room this close to a
                                     # visited room's path is no new room (0: the thesis)
+  known_room_sight: 3.0             # (choice): [m] a doorway into an unvisited room whose far side
+                                    # another visited room's map shows free, in sight of its path
+                                    # this close, leads into that room (0: never)
 
 room_attributes:
   n_room: 2000                      # 5.5.7 (choice): cells of an unexplored room, Eq. 5.18

@@ -33,6 +33,8 @@ void TopologyOptions::validate() const {
           "loop_association_angle", loop_association_angle, "in [0, pi] [rad]");
   require(known_room_distance >= 0.0, "TopologyOptions", "known_room_distance",
           known_room_distance, ">= 0 [m]");
+  require(known_room_sight >= 0.0, "TopologyOptions", "known_room_sight", known_room_sight,
+          ">= 0 [m]");
 }
 
 void ObjectProbabilityOptions::validate() const {

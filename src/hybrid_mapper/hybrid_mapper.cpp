@@ -158,6 +158,36 @@ double pathDistanceInSight(const slam::TiledGrid& grid, const std::vector<Pose2>
   return std::numeric_limits<double>::infinity();
 }
 
+std::vector<Pose2> HybridMapper::pathOutside(int id, const std::vector<Pose2>& exits,
+                                             const Pose2* way_in) const {
+  const mapping::RoomMapper& mapper = *mappers_.at(id);
+  const std::size_t b = mapper.bestParticleIndex();
+  std::vector<Pose2> path;
+  for (const slam::TrajectoryNode* n : mapper.slam().trajectory(b)) path.push_back(n->pose);
+  path.push_back(mapper.slam().particle(b).pose);
+  if (way_in) {
+    // the robot's own way to its pose (the poses since it came within the switch distance
+    // of the doorway it is passing) is no place it "once stood"
+    while (!path.empty() && std::hypot(path.back().x - way_in->x, path.back().y - way_in->y) <=
+                                options_.map_switch.max_distance)
+      path.pop_back();
+  }
+  // the poses through one of its doorways, up to the switch distance, were the way out
+  // (a switch comes 0.2 m beyond the doorway): the room behind, not this one
+  path.erase(std::remove_if(path.begin(), path.end(),
+                            [&](const Pose2& q) {
+                              for (const Pose2& door : exits) {
+                                const Pose2 l = slam::relative(door, q);
+                                if (l.x > 0.0 && std::hypot(l.x, l.y) <=
+                                                     options_.map_switch.max_distance)
+                                  return true;
+                              }
+                              return false;
+                            }),
+             path.end());
+  return path;
+}
+
 int HybridMapper::knownRoomAt(int room, const Pose2& pose, int doorway,
                               bool current_room) const {
   const double reach = options_.topology.known_room_distance;
@@ -169,41 +199,19 @@ int HybridMapper::knownRoomAt(int room, const Pose2& pose, int doorway,
     if (id == room && !current_room) continue;
     const std::optional<Pose2> t = topology_.roomTransform(room, id);
     if (!t) continue;
-    const std::size_t b = mapper->bestParticleIndex();
-    std::vector<Pose2> path;
-    for (const slam::TrajectoryNode* n : mapper->slam().trajectory(b)) path.push_back(n->pose);
-    path.push_back(mapper->slam().particle(b).pose);
-    if (id == room) {
-      // the robot's own way to this pose (the poses since it came within the switch
-      // distance of the passed doorway) is no place it "once stood"
-      while (!path.empty() && std::hypot(path.back().x - passed.x, path.back().y - passed.y) <=
-                                  options_.map_switch.max_distance)
-        path.pop_back();
-    }
-    // no doorway between: the room's own, and the passed one carried into its frame
+    // no doorway between: the room's own, and the passed one carried into its frame. The
+    // passed doorway is the one in question: the current room's poses beyond it stay.
     std::vector<Pose2> doorways, exits;
     for (int d : topology_.room(id).doorways) {
       doorways.push_back(topology_.poseIn(d, id));
       if (id != room || d != doorway) exits.push_back(doorways.back());
     }
-    // the poses through one of its doorways, up to the switch distance, were the way out
-    // (a switch comes 0.2 m beyond the doorway): the room behind, not this one. The passed
-    // doorway is the one in question: the current room's poses beyond it stay.
-    path.erase(std::remove_if(path.begin(), path.end(),
-                              [&](const Pose2& q) {
-                                for (const Pose2& door : exits) {
-                                  const Pose2 l = slam::relative(door, q);
-                                  if (l.x > 0.0 && std::hypot(l.x, l.y) <=
-                                                       options_.map_switch.max_distance)
-                                    return true;
-                                }
-                                return false;
-                              }),
-               path.end());
+    const std::vector<Pose2> path = pathOutside(id, exits, id == room ? &passed : nullptr);
     if (id != room) doorways.push_back(slam::compose(*t, passed));
     const Pose2 p = slam::compose(*t, pose);
-    const double d = pathDistanceInSight(mapper->slam().particle(b).grid, path, p, reach,
-                                         options_.mapping.occ_thresh_2d, doorways,
+    const double d = pathDistanceInSight(mapper->slam().particle(mapper->bestParticleIndex()).grid,
+                                         path, p, reach, options_.mapping.occ_thresh_2d,
+                                         doorways,
                                          options_.probability.doorway_block_half_width);
     if (d < best) {
       best = d;
@@ -211,6 +219,69 @@ int HybridMapper::knownRoomAt(int room, const Pose2& pose, int doorway,
     }
   }
   return best_room;
+}
+
+int HybridMapper::roomSeenBehind(int room, int doorway) const {
+  const double reach = options_.topology.known_room_sight;
+  if (!(reach > 0.0)) return -1;
+  const int placeholder = topology_.otherRoom(doorway, room);
+  if (topology_.room(placeholder).visited || topology_.room(placeholder).doorways.size() != 1)
+    return -1;
+  const Pose2 door = topology_.poseIn(doorway, room);
+  const double radius = options_.mapping.doorway.association_distance;
+  int best_room = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [id, mapper] : mappers_) {
+    if (id == room) continue;
+    const std::optional<Pose2> t = topology_.roomTransform(room, id);
+    if (!t) continue;
+    // the doorway as that room would hold it: facing out of it, its side at -x
+    const Pose2 there = slam::compose(*t, hybrid_map::flipped(door));
+    std::vector<Pose2> doorways;
+    bool beside_own = false;
+    for (int d : topology_.room(id).doorways) {
+      doorways.push_back(topology_.poseIn(d, id));
+      beside_own |= std::hypot(doorways.back().x - there.x, doorways.back().y - there.y) <= radius;
+    }
+    // a doorway of its own there is the loop rule's (TopologicalMap::addDoorway) or another
+    // doorway; this rule is for a room that never saw one there
+    if (beside_own) continue;
+    const std::vector<Pose2> path = pathOutside(id, doorways);
+    doorways.push_back(there);
+    const slam::TiledGrid& grid = mapper->slam().particle(mapper->bestParticleIndex()).grid;
+    double farthest = 0.0;
+    for (const double s : kSeenBehindDepths) {
+      const Pose2 q = slam::compose(there, Pose2{-s, 0.0, 0.0});
+      const slam::CellIndex c = grid.worldToCell(q.x, q.y);
+      const double occ = grid.occupancy(c.x, c.y);
+      // seen free there, not only unknown
+      const double d = occ >= 0.0 && occ <= options_.mapping.occ_thresh_2d
+                           ? pathDistanceInSight(grid, path, q, reach,
+                                                 options_.mapping.occ_thresh_2d, doorways,
+                                                 options_.probability.doorway_block_half_width)
+                           : std::numeric_limits<double>::infinity();
+      farthest = std::max(farthest, d);
+    }
+    if (farthest < best) {
+      best = farthest;
+      best_room = id;
+    }
+  }
+  return best_room;
+}
+
+int HybridMapper::joinRoomSeenBehind(int doorway) {
+  const int here = currentRoom();
+  const int known = roomSeenBehind(here, doorway);
+  if (known < 0) return -1;
+  const int removed = topology_.joinKnownRoom(doorway, known);
+  reindexAfterRemoval(removed);
+  const int joined = known > removed ? known - 1 : known;
+  shiftDoorwayEvents(removed, joined);
+  ++rooms_seen_behind_;
+  bump(currentRoom());
+  bump(joined);
+  return removed;
 }
 
 void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odometry,
@@ -236,6 +307,8 @@ void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odo
                                   hybrid_map::flipped(topology_.poseIn(plan->doorway, here)));
       turned_at_switch_.insert(plan->doorway);
       bump(here);
+      // facing the right way now, the room behind may be one the robot has mapped
+      joinRoomSeenBehind(plan->doorway);
       return;
     }
     if (known >= 0) {
@@ -385,8 +458,19 @@ void HybridMapper::associateDoorways(double stamp) {
         updates[nearest] = {nearest_distance, d.pose};
       continue;
     }
-    const hybrid_map::AddDoorwayResult r = topology_.addDoorway(here, d.pose);
+    hybrid_map::AddDoorwayResult r = topology_.addDoorway(here, d.pose);
     if (r.removed_room >= 0) reindexAfterRemoval(r.removed_room);
+    // earlier events name rooms by the ids of their time: shift them as the topology did
+    if (r.removed_room >= 0) shiftDoorwayEvents(r.removed_room, currentRoom());
+    if (!r.loop_closed) {
+      // beyond the loop rule: the room behind, mapped, though it never saw this doorway
+      const int removed = joinRoomSeenBehind(r.doorway);
+      if (removed >= 0) {
+        r.loop_closed = true;
+        r.removed_room = removed;
+        r.loop_room = topology_.otherRoom(r.doorway, currentRoom());
+      }
+    }
     DoorwayFound e;
     e.doorway = r.doorway;
     e.room = currentRoom();
@@ -395,8 +479,6 @@ void HybridMapper::associateDoorways(double stamp) {
     e.stamp = stamp;
     e.loop_closed = r.loop_closed;
     e.removed_room = r.removed_room;
-    // earlier events name rooms by the ids of their time: shift them as the topology did
-    if (r.removed_room >= 0) shiftDoorwayEvents(r.removed_room, e.room);
     doorway_events_.push_back(e);
     if (r.loop_closed) bump(r.loop_room);
   }

@@ -136,6 +136,7 @@ void setTopologyOption(hybrid_map::TopologyOptions* o, const std::string& name,
   if (name == "loop_association_distance") o->loop_association_distance = toDouble(name, value);
   else if (name == "loop_association_angle") o->loop_association_angle = toDouble(name, value);
   else if (name == "known_room_distance") o->known_room_distance = toDouble(name, value);
+  else if (name == "known_room_sight") o->known_room_sight = toDouble(name, value);
   else throw std::invalid_argument("unknown topology parameter " + name);
   o->validate();
 }
@@ -482,6 +483,7 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
   const slam::RangeScan rs = slam::toRangeScan(scan, no_return_range_, upside_down_, &counts);
   if (counts.dropped > 0) info("ignored_beams", counts.dropped);
   const std::size_t turned = mapper_->doorwaysTurnedAtSwitch();
+  const std::size_t seen_behind = mapper_->roomsSeenBehind();
   try {
     mapper_->addScan(rs, odom, scan.header.stamp.toSec(), static_cast<std::int64_t>(scans_));
     if (mapper_->doorwaysTurnedAtSwitch() > turned) {
@@ -489,6 +491,12 @@ bool MappingPipeline::handleScan(const sensor_msgs::LaserScan& scan, const tf2::
       ROS_INFO("mapping: no switch: the robot passed a doorway back to where it stood in room "
                "%d; the doorway was found facing the wrong way and is turned round",
                mapper_->currentRoom());
+    }
+    if (mapper_->roomsSeenBehind() > seen_behind) {
+      info("doorway_into_known_room");
+      ROS_INFO("mapping: the doorway turned round in room %d leads into a room the robot has "
+               "mapped (its far side seen free from there): the unvisited room behind it is "
+               "removed, room ids above it shift down", mapper_->currentRoom());
     }
   } catch (const std::invalid_argument& e) {
     drop("invalid_odometry");
@@ -689,12 +697,15 @@ bool MappingPipeline::handleDoorways(const geometry_msgs::PoseArray& msg, const 
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const std::size_t turned = mapper_->doorwaysTurnedAway();
+  const std::size_t seen_behind = mapper_->roomsSeenBehind();
   if (!mapper_->processDoorways(detections, msg.header.stamp.toSec(), odom)) {
     info("stale_after_switch");
     return false;
   }
   if (mapper_->doorwaysTurnedAway() > turned)
     info("doorway_turned_away", mapper_->doorwaysTurnedAway() - turned);
+  if (mapper_->roomsSeenBehind() > seen_behind)
+    info("doorway_into_known_room", mapper_->roomsSeenBehind() - seen_behind);
   ++doorway_msgs_;
   return true;
 }

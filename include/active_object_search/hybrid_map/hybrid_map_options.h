@@ -27,6 +27,13 @@ struct TopologyOptions {
   /// (TopologicalMap::joinKnownRoom), in the current room it turns the doorway round;
   /// 0: never (the thesis). docs/hybrid_mapper.md "Where the robot once stood".
   double known_room_distance = 1.0;
+  /// (choice) [m] a doorway into an unvisited room whose far side (0.25, 0.5 and 0.75 m
+  /// behind it), carried through the chain of room transforms into another visited room,
+  /// that room's SLAM map shows free and in sight of its path within this distance (no
+  /// occupied cell and no doorway's opening between) leads into that room: the loop is
+  /// closed at once (TopologicalMap::joinKnownRoom) though that room never saw the doorway;
+  /// 0: never. docs/hybrid_mapper.md "A doorway seen from one side".
+  double known_room_sight = 3.0;
   void validate() const;
 };
 

@@ -231,6 +231,9 @@ class HybridMapper {
   /// Switches into an unvisited room that entered a known room instead (checkRoomSwitch):
   /// each removed a room and shifted the room ids above it.
   std::size_t roomsJoined() const { return rooms_joined_; }
+  /// Doorways into an unvisited room that led into a known room, seen from this side only
+  /// (roomSeenBehind): each removed a room and shifted the room ids above it.
+  std::size_t roomsSeenBehind() const { return rooms_seen_behind_; }
   /// Switches into an unvisited room refused because the robot stood where it stood in the
   /// current room: the doorway faced the wrong way and was turned round (checkRoomSwitch;
   /// once per doorway, so the doorways turned since the last restore).
@@ -287,6 +290,24 @@ class HybridMapper {
   /// map_switch.max_distance of the doorway (only when `current_room`). The nearest such
   /// room, -1 if none.
   int knownRoomAt(int room, const slam::Pose2& pose, int doorway, bool current_room) const;
+  /// The best particle's path of visited room `id`, without its poses beyond one of
+  /// `exits` up to map_switch.max_distance (the way out into the room behind) and, with
+  /// `way_in`, without its last poses within map_switch.max_distance of that doorway.
+  std::vector<slam::Pose2> pathOutside(int id, const std::vector<slam::Pose2>& exits,
+                                       const slam::Pose2* way_in = nullptr) const;
+  /// Beyond the loop rule: the visited room (not `room`) into which `doorway` of `room`
+  /// leads though that room never saw it. `doorway` must lead into an unvisited room with
+  /// no other doorway; carried through the chain of room transforms, its far side (each of
+  /// kSeenBehindDepths behind it) must be a free cell of the room's best SLAM map, in sight
+  /// of its path (pathOutside its own doorways) within topology.known_room_sight with no
+  /// opening of its doorways or of this one between, and no doorway of its own within
+  /// doorway.association_distance of it. The room with the nearest farthest sample; -1 if
+  /// none (and always for known_room_sight 0).
+  int roomSeenBehind(int room, int doorway) const;
+  /// roomSeenBehind of the current room's `doorway`, joined (TopologicalMap::joinKnownRoom,
+  /// the placeholder removed, ids shifted): the removed room's id, or -1.
+  int joinRoomSeenBehind(int doorway);
+  static constexpr double kSeenBehindDepths[] = {0.25, 0.5, 0.75};  ///< [m]
   void reindexAfterRemoval(int removed_room);
   /// Queued doorway events after the removal of `removed`: ids above it shift down, and an
   /// event naming it names `replacement` (an id after the shift) instead.
@@ -302,6 +323,7 @@ class HybridMapper {
   std::size_t stale_drops_ = 0;
   std::size_t doorways_turned_away_ = 0;
   std::size_t rooms_joined_ = 0;
+  std::size_t rooms_seen_behind_ = 0;
   std::size_t rooms_removed_ = 0;
   /// Doorways turned round at a switch: once only (a second pass is a switch; the robot may
   /// have been beyond the doorway before it was found). Not saved with the map.

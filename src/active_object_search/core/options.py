@@ -102,6 +102,12 @@ class TopologyOptions:
         doc="a pass into an unvisited room this close to where the robot stood in a visited "
             "room (its path, in sight, no doorway between) is no new room: the current room "
             "turns the doorway round, another room is entered (0: the thesis)")
+    known_room_sight: float = param(
+        3.0, "m", lo=0.0, section="beyond the thesis (choice)",
+        doc="a doorway into an unvisited room whose far side (0.25-0.75 m behind it) another "
+            "visited room's SLAM map shows free, in sight of that room's path this close (no "
+            "occupied cell, no doorway's opening between), leads into that room: the loop is "
+            "closed though that room never saw the doorway (0: never)")
 
 
 @dataclasses.dataclass(frozen=True)

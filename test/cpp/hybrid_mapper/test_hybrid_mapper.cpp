@@ -397,6 +397,65 @@ TEST(HybridMapper, PassingIntoAPlaceholderWhereTheRobotStoodInAKnownRoomEntersIt
   }
 }
 
+// One-sided recognition of a loop's doorway (roomSeenBehind). Room 0 (scans processed every
+// 0.5 m, no match accepted: poses are the odometry) is mapped from the origin and, when
+// `north`, from (0, 0.8) and (0, 1.6) facing +y; doorway 0 at (1, 0) leads into room 1
+// (its frame is room 0's: Eq. 5.16 of an unrefined doorway is the identity). In room 1 at
+// (1.5, 0) the door camera finds a doorway at (0.6, 1.0) facing +y (away from the robot)
+// that room 0 never saw. Carried into room 0 and flipped it is (0.6, 1.0, -pi/2); its far
+// side, (0.6, 1.25), (0.6, 1.5), (0.6, 1.75), is free in room 0's map and 0.38, 0.10 and
+// 0.60 m from (0, 1.6) in sight: the doorway leads into room 0, no placeholder is kept.
+// Without the northern drive the nearest pose, the origin, sees those cells only through
+// the doorway's own opening (the segment to (0.6, 1.25) crosses y = 1 at x = 0.48, 0.12 m
+// off its centre): the room behind stays unvisited, as with known_room_sight 0.
+TEST(HybridMapper, ADoorwayWhoseFarSideAKnownRoomSawFreeLeadsIntoThatRoom) {
+  for (const std::string& c : {std::string("north"), std::string("origin only"),
+                               std::string("off")}) {
+    HybridMapperOptions o = options();
+    o.slam.linear_update = 0.5;
+    if (c == "off") o.topology.known_room_sight = 0.0;
+    auto m = makeMapper(o);
+    ASSERT_TRUE(scanAt(*m, {0.0, 0.0, 0.0}, 0.0));
+    ASSERT_TRUE(m->processDoorways({{1.0, 0.0, 0.0}}, 0.0, {0.0, 0.0, 0.0}));
+    double t = 1.0;
+    if (c != "origin only") {
+      scanAt(*m, {0.0, 0.8, M_PI / 2}, t++);
+      scanAt(*m, {0.0, 1.6, M_PI / 2}, t++);
+      scanAt(*m, {0.5, 0.0, 0.0}, t++);
+    }
+    scanAt(*m, {1.21, 0.0, 0.0}, t++);
+    ASSERT_EQ(m->currentRoom(), 1) << c;
+    const Pose2 robot{1.5, 0.0, M_PI};
+    scanAt(*m, robot, t);
+    m->takeDoorwayEvents();
+    ASSERT_TRUE(m->processDoorways({slam::relative(robot, {0.6, 1.0, M_PI / 2})}, t, robot));
+    const std::vector<DoorwayFound> e = m->takeDoorwayEvents();
+    ASSERT_EQ(e.size(), 1u) << c;
+    EXPECT_EQ(e[0].doorway, 1) << c;
+    EXPECT_EQ(e[0].room, 1) << c;
+    expectPose(m->topology().doorway(1).pose1, {0.6, 1.0, M_PI / 2}, 1e-9, c + ": in room 1");
+    if (c == "north") {
+      EXPECT_TRUE(e[0].loop_closed);
+      EXPECT_EQ(e[0].other_room, 0);
+      EXPECT_EQ(e[0].removed_room, 2);
+      EXPECT_EQ(m->topology().numRooms(), 2);
+      EXPECT_EQ(m->roomsSeenBehind(), 1u);
+      EXPECT_EQ(m->roomsRemoved(), 1u);
+      const hybrid_map::Doorway& d = m->topology().doorway(1);
+      EXPECT_EQ(d.room1, 1);
+      EXPECT_EQ(d.room2, 0);
+      expectPose(d.pose2, {0.6, 1.0, -M_PI / 2}, 1e-9, "the doorway in room 0");
+      EXPECT_EQ(m->topologicalMapAnswer(3).rooms.size(), 2u);
+    } else {
+      EXPECT_FALSE(e[0].loop_closed) << c;
+      EXPECT_EQ(e[0].other_room, 2) << c;
+      EXPECT_EQ(m->topology().numRooms(), 3) << c;
+      EXPECT_EQ(m->roomsSeenBehind(), 0u) << c;
+      EXPECT_FALSE(m->topology().room(2).visited) << c;
+    }
+  }
+}
+
 // The robot stood at the origin, drove to (1.7, 0) and only then found a doorway at
 // (1.2, 0), behind it: faced away from the robot, it faces -x, into the room the robot
 // came from. Driving back, 0.21 m "through" it at (0.99, 0) the robot stands 0.99 m from
