@@ -12,7 +12,7 @@ from active_object_search.planning.low_level import accessibility as A
 from active_object_search.planning.low_level import frontiers as F
 from active_object_search.planning.low_level import search_maps as S
 from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
-                                                             goal_changed)
+                                                             goal_changed, no_goal_report)
 from active_object_search.planning.low_level.peek import PeekTask
 
 RES = 0.1
@@ -228,6 +228,23 @@ def test_doorway_goal_is_shifted_sideways_when_blocked():
     ok = lambda p: (round(p.x, 6), round(p.y, 6)) not in blocked  # noqa: E731
     assert_pose(task.goal(ok), 1.5, 0.9, 0.0)
     assert task.goal(lambda p: False) is None
+
+
+def test_no_goal_report_counts_why_each_candidate_failed():
+    # the doorway (2, 1.05) facing +x: the 9 candidates at x = 1.5, y = 0.65 .. 1.45 (0.1 m
+    # apart, cell centres). On a 2 x 1.2 m map at 0.1 m from (0, 0): y = 1.25 .. 1.45 are
+    # outside (3), a blocked mask on row 10 (y = 1.0 .. 1.1) holds the preferred goal (1),
+    # the goal failed before at (1.5, 0.65) takes y = 0.65 (1); 4 were acceptable
+    task = DoorwayTask(Pose2D(2.0, 1.05, 0.0), 0, 0.5, 0.1, 0.4)
+    grid = GridMap(np.zeros((12, 20), np.int16), RES)
+    blocked = np.zeros((12, 20), np.uint8)
+    blocked[10, :] = 1
+    text = no_goal_report(task, grid, blocked, [Pose2D(1.5, 0.65, 0.0)], 0.05)
+    assert "doorway (2.00, 1.05, 0 deg), goal (1.50, 1.05)" in text
+    assert "map x 0.05..1.95 y 0.05..1.15" in text
+    assert "9 candidates, 3 outside the map, 1 near an obstacle, 1 beside a failed goal" in text
+    task.state = DoorwayState.FINISHED
+    assert "0 candidates" in no_goal_report(task, grid, blocked)
 
 
 def test_doorway_update_and_switch_without_reaching_the_first_goal():

@@ -52,7 +52,8 @@ from active_object_search.planning.low_level.confirm import (SecondLook, approac
                                                              suspect_voxel)
 from active_object_search.planning.low_level.distances import path_distances
 from active_object_search.planning.low_level.doorway import (DoorwayState, DoorwayTask,
-                                                             goal_changed, match_doorway)
+                                                             goal_changed, match_doorway,
+                                                             no_goal_report)
 from active_object_search.planning.low_level.frontiers import exploration_goal
 from active_object_search.planning.low_level.msg_conversion import (doorways_from_msg,
                                                                    pose_to_2d,
@@ -476,8 +477,12 @@ class LowLevelPlanner:
                 # obstacles in unknown space is the best there is (move_base decides)
                 target = task.goal(strict) or task.goal(lenient)
                 if target is None:
-                    raise TaskAborted("no accessible goal near doorway %d (%s)"
-                                      % (door_id, task.state.value))
+                    acc = compute_accessibility(grid, Pose2D(), self.robot_opts.radius
+                                                + self.opts.clearance)
+                    raise TaskAborted("no accessible goal near doorway %d (%s): %s" % (
+                        door_id, task.state.value,
+                        no_goal_report(task, grid, acc.dilated_occupied, failed,
+                                       0.5 * self.opts.doorway_shift_step)))
                 if sent is None or goal_changed(sent, target, 0.1, 0.2):
                     if sent is None:
                         watchdog.reset(now, pose)

@@ -15,6 +15,8 @@ import enum
 import math
 from typing import Callable, Dict, Iterable, Optional
 
+import numpy as np
+
 from active_object_search.core.geometry import T_FLIP, Pose2D, compose, wrap_angle
 
 
@@ -83,6 +85,13 @@ class DoorwayTask:
                 return cand
         return None
 
+    def candidates(self) -> list:
+        """Every goal candidate of the current state, in the order goal() tries them."""
+        if self.state == DoorwayState.FINISHED:
+            return []
+        return list(shifted_goals(preferred_goal(self.door, self.state, self.distance),
+                                  self.shift_step, self.max_shift))
+
     def update_doorway(self, door: Pose2D) -> None:
         """A new estimate of the tracked doorway in the current room frame."""
         self.door = door
@@ -128,3 +137,31 @@ def match_doorway(doorways: Dict[int, Pose2D], pose: Pose2D,
         if dist <= max_distance and (best is None or dist < best[0]):
             best = (dist, i)
     return None if best is None else best[1]
+
+
+def no_goal_report(task: "DoorwayTask", grid, blocked, failed=(),
+                   near_failed: float = 0.0) -> str:
+    """Why ``task`` found no goal on ``grid`` (a navigation GridMap) with ``blocked`` the
+    (rows, cols) mask of cells within the robot's radius of an obstacle: the doorway, the
+    preferred goal, the map's extent, and how many candidates lay outside it, on blocked
+    cells, or within ``near_failed`` of a failed goal (for the abort message and the log)."""
+    cands = task.candidates()
+    outside = on_blocked = beside_failed = 0
+    for c in cands:
+        if any(math.hypot(c.x - f.x, c.y - f.y) < near_failed for f in failed):
+            beside_failed += 1
+            continue
+        rc = grid.world_to_cell(np.array([[c.x, c.y]]))[0]
+        if not grid.inside(rc.reshape(1, 2))[0]:
+            outside += 1
+        elif blocked[rc[0], rc[1]]:
+            on_blocked += 1
+    rows, cols = grid.shape
+    corners = grid.cell_to_world(np.array([[0, 0], [rows - 1, cols - 1]]))
+    first = cands[0] if cands else None
+    return ("doorway (%.2f, %.2f, %.0f deg), goal %s, map x %.2f..%.2f y %.2f..%.2f: "
+            "%d candidates, %d outside the map, %d near an obstacle, %d beside a failed goal"
+            % (task.door.x, task.door.y, math.degrees(task.door.theta),
+               "none" if first is None else "(%.2f, %.2f)" % (first.x, first.y),
+               min(corners[:, 0]), max(corners[:, 0]), min(corners[:, 1]), max(corners[:, 1]),
+               len(cands), outside, on_blocked, beside_failed))
