@@ -40,8 +40,8 @@ mapping_node:
   map_update_interval: 1.0          # 6.5.2 (choice): [s] between /map publications
   odometry_max_speed: 0.8           # beyond the thesis (choice): [m/s] a step between two scans beyond
                                     # it is an odometry jump, absorbed in map -> odom (the Kobuki's
-                                    # 0.7 m/s of thesis 5.2, +15 %; 0: off)
-  odometry_max_turn_rate: 3.5       # beyond the thesis (choice): [rad/s] (its 180 deg/s, +10 %)
+                                    # 0.7 m/s of thesis 5.2, +14 %; 0: off)
+  odometry_max_turn_rate: 3.5       # beyond the thesis (choice): [rad/s] (its 180 deg/s, +11 %)
   odometry_jump_margin: 0.05        # (choice): [m] added to odometry_max_speed x dt
   odometry_jump_angle_margin: 0.05  # (choice): [rad] added to odometry_max_turn_rate x dt
 

@@ -270,7 +270,7 @@ int HybridMapper::roomSeenBehind(int room, int doorway) const {
   return best_room;
 }
 
-int HybridMapper::joinRoomSeenBehind(int doorway) {
+int HybridMapper::joinRoomSeenBehind(int doorway, double stamp, bool announce) {
   const int here = currentRoom();
   const int known = roomSeenBehind(here, doorway);
   if (known < 0) return -1;
@@ -281,6 +281,19 @@ int HybridMapper::joinRoomSeenBehind(int doorway) {
   ++rooms_seen_behind_;
   bump(currentRoom());
   bump(joined);
+  if (announce) {
+    // the doorway was announced with the placeholder behind it: tell of the loop and of
+    // the removal (room ids above it shift), as the loop rule's event does
+    DoorwayFound e;
+    e.doorway = doorway;
+    e.room = currentRoom();
+    e.other_room = joined;
+    e.pose = topology_.poseIn(doorway, e.room);
+    e.stamp = stamp;
+    e.loop_closed = true;
+    e.removed_room = removed;
+    doorway_events_.push_back(e);
+  }
   return removed;
 }
 
@@ -308,7 +321,7 @@ void HybridMapper::checkRoomSwitch(const slam::RangeScan& scan, const Pose2& odo
       turned_at_switch_.insert(plan->doorway);
       bump(here);
       // facing the right way now, the room behind may be one the robot has mapped
-      joinRoomSeenBehind(plan->doorway);
+      joinRoomSeenBehind(plan->doorway, stamp, true);
       return;
     }
     if (known >= 0) {
@@ -464,7 +477,7 @@ void HybridMapper::associateDoorways(double stamp) {
     if (r.removed_room >= 0) shiftDoorwayEvents(r.removed_room, currentRoom());
     if (!r.loop_closed) {
       // beyond the loop rule: the room behind, mapped, though it never saw this doorway
-      const int removed = joinRoomSeenBehind(r.doorway);
+      const int removed = joinRoomSeenBehind(r.doorway, stamp, false);
       if (removed >= 0) {
         r.loop_closed = true;
         r.removed_room = removed;

@@ -241,7 +241,7 @@ def test_no_goal_report_counts_why_each_candidate_failed():
     blocked[10, :] = 1
     text = no_goal_report(task, grid, blocked, [Pose2D(1.5, 0.65, 0.0)], 0.05)
     assert "doorway (2.00, 1.05, 0 deg), goal (1.50, 1.05)" in text
-    assert "map x 0.05..1.95 y 0.05..1.15" in text
+    assert "map cells x 0.05..1.95 y 0.05..1.15" in text
     assert "9 candidates, 3 outside the map, 1 near an obstacle, 1 beside a failed goal" in text
     task.state = DoorwayState.FINISHED
     assert "0 candidates" in no_goal_report(task, grid, blocked)

@@ -305,8 +305,10 @@ class HybridMapper {
   /// none (and always for known_room_sight 0).
   int roomSeenBehind(int room, int doorway) const;
   /// roomSeenBehind of the current room's `doorway`, joined (TopologicalMap::joinKnownRoom,
-  /// the placeholder removed, ids shifted): the removed room's id, or -1.
-  int joinRoomSeenBehind(int doorway);
+  /// the placeholder removed, ids shifted): the removed room's id, or -1. `announce`: queue
+  /// a DoorwayFound (loop_closed, removed_room) for a doorway announced before with its
+  /// placeholder (the turn at a switch); a new doorway's own event says it instead.
+  int joinRoomSeenBehind(int doorway, double stamp, bool announce);
   static constexpr double kSeenBehindDepths[] = {0.25, 0.5, 0.75};  ///< [m]
   void reindexAfterRemoval(int removed_room);
   /// Queued doorway events after the removal of `removed`: ids above it shift down, and an

@@ -20,7 +20,7 @@ namespace aos {
 namespace mapping {
 
 struct OdometryGuardOptions {
-  double max_speed = 0.8;            ///< [m/s] 0: no guard (the thesis' behaviour); Kobuki 0.7
+  double max_speed = 0.8;            ///< [m/s] 0: no guard (the thesis' behaviour); Kobuki 0.7 (5.2)
   double max_turn_rate = 3.5;        ///< [rad/s] Kobuki 180 deg/s (thesis 5.2)
   double translation_margin = 0.05;  ///< [m] added to max_speed * dt
   double rotation_margin = 0.05;     ///< [rad] added to max_turn_rate * dt

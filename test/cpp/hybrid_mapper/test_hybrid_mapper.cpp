@@ -403,8 +403,8 @@ TEST(HybridMapper, PassingIntoAPlaceholderWhereTheRobotStoodInAKnownRoomEntersIt
 // (its frame is room 0's: Eq. 5.16 of an unrefined doorway is the identity). In room 1 at
 // (1.5, 0) the door camera finds a doorway at (0.6, 1.0) facing +y (away from the robot)
 // that room 0 never saw. Carried into room 0 and flipped it is (0.6, 1.0, -pi/2); its far
-// side, (0.6, 1.25), (0.6, 1.5), (0.6, 1.75), is free in room 0's map and 0.38, 0.10 and
-// 0.60 m from (0, 1.6) in sight: the doorway leads into room 0, no placeholder is kept.
+// side, (0.6, 1.25), (0.6, 1.5), (0.6, 1.75), is free in room 0's map and 0.69, 0.61 and
+// 0.62 m from (0, 1.6) in sight: the doorway leads into room 0, no placeholder is kept.
 // Without the northern drive the nearest pose, the origin, sees those cells only through
 // the doorway's own opening (the segment to (0.6, 1.25) crosses y = 1 at x = 0.48, 0.12 m
 // off its centre): the room behind stays unvisited, as with known_room_sight 0.
@@ -454,6 +454,56 @@ TEST(HybridMapper, ADoorwayWhoseFarSideAKnownRoomSawFreeLeadsIntoThatRoom) {
       EXPECT_FALSE(m->topology().room(2).visited) << c;
     }
   }
+}
+
+// The same rule at a doorway turned round at a switch (the R2V loop home's case). Room 0
+// has one scan, at (0, 1.1) facing +y (its map: the half plane y >= 1.1), and doorway 0 at
+// (1, 0) into room 1 (frame = room 0's). In room 1, standing at (1.6, 1.5) beyond a doorway
+// at (1.6, 1.0) it has not seen, the robot finds it: turned away from the robot it faces -y,
+// and its far side as detected, (1.6, 0.75 .. 0.25), is unknown in room 0's map: no join,
+// placeholder room 2. Driving back, 0.21 m "through" it at (1.6, 0.79), the robot stands
+// 0.88 m from where it stood in room 1 (1.21, 0): the doorway is turned round to face +y,
+// and its far side now, (1.6, 1.25 .. 1.75), is free in room 0's map, 1.60-1.73 m from
+// (0, 1.1) in sight: the doorway leads into room 0 (pose there (1.6, 1.0, -pi/2)), the
+// placeholder is removed, no switch, and a DoorwayFound tells of the loop and the removal.
+TEST(HybridMapper, ADoorwayTurnedRoundAtASwitchLeadsIntoTheRoomThatSawItsFarSide) {
+  auto m = makeMapper();
+  ASSERT_TRUE(scanAt(*m, {0.0, 1.1, M_PI / 2}, 0.0));
+  ASSERT_TRUE(m->processDoorways({slam::relative({0.0, 1.1, M_PI / 2}, {1.0, 0.0, 0.0})}, 0.0,
+                                 {0.0, 1.1, M_PI / 2}));
+  scanAt(*m, {1.21, 0.0, 0.0}, 1.0);
+  ASSERT_EQ(m->currentRoom(), 1);
+  ASSERT_EQ(m->takeRoomTransitions().size(), 1u);
+  const Pose2 beyond{1.6, 1.5, -M_PI / 2};
+  scanAt(*m, beyond, 2.0);
+  m->takeDoorwayEvents();
+  ASSERT_TRUE(m->processDoorways({slam::relative(beyond, {1.6, 1.0, M_PI / 2})}, 2.0, beyond));
+  ASSERT_EQ(m->doorwaysTurnedAway(), 1u);
+  expectPose(m->topology().doorway(1).pose1, {1.6, 1.0, -M_PI / 2}, 1e-9, "turned away");
+  ASSERT_EQ(m->topology().numRooms(), 3);
+  EXPECT_EQ(m->roomsSeenBehind(), 0u);
+  std::vector<DoorwayFound> e = m->takeDoorwayEvents();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_FALSE(e[0].loop_closed);
+  EXPECT_EQ(e[0].other_room, 2);
+  scanAt(*m, {1.6, 0.79, -M_PI / 2}, 3.0);
+  EXPECT_TRUE(m->takeRoomTransitions().empty());
+  EXPECT_EQ(m->currentRoom(), 1);
+  EXPECT_EQ(m->doorwaysTurnedAtSwitch(), 1u);
+  EXPECT_EQ(m->roomsSeenBehind(), 1u);
+  ASSERT_EQ(m->topology().numRooms(), 2);
+  const hybrid_map::Doorway& d = m->topology().doorway(1);
+  EXPECT_EQ(d.room1, 1);
+  EXPECT_EQ(d.room2, 0);
+  expectPose(d.pose1, {1.6, 1.0, M_PI / 2}, 1e-9, "turned round");
+  expectPose(d.pose2, {1.6, 1.0, -M_PI / 2}, 1e-9, "the doorway in room 0");
+  e = m->takeDoorwayEvents();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].doorway, 1);
+  EXPECT_EQ(e[0].room, 1);
+  EXPECT_EQ(e[0].other_room, 0);
+  EXPECT_TRUE(e[0].loop_closed);
+  EXPECT_EQ(e[0].removed_room, 2);
 }
 
 // The robot stood at the origin, drove to (1.7, 0) and only then found a doorway at

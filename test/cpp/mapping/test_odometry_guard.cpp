@@ -140,9 +140,10 @@ TEST(OdometryGuard, DrivingAtTheNavigationLimitsWithJitteredStampsIsNoJump) {
 
 TEST(OdometryGuard, TheBoundIsEachStepsOwnDtWithoutMargins) {
   // no margins: a step is judged by max_speed and max_turn_rate times its own dt alone, so
-  // a guard that took the nominal 0.1 s period (or the previous step's dt) would call the
-  // 1 ms readings and the short steps jumps. 98 % of both limits with the jittered stamps
-  // is no jump; one step at 103 % of the speed limit (0.1 s + 20 ms) is one.
+  // a guard that took the nominal 0.1 s period would call the longer steps (0.101-0.12 s)
+  // jumps, and one that took the previous step's dt the step after each 1 ms reading.
+  // 98 % of both limits with the jittered stamps is no jump; one step at 103 % of the
+  // speed limit (0.1 s + 20 ms) is one.
   OdometryGuardOptions o;
   o.translation_margin = 0.0;
   o.rotation_margin = 0.0;

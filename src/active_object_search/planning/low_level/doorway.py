@@ -144,7 +144,8 @@ def no_goal_report(task: "DoorwayTask", grid, blocked, failed=(),
     """Why ``task`` found no goal on ``grid`` (a navigation GridMap) with ``blocked`` the
     (rows, cols) mask of cells within the robot's radius of an obstacle: the doorway, the
     preferred goal, the map's extent, and how many candidates lay outside it, on blocked
-    cells, or within ``near_failed`` of a failed goal (for the abort message and the log)."""
+    cells, or within ``near_failed`` of a failed goal (for the abort message and the log).
+    The map's extent is that of its first and last cell centres (axis-aligned maps)."""
     cands = task.candidates()
     outside = on_blocked = beside_failed = 0
     for c in cands:
@@ -159,7 +160,7 @@ def no_goal_report(task: "DoorwayTask", grid, blocked, failed=(),
     rows, cols = grid.shape
     corners = grid.cell_to_world(np.array([[0, 0], [rows - 1, cols - 1]]))
     first = cands[0] if cands else None
-    return ("doorway (%.2f, %.2f, %.0f deg), goal %s, map x %.2f..%.2f y %.2f..%.2f: "
+    return ("doorway (%.2f, %.2f, %.0f deg), goal %s, map cells x %.2f..%.2f y %.2f..%.2f: "
             "%d candidates, %d outside the map, %d near an obstacle, %d beside a failed goal"
             % (task.door.x, task.door.y, math.degrees(task.door.theta),
                "none" if first is None else "(%.2f, %.2f)" % (first.x, first.y),
