@@ -31,7 +31,7 @@ high_level:
   search_passes: 2                  # beyond the thesis: times every room is searched before the
                                     # search ends not found; a pass starts from the maps' object
                                     # probabilities, misses included (1: the thesis)
-  wait_timeout: 30.0                # (choice): [s] sim time to wait for the mapping service
+  wait_timeout: 30.0                # (choice): [s] sim and wall time to wait for the mapping service
                                     # (and for one answer of it) and the low-level planner's
                                     # action server; a server silent this long in a task is lost
 
@@ -52,7 +52,7 @@ low_level:
   doorway_match_distance: 0.5       # 6.7.1 (choice): [m] task pose -> tracked doorway id
   door_block_half_width: 0.6        # 5.7.3 (choice): [m] virtual obstacle across doorways
   move_retries: 1                   # 6.7 (choice): shifted retries after a move_base abort
-  wait_timeout: 10.0                # 6.7 (choice): [s] sim time to wait for map, pose, service
+  wait_timeout: 10.0                # 6.7 (choice): [s] sim and wall time to wait for map, pose, service
   control_rate: 10.0                # 6.7 (choice): [Hz] task loop (peek commands, checks)
 
 search:

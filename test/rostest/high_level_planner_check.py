@@ -329,8 +329,8 @@ class WithMapping(HighLevelPlannerTest):
         finally:
             self.fakes.map_mode = "normal"
         self.assertEqual(state, GoalStatus.ABORTED)
-        self.assertIn("not available after 5.0 s sim time (last: no answer within 5.0 s "
-                      "sim time)", result.message)
+        self.assertIn("not available after wait_timeout 5.0 s (", result.message)
+        self.assertIn("(last: no answer within wait_timeout 5.0 s (", result.message)
         self.assertLess(time.time() - start, 30.0)
         self.assertEqual(self.fakes.tasks, [])
 
@@ -356,7 +356,7 @@ class WithoutMapping(HighLevelPlannerTest):
         state, result = self.search("spoon")
         self.assertEqual(state, GoalStatus.ABORTED)
         self.assertIn("topological map service /mapping/topological_map not available "
-                      "after 2.0 s sim time", result.message)
+                      "after wait_timeout 2.0 s (", result.message)
         self.assertGreaterEqual(result.search_time, 2.0)
         self.assertEqual(self.fakes.tasks, [])
 
@@ -368,7 +368,7 @@ class WithoutLowLevel(HighLevelPlannerTest):
         state, result = self.search("spoon")
         self.assertEqual(state, GoalStatus.ABORTED)
         self.assertIn("low-level planner action /high_level_task not available after "
-                      "2.0 s sim time", result.message)
+                      "wait_timeout 2.0 s (", result.message)
         self.assertEqual(self.fakes.tasks, [])
 
 

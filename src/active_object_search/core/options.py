@@ -165,10 +165,10 @@ class HighLevelPlannerOptions:
                                doc="times every room is searched before a search ends "
                                    "not found (1: the thesis)")
     wait_timeout: float = param(30.0, "s", lo=0.0, lo_open=True, section="(choice)",
-                                doc="sim time to wait for the mapping service (and for "
-                                    "one answer of it) and the low-level server; a "
-                                    "low-level server silent this long during a task "
-                                    "is lost")
+                                doc="sim and wall time (both) to wait for the mapping "
+                                    "service (and for one answer of it) and the low-level "
+                                    "server; a low-level server silent this long during a "
+                                    "task is lost")
 
     def __post_init__(self):
         if self.method not in ("greedy", "branch_and_bound", "exact"):
@@ -205,7 +205,8 @@ class LowLevelPlannerOptions:
     move_retries: int = param(1, "", lo=0, section="6.7 (choice)",
                               doc="shifted retries after a move_base abort")
     wait_timeout: float = param(10.0, "s", lo=0.0, section="6.7 (choice)",
-                                doc="sim time to wait for a map, pose or service")
+                                doc="sim and wall time (both) to wait for a map, pose or "
+                                    "service")
     control_rate: float = param(10.0, "Hz", lo=0.1, section="6.7 (choice)")
 
 

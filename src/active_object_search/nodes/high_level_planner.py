@@ -10,7 +10,7 @@ search time, path length (summed from ``/odom``), message. Cancelling the goal c
 running HighLevelTask. Publishes ``/search/status`` (latched ``std_msgs/String``, one line
 a step) and ``/current_high_level_task`` (latched ``HighLevelTaskGoal``; ``type`` -1 while
 no task runs) for the mapping node. Waits for the mapping service and the low-level server
-at most ``wait_timeout`` seconds of sim time, then ends the goal ABORTED saying which one
+at most ``wait_timeout`` seconds of both sim and wall time, then ends the goal ABORTED saying which one
 is missing. See docs/high_level_planner.md.
 """
 from __future__ import annotations
@@ -28,7 +28,7 @@ from std_msgs.msg import String
 
 from active_object_search import config_path
 from active_object_search.core.options import HighLevelPlannerOptions
-from active_object_search.core.steady_clock import SteadyClock
+from active_object_search.core.steady_clock import SteadyClock, Timeout
 from active_object_search.core.vocab import UnknownNameError, objects
 from active_object_search.msg import (HighLevelTaskAction, HighLevelTaskGoal,
                                       SearchObjectAction, SearchObjectFeedback,
@@ -181,6 +181,7 @@ class HighLevelPlannerNode:
         # the low-level server's status heartbeat (actionlib publishes it at 5 Hz of sim
         # time): a server that died during a task stops it
         self.last_task_status: Optional[rospy.Time] = None
+        self.task_silence: Optional[Timeout] = None
         rospy.Subscriber(self.task_action + "/status", GoalStatusArray,
                          self.on_task_status, queue_size=1)
         self.map_proxy = rospy.ServiceProxy(self.map_service, TopologicalMapSrv)
@@ -203,6 +204,7 @@ class HighLevelPlannerNode:
 
     def on_task_status(self, _msg: GoalStatusArray) -> None:
         self.last_task_status = rospy.Time.now()
+        self.task_silence = Timeout(self.options.wait_timeout, self.last_task_status.to_sec())
 
     def on_rejected(self, reason: str) -> None:
         self.drops.drop("goal_rejected", reason)
@@ -248,13 +250,13 @@ class HighLevelPlannerNode:
             raise Aborted("time limit of %.1f s sim time reached" % self.time_limit)
 
     def wait_for(self, ready: Callable[[], bool], what: str) -> None:
-        """Poll ``ready`` every POLL s of sim time until it holds, at most wait_timeout."""
-        start = rospy.Time.now()
+        """Poll ``ready`` every POLL s of sim time until it holds, at most wait_timeout of
+        both sim and wall time (core.steady_clock.Timeout)."""
+        timeout = Timeout(self.options.wait_timeout, rospy.Time.now().to_sec())
         while not ready():
             self.check_goal()
-            if (rospy.Time.now() - start).to_sec() > self.options.wait_timeout:
-                raise Aborted("%s not available after %.1f s sim time"
-                              % (what, self.options.wait_timeout))
+            if timeout.expired(rospy.Time.now().to_sec()):
+                raise Aborted("%s not available after %s" % (what, timeout.describe()))
             self.sleep(POLL)
 
     def service_up(self) -> bool:
@@ -312,12 +314,11 @@ class HighLevelPlannerNode:
 
         worker = threading.Thread(target=call, daemon=True)
         worker.start()
-        start = rospy.Time.now()
+        timeout = Timeout(self.options.wait_timeout, rospy.Time.now().to_sec())
         while worker.is_alive():
             self.check_goal()
-            if (rospy.Time.now() - start).to_sec() > self.options.wait_timeout:
-                raise rospy.ServiceException("no answer within %.1f s sim time"
-                                             % self.options.wait_timeout)
+            if timeout.expired(rospy.Time.now().to_sec()):
+                raise rospy.ServiceException("no answer within %s" % timeout.describe())
             self.sleep(POLL)
         if "err" in box:
             raise box["err"]
@@ -333,12 +334,14 @@ class HighLevelPlannerNode:
         try:
             # DONE only once the result arrived (the status topic can say SUCCEEDED first)
             self.last_task_status = rospy.Time.now()
+            self.task_silence = Timeout(self.options.wait_timeout,
+                                        self.last_task_status.to_sec())
             last_feedback = self.now()
             while self.client.simple_state != actionlib.SimpleGoalState.DONE:
                 self.check_goal()
                 self.sleep(POLL)
                 silent = (rospy.Time.now() - self.last_task_status).to_sec()
-                if silent > self.options.wait_timeout:
+                if self.task_silence.expired(rospy.Time.now().to_sec()):
                     raise Aborted("low-level planner action %s lost during %s: no status "
                                   "for %.1f s sim time" % (self.task_action,
                                                            task.describe(), silent))

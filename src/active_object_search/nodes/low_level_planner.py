@@ -43,6 +43,7 @@ from active_object_search.msg import (HighConfidenceObjects, HighLevelTaskAction
                                       HighLevelTaskResult, RoomTransition, VisionResult)
 from active_object_search.navigation.grid import GridMap
 from active_object_search.nodes.diagnostics import DropCounter
+from active_object_search.core.steady_clock import Timeout
 from active_object_search.nodes.steady_tf import SteadyBuffer
 from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.msg_conversion import apply, transform_to_matrix
@@ -260,14 +261,15 @@ class LowLevelPlanner:
             raise Preempted()
 
     def wait_for(self, what: str, get: Callable[[], object], rate: rospy.Rate):
-        """``get()`` until it returns something, at most ``wait_timeout`` sim seconds."""
-        start = rospy.Time.now()
+        """``get()`` until it returns something, at most ``wait_timeout`` of both sim and
+        wall time (core.steady_clock.Timeout)."""
+        timeout = Timeout(self.opts.wait_timeout, rospy.Time.now().to_sec())
         while True:
             value = get()
             if value is not None:
                 return value
-            if (rospy.Time.now() - start).to_sec() > self.opts.wait_timeout:
-                raise TaskAborted("no %s within %.0f s" % (what, self.opts.wait_timeout))
+            if timeout.expired(rospy.Time.now().to_sec()):
+                raise TaskAborted("no %s within %s" % (what, timeout.describe()))
             self.tick(rate)
 
     def stop_robot(self) -> None:
