@@ -117,6 +117,22 @@ TEST(OdometryGuard, TurnsAndDrivesTheRobotCanMakePass) {
   EXPECT_TRUE(jumped);
 }
 
+// 120 scans at v [m/s] and w [rad/s], every 0.1 s +- 20 ms with every 7th 1 ms after the
+// one before (as the gap sampling can make them): each comes back unchanged, no jump
+void driveJittered(OdometryGuard* g, double v, double w, Pose2* pose, double* t) {
+  const double jitter[] = {0.02, -0.02, 0.0, 0.015, -0.01, 0.001};
+  for (int i = 0; i < 120; ++i) {
+    const double dt = i % 7 == 6 ? 0.001 : 0.1 + jitter[i % 6];
+    *t += dt;
+    *pose = slam::compose(*pose, Pose2{v * dt, 0.0, w * dt});
+    bool jumped = true;
+    const Pose2 c = g->scan(*t, *pose, &jumped);
+    ASSERT_FALSE(jumped) << i;
+    EXPECT_NEAR(c.x, pose->x, 1e-12);
+    EXPECT_NEAR(c.y, pose->y, 1e-12);
+  }
+}
+
 TEST(OdometryGuard, DrivingAtTheNavigationLimitsWithJitteredStampsIsNoJump) {
   // 0.4 m/s and 0.5 rad/s (navigation.yaml's max_vel_x, max_vel_theta), scans every
   // 0.1 s +- 20 ms, and readings 1 ms apart as the gap sampling can make them: the raw
@@ -124,17 +140,7 @@ TEST(OdometryGuard, DrivingAtTheNavigationLimitsWithJitteredStampsIsNoJump) {
   OdometryGuard g;
   Pose2 pose;
   double t = 0.0;
-  const double jitter[] = {0.02, -0.02, 0.0, 0.015, -0.01, 0.001};
-  for (int i = 0; i < 120; ++i) {
-    const double dt = i % 7 == 6 ? 0.001 : 0.1 + jitter[i % 6];
-    t += dt;
-    pose = slam::compose(pose, Pose2{0.4 * dt, 0.0, 0.5 * dt});
-    bool jumped = true;
-    const Pose2 c = g.scan(t, pose, &jumped);
-    ASSERT_FALSE(jumped) << i;
-    EXPECT_NEAR(c.x, pose.x, 1e-12);
-    EXPECT_NEAR(c.y, pose.y, 1e-12);
-  }
+  driveJittered(&g, 0.4, 0.5, &pose, &t);
   EXPECT_EQ(g.jumps(), 0u);
 }
 
@@ -151,17 +157,7 @@ TEST(OdometryGuard, TheBoundIsEachStepsOwnDtWithoutMargins) {
   OdometryGuard g(o);
   Pose2 pose;
   double t = 0.0;
-  const double jitter[] = {0.02, -0.02, 0.0, 0.015, -0.01, 0.001};
-  for (int i = 0; i < 120; ++i) {
-    const double dt = i % 7 == 6 ? 0.001 : 0.1 + jitter[i % 6];
-    t += dt;
-    pose = slam::compose(pose, Pose2{v * dt, 0.0, w * dt});
-    bool jumped = true;
-    const Pose2 c = g.scan(t, pose, &jumped);
-    ASSERT_FALSE(jumped) << i;
-    EXPECT_NEAR(c.x, pose.x, 1e-12);
-    EXPECT_NEAR(c.y, pose.y, 1e-12);
-  }
+  driveJittered(&g, v, w, &pose, &t);
   EXPECT_EQ(g.jumps(), 0u);
   t += 0.12;
   pose = slam::compose(pose, Pose2{1.03 * o.max_speed * 0.12, 0.0, 0.0});
