@@ -119,6 +119,14 @@ class PerceptionNodes(unittest.TestCase):
         for i in range(6):
             self.tick(0.1)
             self.tf.sendTransform(transform("odom", "base_footprint", 0, 0, 0, self.now))
+            # the camera goes on publishing (5 Hz on the robot): one cloud stamped 0.6 s
+            # and more of creeping sim time before the last scan was older than
+            # max_cloud_age (1 s) when the waits below ran long on a loaded machine
+            if i > 0:
+                header = Header(stamp=self.now, frame_id="base_footprint")
+                self.pub_cloud.publish(point_cloud2.create_cloud_xyz32(
+                    header, [(1.11, 0.01, 0.5), (2.0, 0.0, 0.02)]))
+                rospy.rostime.wallsleep(0.3)
             self.pub_scan.publish(scan(self.now, ranges))
             # one scan at a time through both nodes: six scans published back to back
             # could overflow a subscriber queue on a slow machine
