@@ -180,7 +180,6 @@ class HighLevelPlannerNode:
         rospy.Subscriber("odom", Odometry, self.on_odom, queue_size=50)
         # the low-level server's status heartbeat (actionlib publishes it at 5 Hz of sim
         # time): a server that died during a task stops it
-        self.last_task_status: Optional[rospy.Time] = None
         self.task_silence: Optional[Timeout] = None
         rospy.Subscriber(self.task_action + "/status", GoalStatusArray,
                          self.on_task_status, queue_size=1)
@@ -203,8 +202,7 @@ class HighLevelPlannerNode:
         self.path.add(x, y)
 
     def on_task_status(self, _msg: GoalStatusArray) -> None:
-        self.last_task_status = rospy.Time.now()
-        self.task_silence = Timeout(self.options.wait_timeout, self.last_task_status.to_sec())
+        self.task_silence = Timeout(self.options.wait_timeout, rospy.Time.now().to_sec())
 
     def on_rejected(self, reason: str) -> None:
         self.drops.drop("goal_rejected", reason)
@@ -333,18 +331,16 @@ class HighLevelPlannerNode:
         self.client.send_goal(task_goal(task), feedback_cb=self.on_task_feedback)
         try:
             # DONE only once the result arrived (the status topic can say SUCCEEDED first)
-            self.last_task_status = rospy.Time.now()
-            self.task_silence = Timeout(self.options.wait_timeout,
-                                        self.last_task_status.to_sec())
+            self.task_silence = Timeout(self.options.wait_timeout, rospy.Time.now().to_sec())
             last_feedback = self.now()
             while self.client.simple_state != actionlib.SimpleGoalState.DONE:
                 self.check_goal()
                 self.sleep(POLL)
-                silent = (rospy.Time.now() - self.last_task_status).to_sec()
-                if self.task_silence.expired(rospy.Time.now().to_sec()):
+                silence = self.task_silence   # replaced by each status message
+                if silence.expired(rospy.Time.now().to_sec()):
                     raise Aborted("low-level planner action %s lost during %s: no status "
-                                  "for %.1f s sim time" % (self.task_action,
-                                                           task.describe(), silent))
+                                  "for %s" % (self.task_action, task.describe(),
+                                              silence.describe()))
                 if self.now() - last_feedback >= FEEDBACK_PERIOD:
                     last_feedback = self.now()
                     self.feedback(task)

@@ -38,12 +38,12 @@ from active_object_search.core.geometry import Pose2D, quaternion_from_yaw, wrap
 from active_object_search.core.detection_range import (DetectionRanges, coverage_range,
                                                        kernel_ranges)
 from active_object_search.core.options import load_mapping, load_planning
+from active_object_search.core.steady_clock import Timeout
 from active_object_search.msg import (HighConfidenceObjects, HighLevelTaskAction,
                                       HighLevelTaskFeedback, HighLevelTaskGoal,
                                       HighLevelTaskResult, RoomTransition, VisionResult)
 from active_object_search.navigation.grid import GridMap
 from active_object_search.nodes.diagnostics import DropCounter
-from active_object_search.core.steady_clock import Timeout
 from active_object_search.nodes.steady_tf import SteadyBuffer
 from active_object_search.nodes.steady_actionlib import SteadySimpleActionServer
 from active_object_search.perception.msg_conversion import apply, transform_to_matrix

@@ -77,10 +77,7 @@ class DoorwayTask:
         """The first accessible goal of the current state (preferred, then shifted), or
         None when no candidate is accessible; every candidate counts as accessible when
         no test is given. None in FINISHED."""
-        if self.state == DoorwayState.FINISHED:
-            return None
-        goal = preferred_goal(self.door, self.state, self.distance)
-        for cand in shifted_goals(goal, self.shift_step, self.max_shift):
+        for cand in self.candidates():
             if accessible is None or accessible(cand):
                 return cand
         return None
