@@ -40,12 +40,17 @@ def test_bad_poses_are_refused_and_do_not_bend_the_path():
 def test_csv_round_trip_and_bad_file(tmp_path):
     log = TrajectoryLog()
     for i, task in enumerate(["PEEK", "EXPLORE", "SEARCH"]):
-        log.append(0.5 * i, 0.1 * i, -0.2 * i, task)
+        log.append(0.5 * i, 0.1 * i, -0.2 * i, task, yaw=0.3 * i - 0.2)
     path = tmp_path / "t.csv"
     log.write_csv(path)
     back = TrajectoryLog.read_csv(path)
     assert back.tasks == log.tasks
     np.testing.assert_allclose(back.points(), log.points())
+    np.testing.assert_allclose(back.yaws, [-0.2, 0.1, 0.4])
+    # a file of the older format, without headings: read, headings nan
+    path.write_text("stamp,x,y,task\n0,0,0,SEARCH\n1,1,0,SEARCH\n")
+    old = TrajectoryLog.read_csv(path)
+    assert old.path_length() == pytest.approx(1.0) and all(math.isnan(y) for y in old.yaws)
     path.write_text("stamp,x,y,task\n0,0,0,SEARCH\n1,nan,0,SEARCH\n")
     with pytest.raises(ValueError, match="line 3"):
         TrajectoryLog.read_csv(path)

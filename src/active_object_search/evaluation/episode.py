@@ -258,8 +258,9 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
         with traj_lock:
             if state.get("traj_closed"):
                 return
-            if traj.append(msg.header.stamp.to_sec(), p.x, p.y, state["task"]):
-                state["gt_pose"] = Pose2D(p.x, p.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
+            yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
+            if traj.append(msg.header.stamp.to_sec(), p.x, p.y, state["task"], yaw):
+                state["gt_pose"] = Pose2D(p.x, p.y, yaw)
 
     def on_room(msg: String) -> None:
         if msg.data:

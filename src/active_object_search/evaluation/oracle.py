@@ -129,13 +129,17 @@ def object_samples(centre: np.ndarray, size: np.ndarray, yaw: float = 0.0,
 
 
 def visible_from(scene, camera, target_owner: int, samples: np.ndarray,
-                 xy: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+                 xy: np.ndarray, yaw: Optional[np.ndarray] = None
+                 ) -> Tuple[np.ndarray, np.ndarray]:
     """For robot positions ``xy`` (N, 2) facing the first of ``samples`` (the object's
-    centre): whether any sample lies in the view cone and depth range with the object as
-    the first surface on its ray, and the yaws."""
+    centre), or with the headings ``yaw`` (N,) when given: whether any sample lies in the
+    view cone and depth range with the object as the first surface on its ray, and the
+    yaws."""
     opt = camera.options
     centre = samples[0]
-    yaw = np.arctan2(centre[1] - xy[:, 1], centre[0] - xy[:, 0])
+    if yaw is None:
+        yaw = np.arctan2(centre[1] - xy[:, 1], centre[0] - xy[:, 0])
+    yaw = np.asarray(yaw, dtype=float).reshape(len(xy))
     c, s = np.cos(yaw), np.sin(yaw)
     mx, my, mz = camera.mount
     origin = np.column_stack([xy[:, 0] + c * mx - s * my, xy[:, 1] + s * mx + c * my,

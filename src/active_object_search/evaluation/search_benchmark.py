@@ -14,6 +14,13 @@ without it a ``LocalCluster`` runs here. A progress line is printed per finished
 and the figures go to ``--out``. A failed or crashed episode is a row with its outcome and
 log, never dropped. The last line is
 ``episodes=N found=N time_ratio=X path_ratio=X worse_settings=K realtime_factor=X``.
+
+``--homes DIR`` runs the same episodes over the worlds ``import_floorplans`` wrote into
+DIR (``--limit N`` of them drawn with ``--seed``; each world's own settings, or its first
+``--settings-per-home``) and ends with
+``homes=N episodes=N found_rate=X time_to_oracle_median=X time_ratio=X ...``
+(evaluation/homes.py). Every episode's row carries its oracle time, ``time / oracle`` and,
+for a miss, its reason (evaluation/failures.py).
 """
 from __future__ import annotations
 
@@ -36,6 +43,7 @@ EPISODE_FILES = ("result.json", "trajectory.csv", "trajectory.png", "launch.log"
                  "search_status.log")
 MAX_LOG_BYTES = 2_000_000
 JOB_KEYS = ("world", "setting", "object", "start", "strategy", "run", "seed")
+OPTIONAL_JOB_KEYS = ("scenario", "home", "rooms")
 
 
 def parse_settings(text: str, available: Sequence[str]) -> List[str]:
@@ -77,7 +85,7 @@ def episode_jobs(world_name: str, world, settings: Sequence[str], strategies: Se
                              "object": s.object_class, "start": s.start,
                              "strategy": strategy, "run": run, "seed": seed + run,
                              "time_limit": time_limit, "wall_limit": wall_limit,
-                             "rate_factor": rate_factor})
+                             "rate_factor": rate_factor, "analyse": True})
     return jobs
 
 
@@ -117,11 +125,25 @@ def run_episode_job(job: Dict) -> Tuple[Dict, Dict[str, bytes]]:
                    "rooms_visited": 0, "realtime_factor": math.nan, "outcome": "crashed",
                    "message": "episode exited %s without a result: %s"
                               % (proc.returncode, tail[0])}
-    for key in JOB_KEYS:
-        row[key] = job[key]
-    if "scenario" in job:
-        row["scenario"] = job["scenario"]
+        for key in JOB_KEYS + OPTIONAL_JOB_KEYS:
+            if key in job:
+                row[key] = job[key]
+        if job.get("analyse"):
+            analyse_row(row, job, Path(tmp) / "trajectory.csv")
     return row, files
+
+
+def analyse_row(row: Dict, job: Dict, trajectory_csv: Path) -> None:
+    """The oracle, ``time / oracle`` and a miss's reason (evaluation/homes.py); an error
+    there is noted in the row, which is kept."""
+    from active_object_search.evaluation import homes
+    try:
+        homes.analyse(row, job["world"], job["setting"], trajectory_csv)
+    except Exception as e:  # noqa: BLE001 - the episode's row must not be lost
+        row["reason"] = row.get("reason") or ("" if int(row.get("found", 0))
+                                              else "analysis failed")
+        row["message"] = "%s (analysis failed: %s: %s)" % (row.get("message", ""),
+                                                           type(e).__name__, e)
 
 
 def run_jobs(jobs: Sequence[Dict], client, job_fn: Callable = run_episode_job,
@@ -140,10 +162,11 @@ def run_jobs(jobs: Sequence[Dict], client, job_fn: Callable = run_episode_job,
             row, files = {"found": 0, "search_s": math.nan, "path_m": math.nan,
                           "rooms_visited": 0, "realtime_factor": math.nan,
                           "outcome": "crashed", "message": "worker failed: %s" % e}, {}
-            for key in JOB_KEYS:
-                row[key] = job[key]
-            if "scenario" in job:
-                row["scenario"] = job["scenario"]
+            for key in JOB_KEYS + OPTIONAL_JOB_KEYS:
+                if key in job:
+                    row[key] = job[key]
+            if job.get("analyse"):
+                row["reason"] = "crash"
         row["name"] = job["name"]
         rows.append(row)
         if on_done:
@@ -187,7 +210,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--world", default="home")
     ap.add_argument("--settings", default="1-8")
-    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--homes", help="a directory of import_floorplans worlds: each "
+                    "world's own settings instead of --world/--settings")
+    ap.add_argument("--limit", type=int, default=0, help="with --homes: this many homes, "
+                    "drawn with --seed (0: all)")
+    ap.add_argument("--settings-per-home", type=int, default=0, help="with --homes: each "
+                    "home's first N settings (0: all)")
+    ap.add_argument("--runs", type=int, default=None,
+                    help="runs a setting and strategy (default 3; with --homes 1)")
     ap.add_argument("--strategies", default="intelligent,uninformed")
     ap.add_argument("--seed", type=int, default=0, help="seed of run 0 (run k: seed + k)")
     ap.add_argument("--time-limit", type=float, default=1800.0, help="[s] sim time")
@@ -196,26 +226,37 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     add_cluster_arguments(ap)
     ap.add_argument("--out", default="search_benchmark_output")
     args = ap.parse_args(argv)
+    runs = args.runs if args.runs is not None else (1 if args.homes else 3)
 
+    from active_object_search.evaluation import homes
     from active_object_search.sim.world import WorldFormatError, load_world
     try:
-        world = load_world(args.world)
-        settings = parse_settings(args.settings, list(world.settings))
         strategies = [s.strip() for s in args.strategies.split(",") if s.strip()]
         for s in strategies:
             if s not in STRATEGIES:
                 raise ValueError("--strategies: unknown strategy %r (valid: %s)"
                                  % (s, ", ".join(STRATEGIES)))
-        if args.runs < 1:
-            raise ValueError("--runs must be >= 1, got %d" % args.runs)
+        if runs < 1:
+            raise ValueError("--runs must be >= 1, got %d" % runs)
+        if args.settings_per_home < 0:
+            raise ValueError("--settings-per-home must be >= 0, got %d"
+                             % args.settings_per_home)
+        if args.homes:
+            paths = homes.home_files(Path(args.homes), args.limit, args.seed)
+            jobs = homes.home_jobs(paths, strategies, runs, args.seed, args.time_limit,
+                                   args.wall_limit, args.rate_factor,
+                                   args.settings_per_home)
+        else:
+            world = load_world(args.world)
+            settings = parse_settings(args.settings, list(world.settings))
+            jobs = episode_jobs(args.world, world, settings, strategies, runs, args.seed,
+                                args.time_limit, args.wall_limit, args.rate_factor)
     except (OSError, WorldFormatError, ValueError) as e:
         print("search_benchmark: %s" % e, file=sys.stderr)
         return 2
 
     out = Path(args.out)
     (out / "episodes").mkdir(parents=True, exist_ok=True)
-    jobs = episode_jobs(args.world, world, settings, strategies, args.runs, args.seed,
-                        args.time_limit, args.wall_limit, args.rate_factor)
     revision = git_revision()
 
     client, cluster = dask_client(args.scheduler, args.workers)
@@ -231,11 +272,19 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             (ep_dir / name).write_bytes(data)
         row["log"] = str(ep_dir / "launch.log")
         eta = elapsed / done * (len(jobs) - done)
-        print("[%d/%d] setting %s %-11s found=%d time=%.1f s path=%.1f m wall=%.0f s  "
-              "%s  ETA %.0f min" % (done, len(jobs), row["setting"], row["strategy"],
-                                    int(row["found"]), float(row["search_s"]),
-                                    float(row["path_m"]), float(row.get("wall_s", math.nan)),
-                                    row.get("outcome", ""), eta / 60.0), flush=True)
+        where = ("%s setting %s" % (row["home"], row["setting"]) if "home" in row
+                 else "setting %s" % row["setting"])
+        extra = ""
+        if "oracle_s" in row:
+            extra = " oracle=%.1f s x%.1f%s" % (
+                float(row["oracle_s"]), float(row.get("time_to_oracle", math.nan)),
+                " (%s)" % row["reason"] if row.get("reason") else "")
+        print("[%d/%d] %s %-11s found=%d time=%.1f s path=%.1f m wall=%.0f s  "
+              "%s%s  ETA %.0f min" % (done, len(jobs), where, row["strategy"],
+                                      int(row["found"]), float(row["search_s"]),
+                                      float(row["path_m"]),
+                                      float(row.get("wall_s", math.nan)),
+                                      row.get("outcome", ""), extra, eta / 60.0), flush=True)
 
     try:
         rows = run_jobs(jobs, client, on_done=on_done)
@@ -243,10 +292,28 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         client.close()
         if cluster is not None:
             cluster.close()
-    summary.write_csv(rows, out / "episodes.csv")
-    table = summary.summary_table(rows)
-    (out / "summary.md").write_text(table + "\n\n" + summary.summary_line(rows) + "\n")
-    summary.plot_figures(rows, out)
-    print(table)
-    print(summary.summary_line(rows), flush=True)
+    write_outputs(rows, out, by_home=bool(args.homes))
     return 0
+
+
+def write_outputs(rows: Sequence[Dict], out: Path, by_home: bool) -> str:
+    """episodes.csv, summary.md and the figures; prints the tables and returns (and
+    prints) the last line."""
+    from active_object_search.evaluation import failures, homes
+    summary.write_csv(rows, out / "episodes.csv")
+    if by_home:
+        tables = ["## By room count", homes.breakdown_table(rows, "rooms", "rooms"),
+                  "## By object class", homes.breakdown_table(rows, "object", "object"),
+                  "## Why episodes failed", failures.reason_table(rows)]
+        line = homes.homes_summary_line(rows)
+        homes.plot_home_figures(rows, out)
+    else:
+        tables = [summary.summary_table(rows), "## Why episodes failed",
+                  failures.reason_table(rows)]
+        line = summary.summary_line(rows)
+        summary.plot_figures(rows, out)
+    text = "\n\n".join(tables)
+    (out / "summary.md").write_text(text + "\n\n" + line + "\n")
+    print(text)
+    print(line, flush=True)
+    return line

@@ -21,7 +21,8 @@ import numpy as np
 CSV_COLUMNS = ("world", "setting", "object", "start", "strategy", "run", "seed", "found",
                "search_s", "path_m", "rooms_visited", "position_error_m", "collisions",
                "detections", "high_confidence", "realtime_factor", "wall_s", "outcome",
-               "message", "revision", "log")
+               "message", "oracle_s", "time_to_oracle", "in_view_s", "target_room_entered",
+               "reason", "home", "rooms", "revision", "log")
 
 
 def _mean(values: Iterable[float]) -> float:

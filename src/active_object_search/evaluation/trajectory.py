@@ -22,6 +22,8 @@ IDLE = "IDLE"
 
 # Task -> the segment label of sim.render's figure 7.27 colours (exploration blue,
 # move-through-doorway red, search green, peek orange; start cyan, found purple).
+CSV_COLUMNS = ("stamp", "x", "y", "yaw", "task")
+
 SEGMENT_LABEL: Dict[str, str] = {
     "EXPLORE": "exploration", "MOVE_THROUGH_DOORWAY": "doorway", "SEARCH": "search",
     "PEEK": "peek", IDLE: "idle",
@@ -37,14 +39,19 @@ def task_name(description: str) -> str:
 
 @dataclasses.dataclass
 class TrajectoryLog:
-    """Poses in the world frame with the task active at each; appended in time order."""
+    """Poses in the world frame with the task active at each; appended in time order.
+    The heading (``yaws``) is kept for the failure analysis (was the object in view?);
+    nan where it was not recorded (files written before it was)."""
     stamps: List[float] = dataclasses.field(default_factory=list)
     xy: List[Tuple[float, float]] = dataclasses.field(default_factory=list)
     tasks: List[str] = dataclasses.field(default_factory=list)
+    yaws: List[float] = dataclasses.field(default_factory=list)
 
-    def append(self, stamp: float, x: float, y: float, task: str) -> bool:
-        """Adds one pose; a non-finite pose or a stamp older than the last is refused
-        (returns False) so a bad message cannot bend the measured path."""
+    def append(self, stamp: float, x: float, y: float, task: str,
+               yaw: float = math.nan) -> bool:
+        """Adds one pose; a non-finite position or a stamp older than the last is refused
+        (returns False) so a bad message cannot bend the measured path. A non-finite
+        heading is kept as nan (the path does not need it)."""
         if not (math.isfinite(stamp) and math.isfinite(x) and math.isfinite(y)):
             return False
         if self.stamps and stamp < self.stamps[-1]:
@@ -52,6 +59,7 @@ class TrajectoryLog:
         self.stamps.append(float(stamp))
         self.xy.append((float(x), float(y)))
         self.tasks.append(task_name(task))
+        self.yaws.append(float(yaw) if math.isfinite(yaw) else math.nan)
         return True
 
     def __len__(self) -> int:
@@ -81,22 +89,23 @@ class TrajectoryLog:
     def write_csv(self, path: Path) -> None:
         with open(path, "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["stamp", "x", "y", "task"])
-            for s, (x, y), t in zip(self.stamps, self.xy, self.tasks):
-                w.writerow(["%.3f" % s, "%.4f" % x, "%.4f" % y, t])
+            w.writerow(CSV_COLUMNS)
+            for s, (x, y), yaw, t in zip(self.stamps, self.xy, self.yaws, self.tasks):
+                w.writerow(["%.3f" % s, "%.4f" % x, "%.4f" % y, "%.4f" % yaw, t])
 
     @classmethod
     def read_csv(cls, path: Path) -> "TrajectoryLog":
+        """Reads :meth:`write_csv`'s file, or one without the yaw column (older)."""
         log = cls()
         with open(path, newline="") as f:
             rows = csv.DictReader(f)
-            if rows.fieldnames != ["stamp", "x", "y", "task"]:
-                raise ValueError("%s: expected the columns stamp,x,y,task, found %s"
-                                 % (path, rows.fieldnames))
+            if rows.fieldnames not in (list(CSV_COLUMNS), ["stamp", "x", "y", "task"]):
+                raise ValueError("%s: expected the columns %s, found %s"
+                                 % (path, ",".join(CSV_COLUMNS), rows.fieldnames))
             for i, row in enumerate(rows, start=2):
                 try:
                     ok = log.append(float(row["stamp"]), float(row["x"]), float(row["y"]),
-                                    row["task"])
+                                    row["task"], float(row.get("yaw", "nan")))
                 except ValueError:
                     ok = False
                 if not ok:
