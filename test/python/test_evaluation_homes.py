@@ -205,3 +205,21 @@ def test_summary_line_and_tables_by_hand(tmp_path):
 def test_benchmark_refuses_a_directory_without_homes(tmp_path, capsys):
     assert main(["--homes", str(_empty(tmp_path)), "--out", str(tmp_path / "o")]) == 2
     assert "holds no r2v_*.yaml world" in capsys.readouterr().err
+
+
+def test_summary_made_again_from_the_csv(tmp_path, capsys):
+    from active_object_search.evaluation import summary
+    rows = [home_row("a", 3, "intelligent", 100.0, 50.0),
+            home_row("a", 3, "uninformed", 300.0, 50.0, found=0, reason="time limit")]
+    for r in rows:
+        r.update(world="w", start="1", run=0, seed=0)
+    summary.write_csv(rows, tmp_path / "episodes.csv")
+    back = summary.read_csv(tmp_path / "episodes.csv")
+    assert back[1]["found"] == 0 and back[0]["time_to_oracle"] == pytest.approx(2.0)
+    assert math.isnan(back[0]["position_error_m"])          # an empty cell
+    assert main(["--summarize", "--out", str(tmp_path)]) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    assert last.startswith("homes=1 episodes=2 found_rate=1.000 time_to_oracle_median=2.00 "
+                           "time_ratio=0.333 ")
+    assert (tmp_path / "summary.md").read_text().count("| time limit | 0 | 1 |") == 1
+    assert main(["--summarize", "--out", str(tmp_path / "none")]) == 2

@@ -225,8 +225,23 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--rate-factor", type=float, default=0.0)
     add_cluster_arguments(ap)
     ap.add_argument("--out", default="search_benchmark_output")
+    ap.add_argument("--summarize", action="store_true", help="run no episode: make "
+                    "summary.md, the figures and the last line again from OUT/episodes.csv")
     args = ap.parse_args(argv)
     runs = args.runs if args.runs is not None else (1 if args.homes else 3)
+    if args.summarize:
+        csv_path = Path(args.out) / "episodes.csv"
+        if not csv_path.is_file():
+            print("search_benchmark: --summarize: no %s" % csv_path, file=sys.stderr)
+            return 2
+        rows = summary.read_csv(csv_path)
+        if not rows:
+            print("search_benchmark: --summarize: %s holds no episode" % csv_path,
+                  file=sys.stderr)
+            return 2
+        write_outputs(rows, Path(args.out), by_home=bool(args.homes) or any(
+            r.get("home") for r in rows))
+        return 0
 
     from active_object_search.evaluation import homes
     from active_object_search.sim.world import WorldFormatError, load_world
@@ -264,6 +279,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         len(jobs), args.scheduler or "a LocalCluster of %d" % len(cluster.workers),
         revision or "?"), flush=True)
 
+    finished: List[Dict] = []
+
     def on_done(row, files, done, elapsed):
         row["revision"] = revision
         ep_dir = out / "episodes" / row["name"]
@@ -285,6 +302,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                                       float(row["path_m"]),
                                       float(row.get("wall_s", math.nan)),
                                       row.get("outcome", ""), extra, eta / 60.0), flush=True)
+        # the rows so far, so that a benchmark stopped early leaves what it measured
+        finished.append(row)
+        summary.write_csv(finished, out / "episodes.csv")
 
     try:
         rows = run_jobs(jobs, client, on_done=on_done)

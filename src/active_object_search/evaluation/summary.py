@@ -93,6 +93,33 @@ def write_csv(rows: Sequence[Mapping], path: Path) -> None:
             w.writerow({k: r.get(k, "") for k in CSV_COLUMNS})
 
 
+NUMERIC_COLUMNS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
+                   "collisions", "detections", "high_confidence", "realtime_factor",
+                   "wall_s", "oracle_s", "time_to_oracle", "in_view_s",
+                   "target_room_entered", "rooms", "run", "seed")
+
+
+def read_csv(path: Path) -> List[Dict]:
+    """The rows of :func:`write_csv`'s file, numbers as floats (an empty cell nan), so
+    that a benchmark's summary can be made again from its CSV (also from one stopped
+    early: the benchmark rewrites it after every episode)."""
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            out: Dict = dict(r)
+            for k in NUMERIC_COLUMNS:
+                if k in out:
+                    try:
+                        out[k] = float(out[k]) if out[k] != "" else math.nan
+                    except ValueError:
+                        out[k] = math.nan
+            for k in ("found", "rooms", "run", "seed", "detections", "high_confidence"):
+                if k in out and math.isfinite(out[k]):
+                    out[k] = int(out[k])
+            rows.append(out)
+    return rows
+
+
 def plot_figures(rows: Sequence[Mapping], out_dir: Path) -> List[Path]:
     """Figure 7.23 (mean search time and path length per strategy) and figure 7.24 (per
     setting: bars for the means, dots for the individual runs)."""
