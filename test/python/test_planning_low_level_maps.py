@@ -230,6 +230,26 @@ def test_doorway_goal_is_shifted_sideways_when_blocked():
     assert task.goal(lambda p: False) is None
 
 
+def test_a_robot_in_front_of_the_doorway_skips_the_approach_goal():
+    # DOOR_OLD at (2, 1) faces +x; the approach goal is (1.5, 1.0). A robot 0.25 m in
+    # front, 0.3 m aside stands where that goal would bring it; one behind the doorway,
+    # 0.6 m in front or 0.6 m aside does not
+    task = DoorwayTask(DOOR_OLD, 0, 0.5, 0.1, 0.4)
+    assert not task.skip_approach(Pose2D(2.1, 1.0, 0.0))     # past the doorway
+    assert not task.skip_approach(Pose2D(1.4, 1.0, 0.0))     # 0.6 m in front
+    assert not task.skip_approach(Pose2D(1.75, 1.6, 0.0))    # 0.6 m aside
+    assert task.state == DoorwayState.STARTED
+    assert task.skip_approach(Pose2D(1.75, 1.3, 0.0))
+    assert task.state == DoorwayState.FIRST_GOAL_REACHED
+    assert_pose(task.goal(), 2.5, 1.0, 0.0)                    # behind it
+    assert not task.at_approach(Pose2D(1.75, 1.0, 0.0))      # only in STARTED
+    # a doorway facing -y (as in the restroom of r2v_00_13_72881aa9_0002): in front
+    # means north of it
+    south = DoorwayTask(Pose2D(0.05, -0.24, -math.pi / 2), 0, 0.5, 0.1, 0.4)
+    assert south.at_approach(Pose2D(0.0, 0.0, 0.0))
+    assert not south.at_approach(Pose2D(0.0, -0.5, 0.0))
+
+
 def test_no_goal_report_counts_why_each_candidate_failed():
     # the doorway (2, 1.05) facing +x: the 9 candidates at x = 1.5, y = 0.65 .. 1.45 (0.1 m
     # apart, cell centres). On a 2 x 1.2 m map at 0.1 m from (0, 0): y = 1.25 .. 1.45 are

@@ -478,6 +478,14 @@ class LowLevelPlanner:
                 # behind the doorway the map may still be unknown: then a goal off the
                 # obstacles in unknown space is the best there is (move_base decides)
                 target = task.goal(strict) or task.goal(lenient)
+                if target is None and pose is not None and task.skip_approach(pose):
+                    # no approach goal left, and the robot stands in front of the
+                    # doorway closer than it: on to the goal behind it
+                    rospy.loginfo("low_level_planner: doorway %d: no accessible approach "
+                                  "goal, the robot stands %.2f m in front of it: on to "
+                                  "the goal behind it", door_id,
+                                  math.hypot(pose.x - task.door.x, pose.y - task.door.y))
+                    target = task.goal(strict) or task.goal(lenient)
                 if target is None:
                     acc = compute_accessibility(grid, Pose2D(), self.robot_opts.radius
                                                 + self.opts.clearance)

@@ -89,6 +89,28 @@ class DoorwayTask:
         return list(shifted_goals(preferred_goal(self.door, self.state, self.distance),
                                   self.shift_step, self.max_shift))
 
+    def at_approach(self, robot: Pose2D) -> bool:
+        """Whether the robot already stands where the STARTED goal would bring it: in
+        front of the doorway (its near side) and no farther than ``distance`` from it,
+        within ``distance`` of its centre line. A start pose in a small room (a 0.75 m
+        deep restroom of a real home) can stand 0.25 m from its door with no accessible
+        approach goal left between the robot and the wall; such a robot goes on to the
+        goal behind the doorway (:meth:`skip_approach`). Only in STARTED."""
+        if self.state != DoorwayState.STARTED:
+            return False
+        c, s = math.cos(self.door.theta), math.sin(self.door.theta)
+        dx, dy = robot.x - self.door.x, robot.y - self.door.y
+        ahead, side = c * dx + s * dy, -s * dx + c * dy   # the robot in the door's frame
+        return -self.distance - 1e-9 <= ahead <= 0.0 and abs(side) <= self.distance
+
+    def skip_approach(self, robot: Pose2D) -> bool:
+        """In STARTED with the robot :meth:`at_approach`: the approach goal counts as
+        reached (FIRST_GOAL_REACHED); returns whether it did."""
+        if not self.at_approach(robot):
+            return False
+        self.state = DoorwayState.FIRST_GOAL_REACHED
+        return True
+
     def update_doorway(self, door: Pose2D) -> None:
         """A new estimate of the tracked doorway in the current room frame."""
         self.door = door
