@@ -72,3 +72,4 @@ def test_a_sigterm_swallowed_by_a_ros_call_still_ends_the_episode(tmp_path, monk
                         lambda s: None)
     assert stop.value.code == 128 + signal.SIGTERM
     assert len(calls) == 1
+

@@ -182,3 +182,22 @@ def test_table_viewpoints_by_hand():
     assert [f.name for f in rec.room_tables("home1")] == ["dining_table", "coffee_table"]
     assert [f.name for f in rec.room_tables("home2")] == ["desk"]
     assert rec.room_tables("home3") == []
+
+
+def test_record_topic_sets():
+    from active_object_search.evaluation.episode import (RECORD_TOPICS, record_command,
+                                                         record_topics)
+    # a recorded episode carries everything the mapping benchmark's recorder writes, so
+    # that its "mapping" set replays through the mapping node like record_mapping_bag's
+    assert set(recorder.TOPICS) <= set(RECORD_TOPICS["mapping"])
+    both = record_topics(["mapping", "raw"])
+    assert len(both) == len(set(both))                       # each topic once
+    assert both[:len(RECORD_TOPICS["mapping"])] == list(RECORD_TOPICS["mapping"])
+    small = record_topics(["mapping", "raw"], clouds=False)
+    assert "/scan" in small and "/main_camera/depth_registered/points" not in small
+    assert "/main_camera/rgb/image_raw" not in small
+    assert len(small) == len(both) - 3
+    with pytest.raises(ValueError, match="unknown topic set 'clouds'"):
+        record_topics(["clouds"])
+    cmd = record_command("x.bag", ["/tf"])
+    assert cmd[:2] == ["rosbag", "record"] and cmd[-3:] == ["-O", "x.bag", "/tf"]

@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Optional, Sequence
 
 from active_object_search.evaluation.episode import (STRATEGIES, UNTIL, EpisodeSpec,
-                                                     run_episode, spec_for_setting)
+                                                     record_topics, run_episode,
+                                                     spec_for_setting)
 
 RESULT_KEYS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
                "collisions", "detections", "high_confidence", "realtime_factor", "wall_s",
@@ -34,8 +35,17 @@ def result_line(row) -> str:
     return " ".join("%s=%s" % (k, fmt(row.get(k, ""))) for k in keys)
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
-    ap = argparse.ArgumentParser(prog="search_episode", description=__doc__.splitlines()[0])
+def main(argv: Optional[Sequence[str]] = None, record: bool = False) -> int:
+    prog = "record_episode" if record else "search_episode"
+    ap = argparse.ArgumentParser(
+        prog=prog, description=(RECORD_DOC if record else __doc__).splitlines()[0])
+    if record:
+        ap.add_argument("--bag", required=True, help="bag file to write")
+        ap.add_argument("--topics", default="mapping,raw,truth",
+                        help="topic sets: mapping (the mapping node's input), raw (the "
+                        "perception nodes' input), truth (the simulator's ground truth)")
+        ap.add_argument("--no-clouds", action="store_true",
+                        help="leave the point clouds and images out (a small bag)")
     ap.add_argument("--world", default="home", help="built-in world name or world file")
     ap.add_argument("--setting", help="one of the world's search settings (home: 1-8, "
                     "thesis table 7.3); sets --object and --start")
@@ -76,6 +86,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                       debug_views=args.debug_views, found_radius=args.found_radius,
                       faults=args.faults, autosave_period=args.autosave_period,
                       until=args.until)
+        if record:
+            bag = Path(args.bag).resolve()
+            if not bag.parent.is_dir():
+                raise ValueError("--bag: no directory %s" % bag.parent)
+            common.update(record_bag=str(bag), record_topics=tuple(record_topics(
+                [t.strip() for t in args.topics.split(",") if t.strip()],
+                clouds=not args.no_clouds)))
         if args.faults:
             from active_object_search.faults.scenario import load_scenario
             load_scenario(args.faults)
@@ -90,19 +107,43 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                                start=args.start, **common)
     except (OSError, WorldFormatError, UnknownNameError, ValueError) as e:
         # (FaultScenarioError is a ValueError naming the file and field)
-        print("search_episode: %s" % e, file=sys.stderr)
+        print("%s: %s" % (prog, e), file=sys.stderr)
         return 2
 
     out = Path(args.out)
-    print("search_episode: world=%s object=%s start=%s strategy=%s%s -> %s" % (
-        spec.world, spec.object_class, spec.start, spec.strategy,
+    print("%s: world=%s object=%s start=%s strategy=%s%s -> %s" % (
+        prog, spec.world, spec.object_class, spec.start, spec.strategy,
         " setting=%s" % spec.setting if spec.setting else "", out), flush=True)
     row = run_episode(spec, out, progress=lambda line: print(line, flush=True))
     if row.get("message"):
         print("search ended: %s" % row["message"], flush=True)
     print("trajectory: %s" % (out / "trajectory.png"), flush=True)
     print(result_line(row), flush=True)
+    if record:
+        bag = Path(spec.record_bag)
+        if not bag.is_file():
+            print("record_episode: no bag was written to %s (see %s)"
+                  % (bag, out / "launch.log"), file=sys.stderr)
+            return 1
+        print("bag: %s (%.1f MB, %d topics)" % (bag, bag.stat().st_size / 1e6,
+                                                len(spec.record_topics)), flush=True)
     return 0 if row["found"] else 1
+
+
+RECORD_DOC = """record_episode: one whole search in the simulator, its topics recorded to a bag.
+
+    scripts/ros_env rosrun active_object_search record_episode --world home --setting 7 \\
+        --bag home_s7.bag [--topics mapping,raw,truth] [--no-clouds]
+
+The episode is search_episode's (same arguments, same outputs in ``--out``); from the goal
+to the end of the search ``rosbag record`` writes the chosen topic sets (episode.py
+RECORD_TOPICS) with lz4 compression. Such a bag replays through the perception nodes or the
+mapping node under ``rosbag play --clock`` (docs/evaluation.md, "Recording an episode").
+"""
+
+
+def record_main(argv: Optional[Sequence[str]] = None) -> int:
+    return main(argv, record=True)
 
 
 if __name__ == "__main__":

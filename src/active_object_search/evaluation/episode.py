@@ -37,6 +37,43 @@ from active_object_search.evaluation.trajectory import TrajectoryLog, plot_traje
 STRATEGIES = ("intelligent", "uninformed")
 UNTIL = ("result", "all_rooms")
 
+# record_episode's topic sets (docs/evaluation.md, "Recording an episode"): "mapping" is
+# what the mapping node reads (record_mapping_bag's contract, docs/mapping_benchmark.md),
+# "raw" what the perception nodes read (scan_filter, door_detection, vision with the sim
+# backend), "truth" the simulator's ground truth (evaluation only). Clouds and images are
+# the bulk of a bag (about 1.6 MB per second of sim time); ``--no-clouds`` leaves them out.
+RECORD_TOPICS = {
+    "mapping": ("/clock", "/tf", "/tf_static", "/scan_filtered",
+                "/main_camera/depth_registered/points", "/vision/result",
+                "/door_detection/doorways", "/current_high_level_task",
+                "/exploration_finished"),
+    "raw": ("/clock", "/tf", "/tf_static", "/scan", "/odom",
+            "/main_camera/depth_registered/points", "/main_camera/rgb/image_raw",
+            "/door_camera/depth/points"),
+    "truth": ("/sim/robot_pose", "/sim/room", "/sim/world", "/sim/collisions"),
+}
+HEAVY_TOPICS = ("/main_camera/depth_registered/points", "/main_camera/rgb/image_raw",
+                "/door_camera/depth/points")
+
+
+def record_topics(sets, clouds: bool = True) -> List[str]:
+    """The topics of the named sets (each once, in order); without the clouds and
+    images when ``clouds`` is False. An unknown set is a ValueError naming the valid."""
+    out: List[str] = []
+    for name in sets:
+        if name not in RECORD_TOPICS:
+            raise ValueError("unknown topic set %r (valid: %s)"
+                             % (name, ", ".join(RECORD_TOPICS)))
+        for t in RECORD_TOPICS[name]:
+            if t not in out and (clouds or t not in HEAVY_TOPICS):
+                out.append(t)
+    return out
+
+
+def record_command(bag: str, topics: List[str]) -> List[str]:
+    """``rosbag record`` of ``topics`` into ``bag`` (lz4-compressed chunks)."""
+    return ["rosbag", "record", "-q", "--lz4", "-O", str(bag)] + list(topics)
+
 
 @dataclasses.dataclass(frozen=True)
 class EpisodeSpec:
@@ -61,6 +98,8 @@ class EpisodeSpec:
     until: str = "result"           # "result": the search's own end; "all_rooms": also
                                     # ends (the goal cancelled) once every room of the
                                     # world was entered (fault_benchmark's short task)
+    record_bag: str = ""            # record_episode: a bag of these topics, from the
+    record_topics: Tuple[str, ...] = ()  # goal to the end of the search
 
     def __post_init__(self):
         if self.strategy not in STRATEGIES:
@@ -153,9 +192,13 @@ def run_episode(spec: EpisodeSpec, out_dir: Path,
         env = dict(os.environ, ROSCONSOLE_STDOUT_LINE_BUFFERED="1")
         launch = subprocess.Popen(_with_default_sigint(cmd), stdout=log,
                                   stderr=subprocess.STDOUT, start_new_session=True, env=env)
+        recorder: Dict[str, subprocess.Popen] = {}
         try:
-            row = _follow(spec, world, launch, out_dir, progress or (lambda s: None))
+            row = _follow(spec, world, launch, out_dir, progress or (lambda s: None),
+                          recorder)
         finally:
+            if "proc" in recorder:
+                _stop(recorder["proc"])
             _stop(launch)
     row["wall_s"] = round(time.monotonic() - wall0, 1)
     row["log"] = str(log_path)
@@ -224,7 +267,8 @@ def _base_row(spec: EpisodeSpec) -> Dict[str, object]:
             "detections": 0, "high_confidence": 0, "outcome": "", "message": ""}
 
 
-def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
+def _follow(spec, world, launch, out_dir: Path, progress,
+            recorder: Optional[Dict] = None) -> Dict[str, object]:
     row = _base_row(spec)
     deadline = time.monotonic() + spec.startup_timeout
     import rosgraph
@@ -307,6 +351,11 @@ def _follow(spec, world, launch, out_dir: Path, progress) -> Dict[str, object]:
                      % (fb.elapsed, fb.current_task, fb.current_room, len(state["rooms"])))
 
     goal = SearchObjectGoal(object_class=spec.object_class, time_limit=spec.time_limit)
+    if spec.record_bag and recorder is not None:
+        recorder["proc"] = subprocess.Popen(
+            _with_default_sigint(record_command(spec.record_bag, list(spec.record_topics))),
+            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True)
+        time.sleep(1.0)   # the recorder subscribes before the goal goes out
     driver = None
     if spec.faults:
         from active_object_search.evaluation.fault_driver import FaultDriver
