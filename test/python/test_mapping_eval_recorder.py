@@ -201,3 +201,25 @@ def test_record_topic_sets():
         record_topics(["clouds"])
     cmd = record_command("x.bag", ["/tf"])
     assert cmd[:2] == ["rosbag", "record"] and cmd[-3:] == ["-O", "x.bag", "/tf"]
+
+
+def test_raw_recording_adds_the_perception_input(tmp_path):
+    path = tmp_path / "raw.bag"
+    summary = recorder.record_bag(load_world("home"), str(path),
+                                  recorder.RecorderOptions(max_time=1.0, spin_rate=0.0,
+                                                           raw=True))
+    with rosbag.Bag(str(path)) as bag:
+        got = {}
+        for topic, msg, _ in bag.read_messages(topics=["/scan", "/scan_filtered",
+                                                       "/door_camera/depth/points"]):
+            got.setdefault(topic, []).append(msg)
+    # one raw scan of all 667 beams for each filtered one, at the same stamp
+    assert len(got["/scan"]) == len(got["/scan_filtered"]) == 10
+    assert [m.header.stamp for m in got["/scan"]] == \
+        [m.header.stamp for m in got["/scan_filtered"]]
+    assert len(got["/scan"][0].ranges) == 667
+    # every door camera frame, gated or not, in the door camera's optical frame
+    doors = got["/door_camera/depth/points"]
+    assert len(doors) == summary.messages["/door_camera/depth/points"] >= 1
+    assert doors[0].header.frame_id == "door_camera_optical_frame"
+    assert doors[0].height > 1 and doors[0].width > 1      # organized

@@ -6,9 +6,12 @@ The bag is ``record_mapping_bag``'s (docs/mapping_benchmark.md): the mapping nod
 on a tour of a simulated world (``~world``, ``~seed``), with its summary beside it
 (``BAG.json``: the tour's ground truth). It is kept in ``~bag_dir`` (default
 ``$ROS_HOME/test_bags``, ``~/.ros/test_bags`` without ROS_HOME) and reused by later runs.
-Once the bag exists its path is set as ``/bag_test/bag`` (the check node reads the ground
-truth from the summary beside it), then ``rosbag play --clock`` plays it at ``~rate``
-times real time after ``~delay`` seconds.
+The recording is made with ``--raw`` (the raw scans and door camera clouds too), so the
+same bag serves the mapping node's test and the perception nodes' one. Once the bag exists
+its path is set as ``/bag_test/bag`` (the check node reads the ground truth from the
+summary beside it), then ``rosbag play --clock`` plays it at ``~rate`` times real time
+after ``~delay`` seconds, with the topic remaps of ``~remap`` ("from:=to" words: a test
+renames the recorded outputs of the nodes it runs again).
 """
 import os
 import subprocess
@@ -34,13 +37,14 @@ def main() -> int:
     delay = float(rospy.get_param("~delay", 3.0))
     directory = bag_dir()
     directory.mkdir(parents=True, exist_ok=True)
-    bag = directory / ("%s_tour_seed%d.bag" % (world, seed))
+    bag = directory / ("%s_tour_seed%d_raw.bag" % (world, seed))
     summary = Path(str(bag) + ".json")
     if not (bag.is_file() and summary.is_file()):
         rospy.loginfo("bag_player: recording %s (a tour of %s, about 2 min)", bag, world)
         part = directory / (bag.name + ".part")
         from active_object_search.mapping_eval.benchmark import record_main
-        status = record_main(["--world", world, "--seed", str(seed), "--out", str(part)])
+        status = record_main(["--world", world, "--seed", str(seed), "--raw",
+                              "--out", str(part)])
         if status != 0:
             rospy.logerr("bag_player: record_mapping_bag failed (%d)", status)
             return 1
@@ -48,8 +52,9 @@ def main() -> int:
         os.replace(str(part), str(bag))
     rospy.set_param("/bag_test/bag", str(bag))
     rospy.loginfo("bag_player: playing %s at %.1fx", bag, rate)
+    remap = str(rospy.get_param("~remap", "")).split()
     return subprocess.call(["rosbag", "play", "--clock", "-q", "-d", str(delay),
-                            "-r", str(rate), str(bag)])
+                            "-r", str(rate), str(bag)] + remap)
 
 
 if __name__ == "__main__":

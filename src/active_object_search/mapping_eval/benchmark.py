@@ -410,6 +410,8 @@ def record_main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--max-time", type=float, default=None,
                     help="stop after this many simulated seconds (default: the whole tour)")
     ap.add_argument("--no-spin", action="store_true", help="no turn on the spot per room")
+    ap.add_argument("--raw", action="store_true", help="also the raw scans and the door "
+                    "camera clouds (the perception nodes' input, for bag rostests)")
     args = ap.parse_args(argv)
     from active_object_search.mapping_eval.recorder import RecorderOptions, record_bag
     try:
@@ -421,6 +423,8 @@ def record_main(argv: Optional[Sequence[str]] = None) -> int:
             opts = dataclasses.replace(opts, max_time=args.max_time)
         if args.no_spin:
             opts = dataclasses.replace(opts, spin_rate=0.0)
+        if args.raw:
+            opts = dataclasses.replace(opts, raw=True)
         try:
             summary = record_bag(world, args.out, opts)
             Path(args.out + ".json").write_text(json.dumps(summary.to_json_dict()))

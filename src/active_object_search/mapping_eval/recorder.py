@@ -81,6 +81,12 @@ TOPIC_CLOUD = "/main_camera/depth_registered/points"
 TOPIC_VISION = "/vision/result"
 TOPIC_DOORS = "/door_detection/doorways"
 TOPICS = (TOPIC_TF, TOPIC_TF_STATIC, TOPIC_SCAN, TOPIC_CLOUD, TOPIC_VISION, TOPIC_DOORS)
+# with ``raw``: the perception nodes' own input as well (the simulator node's messages),
+# so that scan_filter and door_detection can be replayed against the cores' output above
+TOPIC_RAW_SCAN = "/scan"
+TOPIC_DOOR_CLOUD = "/door_camera/depth/points"
+RAW_TOPICS = (TOPIC_RAW_SCAN, TOPIC_DOOR_CLOUD)
+DOOR_OPTICAL = "door_camera_optical_frame"
 
 ROBOT_FRAME = "base_footprint"
 ODOM_FRAME = "odom"
@@ -117,6 +123,9 @@ class RecorderOptions:
     loop_offset: float = param(0.6, "m", lo=0.1, section="",
                                doc="a loop's waypoints lie this far before and behind each "
                                    "of its doorways")
+    raw: bool = param(False, "", section="",
+                      doc="also write the raw scans and every door camera cloud (the "
+                          "perception nodes' input)")
 
 
 @dataclasses.dataclass
@@ -284,7 +293,8 @@ class MappingRecorder:
         self.backend = SimBackend(self.detector)
         self.darknet_to_object_id = vocab.objects().darknet_to_object_id
         self.summary = RecordSummary(world.name, (start.x, start.y, start.yaw),
-                                     messages={t: 0 for t in TOPICS})
+                                     messages={t: 0 for t in TOPICS + (
+                                         RAW_TOPICS if options.raw else ())})
         self.scan_count = 0
         self.last_scan: Optional[Tuple[float, np.ndarray, Pose2D]] = None
         self.yaw_history: Deque[Tuple[float, float]] = collections.deque()
@@ -352,6 +362,8 @@ class MappingRecorder:
 
     def _on_scan(self, ranges: np.ndarray, t: float, stamp: rospy.Time, odom: Pose2D) -> None:
         raw = scan_msg(ranges, self.sim.lidar, stamp)
+        if self.options.raw:
+            self._emit(TOPIC_RAW_SCAN, raw, stamp)
         self.last_scan = (t, np.asarray(ranges, dtype=np.float64), odom)
         index = self.scan_count
         self.scan_count += 1
@@ -399,6 +411,9 @@ class MappingRecorder:
             self.summary.seen_pixels[cls] = max(self.summary.seen_pixels.get(cls, 0), int(n))
 
     def _on_door(self, ev: SensorEvents, t: float, stamp: rospy.Time, odom: Pose2D) -> None:
+        if self.options.raw:
+            self._emit(TOPIC_DOOR_CLOUD, cloud_msg(ev.door_frame.points, None, stamp,
+                                                   DOOR_OPTICAL), stamp)
         pose = odom.as_tuple()
         if not self.door_gate.moved_enough(pose):
             return
