@@ -30,6 +30,7 @@ import rostest
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray
+from map_check_common import HOME_TABLE, cells_in
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import LaserScan
 
@@ -39,7 +40,7 @@ from active_object_search.nodes.simulator import TIME_OFFSET
 from active_object_search.sim.world import load_world
 from active_object_search.srv import TopologicalMap
 
-TABLE = (2.6, 1.15, 4.0, 2.05)      # world x0, y0, x1, y1 of the dining table top
+TABLE = HOME_TABLE
 DOORWAY_TOLERANCE = 0.5             # [m]
 
 
@@ -47,18 +48,6 @@ def to_world(start, x, y):
     sx, sy, syaw = start
     c, s = math.cos(syaw), math.sin(syaw)
     return sx + c * x - s * y, sy + s * x + c * y
-
-
-def cells_in(grid: OccupancyGrid, start, box):
-    """Values of the cells whose centre lies in the world box (map frame = start pose,
-    heading 0 in the tour)."""
-    info = grid.info
-    data = np.asarray(grid.data, dtype=np.int16).reshape(info.height, info.width)
-    xs = info.origin.position.x + (np.arange(info.width) + 0.5) * info.resolution + start[0]
-    ys = info.origin.position.y + (np.arange(info.height) + 0.5) * info.resolution + start[1]
-    inx = (xs >= box[0]) & (xs <= box[2])
-    iny = (ys >= box[1]) & (ys <= box[3])
-    return data[np.ix_(iny, inx)]
 
 
 class BagPipelineTest(unittest.TestCase):

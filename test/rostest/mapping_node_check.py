@@ -12,21 +12,15 @@ import rostest
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseArray, Twist
+from map_check_common import HOME_TABLE, cells_in
 from nav_msgs.msg import OccupancyGrid
 
 START = (3.6, 3.05, 0.0)            # world pose of the map frame (odom at the first scan)
-TABLE = (2.6, 1.15, 4.0, 2.05)      # world x0, y0, x1, y1 of the dining table top
 
 
 def table_cells(grid: OccupancyGrid):
     """Values of the grid cells whose centre lies on the table top (map = world - START)."""
-    info = grid.info
-    data = np.asarray(grid.data, dtype=np.int16).reshape(info.height, info.width)
-    xs = info.origin.position.x + (np.arange(info.width) + 0.5) * info.resolution + START[0]
-    ys = info.origin.position.y + (np.arange(info.height) + 0.5) * info.resolution + START[1]
-    inx = (xs >= TABLE[0]) & (xs <= TABLE[2])
-    iny = (ys >= TABLE[1]) & (ys <= TABLE[3])
-    return data[np.ix_(iny, inx)]
+    return cells_in(grid, START, HOME_TABLE)
 
 
 class MappingNodeHomeTest(unittest.TestCase):
