@@ -164,6 +164,7 @@ def test_analyse_adds_the_oracle_and_the_reason(tmp_path):
     assert r["in_view_s"] == pytest.approx(1.0)
     assert r["target_room_entered"] == 1
     assert r["reason"] == "seen but not detected"
+    assert (r["t_explore"], r["t_search"], r["t_doorway"]) == (1.5, 0.0, 0.0)
     # a world that cannot be analysed keeps its row and says why
     bad = row(search_s=5.0)
     analyse_row(bad, {"world": str(tmp_path / "gone.yaml"), "setting": "1"},
@@ -223,3 +224,26 @@ def test_summary_made_again_from_the_csv(tmp_path, capsys):
                            "time_ratio=0.333 ")
     assert (tmp_path / "summary.md").read_text().count("| time limit | 0 | 1 |") == 1
     assert main(["--summarize", "--out", str(tmp_path / "none")]) == 2
+
+
+def test_summarize_analyses_the_trajectories_again(tmp_path, capsys):
+    # a row of an older benchmark: no in-view time, no reason, no task times
+    from active_object_search.evaluation import summary
+    path = tmp_path / "r2v_one.yaml"
+    path.write_text(yaml.safe_dump(dict(two_rooms(), name="r2v_one")))
+    r = home_row("r2v_one", 2, "intelligent", 30.0, 1.5, found=0)
+    r.update(world=str(path), start="1", run=0, seed=0, outcome="not_found", reason="")
+    summary.write_csv([r], tmp_path / "episodes.csv")
+    ep = tmp_path / "episodes" / "r2v_one_s1_intelligent_r0"
+    ep.mkdir(parents=True)
+    log = TrajectoryLog()
+    for t, x, task in [(0.0, 1.0, "EXPLORE"), (0.5, 1.25, "EXPLORE"), (1.0, 1.5, "SEARCH"),
+                       (3.0, 1.5, "SEARCH")]:
+        log.append(t, x, 2.0, task, 0.0)
+    log.write_csv(ep / "trajectory.csv")
+    assert main(["--summarize", "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "summary.md").read_text()
+    # in view from x = 1.5 on (1.0 s), never detected: "seen but not detected"
+    assert "| seen but not detected | 1 |" in text
+    # EXPLORE 0-1 s, SEARCH 1-3 s
+    assert "| intelligent | 1 | 1.0 | 0.0 | 0.0 | 2.0 | 0.0 |" in text

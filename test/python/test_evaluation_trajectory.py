@@ -37,6 +37,15 @@ def test_bad_poses_are_refused_and_do_not_bend_the_path():
     assert log.path_length() == pytest.approx(1.0)
 
 
+def test_time_by_task():
+    log = TrajectoryLog()
+    for t, task in [(0.0, "PEEK"), (2.0, "PEEK"), (2.5, "SEARCH"), (7.5, "EXPLORE"),
+                    (8.0, "SEARCH")]:
+        log.append(t, t, 0.0, task)
+    # PEEK 0-2.5, SEARCH 2.5-7.5, EXPLORE 7.5-8.0; the last pose starts no interval
+    assert log.time_by_task() == pytest.approx({"PEEK": 2.5, "SEARCH": 5.0, "EXPLORE": 0.5})
+
+
 def test_csv_round_trip_and_bad_file(tmp_path):
     log = TrajectoryLog()
     for i, task in enumerate(["PEEK", "EXPLORE", "SEARCH"]):

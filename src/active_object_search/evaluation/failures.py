@@ -90,11 +90,20 @@ def entered_room(world, room: Optional[str], xy: np.ndarray) -> bool:
                 .any())
 
 
+def _count(value) -> int:
+    """A count from a row (an int, a float from a CSV, nan or '' for none)."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return 0
+    return int(v) if math.isfinite(v) else 0
+
+
 def failure_reason(row: Mapping, in_view_s: float, target_room_entered: bool) -> str:
     """The one-line reason of an episode that did not find its object ('' for a find);
     ``in_view_s`` from :func:`first_in_view` (inf: never in view; nan: unknown)."""
     outcome = row.get("outcome", "")
-    if int(row.get("found", 0)):
+    if _count(row.get("found")):
         return ""
     if outcome in CRASH_OUTCOMES:
         return "crash"
@@ -104,7 +113,7 @@ def failure_reason(row: Mapping, in_view_s: float, target_room_entered: bool) ->
         return "time limit" if target_room_entered else "wrong room order"
     if outcome == "aborted":
         return "navigation failure"
-    if int(row.get("detections", 0) or 0) > 0 or int(row.get("high_confidence", 0) or 0) > 0:
+    if _count(row.get("detections")) > 0 or _count(row.get("high_confidence")) > 0:
         return "detected, not confirmed"
     if math.isinf(in_view_s):
         return "object never in view"

@@ -79,26 +79,43 @@ def home_jobs(paths: Sequence[Path], strategies: Sequence[str], runs: int, seed:
 
 def analyse(row: Dict, world_name: str, setting: str, trajectory_csv: Optional[Path]
             ) -> Dict:
-    """Adds ``oracle_s``, ``time_to_oracle``, ``in_view_s`` (sim seconds from the start to
-    the first pose with the object in view; inf never) and ``reason`` (failures.py; '' for
-    a find) to an episode's row."""
-    from active_object_search.evaluation import failures
+    """Adds ``oracle_s``, ``time_to_oracle`` and what :func:`analyse_trajectory` adds to
+    an episode's row."""
     from active_object_search.evaluation.oracle import oracle
-    from active_object_search.evaluation.trajectory import TrajectoryLog
-    from active_object_search.sim.options import CameraOptions
-    from active_object_search.sim.scene import Scene
-    from active_object_search.sim.sensors import DepthCamera
-    from active_object_search.sim.world import load_world
-
-    world = load_world(world_name)
+    world, scene, cam = _world_scene(world_name)
     s = world.settings[setting]
-    scene, cam = Scene(world), DepthCamera(CameraOptions())
     st = world.start(s.start)
     orc = oracle(world, scene, cam, (st.x, st.y, st.yaw), s.target)
     row["oracle_s"] = round(orc.time_s, 2) if math.isfinite(orc.time_s) else math.inf
     t = float(row.get("search_s", math.nan))
     row["time_to_oracle"] = (round(t / orc.time_s, 3)
                              if math.isfinite(t) and 0 < orc.time_s < math.inf else math.nan)
+    return analyse_trajectory(row, world_name, setting, trajectory_csv, (world, scene, cam))
+
+
+def _world_scene(world_name: str):
+    from active_object_search.sim.options import CameraOptions
+    from active_object_search.sim.scene import Scene
+    from active_object_search.sim.sensors import DepthCamera
+    from active_object_search.sim.world import load_world
+    world = load_world(world_name)
+    return world, Scene(world), DepthCamera(CameraOptions())
+
+
+TASK_COLUMNS = {"EXPLORE": "t_explore", "MOVE_THROUGH_DOORWAY": "t_doorway",
+                "PEEK": "t_peek", "SEARCH": "t_search", "IDLE": "t_idle"}
+
+
+def analyse_trajectory(row: Dict, world_name: str, setting: str,
+                       trajectory_csv: Optional[Path], loaded=None) -> Dict:
+    """Adds ``in_view_s`` (sim seconds from the start to the first pose with the object
+    in view; inf never), ``target_room_entered``, the sim seconds spent in each task
+    (``t_explore``, ``t_doorway``, ``t_peek``, ``t_search``, ``t_idle``) and ``reason``
+    (failures.py; '' for a find) to an episode's row, from its trajectory."""
+    from active_object_search.evaluation import failures
+    from active_object_search.evaluation.trajectory import TrajectoryLog
+    world, scene, cam = loaded or _world_scene(world_name)
+    s = world.settings[setting]
     in_view, entered = math.nan, False
     if trajectory_csv is not None and Path(trajectory_csv).is_file():
         log = TrajectoryLog.read_csv(Path(trajectory_csv))
@@ -106,10 +123,24 @@ def analyse(row: Dict, world_name: str, setting: str, trajectory_csv: Optional[P
                                          log.points(), log.yaws)
         entered = failures.entered_room(world, world.object_named(s.target).room,
                                         log.points())
+        by_task = log.time_by_task()
+        for task, col in TASK_COLUMNS.items():
+            row[col] = round(by_task.get(task, 0.0), 1)
     row["in_view_s"] = round(in_view, 1) if math.isfinite(in_view) else in_view
     row["target_room_entered"] = int(entered)
     row["reason"] = failures.failure_reason(row, in_view, entered)
     return row
+
+
+def time_table(rows: Sequence[Mapping]) -> str:
+    """Markdown: per strategy, the mean sim seconds an episode spent in each task."""
+    lines = ["| strategy | episodes | " + " | ".join(
+        c[2:] + " [s]" for c in TASK_COLUMNS.values()) + " |",
+        "|---|---|" + "---|" * len(TASK_COLUMNS)]
+    for (strategy,), rs in sorted(summary.group(rows, ["strategy"]).items()):
+        lines.append("| %s | %d | %s |" % (strategy, len(rs), " | ".join(
+            "%.1f" % summary._mean(r.get(c) for r in rs) for c in TASK_COLUMNS.values())))
+    return "\n".join(lines)
 
 
 def _median(values) -> float:

@@ -34,7 +34,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from active_object_search.evaluation import summary
 from active_object_search.evaluation.episode import STRATEGIES
@@ -239,6 +239,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             print("search_benchmark: --summarize: %s holds no episode" % csv_path,
                   file=sys.stderr)
             return 2
+        reanalyse(rows, Path(args.out))
         write_outputs(rows, Path(args.out), by_home=bool(args.homes) or any(
             r.get("home") for r in rows))
         return 0
@@ -316,6 +317,36 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     return 0
 
 
+def reanalyse(rows: Sequence[Dict], out: Path) -> None:
+    """The trajectory analysis (homes.analyse_trajectory) again for every row whose
+    episode folder holds its trajectory, with this code (the oracle is kept): a benchmark
+    run with older code gets the newer columns. A row that cannot be analysed is kept as
+    it was."""
+    from active_object_search.evaluation import homes
+    loaded = {}
+    for row in rows:
+        traj = out / "episodes" / str(row.get("name") or _episode_name(row)) / \
+            "trajectory.csv"
+        if not traj.is_file():
+            continue
+        try:
+            if row["world"] not in loaded:
+                loaded[row["world"]] = homes._world_scene(row["world"])
+            homes.analyse_trajectory(row, row["world"], str(row["setting"]), traj,
+                                     loaded[row["world"]])
+        except Exception as e:  # noqa: BLE001 - keep the row as it was
+            print("search_benchmark: --summarize: %s not analysed again: %s"
+                  % (traj.parent.name, e), file=sys.stderr)
+
+
+def _episode_name(row: Mapping) -> str:
+    """The episode folder's name (the jobs' names, episode_jobs / homes.home_jobs)."""
+    run = int(row.get("run", 0))
+    if row.get("home"):
+        return "%s_s%s_%s_r%d" % (row["home"], row["setting"], row["strategy"], run)
+    return "s%s_%s_r%d" % (row["setting"], row["strategy"], run)
+
+
 def write_outputs(rows: Sequence[Dict], out: Path, by_home: bool) -> str:
     """episodes.csv, summary.md and the figures; prints the tables and returns (and
     prints) the last line."""
@@ -324,12 +355,14 @@ def write_outputs(rows: Sequence[Dict], out: Path, by_home: bool) -> str:
     if by_home:
         tables = ["## By room count", homes.breakdown_table(rows, "rooms", "rooms"),
                   "## By object class", homes.breakdown_table(rows, "object", "object"),
-                  "## Why episodes failed", failures.reason_table(rows)]
+                  "## Why episodes failed", failures.reason_table(rows),
+                  "## Where the time went", homes.time_table(rows)]
         line = homes.homes_summary_line(rows)
         homes.plot_home_figures(rows, out)
     else:
         tables = [summary.summary_table(rows), "## Why episodes failed",
-                  failures.reason_table(rows)]
+                  failures.reason_table(rows), "## Where the time went",
+                  homes.time_table(rows)]
         line = summary.summary_line(rows)
         summary.plot_figures(rows, out)
     text = "\n\n".join(tables)

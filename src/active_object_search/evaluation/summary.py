@@ -22,7 +22,8 @@ CSV_COLUMNS = ("world", "setting", "object", "start", "strategy", "run", "seed",
                "search_s", "path_m", "rooms_visited", "position_error_m", "collisions",
                "detections", "high_confidence", "realtime_factor", "wall_s", "outcome",
                "message", "oracle_s", "time_to_oracle", "in_view_s", "target_room_entered",
-               "reason", "home", "rooms", "revision", "log")
+               "reason", "t_explore", "t_doorway", "t_peek", "t_search", "t_idle", "home",
+               "rooms", "revision", "log")
 
 
 def _mean(values: Iterable[float]) -> float:
@@ -96,7 +97,8 @@ def write_csv(rows: Sequence[Mapping], path: Path) -> None:
 NUMERIC_COLUMNS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
                    "collisions", "detections", "high_confidence", "realtime_factor",
                    "wall_s", "oracle_s", "time_to_oracle", "in_view_s",
-                   "target_room_entered", "rooms", "run", "seed")
+                   "target_room_entered", "rooms", "run", "seed", "t_explore",
+                   "t_doorway", "t_peek", "t_search", "t_idle")
 
 
 def read_csv(path: Path) -> List[Dict]:

@@ -86,6 +86,14 @@ class TrajectoryLog:
             out[task] = out.get(task, 0.0) + float(d)
         return out
 
+    def time_by_task(self) -> Dict[str, float]:
+        """[s] of sim time per task; the time between two poses belongs to the task
+        active at the first."""
+        out: Dict[str, float] = {}
+        for task, t0, t1 in zip(self.tasks[:-1], self.stamps[:-1], self.stamps[1:]):
+            out[task] = out.get(task, 0.0) + (t1 - t0)
+        return out
+
     def write_csv(self, path: Path) -> None:
         with open(path, "w", newline="") as f:
             w = csv.writer(f)
