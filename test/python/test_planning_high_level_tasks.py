@@ -209,6 +209,40 @@ def test_a_doorway_given_up_is_tried_again_after_another_task_succeeds():
     assert st.blocked == {0}
 
 
+def test_a_doorway_that_leads_elsewhere_twice_is_a_dead_end():
+    # r2v_00_71_39d36e1e_0002: the move through doorway 5 into room 6 "succeeded" and the
+    # map then had the robot in room 5 (a second detection of room 5's door); the plan sent
+    # it back and forth for 900 s. Here: in room 1, the move through d1 into room 2 ends
+    # in room 3 twice
+    st = SearchState()
+    st.update_from_map(chain_map(current=1))
+    move = Task(TaskType.MOVE_THROUGH_DOORWAY, 2, 0, pose(12), 1)
+    back = Task(TaskType.MOVE_THROUGH_DOORWAY, 1, 0, pose(15), 2)
+    st.apply_result(move, TaskResult.SUCCEEDED, 2)
+    st.update_from_map(chain_map(current=3))
+    assert st.misled == {1: 1} and st.dead_ends == set()
+    st.apply_result(back, TaskResult.SUCCEEDED, 2)      # d2 back into room 1: as planned
+    st.update_from_map(chain_map(current=1))
+    assert st.misled == {1: 1}
+    st.apply_result(move, TaskResult.SUCCEEDED, 2)
+    st.update_from_map(chain_map(current=3))
+    assert st.dead_ends == {1}
+    assert st.given_up == ["doorway 1 into room 2 (it led into room 3)"]
+    assert not movement(chain_map(current=3), st.closed_doorways()).reachable(3, 2)
+    # a success elsewhere retries blocked doorways, not dead ends
+    st.apply_result(back, TaskResult.SUCCEEDED, 2)
+    st.update_from_map(chain_map(current=1))
+    assert st.closed_doorways() == {1}
+    # a move into the room it names counts nothing
+    st2 = SearchState()
+    st2.update_from_map(chain_map(current=1))
+    st2.apply_result(move, TaskResult.SUCCEEDED, 2)
+    st2.update_from_map(chain_map(current=2))
+    assert st2.misled == {} and st2.current_room == 2
+    st.new_search()
+    assert st.closed_doorways() == set() and st.misled == {}
+
+
 def test_new_rooms_join_and_a_new_search_keeps_visits():
     small = TopologicalMap(0, (make_room(0, 0.3, 100, 80),), ())
     st = SearchState()

@@ -52,7 +52,7 @@ class SearchSession:
         """The next task for the map ``topo`` (the mapping node's answer for
         ``self.object_id``), or the end of the search when no room is left to search."""
         self.state.update_from_map(topo)
-        moves = movement(topo, self.state.blocked)
+        moves = movement(topo, self.state.closed_doorways())
         choice = plan_rooms(topo, moves, self.state, self.options)
         if not choice.plan.order and not self.state.given_up and not choice.unreachable \
                 and self.passes < self.options.search_passes:

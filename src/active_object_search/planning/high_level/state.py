@@ -34,7 +34,14 @@ class SearchState:
     ``realigned`` counts the answers after which the ids had to be followed or the state
     restarted. ``unpeeked``: the (P_r, T_r, E_r) the map last gave each room while it was
     unvisited there (5.5.7's optimistic values); :meth:`planning_attributes` keeps them for
-    a room the robot has entered but not had its first look at yet."""
+    a room the robot has entered but not had its first look at yet. ``misled``: per
+    doorway, the moves through it that SUCCEEDED and left the robot in another room than
+    the task's (the map's next answer); ``dead_ends``: doorways that did so
+    ``max_task_aborts`` times, left out of the graph for the rest of the search (not
+    retried after a success: the robot did pass them, the map leads it elsewhere; a
+    real home, r2v_00_71_39d36e1e_0002, where a second doorway detection of a known
+    room's door left a placeholder room behind it and the robot went back and forth
+    through the door for 900 s)."""
     current_room: int = 0
     visited: List[bool] = dataclasses.field(default_factory=list)
     explored: List[bool] = dataclasses.field(default_factory=list)
@@ -45,6 +52,11 @@ class SearchState:
     map_visited: List[bool] = dataclasses.field(default_factory=list)
     realigned: int = 0
     unpeeked: Dict[int, Tuple[float, float, float]] = dataclasses.field(default_factory=dict)
+    misled: Dict[int, int] = dataclasses.field(default_factory=dict)
+    dead_ends: Set[int] = dataclasses.field(default_factory=set)
+    # (doorway, target room, max_task_aborts) of a move that SUCCEEDED, checked against
+    # the map's next answer
+    pending_move: Optional[Tuple[int, int, int]] = None
 
     @property
     def n_rooms(self) -> int:
@@ -57,6 +69,7 @@ class SearchState:
         self.blocked = set()
         self.aborts = {}
         self.given_up = []
+        self.misled, self.dead_ends, self.pending_move = {}, set(), None
 
     def new_pass(self) -> None:
         """Another pass over the rooms (``search_passes``): every room not searched again.
@@ -84,6 +97,7 @@ class SearchState:
             kept = follow_room_ids(self.map_visited, flags, self.current_room,
                                    topo.current_room)
             self.blocked, self.aborts = set(), {}
+            self.misled, self.dead_ends, self.pending_move = {}, set(), None
             if kept is None:
                 self.visited, self.explored, self.searched = [], [], []
                 self.unpeeked = {}
@@ -107,6 +121,19 @@ class SearchState:
                                           room.expected_search_time)
         self.map_visited = flags
         self.current_room = topo.current_room
+        if self.pending_move is not None:
+            door, target, limit = self.pending_move
+            self.pending_move = None
+            if topo.current_room != target and door < len(topo.doorways):
+                self.misled[door] = self.misled.get(door, 0) + 1
+                if self.misled[door] >= limit and door not in self.dead_ends:
+                    self.dead_ends.add(door)
+                    self.given_up.append("doorway %d into room %d (it led into room %d)"
+                                         % (door, target, topo.current_room))
+
+    def closed_doorways(self) -> Set[int]:
+        """The doorways left out of the room graph: blocked and dead ends."""
+        return self.blocked | self.dead_ends
 
     def planning_attributes(self, topo: TopologicalMap
                             ) -> Tuple[List[float], List[float], List[float]]:
@@ -134,6 +161,7 @@ class SearchState:
             self._retry_doorways()
             if task.type == TaskType.MOVE_THROUGH_DOORWAY:
                 self.current_room = room
+                self.pending_move = (task.doorway, room, max_task_aborts)
             elif task.type == TaskType.PEEK:
                 self.visited[room] = True
             elif task.type == TaskType.EXPLORE:
