@@ -79,6 +79,7 @@ search:
   occlusion_transmission: 0.5       # beyond the thesis (choice): share of a view let through per hiding line sample
   residual_p_min: 0.0               # beyond the thesis (choice): poses with P(o|p) >= this go on after B ends (0: off)
   confirm_probability: 0.15         # beyond the thesis (choice): a voxel this likely after an image stops the search for a second look (0: off)
+  confirm_cover: 0.3                # beyond the thesis (choice): [m] a look covers the voxels this near its target horizontally, at every height
   confirm_images: 5                 # beyond the thesis (choice): images of the second look
   confirm_step_deg: 9.0             # beyond the thesis (choice): [deg] turn between them (over the 6.4 gate's 0.1 rad)
   confirm_approach: true            # beyond the thesis (choice): from beyond the class' full detection range, drive within it first

@@ -67,6 +67,25 @@ def test_suspect_voxel_is_the_most_likely_one_not_looked_at():
     assert sorted(own.prob)[0] == pytest.approx(0.158 / (0.158 + 0.9314), abs=1e-3)
 
 
+def test_a_look_covers_the_column_it_aims_at():
+    # a detection on a shelf's face: a column of voxels at (0.35, -4.05), z 0.05-0.65,
+    # one at (0.55, -4.05) 0.2 m aside and one at (0.95, -4.05) 0.6 m aside
+    own = SearchObjectMap(0.1, 0.01, 0.7, 0.005)
+    pts = [[0.35, -4.05, z] for z in (0.05, 0.25, 0.45, 0.65)] + \
+        [[0.55, -4.05, 0.35], [0.95, -4.05, 0.35]]
+    own.integrate(np.array(pts), np.array([0.8, 0.79, 0.78, 0.77, 0.76, 0.75]))
+    first, _ = suspect_voxel(own, 0.15, [], cover=0.3)
+    assert first == pytest.approx([0.35, -4.05, 0.05])
+    # one look at the column's foot covers the column and the voxel 0.2 m aside
+    second, _ = suspect_voxel(own, 0.15, [tuple(first)], cover=0.3)
+    assert second == pytest.approx([0.95, -4.05, 0.35])
+    assert suspect_voxel(own, 0.15, [tuple(first), tuple(second)], cover=0.3) is None
+    # without the horizontal cover the look still covers its column and the plane's
+    # neighbour voxels (before, a one-voxel cover in 3D looked at the column's next voxel
+    # up again: the 30 looks of the R2V home), not the voxel 0.2 m aside
+    assert suspect_voxel(own, 0.15, [tuple(first)])[0] == pytest.approx([0.55, -4.05, 0.35])
+
+
 def test_turn_command():
     assert turn_command(0.0, 0.1, 0.4) == pytest.approx(0.2)
     assert turn_command(0.0, 1.0, 0.4) == pytest.approx(0.4)

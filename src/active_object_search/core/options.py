@@ -274,6 +274,11 @@ class SearchOptions:
         0.15, "", lo=0.0, hi=1.0, section="beyond the thesis (choice)",
         doc="an image that leaves a voxel of the searched class at this or more stops the "
             "search for a second look from the spot (0: off)")
+    confirm_cover: float = param(0.3, "m", lo=0.0, section="beyond the thesis (choice)",
+                                 doc="a second look covers the voxels of the searched class "
+                                     "within this horizontal distance of its target, at "
+                                     "every height (the look aims at a point on the floor "
+                                     "plan)")
     confirm_images: int = param(5, "", lo=1, section="beyond the thesis (choice)",
                                 doc="images of a second look (headings toward the voxel, "
                                     "then confirm_step_deg to either side)")

@@ -784,7 +784,7 @@ class LowLevelPlanner:
             watchdog.update(now.to_sec(), pose)
             if second is None and s.confirm_probability > 0.0 and pose is not None:
                 suspect = suspect_voxel(own, s.confirm_probability, looked,
-                                        s.found_min_detection)
+                                        s.found_min_detection, s.confirm_cover)
                 if suspect is not None:
                     voxel, voxel_p = suspect
                     looked.append(tuple(float(c) for c in voxel))

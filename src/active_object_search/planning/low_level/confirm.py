@@ -71,11 +71,16 @@ class ConfirmLook:
 
 def suspect_voxel(object_map, threshold: float,
                   looked: Sequence[Tuple[float, float, float]],
-                  min_peak: float = 0.0) -> Optional[Tuple[np.ndarray, float]]:
+                  min_peak: float = 0.0, cover: float = 0.0
+                  ) -> Optional[Tuple[np.ndarray, float]]:
     """(centre (3,), probability) of the most likely voxel of ``object_map`` (a
     :class:`SearchObjectMap`) at ``threshold`` or above, where one image's sample gave
-    the class ``min_peak`` or more, that no earlier look was for (a look covers the
-    voxels within one voxel of its centre), or None."""
+    the class ``min_peak`` or more, that no earlier look was for, or None. A look aims at
+    its voxel's (x, y), so it covers, at every height, the voxels within one voxel of it
+    in the plane and those within ``cover`` metres of it horizontally: a detection on a
+    shelf's face leaves a column of voxels above the threshold, and looks that covered
+    one voxel in 3D took 30 looks, about 600 s, in an R2V home
+    (r2v_00_8d_b163af47_0001)."""
     p = np.asarray(object_map.prob, dtype=float)
     cand = np.nonzero((p >= threshold) & (object_map.peak >= min_peak))[0]
     if not len(cand):
@@ -85,8 +90,11 @@ def suspect_voxel(object_map, threshold: float,
     centres = object_map.centres(cand)
     done = np.asarray(looked, dtype=float).reshape(-1, 3)
     for i, c in zip(cand, centres):
-        if len(done) and (np.abs(done - c).max(axis=1) <= res + 1e-9).any():
-            continue
+        if len(done):
+            d = done[:, :2] - c[:2]
+            if ((np.abs(d).max(axis=1) <= res + 1e-9)
+                    | (np.hypot(d[:, 0], d[:, 1]) <= cover + 1e-9)).any():
+                continue
         return c, float(p[i])
     return None
 
