@@ -438,7 +438,7 @@ def _follow(spec, world, launch, out_dir: Path, progress,
         plot_trajectory(world, traj, str(out_dir / "trajectory.png"),
                         found=(row.get("found_x", math.nan), row.get("found_y", math.nan)),
                         title="%s: %s, start %s, %s search, %s" % (
-                            spec.world, spec.object_class, spec.start, spec.strategy,
+                            world.name, spec.object_class, spec.start, spec.strategy,
                             row["outcome"]))
     except Exception as e:  # a figure must not lose the row
         row["message"] += " (trajectory figure failed: %s)" % e
