@@ -969,15 +969,19 @@ std::size_t MappingPipeline::mapsLoaded() const {
   return maps_loaded_;
 }
 
-void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+namespace {
+
+void makeDirectory(const std::string& dir) {
   ::mkdir(dir.c_str(), 0755);
   struct stat st;
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     throw std::runtime_error("cannot create output directory " + dir);
-  if (!mapper_ || !mapper_->initialized())
-    throw std::runtime_error("no scan was processed: nothing to write");
-  const RoomMapper& room = mapper_->currentMapper();
+}
+
+// The files of one room's best particle in that room's frame (docs/mapping.md "Offline
+// runner and output directory").
+void writeRoomOutput(const RoomMapper& room, double octo_resolution, const std::string& dir) {
+  makeDirectory(dir);
   const std::size_t best = room.bestParticleIndex();
   const ParticleMaps& maps = room.maps(best);
   const slam::TernaryMap nav = room.navigationMap(best);
@@ -1006,7 +1010,7 @@ void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
   // object cells: Eq. 5.6, object map value times the OctoMap's P(occ) (0.5, the OctoMap
   // prior, where the tree knows nothing)
   std::vector<float> objects;
-  const double res3 = options_.mapping.octo.resolution;
+  const double res3 = octo_resolution;
   for (int o = 0; o < kObjectClasses; ++o)
     maps.objects.map(o).forEach([&](const VoxelKey& k, double v) {
       const Point3 c = voxelCentre(k, res3);
@@ -1017,6 +1021,11 @@ void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
                                      static_cast<float>(objectProbability(v, p_occ))});
     });
   writeNpy(dir + "/object_cells.npy", objects, {objects.size() / 5, 5});
+  // the value of a cell no sample touched (the prior of Eq. 5.3), for scoring every voxel
+  std::ostringstream om;
+  om.precision(9);
+  om << "prior: " << maps.objects.map(0).prior() << "\nresolution: " << octo_resolution << "\n";
+  writeFileAtomic(dir + "/object_maps.yaml", om.str());
   // occupied leaves, expanded to the OctoMap resolution
   std::vector<float> voxels;
   maps.octo.forEachOccupiedLeaf(1e9, [&](double x, double y, double z, double size, double p) {
@@ -1045,6 +1054,32 @@ void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
   for (const slam::TrajectoryNode* n : room.slam().trajectory(best))
     tr << n->stamp << "," << n->pose.x << "," << n->pose.y << "," << n->pose.theta << "\n";
   writeFileAtomic(dir + "/trajectory.csv", tr.str());
+}
+
+}  // namespace
+
+void MappingPipeline::writeOutputDirectory(const std::string& dir) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  makeDirectory(dir);
+  if (!mapper_ || !mapper_->initialized())
+    throw std::runtime_error("no scan was processed: nothing to write");
+  const double res3 = options_.mapping.octo.resolution;
+  writeRoomOutput(mapper_->currentMapper(), res3, dir);
+  // every visited room's maps in its own frame, for scoring the hybrid map room by room
+  makeDirectory(dir + "/rooms");
+  std::ostringstream ry;
+  ry << "current_room: " << mapper_->currentRoom() << "\nvisited_rooms:";
+  int visited = 0;
+  for (const hybrid_map::Room& r : mapper_->topology().rooms()) {
+    const RoomMapper* m = r.visited ? mapper_->roomMapper(r.id) : nullptr;
+    if (!m) continue;
+    writeRoomOutput(*m, res3, dir + "/rooms/room_" + std::to_string(r.id));
+    ry << "\n  - " << r.id;
+    ++visited;
+  }
+  if (visited == 0) ry << " []";
+  ry << "\n";
+  writeFileAtomic(dir + "/rooms/rooms.yaml", ry.str());
 }
 
 }  // namespace mapping

@@ -264,3 +264,112 @@ def test_figures_are_written_per_room(tmp_path, world):
     assert sorted(written) == ["a", "b"]
     for p in written.values():
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ------------------------------------------------------------------ the hybrid map, room by room
+def test_untouched_voxels_score_the_prior_times_occupancy(tmp_path, world):
+    # P1 touched 0.8, P2 untouched; N1 touched by negative evidence 0.004, N2 untouched,
+    # N3 touched 0.3. With the prior 0.01 an untouched voxel of P(occ) 0.9 scores 0.009
+    # (Eq. 5.6): P1 beats all three (3), P2 beats N1, ties N2, loses to N3 (1.5): 4.5 / 6.
+    # Without object_maps.yaml (an older output) it scores 0: P2 loses to N1, ties N2: 3.5 / 6
+    voxels = np.array([
+        [0.05, 0.75, 0.85, 0.9],   # P1 -> world (1.25, 1.05, 0.85): cup
+        [0.05, 0.85, 0.85, 0.9],   # P2 -> world (1.15, 1.05, 0.85): cup, untouched
+        [0.05, 0.55, 0.75, 0.9],   # N1
+        [0.55, 0.55, 0.75, 0.9],   # N2, untouched
+        [1.05, 1.05, 0.25, 0.9],   # N3
+    ])
+    cells = np.array([[0.05, 0.75, 0.85, CUP, 0.8], [0.05, 0.55, 0.75, CUP, 0.004],
+                      [1.05, 1.05, 0.25, CUP, 0.3]])
+    write_output(tmp_path, np.zeros((5, 5), np.int8), 0.1, (0.0, 0.0), object_cells=cells,
+                 voxels=voxels)
+    (cup,) = score.object_aucs(outputs.read_output(tmp_path), world, START, classes=[CUP])
+    assert cup.auc == pytest.approx(3.5 / 6)
+    (tmp_path / "object_maps.yaml").write_text("prior: 0.01\nresolution: 0.1\n")
+    out = outputs.read_output(tmp_path)
+    assert out.object_prior == pytest.approx(0.01)
+    (cup,) = score.object_aucs(out, world, START, classes=[CUP])
+    assert cup.auc == pytest.approx(4.5 / 6)
+    (tmp_path / "object_maps.yaml").write_text("prior: 1.5\n")
+    with pytest.raises(outputs.ContractError, match="object_maps.yaml: prior 1.5"):
+        outputs.read_output(tmp_path)
+
+
+def test_fit_room_frame_recovers_a_known_frame():
+    # the room frame F = (0.5, -0.3, 20 deg); the robot drives world (t, 0.1 t) heading
+    # atan(0.1) and turns on the spot at the end; the room's trajectory is F^-1 (+) truth at
+    # stamps t + 1 (the simulator's offset), taken between the truth's samples
+    f = Pose2D(0.5, -0.3, math.radians(20))
+    t = np.arange(0.0, 10.01, 0.5)
+    yaw = np.where(t < 8, math.atan(0.1), math.atan(0.1) + (t - 8) * 0.5)
+    truth = np.column_stack([t, t, 0.1 * t, yaw])
+    stamps = np.array([1.25, 3.75, 6.0, 9.25, 10.5])
+    wx, wy = stamps - 1.0, 0.1 * (stamps - 1.0)
+    wyaw = np.interp(stamps - 1.0, t, yaw)
+    mxy = score.world_to_map(f, np.column_stack([wx, wy]))
+    traj = np.column_stack([stamps, mxy, wyaw - f.theta])
+    got = score.fit_room_frame(traj, truth, time_offset=1.0)
+    assert (got.x, got.y, got.theta) == pytest.approx((f.x, f.y, f.theta), abs=1e-9)
+    # no trajectory pose within the truth's span
+    assert score.fit_room_frame(traj[:1], truth[5:], time_offset=1.0) is None
+    assert score.fit_room_frame(np.zeros((0, 4)), truth) is None
+
+
+def test_world_room_index_takes_walls_to_the_nearest_room(world):
+    pts = np.array([[1.0, 1.0], [-0.2, 1.0], [-0.5, 1.0], [2.0, 6.1], [2.0, 3.5]])
+    assert score.world_room_index(world, pts).tolist() == [0, 0, -1, 1, 1]
+
+
+def test_score_rooms_scores_each_room_on_its_own_maps(tmp_path, world):
+    # Mapped room 0 in the start frame (world = (2 - y, 1 + x)): half the table top
+    # occupied (30 of 60 cells, as in the footprint test), the cup voxel at 0.8, a
+    # negative at 0.3, a doorway 0.1 m off the true one; its trajectory 2 poses in a.
+    # Mapped room 1 in the frame (0, 3, 0) (world = map + (0, 3)): its grid covers world
+    # x 0..3, y 0..6, every cell seen as bedroom, the desk (map x 0.6..1.4, y 1.8..2.2:
+    # 8 x 4 cells) and the table (map y -2.3..-1.7) occupied; the cup voxel seen at 0.001
+    # and a voxel in b at 0.5; a doorway 0.05 m off and a false one at world (3.5, 5.5);
+    # its trajectory 1 pose in a, 2 in b. Room a goes to mapped room 0 and b to 1, so:
+    # table tops (30 + 32) / (60 + 32); room types 868 of 868 (room 1's cells in b: 900
+    # less the desk's 32; its cells in a are room 0's, not scored on room 1); the cup 1.0
+    # (room 1's cup voxel lies in a, whose maps are room 0's); doorways found 1/1, 1 false
+    bedroom = vocab.room_types().room_id("bedroom")
+    g0 = np.zeros((30, 30), np.int8)
+    g0[15:20, 7:13] = 100
+    write_output(tmp_path / "rooms" / "room_0", g0, 0.1, (-1.0, -1.0),
+                 object_cells=[[0.05, 0.75, 0.85, CUP, 0.8], [0.05, 0.55, 0.75, CUP, 0.3]],
+                 voxels=[[0.05, 0.75, 0.85, 0.9], [0.05, 0.55, 0.75, 0.9]],
+                 doorways=[(2.0, 0.1)], trajectory=[(1.0, 0.0, 0.0, 0.0), (2.0, 0.5, 0.2, 0.0)])
+    g1 = np.zeros((60, 30), np.int8)           # origin (0, -3): rows 0..29 world y 0..3
+    g1[48:52, 6:14] = 100                      # desk: map y 1.85..2.15 -> rows 48..51
+    g1[7:13, 5:15] = 100                       # the table seen from b
+    rt = np.full((60, 30, 60), 0.001, np.float32)
+    rt[..., bedroom] = 0.9
+    write_output(tmp_path / "rooms" / "room_1", g1, 0.1, (0.0, -3.0), room_types=rt,
+                 seen=np.ones((60, 30), bool),
+                 object_cells=[[1.25, -1.95, 0.85, CUP, 0.001], [1.05, 1.05, 0.25, CUP, 0.5]],
+                 voxels=[[1.25, -1.95, 0.85, 0.9], [1.05, 1.05, 0.25, 0.9]],
+                 doorways=[(2.0, 0.05), (3.5, 2.5)],
+                 trajectory=[(3.0, 1.0, -0.2, 0.0), (4.0, 1.0, 1.0, 0.0), (5.0, 1.0, 1.5, 0.0)])
+    (tmp_path / "rooms" / "rooms.yaml").write_text("current_room: 1\nvisited_rooms:\n  - 0\n  - 1\n")
+    rooms = outputs.read_room_outputs(tmp_path)
+    assert sorted(rooms) == [0, 1]
+    frames = {1: Pose2D(0.0, 3.0, 0.0)}
+    assert score.assign_rooms(rooms, world, START, frames) == {"a": 0, "b": 1}
+    r = score.score_rooms(rooms, world, START, seen_classes=[CUP], resolution=0.1,
+                          frames=frames)
+    s = r.scores
+    assert s.table_cells == 92 and s.table_top_recall == pytest.approx(62 / 92)
+    assert (s.room_type_cells, s.room_type_accuracy) == (868, pytest.approx(1.0))
+    (cup,) = s.class_aucs
+    assert (cup.positives, cup.negatives, cup.auc) == (1, 2, pytest.approx(1.0))
+    assert (s.doorways_found, s.doorways_total, s.doorways_false) == (1, 1, 1)
+    assert r.per_room[0].table_top_recall == pytest.approx(0.5)
+    assert r.per_room[1].rooms_driven == ["b"]
+    # without room 1's frame (the start pose for both) its three poses land in a, at world
+    # (2.2, 2), (1, 2) and (0.5, 2), more than room 0's two: a goes to room 1, b to none
+    assert score.assign_rooms(rooms, world, START) == {"a": 1}
+    # a listing naming a room without its directory is a contract error
+    (tmp_path / "rooms" / "rooms.yaml").write_text("visited_rooms: [0, 2]\n")
+    with pytest.raises(outputs.ContractError, match="room_2"):
+        outputs.read_room_outputs(tmp_path)
+    assert outputs.read_room_outputs(tmp_path / "rooms" / "room_0") == {}

@@ -45,6 +45,11 @@ FAKE_RUNNER = textwrap.dedent("""\
         "doorways:\\n- {{id: 0, x: -2.25, y: 1.95, yaw: 0.0}}\\n"
         "- {{id: 1, x: -0.2, y: 1.95, yaw: 0.0}}\\n")
     open(os.path.join(out, "trajectory.csv"), "w").write("stamp,x,y,yaw\\n1.1,0,0,0\\n")
+    if os.environ.get("FAKE_ROOMS"):  # the hybrid map: room 0 visited, the current room
+        import shutil
+        shutil.copytree(out, os.path.join(out, "rooms", "room_0"))
+        open(os.path.join(out, "rooms", "rooms.yaml"), "w").write(
+            "current_room: 0\\nvisited_rooms:\\n  - 0\\n")
     print("particles=%s scans=10 clouds=5 vision_results=2 doorway_msgs=3 sim_s=1.5 "
           "wall_s=0.5 realtime_factor=3.0 peak_rss_mb=42.5" % args.get("--particles", "12"))
     if "--rooms-out" in args:  # one visited room, free, every cell in it, seen as type 3
@@ -150,6 +155,21 @@ def test_summary_line_from_a_stand_in_runner(tmp_path, capsys):
                     "doorways=2/2 particles=7 realtime_factor=3.0 peak_rss_mb=42.5")
     assert sorted(os.listdir(tmp_path / "fig")) == [
         "mapping_home_home1.png", "mapping_home_home2.png", "mapping_home_home3.png"]
+
+
+def test_rooms_are_scored_on_their_own_maps(tmp_path, capsys, monkeypatch):
+    # the same stand-in with its output also as visited room 0: the robot stood still
+    # at the start, so room 0's frame fits the start pose and holds home1
+    monkeypatch.setenv("FAKE_ROOMS", "1")
+    runner = executable(tmp_path / "r", FAKE_RUNNER.format(python=sys.executable))
+    assert main(["--world", "home", "--runner", runner, "--out", str(tmp_path / "o"),
+                 "--max-time", "1.2", "--figures", str(tmp_path / "fig")]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert ("mapped room 0: frame +0.000 m, +0.000 m, +0.00 deg from the start pose "
+            "(fitted to its trajectory's true poses)") in out
+    assert any(ln.startswith("mapped room 0 holds home1: table tops 0.000 of ") for ln in out)
+    assert out[-1] == ("table_top_recall=0.000 object_auc=nan room_type_accuracy=nan "
+                       "doorways=2/2 particles=12 realtime_factor=3.0 peak_rss_mb=42.5")
 
 
 def test_bag_is_recorded_once_then_reused(tmp_path, capsys):

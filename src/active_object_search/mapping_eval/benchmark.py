@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -35,6 +36,8 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
 
 RUNNER = "mapping_offline"
 SUMMARY_KEYS = ("particles", "realtime_factor", "peak_rss_mb")
@@ -226,10 +229,12 @@ def camera_table_coverage(summary, world, rooms: Sequence[str]) -> float:
 def benchmark(args: argparse.Namespace) -> int:
     from active_object_search.core.geometry import Pose2D
     from active_object_search.mapping_eval.figures import room_figures
-    from active_object_search.mapping_eval.outputs import ContractError, read_output
+    from active_object_search.mapping_eval.outputs import (ContractError, read_output,
+                                                           read_room_outputs)
     from active_object_search.mapping_eval.recorder import (RecordSummary, RecorderOptions,
                                                             record_bag)
-    from active_object_search.mapping_eval.score import score
+    from active_object_search.mapping_eval.score import fit_room_frame, score, score_rooms
+    from active_object_search.nodes.simulator import TIME_OFFSET
 
     world = _load_world(args.world)
     if args.figure_class:
@@ -321,11 +326,45 @@ def benchmark(args: argparse.Namespace) -> int:
                              % (RUNNER, ", ".join(HYBRID_KEYS)))
     try:
         output = read_output(maps)
+        room_outputs = read_room_outputs(maps)
     except ContractError as err:
         raise BenchmarkError("%s output does not match the contract: %s" % (RUNNER, err)) from None
     start = Pose2D(*summary.start)
     seen = summary.seen_classes()
-    s = score(output, world, start, seen_classes=seen, rooms=summary.rooms_visited)
+    current = score(output, world, start, seen_classes=seen, rooms=summary.rooms_visited)
+    assignment: Dict[str, int] = {}
+    frames: Dict[int, Pose2D] = {}
+    if room_outputs:
+        truth = np.asarray(summary.truth, dtype=float).reshape(-1, 4)
+        for rid, o in sorted(room_outputs.items()):
+            f = fit_room_frame(o.trajectory, truth, TIME_OFFSET)
+            if f is not None:
+                frames[rid] = f
+                print("mapped room %d: frame %+.3f m, %+.3f m, %+.2f deg from the start pose "
+                      "(fitted to its trajectory's true poses)"
+                      % (rid, f.x - start.x, f.y - start.y,
+                         math.degrees(math.remainder(f.theta - start.theta, math.tau))))
+        unaligned = score_rooms(room_outputs, world, start, seen_classes=seen,
+                                driven=summary.rooms_visited).scores
+        rs = score_rooms(room_outputs, world, start, seen_classes=seen,
+                         driven=summary.rooms_visited, frames=frames)
+        s, assignment = rs.scores, rs.assignment
+        for rid, sc in sorted(rs.per_room.items()):
+            print("mapped room %d holds %s: table tops %s of %d cells, object AUC %s, "
+                  "room types %s of %d cells, doorways %d"
+                  % (rid, ", ".join(sc.rooms_driven), _fmt(sc.table_top_recall),
+                     sc.table_cells, _fmt(sc.object_auc), _fmt(sc.room_type_accuracy),
+                     sc.room_type_cells, len(room_outputs[rid].doorways)))
+        print("every room in the start pose's frame (not fitted): table_top_recall=%s "
+              "object_auc=%s room_type_accuracy=%s"
+              % (_fmt(unaligned.table_top_recall), _fmt(unaligned.object_auc),
+                 _fmt(unaligned.room_type_accuracy)))
+        print("the current room's maps alone (scored against every room driven): "
+              "table_top_recall=%s object_auc=%s room_type_accuracy=%s"
+              % (_fmt(current.table_top_recall), _fmt(current.object_auc),
+                 _fmt(current.room_type_accuracy)))
+    else:
+        s = current
     print("table and desk tops: %d footprint cells in %s, recall %s (the camera saw "
           "%s of them at all)" % (s.table_cells, ", ".join(s.rooms_driven),
                                   _fmt(s.table_top_recall), _fmt(camera_table_coverage(
@@ -338,11 +377,17 @@ def benchmark(args: argparse.Namespace) -> int:
           "mean AUC %s" % (len(s.class_aucs), len(scored), _fmt(s.object_auc)))
     print("room types: %d camera-seen free cells, accuracy %s"
           % (s.room_type_cells, _fmt(s.room_type_accuracy)))
+    n_mapped = (sum(len(o.doorways) for o in room_outputs.values()) if room_outputs
+                else len(output.doorways))
     print("doorways: %d mapped, found %d/%d, false %d"
-          % (len(output.doorways), s.doorways_found, s.doorways_total, s.doorways_false))
+          % (n_mapped, s.doorways_found, s.doorways_total, s.doorways_false))
     figures = Path(args.figures) if args.figures else out / "figures"
-    written = room_figures(output, world, start, [r.name for r in world.rooms], figures,
-                           args.figure_class)
+    written = {}
+    for r in world.rooms:       # each room drawn from the maps it was scored on
+        rid = assignment.get(r.name)
+        source = room_outputs.get(rid, output) if rid is not None else output
+        written.update(room_figures(source, world, frames.get(rid, start), [r.name],
+                                    figures, args.figure_class))
     for name, p in written.items():
         print("figure %s: %s" % (name, p))
     if args.tour and rooms_dir.is_dir():

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import List, Tuple
+from typing import Dict, List, Tuple
 
 import numpy as np
 import yaml
@@ -65,6 +65,9 @@ class MappingOutput:
     occupied_voxels: np.ndarray  # float32 (M, 4): x, y, z, P(occ)
     doorways: List[Doorway]
     trajectory: np.ndarray       # (K, 4): stamp, x, y, yaw
+    #: P(O | occ) of a voxel no sample touched (Eq. 5.3's prior, ``object_maps.yaml``);
+    #: 0 for an output directory written before that file existed
+    object_prior: float = 0.0
 
 
 def ternary_from_pgm(pixels: np.ndarray, negate: int, occupied_thresh: float,
@@ -189,4 +192,32 @@ def read_output(out_dir: str | Path) -> MappingOutput:
     occ = _npy(d / "occupied_voxels.npy", "float32", (4,), 2)
     return MappingOutput(nav, slam, rt, seen.astype(bool), obj, occ,
                          read_doorways(d / "doorways.yaml"),
-                         read_trajectory(d / "trajectory.csv"))
+                         read_trajectory(d / "trajectory.csv"), read_prior(d / "object_maps.yaml"))
+
+
+def read_prior(path: Path) -> float:
+    """The object maps' prior from ``object_maps.yaml`` (0 when the file is absent)."""
+    if not path.is_file():
+        return 0.0
+    try:
+        prior = float((yaml.safe_load(path.read_text()) or {})["prior"])
+    except (yaml.YAMLError, KeyError, TypeError, ValueError) as err:
+        raise ContractError("%s: expected a key prior with a number: %s" % (path, err)) from None
+    if not 0.0 < prior < 1.0:
+        raise ContractError("%s: prior %g is not in (0, 1)" % (path, prior))
+    return prior
+
+
+def read_room_outputs(out_dir: str | Path) -> Dict[int, MappingOutput]:
+    """Every visited room's output (``rooms/room_<id>/``, listed in ``rooms/rooms.yaml``),
+    each in its own room's frame; empty when the runner wrote no ``rooms/``."""
+    d = Path(out_dir) / "rooms"
+    listing = d / "rooms.yaml"
+    if not listing.is_file():
+        return {}
+    try:
+        data = yaml.safe_load(listing.read_text()) or {}
+        ids = [int(i) for i in (data.get("visited_rooms") or [])]
+    except (yaml.YAMLError, AttributeError, TypeError, ValueError) as err:
+        raise ContractError("%s: %s" % (listing, err)) from None
+    return {i: read_output(d / ("room_%d" % i)) for i in ids}

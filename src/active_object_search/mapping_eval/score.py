@@ -17,6 +17,11 @@ robot stood at the world's start pose then, so a map-frame point p is the world 
   room's area type, else the room's type);
 - doorways: a true doorway is found when a mapped doorway lies within ``tolerance`` of
   its centre; a mapped doorway farther than that from every true one is false.
+
+The hybrid map keeps one set of maps per visited room (docs/hybrid_mapper.md).
+:func:`score_rooms` scores each world room on the maps of the room the mapper was in
+while the robot was there (:func:`assign_rooms`), so no figure counts a room's objects
+against the maps of another room that only glimpsed them through a doorway.
 """
 from __future__ import annotations
 
@@ -106,15 +111,21 @@ def table_footprint(nav: GridMap, world: World, start: Pose2D,
     return cells[:, 0], cells[:, 1]
 
 
+def table_top_hits(nav: GridMap, footprint: Tuple[np.ndarray, np.ndarray]) -> int:
+    """How many footprint cells are occupied in the navigation map (a cell off the map
+    is not)."""
+    rows, cols = footprint
+    h, w = nav.grid.shape
+    on = (rows >= 0) & (cols >= 0) & (rows < h) & (cols < w)
+    return int((nav.grid[rows[on], cols[on]] == OCCUPIED).sum())
+
+
 def table_top_recall(nav: GridMap, footprint: Tuple[np.ndarray, np.ndarray]) -> float:
     """Fraction of the footprint cells occupied in the navigation map (a cell off the
     map counts as not occupied; NaN: no footprint cell)."""
-    rows, cols = footprint
-    if len(rows) == 0:
+    if len(footprint[0]) == 0:
         return float("nan")
-    h, w = nav.grid.shape
-    on = (rows >= 0) & (cols >= 0) & (rows < h) & (cols < w)
-    return float((nav.grid[rows[on], cols[on]] == OCCUPIED).sum() / len(rows))
+    return table_top_hits(nav, footprint) / len(footprint[0])
 
 
 # ------------------------------------------------------------------ objects
@@ -165,25 +176,24 @@ def labelled_by_class(world: World) -> Dict[int, List[Tuple[str, np.ndarray, np.
     return out
 
 
-def object_aucs(out: MappingOutput, world: World, start: Pose2D,
-                classes: Optional[Sequence[int]] = None,
-                resolution: Optional[float] = None) -> List[ClassAuc]:
-    """Per class placed in the world (and in ``classes``, the ones the camera saw, when
-    given) the ROC AUC of the object map over the occupied voxels."""
+def class_scores(out: MappingOutput, world: World, start: Pose2D, ids: Sequence[int],
+                 resolution: Optional[float] = None) -> Dict[int, Tuple[np.ndarray, np.ndarray]]:
+    """Per class id the object map's values (Eq. 5.6) at the occupied voxels holding an
+    object of the class (positives) and at the others (negatives); where the class's map
+    never touched a voxel its value is the map's prior (the output's ``object_prior``)
+    times the voxel's P(occ), as the map itself answers for it."""
     vox = out.occupied_voxels
-    placed = labelled_by_class(world)
-    ids = sorted(placed) if classes is None else sorted(set(placed) & set(classes))
-    objs = vocab.objects()
     if len(vox) == 0:
-        return [ClassAuc(c, objs.name(c), 0, 0, float("nan")) for c in ids]
+        return {c: (np.zeros(0), np.zeros(0)) for c in ids}
+    placed = labelled_by_class(world)
     res = resolution if resolution is not None else voxel_resolution(vox)
     world_xyz = np.column_stack([map_to_world(start, vox[:, :2]), vox[:, 2]])
     tree = cKDTree(vox[:, :3].astype(np.float64))
     cells = out.object_cells
-    result = []
+    result = {}
     for c in ids:
         holds = np.zeros(len(vox), dtype=bool)
-        for _, center, size, yaw in placed[c]:
+        for _, center, size, yaw in placed.get(c, []):
             holds |= in_box(world_xyz, center, size, yaw, grow=res / 2.0)
         score = np.zeros(len(vox))
         rows = cells[cells[:, 3] == c]
@@ -191,9 +201,26 @@ def object_aucs(out: MappingOutput, world: World, start: Pose2D,
             d, idx = tree.query(rows[:, :3].astype(np.float64), distance_upper_bound=res / 4.0)
             hit = np.isfinite(d)
             np.maximum.at(score, idx[hit], rows[hit, 4].astype(np.float64))
-        result.append(ClassAuc(c, objs.name(c), int(holds.sum()), int((~holds).sum()),
-                               roc_auc(score[holds], score[~holds])))
+            touched = np.zeros(len(vox), dtype=bool)
+            touched[idx[hit]] = True
+        else:
+            touched = np.zeros(len(vox), dtype=bool)
+        score[~touched] = out.object_prior * vox[~touched, 3].astype(np.float64)  # Eq. 5.6
+        result[c] = (score[holds], score[~holds])
     return result
+
+
+def object_aucs(out: MappingOutput, world: World, start: Pose2D,
+                classes: Optional[Sequence[int]] = None,
+                resolution: Optional[float] = None) -> List[ClassAuc]:
+    """Per class placed in the world (and in ``classes``, the ones the camera saw, when
+    given) the ROC AUC of the object map over the occupied voxels."""
+    placed = labelled_by_class(world)
+    ids = sorted(placed) if classes is None else sorted(set(placed) & set(classes))
+    objs = vocab.objects()
+    per_class = class_scores(out, world, start, ids, resolution)
+    return [ClassAuc(c, objs.name(c), len(p), len(n), roc_auc(p, n))
+            for c, (p, n) in per_class.items()]
 
 
 def mean_auc(aucs: Sequence[ClassAuc]) -> float:
@@ -208,14 +235,20 @@ def room_type_labels(nav: GridMap, world: World, start: Pose2D) -> np.ndarray:
     return world.room_type_at(centres).reshape(nav.grid.shape)
 
 
-def room_type_accuracy(out: MappingOutput, labels: np.ndarray) -> Tuple[float, int]:
-    """(accuracy, cells scored) over the free, camera-seen cells inside rooms."""
+def room_type_hits(out: MappingOutput, labels: np.ndarray) -> Tuple[int, int]:
+    """(right, cells scored) over the free, camera-seen cells with a label >= 0."""
     cells = out.room_types_seen & (out.navigation.grid == FREE) & (labels >= 0)
     n = int(cells.sum())
     if n == 0:
-        return float("nan"), 0
+        return 0, 0
     best = np.argmax(out.room_types[cells], axis=1)
-    return float((best == labels[cells]).sum() / n), n
+    return int((best == labels[cells]).sum()), n
+
+
+def room_type_accuracy(out: MappingOutput, labels: np.ndarray) -> Tuple[float, int]:
+    """(accuracy, cells scored) over the free, camera-seen cells inside rooms."""
+    hits, n = room_type_hits(out, labels)
+    return (hits / n if n else float("nan")), n
 
 
 # ------------------------------------------------------------------ doorways
@@ -234,6 +267,172 @@ def doorway_match(doorways_map: np.ndarray, world: World, start: Pose2D,
         found |= near
         false += int(not near.any())
     return found, false
+
+
+# ------------------------------------------------------------------ room by room
+#: a point outside every room polygon (a wall) within this distance of a room belongs to it
+WALL_MARGIN = 0.3
+
+
+def _segment_distance(pts: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Distance of each point (N, 2) to a closed polygon's outline (M, 2)."""
+    a = np.asarray(polygon, dtype=float)
+    b = np.roll(a, -1, axis=0)
+    ab = b - a                                            # (M, 2)
+    ap = pts[:, None, :] - a[None, :, :]                  # (N, M, 2)
+    t = np.clip((ap * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-12), 0.0, 1.0)
+    d = ap - t[..., None] * ab[None, :, :]
+    return np.sqrt((d * d).sum(-1)).min(axis=1)
+
+
+def world_room_index(world: World, pts_world: np.ndarray,
+                     margin: float = WALL_MARGIN) -> np.ndarray:
+    """Index of the world room holding each (x, y) point; a point outside every room takes
+    the nearest room within ``margin`` (its walls), else -1."""
+    pts = np.atleast_2d(np.asarray(pts_world, dtype=float))[:, :2]
+    idx = world.room_index_at(pts)
+    out = np.flatnonzero(idx < 0)
+    if len(out) and world.rooms:
+        dist = np.stack([_segment_distance(pts[out], r.polygon) for r in world.rooms], axis=1)
+        best = np.argmin(dist, axis=1)
+        near = dist[np.arange(len(out)), best] <= margin
+        idx[out[near]] = best[near]
+    return idx
+
+
+def fit_room_frame(trajectory: np.ndarray, truth: np.ndarray,
+                   time_offset: float = 0.0) -> Optional[Pose2D]:
+    """The world pose of a room's map frame that best lays the room's trajectory (K, 4:
+    stamp, x, y, yaw in the room's frame) onto the true poses (T, 4: t, x, y, yaw at
+    stamp = t + ``time_offset``, interpolated): the rotation is the circular mean of the
+    heading differences, the translation the mean of truth - R map (least squares for that
+    rotation), as SLAM trajectory evaluations align an estimate before scoring it. None
+    without a trajectory pose inside the truth's time span."""
+    traj = np.asarray(trajectory, dtype=float).reshape(-1, 4)
+    tr = np.asarray(truth, dtype=float).reshape(-1, 4)
+    if len(traj) == 0 or len(tr) == 0:
+        return None
+    t = tr[:, 0] + time_offset
+    inside = (traj[:, 0] >= t[0]) & (traj[:, 0] <= t[-1])
+    traj = traj[inside]
+    if len(traj) == 0:
+        return None
+    tx = np.interp(traj[:, 0], t, tr[:, 1])
+    ty = np.interp(traj[:, 0], t, tr[:, 2])
+    tyaw = np.interp(traj[:, 0], t, np.unwrap(tr[:, 3]))
+    d = tyaw - traj[:, 3]
+    theta = math.atan2(float(np.sin(d).mean()), float(np.cos(d).mean()))
+    c, s_ = math.cos(theta), math.sin(theta)
+    mx = c * traj[:, 1] - s_ * traj[:, 2]
+    my = s_ * traj[:, 1] + c * traj[:, 2]
+    return Pose2D(float((tx - mx).mean()), float((ty - my).mean()), theta)
+
+
+def assign_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
+                 frames: Optional[Dict[int, Pose2D]] = None) -> Dict[str, int]:
+    """World room name -> the mapped room whose own trajectory (best particle, processed
+    scans) lies in that world room most often; world rooms no trajectory entered are left
+    out. ``frames``: the world pose of each room's frame (default ``start``)."""
+    counts: Dict[str, Dict[int, int]] = {}
+    for rid, out in rooms.items():
+        if len(out.trajectory) == 0:
+            continue
+        frame = (frames or {}).get(rid, start)
+        idx = world.room_index_at(map_to_world(frame, out.trajectory[:, 1:3]))
+        for i, n in zip(*np.unique(idx[idx >= 0], return_counts=True)):
+            counts.setdefault(world.rooms[int(i)].name, {})[rid] = int(n)
+    return {name: max(sorted(c), key=lambda r: c[r]) for name, c in counts.items()}
+
+
+def _owned(out_points_map: np.ndarray, world: World, start: Pose2D,
+           owned_rooms: Sequence[int]) -> np.ndarray:
+    """Which map-frame points (N, >= 2) lie in (or in the walls of) one of the world rooms
+    with the given indices."""
+    if len(out_points_map) == 0:
+        return np.zeros(0, dtype=bool)
+    idx = world_room_index(world, map_to_world(start, out_points_map[:, :2]))
+    return np.isin(idx, np.asarray(list(owned_rooms), dtype=int))
+
+
+@dataclasses.dataclass
+class RoomsScores:
+    scores: "Scores"                     # the pooled figures, as :func:`score` gives them
+    assignment: Dict[str, int]           # world room -> mapped room
+    per_room: Dict[int, "Scores"]        # each mapped room on its own world rooms
+
+
+def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
+                seen_classes: Optional[Sequence[int]] = None,
+                driven: Optional[Sequence[str]] = None,
+                resolution: Optional[float] = None,
+                frames: Optional[Dict[int, Pose2D]] = None) -> RoomsScores:
+    """The benchmark's figures over the hybrid map: each world room the robot drove
+    through is scored on its mapped room's maps (:func:`assign_rooms`), restricted to
+    what lies in that world room or its walls; the counts are pooled over the rooms
+    (table cells, room-type cells, the voxels of each class's AUC); the doorways of
+    every mapped room count (a doorway mapped from both sides is found twice, not false).
+    ``frames``: the world pose of each room's frame (:func:`fit_room_frame`; default
+    ``start``, exact for the first room, every later room's frame carries the drift at its
+    entry)."""
+    assignment = assign_rooms(rooms, world, start, frames)
+    if driven is not None:
+        assignment = {k: v for k, v in assignment.items() if k in set(driven)}
+    index = {r.name: i for i, r in enumerate(world.rooms)}
+    placed = labelled_by_class(world)
+    ids = sorted(placed) if seen_classes is None else sorted(set(placed) & set(seen_classes))
+    objs = vocab.objects()
+    table_hit = table_n = rt_hit = rt_n = 0
+    pos: Dict[int, List[np.ndarray]] = {c: [] for c in ids}
+    neg: Dict[int, List[np.ndarray]] = {c: [] for c in ids}
+    per_room: Dict[int, Scores] = {}
+    doors = []
+    if resolution is None:
+        many = [o.occupied_voxels for o in rooms.values() if len(o.occupied_voxels) >= 2]
+        resolution = voxel_resolution(max(many, key=len)) if many else None
+    for rid, out in sorted(rooms.items()):
+        frame = (frames or {}).get(rid, start)
+        # doorways in world coordinates (doorway_match maps through the start pose)
+        doors.append(world_to_map(start, map_to_world(
+            frame, np.array([[d.x, d.y] for d in out.doorways]).reshape(-1, 2))))
+        names = sorted(n for n, r in assignment.items() if r == rid)
+        if not names:
+            continue
+        owned = [index[n] for n in names]
+        foot = table_footprint(out.navigation, world, frame, names)
+        recall = table_top_recall(out.navigation, foot)
+        table_n += len(foot[0])
+        table_hit += table_top_hits(out.navigation, foot)
+        labels = room_type_labels(out.navigation, world, frame)
+        cell_owned = _owned(out.navigation.cell_centres().reshape(-1, 2), world, frame,
+                            owned).reshape(labels.shape)
+        labels = np.where(cell_owned, labels, -1)
+        hits, n_rt = room_type_hits(out, labels)
+        acc = hits / n_rt if n_rt else float("nan")
+        rt_n += n_rt
+        rt_hit += hits
+        keep = _owned(out.occupied_voxels, world, frame, owned)
+        sub = dataclasses.replace(out, occupied_voxels=out.occupied_voxels[keep])
+        per_class = (class_scores(sub, world, frame, ids, resolution)
+                     if len(sub.occupied_voxels) and resolution is not None else {})
+        aucs = []
+        for c, (p, n) in per_class.items():
+            pos[c].append(p)
+            neg[c].append(n)
+            aucs.append(ClassAuc(c, objs.name(c), len(p), len(n), roc_auc(p, n)))
+        found, false = doorway_match(doors[-1], world, start)
+        per_room[rid] = Scores(recall, len(foot[0]), names, mean_auc(aucs), aucs, acc, n_rt,
+                               int(found.sum()), len(found), false, found.tolist())
+    class_aucs = []
+    for c in ids:
+        p = np.concatenate(pos[c]) if pos[c] else np.zeros(0)
+        n = np.concatenate(neg[c]) if neg[c] else np.zeros(0)
+        class_aucs.append(ClassAuc(c, objs.name(c), len(p), len(n), roc_auc(p, n)))
+    found, false = doorway_match(np.vstack(doors) if doors else np.zeros((0, 2)), world, start)
+    pooled = Scores(table_hit / table_n if table_n else float("nan"), table_n,
+                    sorted(assignment), mean_auc(class_aucs), class_aucs,
+                    rt_hit / rt_n if rt_n else float("nan"), rt_n, int(found.sum()),
+                    len(found), false, found.tolist())
+    return RoomsScores(pooled, assignment, per_room)
 
 
 # ------------------------------------------------------------------ all of it

@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -113,6 +116,37 @@ TEST_F(HybridReportTest, ProfileAndFigureDataOfEveryVisitedRoom) {
     EXPECT_TRUE(std::filesystem::exists(dir_ + "/rooms/room_0/" + f)) << f;
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/rooms/room_1"));  // unvisited: no maps
   EXPECT_THROW(writeRoomFigureData(pipeline, dir_ + "/rooms", {}), std::invalid_argument);
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST_F(HybridReportTest, OutputDirectoryHoldsEveryVisitedRoomsMaps) {
+  ASSERT_FALSE(dir_.empty());
+  EXPECT_THROW(pipeline.writeOutputDirectory(dir_ + "/out"), std::runtime_error);  // no scan
+  twoRooms();
+  pipeline.writeOutputDirectory(dir_ + "/out");
+  // the current room in the top folder, every visited room under rooms/ (room 1 behind
+  // the doorway is unvisited: not listed, no folder)
+  EXPECT_EQ(readText(dir_ + "/out/rooms/rooms.yaml"), "current_room: 0\nvisited_rooms:\n  - 0\n");
+  for (const std::string d : {"/out/", "/out/rooms/room_0/"})
+    for (const char* f : {"navigation_map.pgm", "navigation_map.yaml", "slam_map.pgm",
+                          "room_types.npy", "room_types_seen.npy", "object_cells.npy",
+                          "occupied_voxels.npy", "doorways.yaml", "trajectory.csv"})
+      EXPECT_TRUE(std::filesystem::exists(dir_ + d + f)) << d << f;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/out/rooms/room_1"));
+  // the value of an untouched cell: the options' prior (Eq. 5.3) and the OctoMap resolution
+  const MappingNodeOptions o = twoParticleOptions();
+  std::ostringstream want;
+  want.precision(9);
+  want << "prior: " << o.mapping.object.prior << "\nresolution: " << o.mapping.octo.resolution
+       << "\n";
+  EXPECT_EQ(readText(dir_ + "/out/object_maps.yaml"), want.str());
+  EXPECT_EQ(readText(dir_ + "/out/rooms/room_0/object_maps.yaml"), want.str());
+  EXPECT_EQ(readText(dir_ + "/out/trajectory.csv"),
+            readText(dir_ + "/out/rooms/room_0/trajectory.csv"));
 }
 
 TEST_F(HybridReportTest, DifferenceNamesTheFirstDifferingField) {
