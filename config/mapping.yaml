@@ -11,7 +11,7 @@ mapping:
   object_prior: 0.01                # 5.5.2 (choice): P(O_c^o | occ_c), Eq. 5.3 prior
   v_hit: 0.7                        # 5.5.2 (choice): Eq. 5.5 weight of a detection
   v_miss: 0.005                     # 5.5.2 (choice): Eq. 5.5 false-negative term
-  v_eq: 0.3                         # 5.5.3 (choice): diagonal V_eq of P(R_c | R_I), Eq. 5.9
+  v_eq: 0.4                         # 5.5.3 (choice): diagonal V_eq of P(R_c | R_I), Eq. 5.9 (docs/knowledge_base.md)
   room_type_view_range: 3.5         # 5.5.3 (choice): [m] cells in the view cone up to this range
   gaussian_sigma: 0.5               # 5.5.5 (choice): [m] kernel G of Eq. 5.11
   n_v: 40.0                         # 5.5.5 (choice): cells seen in a dataset image, Eq. 5.12 (docs/parameters.md)

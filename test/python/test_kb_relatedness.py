@@ -81,6 +81,15 @@ def test_shipped_sensor_model_symmetric_with_v_eq_diagonal(shipped):
     assert np.all(shipped > 0)
 
 
+def test_shipped_diagonal_dominates_every_row(shipped):
+    # an image of type r must make its cells more likely r than any other type: V_eq
+    # above the largest off-diagonal entry, (1 - V_eq) max D, i.e. V_eq > m / (1 + m)
+    off = shipped - np.diag(np.diag(shipped))
+    assert np.all(np.diag(shipped) > off.max(axis=1))
+    m = (off / (1.0 - OPTS.v_eq)).max()
+    assert OPTS.v_eq > m / (1.0 + m)
+
+
 def test_shipped_sensor_model_rows_are_distributions(shipped):
     np.testing.assert_allclose(shipped.sum(axis=1), 1.0, atol=1e-6)
     np.testing.assert_allclose(shipped.sum(axis=0), 1.0, atol=1e-6)

@@ -59,7 +59,7 @@ struct RoomTypeMapperOptions {
   double view_range = 3.5;    ///< [m] cells in the view cone up to this range
   double hfov = 1.0122909661567112;  ///< [rad] horizontal view cone (58 deg, 5.2)
   double cap = 0.8;           ///< saturation of the most likely type (7.2.2)
-  double v_eq = 0.3;          ///< diagonal of P(R_c | R_I) (checked against the matrix)
+  double v_eq = 0.4;          ///< diagonal of P(R_c | R_I) (checked against the matrix)
   /// beyond the thesis: an image updates the room types only when at least this share of
   /// its depth samples lies on the room's side of its doorways (0: every image, the thesis)
   double min_room_share = 0.5;

@@ -67,7 +67,7 @@ class MappingOptions:
     v_hit: float = param(0.7, "", lo=0.0, hi=1.0, section="5.5.2 (choice)", doc="Eq. 5.5")
     v_miss: float = param(0.005, "", lo=0.0, hi=1.0, section="5.5.2 (choice)",
                           doc="Eq. 5.5")
-    v_eq: float = param(0.3, "", lo=0.0, hi=1.0, lo_open=True,
+    v_eq: float = param(0.4, "", lo=0.0, hi=1.0, lo_open=True,
                         section="5.5.3 (choice)", doc="diagonal of P(R_c|R_I), Eq. 5.9")
     room_type_view_range: float = param(3.5, "m", lo=0.1, section="5.5.3 (choice)")
     gaussian_sigma: float = param(0.5, "m", lo=0.01, section="5.5.5 (choice)",

@@ -46,7 +46,7 @@ class RelatednessOptions:
     """Room-type relatedness and the Eq. 5.9 matrix P(R_c | R_I)."""
 
     v_eq: float = param(
-        0.3, "", lo=0.0, hi=1.0, lo_open=True, hi_open=True, section="5.5.3",
+        0.4, "", lo=0.0, hi=1.0, lo_open=True, hi_open=True, section="5.5.3",
         doc="V_eq, the diagonal P(R_c = R_I | R_I) (the value of config/mapping.yaml v_eq; "
             "package's choice, the thesis gives none)")
     embedding_weight: float = param(

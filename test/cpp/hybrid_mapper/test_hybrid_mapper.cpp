@@ -557,7 +557,7 @@ TEST(HybridMapper, BeforeTheFirstCloudTheViewConeIsWhatTheCameraSaw) {
   // the cone from (0, 0) along +x, 3.5 m: 1.325 m ahead counts (it does not once a cloud
   // ended its ray at 1.05 m, the test below), behind the robot not
   EXPECT_EQ(s->camera_seen[cellAt(1.325, 0.025)], 1);
-  EXPECT_NEAR(s->room_types[cellAt(1.325, 0.025) * hybrid_map::kNumRoomTypes + 38], 0.3, 1e-6);
+  EXPECT_NEAR(s->room_types[cellAt(1.325, 0.025) * hybrid_map::kNumRoomTypes + 38], 0.4, 1e-6);  // V_eq
   EXPECT_EQ(s->camera_seen[cellAt(-0.525, 0.025)], 0);
 }
 
@@ -634,7 +634,7 @@ TEST(HybridMapper, SnapshotHoldsTheCellsAKnownCloudOccupied) {
   ASSERT_EQ(s->camera_seen.size(), s->navigation.data.size());
   const std::size_t ahead = cellAt(s->navigation, 0.525, 0.025);
   EXPECT_EQ(s->camera_seen[ahead], 1);
-  EXPECT_NEAR(s->room_types[ahead * hybrid_map::kNumRoomTypes + 38], 0.3, 1e-6);
+  EXPECT_NEAR(s->room_types[ahead * hybrid_map::kNumRoomTypes + 38], 0.4, 1e-6);  // V_eq
   EXPECT_EQ(s->camera_seen[cellAt(s->navigation, -0.525, 0.025)], 0);
   // 1.325 m ahead the cone updated the Room-Type-Map, but the ray ended at 1.05 m: the 3D
   // map does not know that column, so the camera did not see it (C_seen of Eq. 5.10)

@@ -132,7 +132,7 @@ TEST(RoomMapper, VisionUpdatesObjectAndRoomTypeMaps) {
   const int ix = static_cast<int>(std::floor(2.5 / res)), iy = static_cast<int>(std::floor(0.01 / res));
   EXPECT_EQ(m.maps(1).room_types.seenCount(ix, iy), 1);
   EXPECT_EQ(m.maps(1).room_types.seenCount(static_cast<int>(std::floor(0.5 / res)), iy), 0);
-  EXPECT_NEAR(m.maps(1).room_types.distribution(ix, iy)[38], 0.3, 1e-6);
+  EXPECT_NEAR(m.maps(1).room_types.distribution(ix, iy)[38], 0.4, 1e-6);  // one sure image: V_eq
 }
 
 TEST(RoomMapper, AnImageThroughADoorwayLeavesTheRoomTypesAlone) {
@@ -160,7 +160,7 @@ TEST(RoomMapper, AnImageThroughADoorwayLeavesTheRoomTypesAlone) {
   v.positions = {{1.0, 0.0, 0.5}, {2.5, 0.0, 0.5}};
   m.processVision(v, 0.0, {});
   EXPECT_EQ(m.maps(0).room_types.seenCount(ix, iy), 1);
-  EXPECT_NEAR(m.maps(1).room_types.distribution(ix, iy)[38], 0.3, 1e-6);
+  EXPECT_NEAR(m.maps(1).room_types.distribution(ix, iy)[38], 0.4, 1e-6);  // V_eq
   EXPECT_EQ(m.roomTypeViewsSkipped(), 2u);
   // min_room_share 0 is the thesis: every image updates
   o.room_type.min_room_share = 0.0;

@@ -69,7 +69,7 @@ TEST(RoomTypeMap, ShippedMatrixLoads) {
   EXPECT_EQ(m->names.front(), "art_gallery");
   EXPECT_EQ(m->names.back(), "waiting_room");
   for (int r = 0; r < kRoomTypes; ++r) {
-    EXPECT_NEAR(m->p[r * kRoomTypes + r], 0.3, 1e-9);
+    EXPECT_NEAR(m->p[r * kRoomTypes + r], 0.4, 1e-9);  // config/mapping.yaml v_eq
     double sum = 0;
     for (int c = 0; c < kRoomTypes; ++c) sum += m->p[r * kRoomTypes + c];
     EXPECT_NEAR(sum, 1.0, 1e-4);
@@ -130,9 +130,10 @@ TEST(RoomTypeMapper, NegativeCellsNextToTheOrigin) {
   std::vector<double> img(kRoomTypes, 0.0);
   img[38] = 1.0;
   EXPECT_GT(mapper.updateMaps(img, {-0.5, -0.5, 0.0}), 10u);
-  // cell (-8, -10): centre (-0.375, -0.475), 0.127 m ahead at 11 deg
+  // cell (-8, -10): centre (-0.375, -0.475), 0.127 m ahead at 11 deg; one sure image
+  // from the uniform prior gives the sensor model's row: V_eq = 0.4 for the type shown
   EXPECT_EQ(mapper.seenCount(-8, -10), 1);
-  EXPECT_NEAR(mapper.distribution(-8, -10)[38], 0.3, 1e-6);
+  EXPECT_NEAR(mapper.distribution(-8, -10)[38], 0.4, 1e-6);
   EXPECT_EQ(mapper.seenCount(-12, -10), 0);  // behind the camera
 }
 
