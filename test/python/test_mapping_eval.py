@@ -373,3 +373,32 @@ def test_score_rooms_scores_each_room_on_its_own_maps(tmp_path, world):
     with pytest.raises(outputs.ContractError, match="room_2"):
         outputs.read_room_outputs(tmp_path)
     assert outputs.read_room_outputs(tmp_path / "rooms" / "room_0") == {}
+
+
+def test_false_obstacles_are_occupied_cells_far_from_every_true_obstacle(tmp_path, world):
+    # identity frame; 0.1 m cells from (-0.5, -0.5). Occupied: the table's centre (1, 1)
+    # (a true obstacle), world (3.05, 2.05) on room a's free floor (0.95 m from the wall
+    # at y = 3, 1.55 m from the table: false), (-0.05, 1.55) on room a's wall line x = 0
+    # (a true obstacle), and (3.05, 4.05) in room b, which is not scored for room a
+    grid = np.zeros((50, 50), np.int8)
+    for x, y in [(1.0, 1.0), (3.05, 2.05), (-0.05, 1.55), (3.05, 4.05)]:
+        grid[int((y + 0.5) // 0.1), int((x + 0.5) // 0.1)] = 100
+    write_output(tmp_path, grid, 0.1, (-0.5, -0.5))
+    out = outputs.read_output(tmp_path)
+    truth = score.true_obstacle_distance(world)
+    assert score.false_obstacle_counts(out, world, Pose2D(), [0], truth) == (1, 3)
+    assert score.false_obstacle_counts(out, world, Pose2D(), [0, 1], truth) == (2, 4)
+    # 0.95 m from the wall: within a 1 m tolerance it is no longer false
+    assert score.false_obstacle_counts(out, world, Pose2D(), [0], truth, tolerance=1.0) == (0, 3)
+
+
+def test_never_detected_classes_hold_nothing_above_twice_the_prior(tmp_path):
+    bowl = vocab.objects().object_id("bowl")
+    fork = vocab.objects().object_id("fork")
+    # cup at most 0.0097 (the prior 0.01 times P(occ) 0.97), bowl 0.5 once, fork no cell
+    write_output(tmp_path, np.zeros((3, 3), np.int8), 0.1, (0.0, 0.0),
+                 object_cells=[[0.05, 0.05, 0.05, CUP, 0.0097], [0.15, 0.05, 0.05, CUP, 0.004],
+                               [0.05, 0.15, 0.05, bowl, 0.5]])
+    (tmp_path / "object_maps.yaml").write_text("prior: 0.01\n")
+    out = outputs.read_output(tmp_path)
+    assert score.never_detected([out], [CUP, bowl, fork]) == [CUP, fork]

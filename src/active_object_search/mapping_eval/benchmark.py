@@ -233,7 +233,10 @@ def benchmark(args: argparse.Namespace) -> int:
                                                            read_room_outputs)
     from active_object_search.mapping_eval.recorder import (RecordSummary, RecorderOptions,
                                                             record_bag)
-    from active_object_search.mapping_eval.score import fit_room_frame, score, score_rooms
+    from active_object_search.core import vocab
+    from active_object_search.mapping_eval.score import (FALSE_OBSTACLE_TOLERANCE,
+                                                         fit_room_frame, never_detected, score,
+                                                         score_rooms)
     from active_object_search.nodes.simulator import TIME_OFFSET
 
     world = _load_world(args.world)
@@ -349,6 +352,11 @@ def benchmark(args: argparse.Namespace) -> int:
         rs = score_rooms(room_outputs, world, start, seen_classes=seen,
                          driven=summary.rooms_visited, frames=frames)
         s, assignment = rs.scores, rs.assignment
+        print("navigation maps: %d occupied cells in the rooms driven, %d of them farther than "
+              "%.2f m from every true obstacle (false obstacles: %s)"
+              % (rs.occupied_cells, rs.false_obstacles, FALSE_OBSTACLE_TOLERANCE,
+                 _fmt(rs.false_obstacles / rs.occupied_cells if rs.occupied_cells
+                      else float("nan"))))
         for rid, sc in sorted(rs.per_room.items()):
             print("mapped room %d holds %s: table tops %s of %d cells, object AUC %s, "
                   "room types %s of %d cells, doorways %d"
@@ -375,6 +383,11 @@ def benchmark(args: argparse.Namespace) -> int:
     scored = [a for a in s.class_aucs if a.auc == a.auc]
     print("object maps: %d classes placed and seen, %d with occupied voxels scored, "
           "mean AUC %s" % (len(s.class_aucs), len(scored), _fmt(s.object_auc)))
+    undetected = never_detected(list(room_outputs.values()) or [output],
+                                [a.object_id for a in scored])
+    if undetected:
+        print("object maps: never detected on this drive (no voxel above twice the prior): %s"
+              % ", ".join(vocab.objects().name(c) for c in undetected))
     print("room types: %d camera-seen free cells, accuracy %s"
           % (s.room_type_cells, _fmt(s.room_type_accuracy)))
     n_mapped = (sum(len(o.doorways) for o in room_outputs.values()) if room_outputs

@@ -223,6 +223,23 @@ def object_aucs(out: MappingOutput, world: World, start: Pose2D,
             for c, (p, n) in per_class.items()]
 
 
+def never_detected(outputs: Sequence[MappingOutput], ids: Sequence[int]) -> List[int]:
+    """The class ids whose object maps hold no value above twice the prior in any of the
+    outputs: no detection raised them (one sure detection gives V_hit, 0.7; a miss only
+    lowers a cell), so their AUC says what the drive showed the detector, not the map."""
+    out = []
+    for c in ids:
+        best = 0.0
+        for o in outputs:
+            rows = o.object_cells[o.object_cells[:, 3] == c]
+            if len(rows):
+                best = max(best, float(rows[:, 4].max()))
+        prior = max((o.object_prior for o in outputs), default=0.0)
+        if best <= 2.0 * prior:
+            out.append(int(c))
+    return out
+
+
 def mean_auc(aucs: Sequence[ClassAuc]) -> float:
     vals = [a.auc for a in aucs if np.isfinite(a.auc)]
     return float(np.mean(vals)) if vals else float("nan")
@@ -359,13 +376,16 @@ class RoomsScores:
     scores: "Scores"                     # the pooled figures, as :func:`score` gives them
     assignment: Dict[str, int]           # world room -> mapped room
     per_room: Dict[int, "Scores"]        # each mapped room on its own world rooms
+    false_obstacles: int = 0             # occupied navigation cells far from any true obstacle
+    occupied_cells: int = 0              # occupied navigation cells scored for that
 
 
 def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
                 seen_classes: Optional[Sequence[int]] = None,
                 driven: Optional[Sequence[str]] = None,
                 resolution: Optional[float] = None,
-                frames: Optional[Dict[int, Pose2D]] = None) -> RoomsScores:
+                frames: Optional[Dict[int, Pose2D]] = None,
+                robot_height: float = 1.1) -> RoomsScores:
     """The benchmark's figures over the hybrid map: each world room the robot drove
     through is scored on its mapped room's maps (:func:`assign_rooms`), restricted to
     what lies in that world room or its walls; the counts are pooled over the rooms
@@ -386,6 +406,8 @@ def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
     neg: Dict[int, List[np.ndarray]] = {c: [] for c in ids}
     per_room: Dict[int, Scores] = {}
     doors = []
+    truth = true_obstacle_distance(world, robot_height)
+    n_false = n_occ = 0
     if resolution is None:
         many = [o.occupied_voxels for o in rooms.values() if len(o.occupied_voxels) >= 2]
         resolution = voxel_resolution(max(many, key=len)) if many else None
@@ -406,6 +428,9 @@ def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
         cell_owned = _owned(out.navigation.cell_centres().reshape(-1, 2), world, frame,
                             owned).reshape(labels.shape)
         labels = np.where(cell_owned, labels, -1)
+        f, n = false_obstacle_counts(out, world, frame, owned, truth)
+        n_false += f
+        n_occ += n
         hits, n_rt = room_type_hits(out, labels)
         acc = hits / n_rt if n_rt else float("nan")
         rt_n += n_rt
@@ -432,7 +457,45 @@ def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
                     sorted(assignment), mean_auc(class_aucs), class_aucs,
                     rt_hit / rt_n if rt_n else float("nan"), rt_n, int(found.sum()),
                     len(found), false, found.tolist())
-    return RoomsScores(pooled, assignment, per_room)
+    return RoomsScores(pooled, assignment, per_room, n_false, n_occ)
+
+
+# ------------------------------------------------------------------ false obstacles
+#: an occupied cell within this distance of a true obstacle is not a false one
+FALSE_OBSTACLE_TOLERANCE = 0.1
+
+
+def true_obstacle_distance(world: World, robot_height: float = 1.1,
+                           resolution: float = 0.05) -> Tuple[np.ndarray, np.ndarray, float]:
+    """(distance grid [m], origin, resolution): per world cell the distance to the nearest
+    cell an obstacle the robot's body would hit occupies (0.02 m .. ``robot_height``,
+    table tops included: the simulator's ``footprint`` ground truth)."""
+    from scipy.ndimage import distance_transform_edt
+    from active_object_search.sim.scene import build_primitives, ground_truth_map
+    _, boxes = build_primitives(world)
+    grid, origin = ground_truth_map(world, boxes, resolution, band=(0.02, robot_height))
+    return distance_transform_edt(grid != 100) * resolution, np.asarray(origin, float), resolution
+
+
+def false_obstacle_counts(out: MappingOutput, world: World, frame: Pose2D,
+                          owned_rooms: Sequence[int], truth: Tuple[np.ndarray, np.ndarray, float],
+                          tolerance: float = FALSE_OBSTACLE_TOLERANCE) -> Tuple[int, int]:
+    """(false, occupied): of the navigation map's occupied cells in the given world rooms
+    (or their walls), those farther than ``tolerance`` from every true obstacle (an
+    obstacle that is not there: depth noise or a stale voxel projected down)."""
+    dist, origin, res = truth
+    occ = out.navigation.grid == OCCUPIED
+    centres = out.navigation.cell_centres()[occ]
+    if len(centres) == 0:
+        return 0, 0
+    keep = _owned(centres, world, frame, owned_rooms)
+    w = map_to_world(frame, centres[keep])
+    ij = np.floor((w - origin) / res).astype(int)
+    h, wd = dist.shape
+    on = (ij[:, 0] >= 0) & (ij[:, 1] >= 0) & (ij[:, 0] < wd) & (ij[:, 1] < h)
+    d = np.full(len(w), np.inf)
+    d[on] = dist[ij[on, 1], ij[on, 0]]
+    return int((d > tolerance).sum()), int(len(w))
 
 
 # ------------------------------------------------------------------ all of it
