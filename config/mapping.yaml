@@ -30,6 +30,9 @@ mapping_node:
   vision_interval: 0.4              # 6.5.2 (choice, measured): [s] vision results closer in time are skipped
   downsample_leaf: 0.1              # 6.5.2 (choice): [m] voxel grid of the cloud downsampling
   max_points: 500                   # 6.5.2 (choice, measured): points per cloud after downsampling
+  octomap_prob_miss: 0.45           # 5.5.1 (choice, measured): liboctomap's miss probability (0.4 in
+                                    # octomap_server) weakened: grazing rays no longer clear table tops
+                                    # (docs/mapping_benchmark.md "Table tops and the miss probability")
   robot_height: 1.1                 # 5.5.1 (choice, figure 5.4): [m] obstacles below are projected down
   cloud_max_range: 3.5              # 5.2: [m] rays cut at the camera range
   room_type_hfov: 1.0122909661567112  # 5.2: [rad] view cone of Eq. 5.9, the camera's 58 deg

@@ -29,6 +29,8 @@ TEST(MappingParameters, ShippedYamlLoads) {
   applyYaml(readFlatYaml(kSource + "/config/mapping.yaml"), &o);
   EXPECT_EQ(o.mapping.particles, 10);  // mapping_node overrides mapping.particles
   EXPECT_EQ(o.mapping.octo.max_points, 500);
+  EXPECT_DOUBLE_EQ(o.mapping.octo.prob_miss, 0.45);  // the node's, not liboctomap's 0.4
+  EXPECT_DOUBLE_EQ(o.mapping.room_type.v_eq, 0.4);
   EXPECT_DOUBLE_EQ(o.mapping.room_type.cap, 0.8);
   EXPECT_DOUBLE_EQ(o.mapping.octo.resolution, 0.1);
   EXPECT_DOUBLE_EQ(o.mapping.object.resolution, 0.1);
