@@ -236,7 +236,7 @@ def benchmark(args: argparse.Namespace) -> int:
     from active_object_search.core import vocab
     from active_object_search.mapping_eval.score import (FALSE_OBSTACLE_TOLERANCE,
                                                          fit_room_frame, never_detected, score,
-                                                         score_rooms)
+                                                         score_rooms, true_obstacle_distance)
     from active_object_search.nodes.simulator import TIME_OFFSET
 
     world = _load_world(args.world)
@@ -347,10 +347,13 @@ def benchmark(args: argparse.Namespace) -> int:
                       "(fitted to its trajectory's true poses)"
                       % (rid, f.x - start.x, f.y - start.y,
                          math.degrees(math.remainder(f.theta - start.theta, math.tau))))
+        obstacles = true_obstacle_distance(world)      # the same world for both scores
         unaligned = score_rooms(room_outputs, world, start, seen_classes=seen,
-                                driven=summary.rooms_visited).scores
+                                driven=summary.rooms_visited,
+                                obstacle_distance=obstacles).scores
         rs = score_rooms(room_outputs, world, start, seen_classes=seen,
-                         driven=summary.rooms_visited, frames=frames)
+                         driven=summary.rooms_visited, frames=frames,
+                         obstacle_distance=obstacles)
         s, assignment = rs.scores, rs.assignment
         print("navigation maps: %d occupied cells in the rooms driven, %d of them farther than "
               "%.2f m from every true obstacle (false obstacles: %s)"

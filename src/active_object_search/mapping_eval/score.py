@@ -197,14 +197,12 @@ def class_scores(out: MappingOutput, world: World, start: Pose2D, ids: Sequence[
             holds |= in_box(world_xyz, center, size, yaw, grow=res / 2.0)
         score = np.zeros(len(vox))
         rows = cells[cells[:, 3] == c]
+        touched = np.zeros(len(vox), dtype=bool)
         if len(rows):
             d, idx = tree.query(rows[:, :3].astype(np.float64), distance_upper_bound=res / 4.0)
             hit = np.isfinite(d)
             np.maximum.at(score, idx[hit], rows[hit, 4].astype(np.float64))
-            touched = np.zeros(len(vox), dtype=bool)
             touched[idx[hit]] = True
-        else:
-            touched = np.zeros(len(vox), dtype=bool)
         score[~touched] = out.object_prior * vox[~touched, 3].astype(np.float64)  # Eq. 5.6
         result[c] = (score[holds], score[~holds])
     return result
@@ -385,7 +383,9 @@ def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
                 driven: Optional[Sequence[str]] = None,
                 resolution: Optional[float] = None,
                 frames: Optional[Dict[int, Pose2D]] = None,
-                robot_height: float = 1.1) -> RoomsScores:
+                robot_height: float = 1.1,
+                obstacle_distance: Optional[Tuple[np.ndarray, np.ndarray, float]] = None
+                ) -> RoomsScores:
     """The benchmark's figures over the hybrid map: each world room the robot drove
     through is scored on its mapped room's maps (:func:`assign_rooms`), restricted to
     what lies in that world room or its walls; the counts are pooled over the rooms
@@ -393,10 +393,12 @@ def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
     every mapped room count (a doorway mapped from both sides is found twice, not false).
     ``frames``: the world pose of each room's frame (:func:`fit_room_frame`; default
     ``start``, exact for the first room, every later room's frame carries the drift at its
-    entry)."""
+    entry). ``obstacle_distance``: :func:`true_obstacle_distance` of the world, computed
+    here when not given."""
     assignment = assign_rooms(rooms, world, start, frames)
     if driven is not None:
-        assignment = {k: v for k, v in assignment.items() if k in set(driven)}
+        wanted = set(driven)
+        assignment = {k: v for k, v in assignment.items() if k in wanted}
     index = {r.name: i for i, r in enumerate(world.rooms)}
     placed = labelled_by_class(world)
     ids = sorted(placed) if seen_classes is None else sorted(set(placed) & set(seen_classes))
@@ -406,7 +408,8 @@ def score_rooms(rooms: Dict[int, MappingOutput], world: World, start: Pose2D,
     neg: Dict[int, List[np.ndarray]] = {c: [] for c in ids}
     per_room: Dict[int, Scores] = {}
     doors = []
-    truth = true_obstacle_distance(world, robot_height)
+    truth = obstacle_distance if obstacle_distance is not None \
+        else true_obstacle_distance(world, robot_height)
     n_false = n_occ = 0
     if resolution is None:
         many = [o.occupied_voxels for o in rooms.values() if len(o.occupied_voxels) >= 2]
