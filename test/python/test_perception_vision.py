@@ -163,6 +163,43 @@ def test_motion_gate_revert_after_a_dropped_frame():
     assert not late.check((1.1, 0.0, 0.0))
 
 
+def test_motion_gate_reference_is_the_image_taken_not_one_overwritten():
+    # the vision node: the receiving thread checks without committing and puts passing
+    # images into a LatestSlot; the processing thread commits what it takes. An image
+    # overwritten in the slot was never processed, so it must not be the reference.
+    gate, slot, processed = MotionGate(MotionGateOptions()), LatestSlot(), []
+
+    def arrive(pose):
+        if gate.check(pose, commit=False):
+            slot.put(pose)
+
+    def take():
+        pose = slot.take(timeout=0.01)
+        if pose is not None:
+            gate.commit(pose)
+            processed.append(pose)
+
+    arrive((0.0, 0.0, 0.0))
+    take()                                        # A processed
+    arrive((0.0, 0.0, 0.12))                      # B: 0.12 rad from A, waits (busy)
+    arrive((0.0, 0.0, 0.01))                      # C: 0.11 rad from B, 0.01 from A
+    take()
+    assert processed == [(0.0, 0.0, 0.0), (0.0, 0.0, 0.12)]   # C did not replace B
+    arrive((0.0, 0.0, 0.2))                       # D: 0.08 rad from B: not enough
+    arrive((0.35, 0.0, 0.2))                      # E: 0.35 m from B
+    take()
+    assert processed[-1] == (0.35, 0.0, 0.2) and slot.overwritten == 0
+    for a, b in zip(processed, processed[1:]):   # every pair the gate's spacing apart
+        assert (math.hypot(b[0] - a[0], b[1] - a[1]) >= 0.3
+                or abs(b[2] - a[2]) >= 0.1 - 1e-12)
+    # with commit on check (the old wiring) the same arrivals processed A and C
+    old, kept = MotionGate(MotionGateOptions()), []
+    for pose in [(0.0, 0.0, 0.0), (0.0, 0.0, 0.12), (0.0, 0.0, 0.01)]:
+        if old.check(pose):
+            kept = kept[:1] + [pose] if kept else [pose]
+    assert kept == [(0.0, 0.0, 0.0), (0.0, 0.0, 0.01)]
+
+
 def test_latest_slot_keeps_only_the_newest_item():
     slot = LatestSlot()
     slot.put(1)

@@ -220,7 +220,7 @@ class VisionNode:
                 turn = 0.0          # no odometry that far back yet (start-up)
         with self.gate_lock:              # image and cloud callbacks run in two threads
             try:
-                passed = self.gate.check(pose, turn)
+                passed = self.gate.check(pose, turn, commit=False)
             except ValueError as err:     # NaN/inf in the odometry tf
                 self.drops.drop("odom_not_finite", err)
                 return
@@ -238,6 +238,8 @@ class VisionNode:
                     break
                 continue
             image, cloud, turn, pose = item
+            with self.gate_lock:
+                self.gate.commit(pose)    # the reference is what gets processed
             try:
                 done = self.process(image, cloud, turn)
             except Exception as err:  # a backend failure must not kill the node

@@ -55,9 +55,15 @@ class MotionGate:
         return (math.hypot(x - lx, y - ly) >= self.options.min_translation
                 or abs(wrap_angle(yaw - lyaw)) >= self.options.min_rotation)
 
-    def check(self, pose: Tuple[float, float, float], turn_rate: float = 0.0) -> bool:
+    def check(self, pose: Tuple[float, float, float], turn_rate: float = 0.0,
+              commit: bool = True) -> bool:
         """True when the image at ``pose`` should be processed; then the pose becomes
-        the reference for the next decision."""
+        the reference for the next decision, unless ``commit`` is False: a caller that
+        hands images to another thread through a :class:`LatestSlot` commits the pose
+        when the image is taken (:meth:`commit`), so that an image overwritten in the
+        slot, never processed, is no reference (the processed images stay the gate's
+        spacing apart; an overwritten reference let two processed images lie 0.18 m and
+        0.08 rad apart in perception_sim.test)."""
         if not all(math.isfinite(v) for v in pose) or not math.isfinite(turn_rate):
             raise ValueError("MotionGate: non-finite pose %r or turn rate %r"
                              % (pose, turn_rate))
@@ -67,9 +73,14 @@ class MotionGate:
         if not self.moved_enough(pose):
             self.rejected_still += 1
             return False
+        if commit:
+            self.commit(pose)
+        return True
+
+    def commit(self, pose: Tuple[float, float, float]) -> None:
+        """The image at ``pose`` goes to processing: it is the reference from now on."""
         self._before = self._last
         self._last = (float(pose[0]), float(pose[1]), float(pose[2]))
-        return True
 
     def revert(self, pose: Tuple[float, float, float]) -> None:
         """The image that passed at ``pose`` was dropped before it was processed (no
