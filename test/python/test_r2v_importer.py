@@ -339,3 +339,38 @@ def test_fit_keeps_a_door_within_the_wall_its_rooms_share():
     (d,) = fit_doorways(rooms, [_door(1.6, 1.0)], ImportOptions(), [])
     assert d.width == pytest.approx(1.0)
     assert d.center == pytest.approx([3.0, 1.44])
+
+
+def test_a_start_needs_room_to_turn_beyond_the_robot_radius():
+    # a 4 m x 4 m room and a 0.5 m wide closet off it: the closet's best cell lies at
+    # most 0.25 - 0.18 = 0.07 m beyond the radius from its side walls, the room's at its
+    # centre, nearly 2 - 0.18 m from every wall
+    from active_object_search.sim.importer import checks
+    from active_object_search.sim.world import world_from_dict
+    data = {
+        "name": "closet",
+        "rooms": [
+            {"name": "a", "room_type": "bedroom", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]},
+            {"name": "c", "room_type": "closet",
+             "polygon": [[4, 1.75], [5, 1.75], [5, 2.25], [4, 2.25]]},
+        ],
+        "doorways": [{"name": "d", "rooms": ["a", "c"], "center": [4, 2], "width": 0.5}],
+        "furniture": [], "objects": [],
+        "start_poses": {"1": [2, 2, 0]}, "settings": {},
+    }
+    world = world_from_dict(data, "closet")
+    every = checks.start_poses_for(world, 0.18, 0.05)
+    assert set(every) == {"a", "c"}
+    assert every["a"] == pytest.approx((2.0, 2.0), abs=0.2)
+    roomy = checks.start_poses_for(world, 0.18, 0.05, min_clearance=0.15)
+    assert set(roomy) == {"a"} and roomy["a"] == every["a"]
+    assert set(checks.start_poses_for(world, 0.18, 0.05, min_clearance=1.9)) == set()
+    assert ImportOptions().start_clearance == 0.15
+    # a closet 0.6 m deep and 1.2 m wide behind a 1.0 m door (r2v_00_3c_6b5b5a00_0002's
+    # closet_3, turned): its start lies inside it, 0.18 m (the radius) or more beyond
+    # the door's line x = 4, not in the door, where room a's floor goes on (measured over
+    # the whole floor, its best cell was x = 4.015)
+    data["rooms"][1]["polygon"] = [[4, 1.4], [4.6, 1.4], [4.6, 2.6], [4, 2.6]]
+    data["doorways"][0]["width"] = 1.0
+    deep = checks.start_poses_for(world_from_dict(data, "closet"), 0.18, 0.05)
+    assert 4.18 <= deep["c"][0] < 4.6

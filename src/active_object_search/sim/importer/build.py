@@ -98,9 +98,14 @@ def _likely(coco: str) -> List[str]:
 
 def add_search(data: Dict[str, Any], loaded: sim_world.World, opts: ImportOptions,
                rng: np.random.Generator) -> None:
-    """Start poses (one per room, farthest from obstacles) and settings: a class
-    present once in the world, searched from a start in another room."""
-    starts = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution)
+    """Start poses (one per room with ``start_clearance``, farthest from obstacles) and
+    settings: a class present once in the world, searched from a start in another
+    room."""
+    # a search target may lie in any room the robot can stand in; a start needs room
+    # to turn (start_clearance)
+    reachable = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution)
+    starts = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution,
+                                    opts.start_clearance)
     if len(starts) < 2:
         raise PlanSkipped("no_start", "fewer than two rooms have a free robot position")
     # numbered like the built-in worlds ("1" is the default of sim.launch start:=);
@@ -117,7 +122,7 @@ def add_search(data: Dict[str, Any], loaded: sim_world.World, opts: ImportOption
         counts[cls] = counts.get(cls, 0) + 1
     grid = checks.nav_grid(loaded, opts.robot_radius, opts.grid_resolution)
     viewable = [o for o in loaded.objects
-                if o.room in starts and checks.has_viewpoint(grid, o.position[:2],
+                if o.room in reachable and checks.has_viewpoint(grid, o.position[:2],
                                                              opts.viewpoint_distance)]
 
     def rank(o: sim_world.WorldObject):

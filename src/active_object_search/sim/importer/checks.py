@@ -92,19 +92,26 @@ def has_viewpoint(grid: NavGrid, xy: np.ndarray, distance: float) -> bool:
     return bool((near & (grid.components == main)).any())
 
 
-def start_poses_for(world: World, robot_radius: float, resolution: float = 0.05
-                    ) -> Dict[str, Tuple[float, float]]:
-    """Per room, the navigable cell of the largest component farthest from obstacles."""
+def start_poses_for(world: World, robot_radius: float, resolution: float = 0.05,
+                    min_clearance: float = 0.0) -> Dict[str, Tuple[float, float]]:
+    """Per room, the navigable cell of the largest component farthest from the edge of
+    the room's own navigable part (its obstacles and its doorways: measured over the
+    whole component, a small closet's best cell lay in its door, where the next room's
+    floor goes on, and the robot started there facing out); a room whose best cell lies
+    less than ``min_clearance`` beyond the robot's radius from that edge gets none."""
     grid = nav_grid(world, robot_radius, resolution)
     if grid.components.max() == 0:
         return {}
     main = int(np.bincount(grid.components[grid.components > 0]).argmax())
-    clearance = ndimage.distance_transform_edt(grid.components == main)
     gx, gy = grid.centres()
     out: Dict[str, Tuple[float, float]] = {}
     for k, room in enumerate(world.rooms):
-        score = np.where(grid.room_index == k, clearance, 0.0)
-        if score.max() <= 0:
+        inside = (grid.components == main) & (grid.room_index == k)
+        if not inside.any():
+            continue
+        # metres from the cell to the room's navigable edge, robot_radius from walls
+        score = ndimage.distance_transform_edt(inside) * resolution
+        if score.max() <= 0 or score.max() < min_clearance:
             continue
         j, i = np.unravel_index(int(np.argmax(score)), score.shape)
         out[room.name] = (float(gx[j, i]), float(gy[j, i]))

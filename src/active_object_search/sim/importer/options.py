@@ -63,6 +63,11 @@ class ImportOptions:
     robot_radius: float = param(0.18, "m", lo=0.05, hi=0.5, section="")
     grid_resolution: float = param(0.05, "m", lo=0.01, hi=0.2, section="",
                                    doc="raster of the navigability checks")
+    start_clearance: float = param(0.15, "m", lo=0.0, hi=1.0, section="",
+                                   doc="a room gets a start pose only where the robot "
+                                       "stands this far beyond its radius from every "
+                                       "obstacle (a start in a 0.4 m closet's door "
+                                       "faced its doorway out of the back wall)")
     viewpoint_distance: float = param(1.5, "m", lo=0.3, hi=4.0, section="",
                                       doc="a search target needs a free robot position "
                                           "this close")
