@@ -57,6 +57,17 @@ def test_failure_reasons_in_their_order():
     assert reason(row(high_confidence=1), 5.0, True) == "detected, not confirmed"
     assert reason(row(), math.inf, True) == "object never in view"
     assert reason(row(), 12.0, True) == "seen but not detected"
+    # detections placed in the world count only within the found radius of the object
+    assert reason(row(detections=3, detections_near=0), 12.0, True) \
+        == "seen but not detected"
+    assert reason(row(detections=3, detections_near=0.0), math.inf, True) \
+        == "object never in view"
+    assert reason(row(detections=3, detections_near=1), 12.0, True) \
+        == "detected, not confirmed"
+    # unknown (nan or '' from a CSV, absent in older ones): anywhere, as before
+    for unknown in (math.nan, ""):
+        assert reason(row(detections=3, detections_near=unknown), 12.0, True) \
+            == "detected, not confirmed"
 
 
 def test_first_in_view_along_a_drive_towards_the_cup():

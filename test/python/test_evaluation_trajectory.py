@@ -167,3 +167,26 @@ def test_target_detections_count_images_and_reports():
     d.add_high_confidence([25, 3, 25])
     d.add_high_confidence([])
     assert (d.images, d.detections, d.high_confidence) == (3, 1, 2)
+    assert (d.detections_near, d.unplaced) == (0, 1)
+
+
+def test_target_detections_near_the_object_and_camera_points_in_the_world():
+    import math
+    from active_object_search.evaluation.detections import (TargetDetections,
+                                                            camera_points_to_world)
+    # an optical frame (z ahead, x right, y down) 0.1 m ahead of base_footprint, 1 m up:
+    # camera (x, y, z) -> base (z + 0.1, -x, 1 - y)
+    mount = np.array([[0.0, 0.0, 1.0, 0.1], [-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 1.0],
+                      [0.0, 0.0, 0.0, 1.0]])
+    # the robot at (2, 3) facing +y: a point 1.9 m ahead and 0.5 m right of the camera
+    # lies at base (2.0, -0.5), world (2 + 0.5, 3 + 2.0)
+    xy = camera_points_to_world([[0.5, 0.2, 1.9]], (2.0, 3.0, math.pi / 2), mount)
+    np.testing.assert_allclose(xy, [[2.5, 5.0]], atol=1e-12)
+    d = TargetDetections(25, threshold=0.3, objects=[[2.5, 5.3], [9.0, 9.0]], radius=0.5)
+    d.add_result([0.6, 0.1], [[2.5, 5.0], [9.0, 9.0]])   # 0.3 m from the first object
+    d.add_result([0.1, 0.6], [[2.5, 5.0], [4.0, 4.0]])   # the detecting sample is far
+    d.add_result([0.6], [[2.5, 5.81]])                   # 0.51 m: not near
+    d.add_result([0.2], None)                            # no detection, no position needed
+    assert (d.images, d.detections, d.detections_near, d.unplaced) == (4, 3, 1, 0)
+    with pytest.raises(ValueError):
+        d.add_result([0.6, 0.6], [[0.0, 0.0]])

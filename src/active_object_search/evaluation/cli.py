@@ -21,8 +21,8 @@ from active_object_search.evaluation.episode import (STRATEGIES, UNTIL, EpisodeS
                                                      spec_for_setting)
 
 RESULT_KEYS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
-               "collisions", "detections", "high_confidence", "realtime_factor", "wall_s",
-               "outcome")
+               "collisions", "detections", "detections_near", "high_confidence",
+               "realtime_factor", "wall_s", "outcome")
 FAULT_KEYS = ("scenario", "completed", "crashes", "map_loss", "task_s")
 
 

@@ -18,6 +18,7 @@ many.
 """
 from __future__ import annotations
 
+import collections
 import dataclasses
 import json
 import math
@@ -30,7 +31,9 @@ import sys
 import threading
 import time
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Tuple
+from typing import Callable, Deque, Dict, List, Optional, Tuple
+
+import numpy as np
 
 from active_object_search.evaluation.trajectory import TrajectoryLog, plot_trajectory
 
@@ -264,7 +267,8 @@ def _base_row(spec: EpisodeSpec) -> Dict[str, object]:
             "start": spec.start, "strategy": spec.strategy, "seed": spec.seed,
             "found": 0, "search_s": math.nan, "path_m": math.nan, "rooms_visited": 0,
             "position_error_m": math.nan, "collisions": 0, "realtime_factor": math.nan,
-            "detections": 0, "high_confidence": 0, "outcome": "", "message": ""}
+            "detections": 0, "detections_near": 0, "high_confidence": 0, "outcome": "",
+            "message": ""}
 
 
 def _follow(spec, world, launch, out_dir: Path, progress,
@@ -297,12 +301,15 @@ def _follow(spec, world, launch, out_dir: Path, progress,
 
     traj_lock = threading.Lock()   # the log is read once the search has ended
 
+    recent_poses: Deque[Tuple[float, float, float, float]] = collections.deque(maxlen=300)
+
     def on_pose(msg: PoseStamped) -> None:
         p, q = msg.pose.position, msg.pose.orientation
+        yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
         with traj_lock:
+            recent_poses.append((msg.header.stamp.to_sec(), p.x, p.y, yaw))
             if state.get("traj_closed"):
                 return
-            yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
             if traj.append(msg.header.stamp.to_sec(), p.x, p.y, state["task"], yaw):
                 state["gt_pose"] = Pose2D(p.x, p.y, yaw)
 
@@ -319,20 +326,46 @@ def _follow(spec, world, launch, out_dir: Path, progress,
     rospy.Subscriber("/sim/collisions", UInt32,
                      lambda m: state.__setitem__("collisions", int(m.data)), queue_size=5)
     from active_object_search.core import vocab
-    from active_object_search.evaluation.detections import TargetDetections
+    from active_object_search.evaluation.detections import (TargetDetections,
+                                                            camera_points_to_world)
     from active_object_search.msg import HighConfidenceObjects, VisionResult
+    from active_object_search.perception.msg_conversion import transform_to_matrix
     target = vocab.objects().lookup(spec.object_class).object_id
-    seen = TargetDetections(target)
+    seen = TargetDetections(target, objects=[o.center[:2] for o in world.objects
+                                             if o.coco_class == spec.object_class],
+                            radius=spec.found_radius)
+    tf_buffer = tf2_ros.Buffer(rospy.Duration(30.0))
+    tf2_ros.TransformListener(tf_buffer)
+    mounts: Dict[str, np.ndarray] = {}
+
+    def sample_world_xy(msg):
+        """The samples' world (x, y) from the true pose at the image's stamp (within
+        0.15 s) and the camera mount, or None without them."""
+        stamp = msg.header.stamp.to_sec()
+        with traj_lock:
+            near = min(recent_poses, key=lambda r: abs(r[0] - stamp), default=None)
+        if near is None or abs(near[0] - stamp) > 0.15:
+            return None
+        frame = msg.header.frame_id
+        if frame not in mounts:
+            try:       # the mount is static: its latest transform holds at any stamp
+                mounts[frame] = transform_to_matrix(tf_buffer.lookup_transform(
+                    "base_footprint", frame, rospy.Time(0), rospy.Duration(0.5)))
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                    tf2_ros.ExtrapolationException):
+                return None
+        pts = np.array([[s.position.x, s.position.y, s.position.z] for s in msg.samples])
+        return camera_points_to_world(pts, near[1:], mounts[frame])
 
     def on_vision(msg) -> None:
-        seen.add_result([s.probabilities[target] if len(s.probabilities) > target
-                         else math.nan for s in msg.samples])
+        probs = [s.probabilities[target] if len(s.probabilities) > target else math.nan
+                 for s in msg.samples]
+        hit = any(p >= seen.threshold for p in probs if p == p)
+        seen.add_result(probs, sample_world_xy(msg) if hit else None)
 
     rospy.Subscriber("/vision/result", VisionResult, on_vision, queue_size=20)
     rospy.Subscriber("/vision/high_confidence_objects", HighConfidenceObjects,
                      lambda m: seen.add_high_confidence(m.object_types), queue_size=20)
-    tf_buffer = tf2_ros.Buffer(rospy.Duration(30.0))
-    tf2_ros.TransformListener(tf_buffer)
 
     client = actionlib.SimpleActionClient("search_object", SearchObjectAction)
     while not client.wait_for_server(rospy.Duration(1.0)):
@@ -397,6 +430,9 @@ def _follow(spec, world, launch, out_dir: Path, progress,
     row["realtime_factor"] = round(sim_s / wall_s, 3) if wall_s > 0 else math.nan
     row["collisions"] = state["collisions"]
     row["detections"], row["high_confidence"] = seen.detections, seen.high_confidence
+    # a lower bound when some detections could not be placed: unknown if it is 0 then
+    row["detections_near"] = (seen.detections_near
+                              if seen.detections_near or not seen.unplaced else math.nan)
     row["rooms_visited"] = len(state["rooms"])
     row["path_m"] = round(traj.path_length(), 2)
     if all_rooms:

@@ -21,8 +21,10 @@ setting's target. One reason per failed episode, the first that applies:
 ``object never in view``   the search ended (every room searched) without the object ever
                            in the camera's view
 ``seen but not detected``  it was in view, and no image gave the class 0.3 or more
-``detected, not confirmed`` images gave the class 0.3 or more, and the search did not
-                           conclude a find
+``detected, not confirmed`` images gave the class 0.3 or more within the found radius
+                           of the object (``detections_near``; a detection elsewhere is
+                           a false positive or a similar class' share), and the search
+                           did not conclude a find
 ========================== ==============================================================
 """
 from __future__ import annotations
@@ -99,6 +101,18 @@ def _count(value) -> int:
     return int(v) if math.isfinite(v) else 0
 
 
+def _detected(row: Mapping) -> bool:
+    """Images gave the class 0.3 or more near the object (``detections_near``, within
+    the found radius); a row without a known ``detections_near`` (older CSVs, or
+    detections that could not be placed) falls back to ``detections`` anywhere."""
+    near = row.get("detections_near")
+    try:
+        known = near is not None and near != "" and math.isfinite(float(near))
+    except (TypeError, ValueError):
+        known = False
+    return _count(near) > 0 if known else _count(row.get("detections")) > 0
+
+
 def failure_reason(row: Mapping, in_view_s: float, target_room_entered: bool) -> str:
     """The one-line reason of an episode that did not find its object ('' for a find);
     ``in_view_s`` from :func:`first_in_view` (inf: never in view; nan: unknown)."""
@@ -113,7 +127,7 @@ def failure_reason(row: Mapping, in_view_s: float, target_room_entered: bool) ->
         return "time limit" if target_room_entered else "wrong room order"
     if outcome == "aborted":
         return "navigation failure"
-    if _count(row.get("detections")) > 0 or _count(row.get("high_confidence")) > 0:
+    if _detected(row) or _count(row.get("high_confidence")) > 0:
         return "detected, not confirmed"
     if math.isinf(in_view_s):
         return "object never in view"

@@ -20,8 +20,8 @@ import numpy as np
 
 CSV_COLUMNS = ("world", "setting", "object", "start", "strategy", "run", "seed", "found",
                "search_s", "path_m", "rooms_visited", "position_error_m", "collisions",
-               "detections", "high_confidence", "realtime_factor", "wall_s", "outcome",
-               "message", "oracle_s", "time_to_oracle", "in_view_s", "target_room_entered",
+               "detections", "detections_near", "high_confidence", "realtime_factor",
+               "wall_s", "outcome", "message", "oracle_s", "time_to_oracle", "in_view_s", "target_room_entered",
                "reason", "t_explore", "t_doorway", "t_peek", "t_search", "t_idle", "home",
                "rooms", "revision", "log")
 
@@ -95,7 +95,8 @@ def write_csv(rows: Sequence[Mapping], path: Path) -> None:
 
 
 NUMERIC_COLUMNS = ("found", "search_s", "path_m", "rooms_visited", "position_error_m",
-                   "collisions", "detections", "high_confidence", "realtime_factor",
+                   "collisions", "detections", "detections_near", "high_confidence",
+                   "realtime_factor",
                    "wall_s", "oracle_s", "time_to_oracle", "in_view_s",
                    "target_room_entered", "rooms", "run", "seed", "t_explore",
                    "t_doorway", "t_peek", "t_search", "t_idle")
@@ -115,7 +116,8 @@ def read_csv(path: Path) -> List[Dict]:
                         out[k] = float(out[k]) if out[k] != "" else math.nan
                     except ValueError:
                         out[k] = math.nan
-            for k in ("found", "rooms", "run", "seed", "detections", "high_confidence"):
+            for k in ("found", "rooms", "run", "seed", "detections", "detections_near",
+                      "high_confidence"):
                 if k in out and math.isfinite(out[k]):
                     out[k] = int(out[k])
             rows.append(out)
