@@ -374,3 +374,20 @@ def test_a_start_needs_room_to_turn_beyond_the_robot_radius():
     data["doorways"][0]["width"] = 1.0
     deep = checks.start_poses_for(world_from_dict(data, "closet"), 0.18, 0.05)
     assert 4.18 <= deep["c"][0] < 4.6
+    # 0.5 m from its door: no cell of that closet is (its navigable part ends 0.18 m
+    # short of its back wall at x = 4.6), so it gets no start; room a keeps its own
+    apart = checks.start_poses_for(world_from_dict(data, "closet"), 0.18, 0.05,
+                                   door_distance=0.5)
+    assert set(apart) == {"a"}
+    # a 1 m deep closet behind a 0.8 m door: its start lies 0.5 m or more from the door
+    data["rooms"][1]["polygon"] = [[4, 1.5], [5, 1.5], [5, 2.5], [4, 2.5]]
+    data["doorways"][0]["width"] = 0.8
+    square = world_from_dict(data, "closet")
+    far = checks.start_poses_for(square, 0.18, 0.05, door_distance=0.5)
+    assert 4.5 <= far["c"][0] < 5.0
+    # the distance to the door's gap (x = 4, y 1.6 to 2.4): straight in front of it, and
+    # beyond its end, to the jamb
+    gx, gy = np.array([4.3, 4.3]), np.array([2.0, 3.0])
+    np.testing.assert_allclose(checks.doorway_distance(square, "c", gx, gy),
+                               [0.3, math.hypot(0.3, 0.6)], atol=1e-9)
+    assert ImportOptions().start_door_distance == 0.5

@@ -98,14 +98,14 @@ def _likely(coco: str) -> List[str]:
 
 def add_search(data: Dict[str, Any], loaded: sim_world.World, opts: ImportOptions,
                rng: np.random.Generator) -> None:
-    """Start poses (one per room with ``start_clearance``, farthest from obstacles) and
-    settings: a class present once in the world, searched from a start in another
-    room."""
+    """Start poses (one per room with ``start_clearance``, ``start_door_distance`` from its
+    doorways, farthest from obstacles) and settings: a class present once in the world,
+    searched from a start in another room."""
     # a search target may lie in any room the robot can stand in; a start needs room
     # to turn (start_clearance)
     reachable = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution)
     starts = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution,
-                                    opts.start_clearance)
+                                    opts.start_clearance, opts.start_door_distance)
     if len(starts) < 2:
         raise PlanSkipped("no_start", "fewer than two rooms have a free robot position")
     # numbered like the built-in worlds ("1" is the default of sim.launch start:=);

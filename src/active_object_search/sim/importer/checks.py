@@ -92,13 +92,30 @@ def has_viewpoint(grid: NavGrid, xy: np.ndarray, distance: float) -> bool:
     return bool((near & (grid.components == main)).any())
 
 
+def doorway_distance(world: World, room: str, gx: np.ndarray, gy: np.ndarray
+                     ) -> np.ndarray:
+    """Per grid cell, the distance to the nearest doorway of ``room`` (the doorway's
+    gap: its centre plus or minus half its width along its wall); inf without one."""
+    out = np.full(np.shape(gx), np.inf)
+    for d in world.doorways:
+        if room not in d.rooms:
+            continue
+        ux, uy = np.cos(d.yaw), np.sin(d.yaw)
+        dx, dy = gx - d.center[0], gy - d.center[1]
+        t = np.clip(dx * ux + dy * uy, -d.width / 2.0, d.width / 2.0)
+        out = np.minimum(out, np.hypot(dx - t * ux, dy - t * uy))
+    return out
+
+
 def start_poses_for(world: World, robot_radius: float, resolution: float = 0.05,
-                    min_clearance: float = 0.0) -> Dict[str, Tuple[float, float]]:
+                    min_clearance: float = 0.0, door_distance: float = 0.0
+                    ) -> Dict[str, Tuple[float, float]]:
     """Per room, the navigable cell of the largest component farthest from the edge of
     the room's own navigable part (its obstacles and its doorways: measured over the
     whole component, a small closet's best cell lay in its door, where the next room's
-    floor goes on, and the robot started there facing out); a room whose best cell lies
-    less than ``min_clearance`` beyond the robot's radius from that edge gets none."""
+    floor goes on, and the robot started there facing out), among the cells at least
+    ``door_distance`` from the room's doorways; a room whose best cell lies less than
+    ``min_clearance`` beyond the robot's radius from that edge gets none."""
     grid = nav_grid(world, robot_radius, resolution)
     if grid.components.max() == 0:
         return {}
@@ -111,6 +128,9 @@ def start_poses_for(world: World, robot_radius: float, resolution: float = 0.05,
             continue
         # metres from the cell to the room's navigable edge, robot_radius from walls
         score = ndimage.distance_transform_edt(inside) * resolution
+        if door_distance > 0.0:
+            score = np.where(doorway_distance(world, room.name, gx, gy) >= door_distance,
+                             score, 0.0)
         if score.max() <= 0 or score.max() < min_clearance:
             continue
         j, i = np.unravel_index(int(np.argmax(score)), score.shape)

@@ -68,6 +68,12 @@ class ImportOptions:
                                        "stands this far beyond its radius from every "
                                        "obstacle (a start in a 0.4 m closet's door "
                                        "faced its doorway out of the back wall)")
+    start_door_distance: float = param(0.5, "m", lo=0.0, hi=2.0, section="",
+                                       doc="a start pose lies at least this far from its "
+                                           "room's doorways (the doorway task's approach "
+                                           "goal distance): a start in a closet's door "
+                                           "left the robot where neither the doorway's "
+                                           "detection nor its approach goal worked")
     viewpoint_distance: float = param(1.5, "m", lo=0.3, hi=4.0, section="",
                                       doc="a search target needs a free robot position "
                                           "this close")
