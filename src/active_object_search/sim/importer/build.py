@@ -103,9 +103,11 @@ def add_search(data: Dict[str, Any], loaded: sim_world.World, opts: ImportOption
     searched from a start in another room."""
     # a search target may lie in any room the robot can stand in; a start needs room
     # to turn (start_clearance)
-    reachable = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution)
+    grid = checks.nav_grid(loaded, opts.robot_radius, opts.grid_resolution)
+    reachable = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution,
+                                       grid=grid)
     starts = checks.start_poses_for(loaded, opts.robot_radius, opts.grid_resolution,
-                                    opts.start_clearance, opts.start_door_distance)
+                                    opts.start_clearance, opts.start_door_distance, grid)
     if len(starts) < 2:
         raise PlanSkipped("no_start", "fewer than two rooms have a free robot position")
     # numbered like the built-in worlds ("1" is the default of sim.launch start:=);
@@ -120,7 +122,6 @@ def add_search(data: Dict[str, Any], loaded: sim_world.World, opts: ImportOption
     counts: Dict[str, int] = {}
     for _, cls, _, _, _ in loaded.labelled():
         counts[cls] = counts.get(cls, 0) + 1
-    grid = checks.nav_grid(loaded, opts.robot_radius, opts.grid_resolution)
     viewable = [o for o in loaded.objects
                 if o.room in reachable and checks.has_viewpoint(grid, o.position[:2],
                                                              opts.viewpoint_distance)]

@@ -5,7 +5,7 @@ target has a free robot position within ``viewpoint_distance``."""
 from __future__ import annotations
 
 import dataclasses
-from typing import Dict, List, Tuple
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 from scipy import ndimage
@@ -108,15 +108,18 @@ def doorway_distance(world: World, room: str, gx: np.ndarray, gy: np.ndarray
 
 
 def start_poses_for(world: World, robot_radius: float, resolution: float = 0.05,
-                    min_clearance: float = 0.0, door_distance: float = 0.0
-                    ) -> Dict[str, Tuple[float, float]]:
+                    min_clearance: float = 0.0, door_distance: float = 0.0,
+                    grid: Optional[NavGrid] = None) -> Dict[str, Tuple[float, float]]:
     """Per room, the navigable cell of the largest component farthest from the edge of
     the room's own navigable part (its obstacles and its doorways: measured over the
     whole component, a small closet's best cell lay in its door, where the next room's
     floor goes on, and the robot started there facing out), among the cells at least
     ``door_distance`` from the room's doorways; a room whose best cell lies less than
-    ``min_clearance`` beyond the robot's radius from that edge gets none."""
-    grid = nav_grid(world, robot_radius, resolution)
+    ``min_clearance`` beyond the robot's radius from that edge gets none. ``grid``: the
+    world's :func:`nav_grid` at ``robot_radius`` and ``resolution``, when the caller has
+    it already."""
+    if grid is None:
+        grid = nav_grid(world, robot_radius, resolution)
     if grid.components.max() == 0:
         return {}
     main = int(np.bincount(grid.components[grid.components > 0]).argmax())
