@@ -61,6 +61,7 @@ search:
   update_count_threshold: 20        # 6.7.4: listing 6.23, cells updated this often are done
   exhaustion: miss_probability      # beyond the thesis (choice): updates (listing 6.23) or miss_probability
   exhausted_miss_probability: 0.02  # beyond the thesis (choice): searched once prod(1 - r w) <= this
+  direction_miss: 0.1               # beyond the thesis (choice): misses from one of the sectors take a voxel no lower
   service_every: 5                  # 6.7.4: ObjectProbabilityMap every fifth pose
   border_seen_threshold: 2          # 5.7.4 (choice): border counter limit, Eq. 5.35
   v_b: 1.0e-4                       # 5.7.4 (choice): coverage weight V_B, Eq. 5.35 (docs/parameters.md)

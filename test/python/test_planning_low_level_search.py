@@ -453,6 +453,56 @@ def test_a_voxel_is_searched_once_its_miss_probability_is_low_enough():
         SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.5, miss_probability=1.0)
 
 
+def test_misses_from_one_side_leave_a_voxel_unsearched():
+    # the mouse's rate r = 0.95, miss probability 0.02, q = 0.1 per sector of 8. One
+    # full-weight image from the south-west (heading -135 deg seen from the voxel: sector
+    # 5) leaves 0.05 of a miss; two leave 0.0025, which the plain rule calls searched.
+    # With q: 0.1 + 0.9 x 0.0025 = 0.10225 however many more come from there; one image
+    # from the south (sector 6) multiplies it by 0.1 + 0.9 x 0.05 = 0.145: 0.014826
+    grid3 = P2.ProbabilityGrid3D(0.1, np.zeros(3), (1, 1, 1), [0.3])
+    at = np.array([[0.05, 0.05, 0.05]])
+    south_west = np.array([-0.95, -0.95, 1.0])
+    south = np.array([0.05, -1.2, 1.0])
+    plain = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.95,
+                            miss_probability=0.02)
+    sided = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.95,
+                            miss_probability=0.02, direction_sectors=8,
+                            direction_miss=0.1)
+    for own in (plain, sided):
+        own.integrate(at, np.array([0.0]), origin=south_west)
+    assert sided.miss_chance()[0] == pytest.approx(0.145)
+    for own in (plain, sided):
+        own.integrate(at, np.array([0.0]), origin=south_west)
+    assert plain.exhausted(20).tolist() == [True]
+    assert sided.miss_chance()[0] == pytest.approx(0.10225)
+    assert sided.sector_evidence[0, 5] == pytest.approx(-2 * np.log(0.05))
+    assert sided.exhausted(20).tolist() == [False]
+    assert P2.collapse(grid3, sided, threshold=20)[0, 0] == pytest.approx(0.3)
+    for _ in range(10):
+        sided.integrate(at, np.array([0.0]), origin=south_west)
+    assert sided.miss_chance()[0] == pytest.approx(0.1)
+    assert sided.exhausted(20).tolist() == [False]
+    two = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.95,
+                          miss_probability=0.02, direction_sectors=8, direction_miss=0.1)
+    for origin in (south_west, south_west, south):
+        two.integrate(at, np.array([0.0]), origin=origin)
+    assert two.sector_evidence[0, 6] == pytest.approx(-np.log(0.05))
+    assert two.miss_chance()[0] == pytest.approx(0.10225 * 0.145)
+    assert two.exhausted(20).tolist() == [True]
+    assert P2.collapse(grid3, two, threshold=20)[0, 0] == 0.0
+    # without camera positions every image counts as one direction (sector 0)
+    blind = SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.95,
+                            miss_probability=0.02, direction_miss=0.1)
+    for _ in range(5):
+        blind.integrate(at, np.array([0.0]))
+    assert blind.sector_evidence[0, 0] == pytest.approx(-5 * np.log(0.05))
+    assert blind.exhausted(20).tolist() == [False]
+    for bad in ({"direction_sectors": 0}, {"direction_miss": 1.0},
+                {"direction_miss": -0.1}):
+        with pytest.raises(ValueError, match="direction"):
+            SearchObjectMap(0.1, 0.01, 0.7, 0.005, detection_rate=0.5, **bad)
+
+
 def test_the_uninformed_map_uses_the_same_rule():
     # one occupied cell; r = 0.5, miss probability 0.2: -ln 0.2 = 1.609, an image adds
     # -ln 0.5 = 0.693: 2 images 1.386 keep the cell, 3 images 2.079 drop it

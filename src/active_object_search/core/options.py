@@ -226,6 +226,11 @@ class SearchOptions:
         section="beyond the thesis (choice)",
         doc="a voxel is searched once every image so far would have missed an object "
             "in it with at most this probability")
+    direction_miss: float = param(
+        0.1, "", lo=0.0, hi=1.0, hi_open=True, section="beyond the thesis (choice)",
+        doc="with miss_probability: the chance that clutter the search's map cannot "
+            "resolve hides an object from one of the `sectors` directions, so misses "
+            "from one side never take a voxel below it (0: off)")
     service_every: int = param(5, "poses", lo=1, section="6.7.4",
                                doc="ObjectProbabilityMap requested every 5th pose")
     border_seen_threshold: int = param(2, "", lo=1, section="5.7.4 (choice)",

@@ -737,7 +737,9 @@ class LowLevelPlanner:
         own = SearchObjectMap(self.map_opts.resolution_3d, self.map_opts.object_prior,
                               self.map_opts.v_hit, self.map_opts.v_miss,
                               detection_rate=det_rate,
-                              miss_probability=s.exhausted_miss_probability)
+                              miss_probability=s.exhausted_miss_probability,
+                              direction_sectors=s.sectors,
+                              direction_miss=s.direction_miss)
         model = self._view_model(target)
         seen = SeenMaps(self.grid, s.sectors, model.seen_range,
                         math.radians(self.robot_opts.camera_hfov_deg) / 2.0)

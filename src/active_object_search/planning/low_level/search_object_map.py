@@ -18,6 +18,12 @@ config/detection_ranges.yaml; beyond the thesis, docs/low_level_planner.md, "Whe
 surface searched") each image instead adds its miss evidence -ln(1 - r w) (w: the
 image's range weight there) and the voxel is searched once the probability that every
 image so far missed an object in it, prod (1 - r w), falls to ``miss_probability``.
+With ``direction_miss`` q > 0 (beyond the thesis; docs/low_level_planner.md, "Misses from
+one side") the miss evidence is kept per direction sector of the camera as seen from the
+voxel, and a clutter the search's own map cannot resolve (a cup 0.1 m in front of a mouse)
+may hide the object from a whole sector with probability q: the probability that every
+image missed is then prod over sectors s of (q + (1 - q) exp(-E_s)), so views from one side
+alone never take it below q.
 Voxels are stored sparsely in sorted arrays
 keyed by their world indices (vectorised merges, no per-voxel loops).
 
@@ -78,7 +84,8 @@ class SearchObjectMap:
 
     def __init__(self, resolution: float, prior: float, v_hit: float,
                  v_miss: float, detection_rate: Optional[float] = None,
-                 miss_probability: float = 0.02) -> None:
+                 miss_probability: float = 0.02, direction_sectors: int = 8,
+                 direction_miss: float = 0.0) -> None:
         if not (resolution > 0.0 and 0.0 < prior < 1.0):
             raise ValueError("SearchObjectMap: resolution > 0 and 0 < prior < 1 expected, "
                              "got %r, %r" % (resolution, prior))
@@ -88,6 +95,12 @@ class SearchObjectMap:
         if not 0.0 < miss_probability < 1.0:
             raise ValueError("SearchObjectMap: miss probability in (0, 1) expected, got %r"
                              % (miss_probability,))
+        if int(direction_sectors) < 1 or not 0.0 <= direction_miss < 1.0:
+            raise ValueError("SearchObjectMap: direction sectors >= 1 and direction miss "
+                             "in [0, 1) expected, got %r, %r"
+                             % (direction_sectors, direction_miss))
+        self.direction_sectors = int(direction_sectors)
+        self.direction_miss = float(direction_miss)
         self.detection_rate = detection_rate
         self.miss_probability = miss_probability
         self.resolution = resolution
@@ -97,6 +110,8 @@ class SearchObjectMap:
         self.keys = np.zeros(0, dtype=np.int64)
         self.counts = np.zeros(0, dtype=float)
         self.evidence = np.zeros(0, dtype=float)     # sum of -ln(1 - r w), r: the rate
+        # the same per direction sector of the camera seen from the voxel
+        self.sector_evidence = np.zeros((0, self.direction_sectors), dtype=float)
         self.prob = np.zeros(0, dtype=float)
         self.peak = np.zeros(0, dtype=float)         # highest sample probability so far
         self.hits = np.zeros(0, dtype=np.int64)      # images whose samples ended here
@@ -149,6 +164,9 @@ class SearchObjectMap:
                                           np.zeros(int(new.sum()))])[order]
             self.evidence = np.concatenate([self.evidence,
                                             np.zeros(int(new.sum()))])[order]
+            self.sector_evidence = np.concatenate(
+                [self.sector_evidence,
+                 np.zeros((int(new.sum()), self.direction_sectors))])[order]
             self.prob = np.concatenate([self.prob, np.full(int(new.sum()),
                                                            self.prior)])[order]
             self.hits = np.concatenate([self.hits,
@@ -160,9 +178,34 @@ class SearchObjectMap:
         self.peak[at] = np.maximum(self.peak[at], peak)
         if self.detection_rate is not None:
             with np.errstate(divide="ignore"):      # r w = 1: certain, evidence inf
-                self.evidence[at] -= np.log1p(-self.detection_rate * seen)
+                miss = -np.log1p(-self.detection_rate * seen)
+            self.evidence[at] += miss
+            self.sector_evidence[at, self._sectors(keys, origin)] += miss
         self.prob[at] = object_update(self.prob[at], sensor, self.prior)
         return bad
+
+    def _sectors(self, keys: np.ndarray, origin: Optional[np.ndarray]) -> np.ndarray:
+        """Direction sector of the camera seen from each voxel of ``keys`` (sector s
+        centred on heading s 2 pi / sectors, as the seen maps'); 0 for all without a
+        camera position (all images then count as one direction)."""
+        if origin is None or self.direction_sectors == 1 or \
+                not np.all(np.isfinite(origin)):
+            return np.zeros(len(keys), dtype=np.int64)
+        o = np.asarray(origin, dtype=float).reshape(3)
+        c = (key_indices(keys) + 0.5) * self.resolution
+        heading = np.arctan2(o[1] - c[:, 1], o[0] - c[:, 0])
+        w = 2.0 * np.pi / self.direction_sectors
+        return np.mod(np.round(heading / w).astype(np.int64), self.direction_sectors)
+
+    def miss_chance(self) -> np.ndarray:
+        """Per stored voxel: the probability that every image so far missed an object in
+        it, prod (1 - r w) = exp(-evidence); with ``direction_miss`` q > 0 prod over
+        direction sectors of (q + (1 - q) exp(-E_s)) (a sector never looked from: 1)."""
+        if self.direction_miss <= 0.0:
+            return np.exp(-self.evidence)
+        q = self.direction_miss
+        return np.exp(np.sum(np.log(q + (1.0 - q) * np.exp(-self.sector_evidence)),
+                             axis=1))
 
     def _count_passes(self, origin: np.ndarray, pts: np.ndarray,
                       hit_keys: np.ndarray) -> None:
@@ -209,11 +252,13 @@ class SearchObjectMap:
     def exhausted(self, threshold: int) -> np.ndarray:
         """bool per stored voxel: searched enough. Without a detection rate listing
         6.23's rule, ``threshold`` updates (range-weighted); with one, the probability
-        that every image missed an object there, prod (1 - r w) = exp(-evidence), is at
-        most ``miss_probability`` (``threshold`` unused)."""
+        that every image missed an object there (:meth:`miss_chance`) is at most
+        ``miss_probability`` (``threshold`` unused)."""
         if self.detection_rate is None:
             return self.counts >= threshold
-        return self.evidence >= -np.log(self.miss_probability)
+        if self.direction_miss <= 0.0:
+            return self.evidence >= -np.log(self.miss_probability)
+        return self.miss_chance() <= self.miss_probability
 
     def exhausted_at(self, keys: np.ndarray, threshold: int) -> np.ndarray:
         """:meth:`exhausted` for ``keys`` (False for voxels never updated)."""
