@@ -44,6 +44,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from active_object_search.core.detection_range import attenuated_miss
+from active_object_search.planning.low_level.seen_maps import sector_of
 
 _OFF = 1 << 20
 _BITS = 21
@@ -109,8 +110,8 @@ class SearchObjectMap:
         self.v_miss = v_miss
         self.keys = np.zeros(0, dtype=np.int64)
         self.counts = np.zeros(0, dtype=float)
-        self.evidence = np.zeros(0, dtype=float)     # sum of -ln(1 - r w), r: the rate
-        # the same per direction sector of the camera seen from the voxel
+        # sum of -ln(1 - r w) (r: the rate) per direction sector of the camera seen from
+        # the voxel; :attr:`evidence` is its sum over the sectors
         self.sector_evidence = np.zeros((0, self.direction_sectors), dtype=float)
         self.prob = np.zeros(0, dtype=float)
         self.peak = np.zeros(0, dtype=float)         # highest sample probability so far
@@ -162,8 +163,6 @@ class SearchObjectMap:
             self.keys = all_keys[order]
             self.counts = np.concatenate([self.counts,
                                           np.zeros(int(new.sum()))])[order]
-            self.evidence = np.concatenate([self.evidence,
-                                            np.zeros(int(new.sum()))])[order]
             self.sector_evidence = np.concatenate(
                 [self.sector_evidence,
                  np.zeros((int(new.sum()), self.direction_sectors))])[order]
@@ -179,10 +178,14 @@ class SearchObjectMap:
         if self.detection_rate is not None:
             with np.errstate(divide="ignore"):      # r w = 1: certain, evidence inf
                 miss = -np.log1p(-self.detection_rate * seen)
-            self.evidence[at] += miss
             self.sector_evidence[at, self._sectors(keys, origin)] += miss
         self.prob[at] = object_update(self.prob[at], sensor, self.prior)
         return bad
+
+    @property
+    def evidence(self) -> np.ndarray:
+        """Per stored voxel: the miss evidence of all images, sum of -ln(1 - r w)."""
+        return self.sector_evidence.sum(axis=1)
 
     def _sectors(self, keys: np.ndarray, origin: Optional[np.ndarray]) -> np.ndarray:
         """Direction sector of the camera seen from each voxel of ``keys`` (sector s
@@ -193,9 +196,7 @@ class SearchObjectMap:
             return np.zeros(len(keys), dtype=np.int64)
         o = np.asarray(origin, dtype=float).reshape(3)
         c = (key_indices(keys) + 0.5) * self.resolution
-        heading = np.arctan2(o[1] - c[:, 1], o[0] - c[:, 0])
-        w = 2.0 * np.pi / self.direction_sectors
-        return np.mod(np.round(heading / w).astype(np.int64), self.direction_sectors)
+        return sector_of(np.arctan2(o[1] - c[:, 1], o[0] - c[:, 0]), self.direction_sectors)
 
     def miss_chance(self) -> np.ndarray:
         """Per stored voxel: the probability that every image so far missed an object in
